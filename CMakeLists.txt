@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(aeromol VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AEROMOL_NATIVE "Compile with -march=native" OFF)
+option(AEROMOL_SANITIZE "Build with AddressSanitizer and UBSan (for tests)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(AEROMOL_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(AEROMOL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+
+# The solver library: one folder per responsibility (see docs/layout.md).
+file(GLOB AEROMOL_SOURCES CONFIGURE_DEPENDS
+  src/mesh/*.cpp src/time/*.cpp src/flow/*.cpp src/io/*.cpp src/analysis/*.cpp)
+add_library(aeromol_lib ${AEROMOL_SOURCES})
+target_include_directories(aeromol_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${KLU_INCLUDE_DIR})
+target_compile_definitions(aeromol_lib PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")
+target_link_libraries(aeromol_lib PUBLIC
+  SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::ida_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
+  SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
+  ${KLU_LIBRARY} Eigen3::Eigen PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(aeromol src/app/main.cpp)
+target_link_libraries(aeromol PRIVATE aeromol_lib CLI11::CLI11)
+set_target_properties(aeromol PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_executable(aeromol_bench verification/bench/bench_steady.cpp)
+target_link_libraries(aeromol_bench PRIVATE aeromol_lib)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(verification)

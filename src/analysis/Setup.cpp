@@ -1,0 +1,102 @@
+#include "analysis/Setup.hpp"
+
+#include "mesh/CMeshGenerator.hpp"
+#include "mesh/Plot3D.hpp"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <stdexcept>
+
+#ifndef AEROMOL_DEFAULT_DATA_DIR
+#define AEROMOL_DEFAULT_DATA_DIR "models/airfoils"
+#endif
+
+namespace aeromol::analysis {
+
+std::string airfoilDataDirectory() {
+  if (const char* env = std::getenv("AEROMOL_DATA_DIR")) return env;
+  return AEROMOL_DEFAULT_DATA_DIR;
+}
+
+nlohmann::json MeshSetup::toJson() const {
+  nlohmann::json j;
+  j["origin"] = origin;
+  j["ni"] = block.ni();
+  j["nj"] = block.nj();
+  j["nk"] = block.nk();
+  j["cells"] = metrics.cellCount();
+  j["airfoil_nodes"] = layout.te_upper_node - layout.te_lower_node + 1;
+  j["trailing_edge_nodes"] = {layout.te_lower_node, layout.te_upper_node};
+  j["min_volume"] = quality.min_volume;
+  j["max_aspect_ratio"] = quality.max_aspect_ratio;
+  j["max_skew_deg"] = quality.max_skew_deg;
+  j["max_volume_ratio"] = quality.max_volume_ratio;
+  return j;
+}
+
+MeshSetup buildMesh(const io::Case& c) {
+  MeshSetup m;
+  const std::string file = c.resolvePath("mesh.file");
+  if (!file.empty()) {
+    auto blocks = mesh::readPlot3D(file);
+    if (blocks.size() != 1)
+      throw std::runtime_error(fmt::format("{}: {} blocks found; aeromol's 2-D cases expect one C-mesh block", file,
+                                           blocks.size()));
+    mesh::StructuredBlock b = std::move(blocks.front());
+    if (b.nk() == 2 || b.ni() == 2 || b.nj() == 2) b = mesh::planarSliceFromCfl3d2D(b);
+    m.block = std::move(b);
+    m.origin = file;
+  } else {
+    const auto airfoil = mesh::Airfoil::byName(c.text("mesh.airfoil"), airfoilDataDirectory());
+    mesh::CMeshSpec spec;
+    spec.ni = static_cast<int>(c.integer("mesh.ni"));
+    spec.nj = static_cast<int>(c.integer("mesh.nj"));
+    spec.airfoil_points = static_cast<int>(c.integer("mesh.airfoil_points"));
+    spec.far_field = c.real("mesh.far_field_chords");
+    spec.wall_spacing = c.real("mesh.wall_spacing");
+    spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
+    m.block = mesh::generateCMesh(airfoil, spec);
+    m.origin = fmt::format("generated {} {}x{}", airfoil.name(), spec.ni, spec.nj);
+  }
+  const std::string what = file.empty() ? m.origin : file;
+  m.metrics = mesh::computeMetrics(m.block);
+  // A grid read from a file may be left-handed (e.g. a CFL3D 2-D slice): reversing i keeps the
+  // C-mesh topology and makes every volume positive.
+  bool all_negative = true;
+  for (double v : m.metrics.volume) all_negative = all_negative && v < 0.0;
+  if (!file.empty() && all_negative) {
+    mesh::StructuredBlock r(m.block.ni(), m.block.nj(), m.block.nk());
+    for (int k = 0; k < m.block.nk(); ++k)
+      for (int j = 0; j < m.block.nj(); ++j)
+        for (int i = 0; i < m.block.ni(); ++i) r.at(i, j, k) = m.block.at(m.block.ni() - 1 - i, j, k);
+    m.block = std::move(r);
+    m.metrics = mesh::computeMetrics(m.block);
+  }
+  mesh::requirePositiveVolumes(m.metrics, what);
+  m.layout = flow::detectCMesh(m.block, what);
+  m.quality = mesh::assessMesh(m.block, m.metrics);
+  return m;
+}
+
+flow::FreeStream freeStreamFromCase(const io::Case& c) {
+  flow::FreeStream fs;
+  fs.mach = c.real("flow.mach");
+  fs.alpha_deg = c.real("flow.alpha_deg");
+  fs.gamma = c.real("flow.gamma");
+  return fs;
+}
+
+flow::SpatialScheme schemeFromCase(const io::Case& c) {
+  flow::SpatialScheme s;
+  s.flux = c.text("scheme.flux") == "roe" ? flow::FluxScheme::Roe : flow::FluxScheme::VanLeer;
+  s.reconstruction.order = static_cast<int>(c.integer("scheme.order"));
+  s.reconstruction.kappa = c.real("scheme.kappa");
+  const std::string& lim = c.text("scheme.limiter");
+  s.reconstruction.limiter = lim == "none"     ? flow::Limiter::None
+                             : lim == "minmod" ? flow::Limiter::MinMod
+                                               : flow::Limiter::VanAlbada;
+  s.entropy_fix = c.real("scheme.entropy_fix");
+  return s;
+}
+
+}  // namespace aeromol::analysis

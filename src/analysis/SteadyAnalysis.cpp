@@ -1,0 +1,141 @@
+#include "analysis/SteadyAnalysis.hpp"
+
+#include "analysis/Setup.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "flow/Surface.hpp"
+#include "io/Output.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+
+namespace aeromol::analysis {
+namespace {
+
+SteadyOptions steadyOptions(const io::Case& c) {
+  SteadyOptions o;
+  o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
+  o.residual_drop = c.real("steady.residual_drop");
+  o.cfl_initial = c.real("steady.cfl_initial");
+  o.cfl_max = c.real("steady.cfl_max");
+  o.ser_exponent = c.real("steady.ser_exponent");
+  const std::string& ls = c.text("steady.linear_solver");
+  o.linear_solver = ls == "klu-direct"          ? SteadyLinearSolver::KluDirect
+                    : ls == "defect-correction" ? SteadyLinearSolver::DefectCorrection
+                                                : SteadyLinearSolver::NewtonKrylov;
+  o.krylov_tolerance = c.real("steady.krylov_tolerance");
+  o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
+  o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
+  return o;
+}
+
+void writeState(const std::string& path, const std::vector<double>& U, std::size_t cells, int nv) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  const std::uint64_t header[2] = {cells, static_cast<std::uint64_t>(nv)};
+  out.write(reinterpret_cast<const char*>(header), sizeof header);
+  out.write(reinterpret_cast<const char*>(U.data()), static_cast<std::streamsize>(U.size() * sizeof(double)));
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells) {
+  io::CellField rho{"density", 1, {}}, vel{"velocity", 3, {}}, p{"pressure", 1, {}}, mach{"mach", 1, {}},
+      cp{"cp", 1, {}};
+  for (std::size_t c = 0; c < cells; ++c) {
+    double W[4];
+    flow::consToPrim<2>(&U[c * 4], fs.gamma, W);
+    rho.values.push_back(W[0]);
+    vel.values.insert(vel.values.end(), {W[1], W[2], 0.0});
+    p.values.push_back(W[3]);
+    mach.values.push_back(std::hypot(W[1], W[2]) / std::sqrt(fs.gamma * W[3] / W[0]));
+    cp.values.push_back((W[3] - fs.pressure()) / fs.dynamicPressure());
+  }
+  return {rho, vel, p, mach, cp};
+}
+
+}  // namespace
+
+RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
+  const auto t0 = std::chrono::steady_clock::now();
+  io::ensureDirectory(out_dir);
+  MeshSetup m = buildMesh(c);
+  if (verbose) {
+    fmt::print("mesh: {} ({} cells)\n{}", m.origin, m.metrics.cellCount(), m.layout.describe());
+    fmt::print("{}\n", m.quality.toText());
+  }
+  const flow::FreeStream fs = freeStreamFromCase(c);
+  const flow::SpatialScheme scheme = schemeFromCase(c);
+  flow::SpatialScheme first = scheme;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> residual(m.metrics, m.layout, fs, scheme);
+  flow::EulerResidual<2> first_order(m.metrics, m.layout, fs, first);
+
+  const int every = static_cast<int>(c.integer("output.residual_every"));
+  io::CsvWriter history(out_dir + "/residual.csv",
+                        {"iteration", "residual_l2", "drop_orders", "cfl", "linear_iterations", "relaxation",
+                         "wall_seconds"});
+  auto progress = [&](const SteadyIteration& r) {
+    history.row({double(r.iteration), r.residual, r.drop_orders, r.cfl, double(r.linear_iterations), r.relaxation,
+                 r.wall_seconds});
+    if (verbose && r.iteration % every == 0)
+      fmt::print("iter {:4d}  residual {:.4e}  drop {:6.2f}  cfl {:9.3e}  gmres {:3d}  t {:7.2f} s\n", r.iteration,
+                 r.residual, r.drop_orders, r.cfl, r.linear_iterations, r.wall_seconds);
+  };
+  const SteadyResult result = solveSteady<2>(residual, first_order, m.metrics, residual.freeStreamState(),
+                                             steadyOptions(c), progress);
+  history.close();
+
+  const auto surface = flow::surfacePressure<2>(residual, m.metrics, result.state.data());
+  const auto forces = flow::integrateForces(surface, fs, 0.25);
+  {
+    io::CsvWriter csv(out_dir + "/surface.csv", {"x", "y", "cp"});
+    for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp});
+    csv.close();
+  }
+  writeState(out_dir + "/state.bin", result.state, residual.cellCount(), 4);
+  if (c.flag("output.vtk"))
+    io::writeVtkStructuredGrid(out_dir + "/flow.vts", m.block, flowFields(result.state, fs, residual.cellCount()));
+
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s;
+  s["analysis"] = "steady";
+  s["cl"] = forces.cl;
+  s["cd"] = forces.cd;
+  s["cm"] = forces.cm;
+  s["iterations"] = result.history.empty() ? 0 : result.history.back().iteration;
+  s["residual_drop_orders"] = result.drop_orders;
+  s["converged"] = result.converged;
+  s["failure"] = result.failure;
+  s["wall_seconds"] = wall;
+  s["solver_seconds"] = result.wall_seconds;
+  const auto& st = result.stats;
+  s["statistics"] = {{"residual_evaluations", st.residual_evaluations},
+                     {"jacobian_vector_products", st.jacobian_vector_products},
+                     {"jacobian_assemblies", st.jacobian_assemblies},
+                     {"factorizations", st.factorizations},
+                     {"linear_iterations", st.linear_iterations},
+                     {"preconditioner_solves", st.preconditioner_solves},
+                     {"seconds_assembly", st.seconds_assembly},
+                     {"seconds_factorization", st.seconds_factor},
+                     {"seconds_linear_solves", st.seconds_linear},
+                     {"seconds_jacobian_vector", st.seconds_jv},
+                     {"seconds_preconditioner_solves", st.seconds_psolve}};
+  s["mesh"] = m.toJson();
+  s["case"] = c.toJson();
+  io::writeJson(out_dir + "/summary.json", s);
+
+  RunOutcome o;
+  if (result.converged) {
+    o.message = fmt::format("converged: {:.2f} orders in {} iterations, {:.2f} s; cl {:.6f} cd {:.6f} cm {:.6f}; results in {}",
+                            result.drop_orders, s["iterations"].get<int>(), wall, forces.cl, forces.cd, forces.cm,
+                            out_dir);
+  } else {
+    o.exit_code = 2;
+    o.message = fmt::format("{}: {}; last good state written to {}/state.bin and {}/flow.vts", c.source(),
+                            result.failure, out_dir, out_dir);
+  }
+  return o;
+}
+
+}  // namespace aeromol::analysis

@@ -1,0 +1,236 @@
+#include "analysis/SteadySolver.hpp"
+
+#include "flow/Jacobian.hpp"
+#include "time/Sundials.hpp"
+
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace aeromol::analysis {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <int Dim> struct NewtonSystem {
+  static constexpr int Nv = Dim + 2;
+  const flow::EulerResidual<Dim>& residual;
+  const flow::JacobianAssembler<Dim>& exact;
+  const mesh::BlockMetrics& geom;
+  const std::vector<double>& U;
+  const std::vector<double>& diag;  // V/dt per cell
+  time::LinearSolver* klu = nullptr;
+  time::SparseMatrix* precond = nullptr;
+  time::Vector* scratch = nullptr;
+  SteadyStatistics* stats = nullptr;
+
+  static int atimes(void* data, N_Vector v, N_Vector z) {
+    auto* s = static_cast<NewtonSystem*>(data);
+    const double* vv = N_VGetArrayPointer(v);
+    double* zz = N_VGetArrayPointer(z);
+    const auto t0 = Clock::now();
+    s->exact.multiply(s->geom, s->U.data(), vv, zz);
+    const std::size_t n = s->residual.cellCount();
+    for (std::size_t c = 0; c < n; ++c)
+      for (int a = 0; a < Nv; ++a) zz[c * Nv + a] += s->diag[c] * vv[c * Nv + a];
+    s->stats->jacobian_vector_products++;
+    s->stats->seconds_jv += since(t0);
+    return 0;
+  }
+  static int psolve(void* data, N_Vector r, N_Vector z, double, int) {
+    auto* s = static_cast<NewtonSystem*>(data);
+    const auto t0 = Clock::now();
+    const int flag = SUNLinSolSolve(s->klu->get(), s->precond->get(), z, r, 0.0);
+    s->stats->preconditioner_solves++;
+    s->stats->seconds_psolve += since(t0);
+    return flag == SUNLS_SUCCESS ? 0 : 1;
+  }
+};
+
+bool physical(const double* u, int nv, double gamma) {
+  if (!(u[0] > 0.0) || !std::isfinite(u[0])) return false;
+  double ke = 0.0;
+  for (int d = 1; d < nv - 1; ++d) {
+    if (!std::isfinite(u[d])) return false;
+    ke += u[d] * u[d];
+  }
+  const double p = (gamma - 1.0) * (u[nv - 1] - 0.5 * ke / u[0]);
+  return p > 0.0 && std::isfinite(p);
+}
+
+}  // namespace
+
+template <int Dim>
+SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                         const mesh::BlockMetrics& geom, std::vector<double> U, const SteadyOptions& opt,
+                         const SteadyProgress& progress) {
+  constexpr int Nv = Dim + 2;
+  const auto t_start = Clock::now();
+  const std::size_t ncell = residual.cellCount();
+  const std::size_t N = residual.size();
+  const double gamma = residual.freeStream().gamma;
+
+  SteadyResult out;
+  time::Context ctx;
+  flow::JacobianAssembler<Dim> exact(residual);
+  flow::JacobianAssembler<Dim> approx(first_order);
+  const bool direct = opt.linear_solver == SteadyLinearSolver::KluDirect;
+  const flow::JacobianAssembler<Dim>& factored = direct ? exact : approx;
+  auto M = factored.createMatrix(ctx);
+  time::Vector x(static_cast<sunindextype>(N), ctx), b(static_cast<sunindextype>(N), ctx);
+  time::LinearSolver klu(SUNLinSol_KLU(x.get(), M->get(), ctx.get()));
+  if (!klu.get()) throw time::SundialsError("SUNLinSol_KLU failed to create the solver");
+  // AMD (0) instead of SUNDIALS' default COLAMD: the Jacobian is structurally symmetric, and AMD
+  // gives far less fill on it.
+  time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu.get(), 0), "SUNLinSol_KLUSetOrdering");
+  time::checkLinearSolver(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize(KLU)");
+
+  std::vector<double> diag(ncell), lambda, R(N), Unew(N);
+  NewtonSystem<Dim> sys{residual, exact, geom, U, diag, &klu, M.get(), &x, &out.stats};
+  time::LinearSolver gmres;
+  if (opt.linear_solver == SteadyLinearSolver::NewtonKrylov) {
+    gmres = time::LinearSolver(SUNLinSol_SPGMR(x.get(), SUN_PREC_RIGHT, opt.krylov_max_iterations, ctx.get()));
+    if (!gmres.get()) throw time::SundialsError("SUNLinSol_SPGMR failed to create the solver");
+    time::checkLinearSolver(SUNLinSolSetATimes(gmres.get(), &sys, &NewtonSystem<Dim>::atimes), "SUNLinSolSetATimes");
+    time::checkLinearSolver(SUNLinSolSetPreconditioner(gmres.get(), &sys, nullptr, &NewtonSystem<Dim>::psolve),
+                            "SUNLinSolSetPreconditioner");
+    time::checkLinearSolver(SUNLinSol_SPGMRSetMaxRestarts(gmres.get(), 2), "SUNLinSol_SPGMRSetMaxRestarts");
+    time::checkLinearSolver(SUNLinSolInitialize(gmres.get()), "SUNLinSolInitialize(SPGMR)");
+  }
+
+  auto evalResidual = [&](const std::vector<double>& state) {
+    const auto t0 = Clock::now();
+    residual.evaluate(geom, state.data(), R.data());
+    out.stats.residual_evaluations++;
+    out.stats.seconds_residual += since(t0);
+    double s = 0.0;
+    for (std::size_t c = 0; c < ncell; ++c)
+      for (int a = 0; a < Nv; ++a) {
+        const double r = R[c * Nv + a] / geom.volume[c];
+        s += r * r;
+      }
+    return std::sqrt(s / static_cast<double>(N));
+  };
+
+  double res = evalResidual(U);
+  const double res0 = res;
+  double cfl_scale = 1.0;   // reduced after a relaxed (positivity-limited) update
+  int since_factor = opt.preconditioner_lag;
+  double cfl_at_factor = 0.0;
+  out.state = U;
+  for (int it = 0;; ++it) {
+    SteadyIteration rec;
+    rec.iteration = it;
+    rec.residual = res;
+    rec.drop_orders = res > 0.0 ? std::log10(res0 / res) : 16.0;
+    if (!std::isfinite(res)) {
+      out.failure = fmt::format("residual is not finite at iteration {}", it);
+      break;
+    }
+    const double cfl = std::min(opt.cfl_max, cfl_scale * opt.cfl_initial * std::pow(res0 / res, opt.ser_exponent));
+    rec.cfl = cfl;
+    if (rec.drop_orders >= opt.residual_drop || res == 0.0) {
+      out.converged = true;
+      rec.wall_seconds = since(t_start);
+      out.history.push_back(rec);
+      if (progress) progress(rec);
+      break;
+    }
+    if (it >= opt.max_iterations) {
+      rec.wall_seconds = since(t_start);
+      out.history.push_back(rec);
+      if (progress) progress(rec);
+      out.failure = fmt::format("not converged: residual dropped {:.2f} of {:.1f} orders in {} iterations",
+                                rec.drop_orders, opt.residual_drop, it);
+      break;
+    }
+    residual.spectralRadius(geom, U.data(), lambda);
+    for (std::size_t c = 0; c < ncell; ++c) diag[c] = lambda[c] / cfl;
+
+    // (Re)factorize the matrix: always for direct solves; for the others when lagged out or when
+    // the CFL number has changed by more than a factor 10 since the last factorization.
+    const bool refactor = direct || since_factor >= opt.preconditioner_lag || cfl > 10.0 * cfl_at_factor ||
+                          cfl < 0.1 * cfl_at_factor;
+    if (refactor) {
+      auto t0 = Clock::now();
+      factored.assemble(geom, U.data(), diag.data(), *M);
+      out.stats.jacobian_assemblies++;
+      out.stats.seconds_assembly += since(t0);
+      t0 = Clock::now();
+      time::checkLinearSolver(SUNLinSolSetup(klu.get(), M->get()), "SUNLinSolSetup(KLU)");
+      out.stats.factorizations++;
+      out.stats.seconds_factor += since(t0);
+      since_factor = 0;
+      cfl_at_factor = cfl;
+    }
+    ++since_factor;
+
+    double* bb = b.data();
+    for (std::size_t i = 0; i < N; ++i) bb[i] = -R[i];
+    N_VConst(0.0, x.get());
+    const auto t_lin = Clock::now();
+    if (opt.linear_solver == SteadyLinearSolver::NewtonKrylov) {
+      double bnorm = 0.0;
+      for (std::size_t i = 0; i < N; ++i) bnorm += bb[i] * bb[i];
+      bnorm = std::sqrt(bnorm);
+      const int flag = SUNLinSolSolve(gmres.get(), nullptr, x.get(), b.get(), opt.krylov_tolerance * bnorm);
+      time::checkLinearSolver(flag, "SUNLinSolSolve(SPGMR)");
+      rec.linear_iterations = SUNLinSolNumIters(gmres.get());
+    } else {
+      time::checkLinearSolver(SUNLinSolSolve(klu.get(), M->get(), x.get(), b.get(), 0.0), "SUNLinSolSolve(KLU)");
+      rec.linear_iterations = 1;
+    }
+    out.stats.linear_iterations += rec.linear_iterations;
+    out.stats.seconds_linear += since(t_lin);
+
+    // Positivity safeguard: halve the update until every cell keeps rho > 0 and p > 0.
+    const double* dx = x.data();
+    double omega = 1.0;
+    for (int halving = 0;; ++halving) {
+      bool ok = true;
+      for (std::size_t c = 0; c < ncell && ok; ++c) {
+        for (int a = 0; a < Nv; ++a) Unew[c * Nv + a] = U[c * Nv + a] + omega * dx[c * Nv + a];
+        ok = physical(&Unew[c * Nv], Nv, gamma);
+      }
+      if (ok) break;
+      if (halving == 12) {
+        out.failure = fmt::format("update at iteration {} leaves a non-physical state even when relaxed", it);
+        break;
+      }
+      omega *= 0.5;
+    }
+    if (!out.failure.empty()) break;
+    rec.relaxation = omega;
+    cfl_scale = omega < 1.0 ? std::max(1e-3, cfl_scale * 0.5) : std::min(1.0, cfl_scale * 2.0);
+    U.swap(Unew);
+    const double res_new = evalResidual(U);
+    if (!std::isfinite(res_new)) {
+      out.failure = fmt::format("residual became non-finite after iteration {}", it);
+      rec.wall_seconds = since(t_start);
+      out.history.push_back(rec);
+      break;
+    }
+    out.state = U;  // last good state
+    res = res_new;
+    rec.wall_seconds = since(t_start);
+    out.history.push_back(rec);
+    if (progress) progress(rec);
+  }
+  out.drop_orders = out.history.empty() ? 0.0 : out.history.back().drop_orders;
+  out.wall_seconds = since(t_start);
+  return out;
+}
+
+template SteadyResult solveSteady<2>(const flow::EulerResidual<2>&, const flow::EulerResidual<2>&,
+                                     const mesh::BlockMetrics&, std::vector<double>, const SteadyOptions&,
+                                     const SteadyProgress&);
+template SteadyResult solveSteady<3>(const flow::EulerResidual<3>&, const flow::EulerResidual<3>&,
+                                     const mesh::BlockMetrics&, std::vector<double>, const SteadyOptions&,
+                                     const SteadyProgress&);
+
+}  // namespace aeromol::analysis

@@ -1,0 +1,73 @@
+#pragma once
+// Steady solver: pseudo-transient continuation with local time steps and switched evolution
+// relaxation (SER) of the CFL number, each pseudo-step a Newton step on
+//     (V/dt + dR/dU) dU = -R(U)
+// solved by one of
+//   newton-krylov      GMRES (SUNDIALS SPGMR) on the exact Jacobian-vector product (complex step),
+//                      right-preconditioned by a KLU factorization of the first-order Jacobian,
+//                      refactorized only every `preconditioner_lag` iterations (KLU reuses the
+//                      symbolic analysis and refactorizes numerically);
+//   klu-direct         KLU on the full second-order Jacobian (exact Newton; costly refactorizations);
+//   defect-correction  KLU on the first-order Jacobian alone.
+#include "flow/EulerResidual.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace aeromol::analysis {
+
+enum class SteadyLinearSolver { NewtonKrylov, KluDirect, DefectCorrection };
+
+struct SteadyOptions {
+  int max_iterations = 300;
+  double residual_drop = 10.0;
+  double cfl_initial = 5.0;
+  double cfl_max = 1e12;
+  double ser_exponent = 1.0;
+  SteadyLinearSolver linear_solver = SteadyLinearSolver::NewtonKrylov;
+  double krylov_tolerance = 0.01;
+  int krylov_max_iterations = 60;
+  int preconditioner_lag = 5;
+};
+
+struct SteadyIteration {
+  int iteration = 0;
+  double residual = 0.0;      // L2 norm of R/V over all cells and equations
+  double drop_orders = 0.0;   // log10(R0 / R)
+  double cfl = 0.0;
+  int linear_iterations = 0;
+  double relaxation = 1.0;
+  double wall_seconds = 0.0;
+};
+
+struct SteadyStatistics {
+  long residual_evaluations = 0;
+  long jacobian_vector_products = 0;
+  long jacobian_assemblies = 0;
+  long factorizations = 0;
+  long linear_iterations = 0;
+  double seconds_residual = 0.0, seconds_assembly = 0.0, seconds_factor = 0.0;
+  double seconds_linear = 0.0;      // whole linear solves, including the two below
+  double seconds_jv = 0.0, seconds_psolve = 0.0;
+  long preconditioner_solves = 0;
+};
+
+struct SteadyResult {
+  std::vector<double> state;          // converged (or last good) conserved state
+  std::vector<SteadyIteration> history;
+  SteadyStatistics stats;
+  bool converged = false;
+  std::string failure;                // empty, or why the run stopped early (non-finite state, ...)
+  double drop_orders = 0.0;
+  double wall_seconds = 0.0;
+};
+
+using SteadyProgress = std::function<void(const SteadyIteration&)>;
+
+template <int Dim>
+SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                         const mesh::BlockMetrics& geometry, std::vector<double> initial_state,
+                         const SteadyOptions& options, const SteadyProgress& progress = {});
+
+}  // namespace aeromol::analysis

@@ -1,0 +1,367 @@
+#include "flow/EulerResidual.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace aeromol::flow {
+
+template <int Dim>
+EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLayout layout, FreeStream free_stream,
+                                  SpatialScheme scheme)
+    : layout_(std::move(layout)), free_stream_(free_stream), scheme_(scheme) {
+  if (metrics.dim != Dim)
+    throw std::invalid_argument(fmt::format("EulerResidual<{}>: mesh is {}-D", Dim, metrics.dim));
+  cells_ = metrics.cells;
+  ncells_ = metrics.cellCount();
+  for (int d = 0; d < 3; ++d) pdims_[d] = d < Dim ? static_cast<std::size_t>(cells_[d] + 4) : 1;
+  stride_ = {1, pdims_[0], pdims_[0] * pdims_[1]};
+  npadded_ = pdims_[0] * pdims_[1] * pdims_[2];
+  ghost_donor_.assign(npadded_, -1);
+  interior_padded_.resize(ncells_);
+  for (int k = 0; k < cells_[2]; ++k)
+    for (int j = 0; j < cells_[1]; ++j)
+      for (int i = 0; i < cells_[0]; ++i) interior_padded_[metrics.cell(i, j, k)] = padded(i, j, k);
+
+  std::vector<int> covered(npadded_, 0);
+  for (const auto& s : layout_.segments) {
+    const int d = s.dir;
+    if (d >= Dim) continue;
+    std::array<int, 3> lo = s.lo, hi = s.hi;
+    lo[d] = 0;
+    hi[d] = 1;
+    for (int e = Dim; e < 3; ++e) {
+      lo[e] = 0;
+      hi[e] = 1;
+    }
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j)
+        for (int i = lo[0]; i < hi[0]; ++i) {
+          std::array<int, 3> t{i, j, k};
+          std::array<int, 3> fidx = t;
+          fidx[d] = s.side == 0 ? 0 : cells_[d];
+          const std::size_t face = metrics.face(d, fidx[0], fidx[1], fidx[2]);
+          if (s.kind == BoundaryKind::Wall) {
+            std::array<int, 3> c = t;
+            c[d] = s.side == 0 ? 0 : cells_[d] - 1;
+            wall_faces_.push_back({d, s.side, face, metrics.cell(c[0], c[1], c[2])});
+          }
+          for (int g = 1; g <= 2; ++g) {
+            std::array<int, 3> gi = t, di = t;
+            gi[d] = s.side == 0 ? -g : cells_[d] - 1 + g;
+            switch (s.kind) {
+              case BoundaryKind::Wall:
+              case BoundaryKind::Symmetry: di[d] = s.side == 0 ? g - 1 : cells_[d] - g; break;
+              case BoundaryKind::FarField: di[d] = s.side == 0 ? 0 : cells_[d] - 1; break;
+              case BoundaryKind::CMeshCut:
+                if (d != 1 || s.side != 0) throw std::invalid_argument("wake cut must lie on the j-min face");
+                di[0] = cells_[0] - 1 - i;
+                di[1] = g - 1;
+                break;
+            }
+            Ghost gh;
+            gh.padded = padded(gi[0], gi[1], gi[2]);
+            gh.donor = metrics.cell(di[0], di[1], di[2]);
+            gh.kind = s.kind;
+            gh.dir = d;
+            gh.face = face;
+            gh.outward = s.side == 0 ? -1.0 : 1.0;
+            if (covered[gh.padded]++)
+              throw std::invalid_argument(fmt::format("boundary segments overlap at a ghost of face {}", face));
+            ghost_donor_[gh.padded] = static_cast<long>(gh.donor);
+            ghosts_.push_back(gh);
+          }
+        }
+  }
+  // Every boundary face must have been given a condition.
+  for (int d = 0; d < Dim; ++d)
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < (Dim == 3 ? cells_[2] : 1); ++k)
+        for (int j = 0; j < cells_[1]; ++j)
+          for (int i = 0; i < cells_[0]; ++i) {
+            std::array<int, 3> t{i, j, k};
+            if (t[d] != 0) continue;
+            t[d] = side == 0 ? -1 : cells_[d];
+            if (!covered[padded(t[0], t[1], t[2])]) {
+              const char* dn[] = {"i", "j", "k"};
+              throw std::invalid_argument(fmt::format("boundary layout: no condition on the {}-{} face at cell ({}, {}, {})",
+                                                      dn[d], side == 0 ? "min" : "max", i, j, k));
+            }
+          }
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W) const {
+  const double gamma = free_stream_.gamma;
+  const auto winf = free_stream_.template primitive<Dim>();
+  const double ainf = 1.0;
+  for (const Ghost& g : ghosts_) {
+    const T* Wd = W + interior_padded_[g.donor] * Nv;
+    T* Wg = W + g.padded * Nv;
+    if (g.kind == BoundaryKind::CMeshCut) {
+      for (int v = 0; v < Nv; ++v) Wg[v] = Wd[v];
+      continue;
+    }
+    const mesh::Vec3& S = geom.face_area[g.dir][g.face];
+    double area = 0.0;
+    for (int d = 0; d < Dim; ++d) area += S[d] * S[d];
+    area = std::sqrt(area);
+    double n[Dim];
+    for (int d = 0; d < Dim; ++d) n[d] = g.outward * S[d] / area;
+    const double vn = g.outward * geom.face_grid_flux[g.dir][g.face] / area;
+    if (g.kind == BoundaryKind::Wall || g.kind == BoundaryKind::Symmetry) {
+      // Mirror the velocity relative to the moving wall: the relative normal velocity changes sign.
+      T un = T(0.0);
+      for (int d = 0; d < Dim; ++d) un += Wd[1 + d] * n[d];
+      const T urel = un - (g.kind == BoundaryKind::Wall ? vn : 0.0);
+      Wg[0] = Wd[0];
+      for (int d = 0; d < Dim; ++d) Wg[1 + d] = Wd[1 + d] - 2.0 * urel * n[d];
+      Wg[Dim + 1] = Wd[Dim + 1];
+      continue;
+    }
+    // Characteristic far field: Riemann invariants along the outward normal, relative to the grid.
+    const T rho = Wd[0], p = Wd[Dim + 1];
+    const T a = csqrt(gamma * p / rho);
+    T un = T(0.0);
+    double un_inf = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      un += Wd[1 + d] * n[d];
+      un_inf += winf[1 + d] * n[d];
+    }
+    const T ur = un - vn;
+    const double ur_inf = un_inf - vn;
+    if (re(ur) <= -re(a)) {  // supersonic inflow
+      for (int v = 0; v < Nv; ++v) Wg[v] = T(winf[v]);
+      continue;
+    }
+    if (re(ur) >= re(a)) {  // supersonic outflow
+      for (int v = 0; v < Nv; ++v) Wg[v] = Wd[v];
+      continue;
+    }
+    const T rplus = ur + 2.0 * a / (gamma - 1.0);
+    const double rminus = ur_inf - 2.0 * ainf / (gamma - 1.0);
+    const T ub = 0.5 * (rplus + rminus);
+    const T ab = 0.25 * (gamma - 1.0) * (rplus - rminus);
+    T entropy, ut[Dim];
+    if (re(ub) < 0.0) {  // inflow: entropy and tangential velocity from the free stream
+      entropy = T(winf[Dim + 1] / std::pow(winf[0], gamma));
+      for (int d = 0; d < Dim; ++d) ut[d] = T(winf[1 + d] - un_inf * n[d]);
+    } else {
+      entropy = p / pow(rho, gamma);
+      for (int d = 0; d < Dim; ++d) ut[d] = Wd[1 + d] - un * n[d];
+    }
+    using std::pow;
+    const T rhob = pow(ab * ab / (gamma * entropy), 1.0 / (gamma - 1.0));
+    Wg[0] = rhob;
+    for (int d = 0; d < Dim; ++d) Wg[1 + d] = ut[d] + (ub + vn) * n[d];
+    Wg[Dim + 1] = rhob * ab * ab / gamma;
+  }
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::faceFlux(const mesh::BlockMetrics& geom, const T* W, int d, std::size_t f, std::size_t pl,
+                                  T* F) const {
+  const std::size_t st = stride_[d];
+  const std::size_t pr = pl + st;
+  const auto& rec = scheme_.reconstruction;
+  T WL[Nv], WR[Nv];
+  const T* wl = W + pl * Nv;
+  const T* wr = W + pr * Nv;
+  if (rec.order == 1) {
+    for (int v = 0; v < Nv; ++v) {
+      WL[v] = wl[v];
+      WR[v] = wr[v];
+    }
+  } else {
+    const T* wll = W + (pl - st) * Nv;
+    const T* wrr = W + (pr + st) * Nv;
+    for (int v = 0; v < Nv; ++v) {
+      WL[v] = rec.face(wll[v], wl[v], wr[v]);
+      WR[v] = rec.face(wrr[v], wr[v], wl[v]);
+    }
+    // Keep density and pressure positive: fall back to first order on this face if needed.
+    if (re(WL[0]) <= 0.0 || re(WR[0]) <= 0.0 || re(WL[Nv - 1]) <= 0.0 || re(WR[Nv - 1]) <= 0.0) {
+      for (int v = 0; v < Nv; ++v) {
+        WL[v] = wl[v];
+        WR[v] = wr[v];
+      }
+    }
+  }
+  const auto fg = FaceGeometry<Dim>::make(geom.face_area[d][f].data(), geom.face_grid_flux[d][f]);
+  if (scheme_.flux == FluxScheme::VanLeer)
+    vanLeerFlux<Dim>(WL, WR, fg, free_stream_.gamma, F);
+  else
+    roeFlux<Dim>(WL, WR, fg, free_stream_.gamma, scheme_.entropy_fix, F);
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const {
+  const double gamma = free_stream_.gamma;
+  ws.primitive.assign(npadded_ * Nv, T(1.0));
+  T* W = ws.primitive.data();
+  for (std::size_t c = 0; c < ncells_; ++c) consToPrim<Dim>(U + c * Nv, gamma, W + interior_padded_[c] * Nv);
+  fillGhosts(geom, W);
+  std::fill(R, R + ncells_ * Nv, T(0.0));
+  T F[Nv];
+  for (int d = 0; d < Dim; ++d) {
+    const auto fd = geom.faceDims(d);
+    for (int k = 0; k < fd[2]; ++k)
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          std::array<int, 3> left{i, j, k};
+          left[d] -= 1;
+          const std::size_t f = geom.face(d, i, j, k);
+          faceFlux(geom, W, d, f, padded(left[0], left[1], left[2]), F);
+          if (left[d] >= 0) {
+            T* r = R + geom.cell(left[0], left[1], left[2]) * Nv;
+            for (int v = 0; v < Nv; ++v) r[v] += F[v];
+          }
+          if (left[d] + 1 < cells_[d]) {
+            std::array<int, 3> right = left;
+            right[d] += 1;
+            T* r = R + geom.cell(right[0], right[1], right[2]) * Nv;
+            for (int v = 0; v < Nv; ++v) r[v] -= F[v];
+          }
+        }
+  }
+}
+
+template <int Dim>
+void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const {
+  ResidualWorkspace<double> ws;
+  evaluate(geom, U, R, ws);
+}
+
+template <int Dim>
+void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const double* U, std::vector<double>& flux) const {
+  ResidualWorkspace<double> ws;
+  ws.primitive.assign(npadded_ * Nv, 1.0);
+  double* W = ws.primitive.data();
+  for (std::size_t c = 0; c < ncells_; ++c)
+    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
+  fillGhosts(geom, W);
+  flux.assign(wall_faces_.size() * Nv, 0.0);
+  for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
+    const WallFace& wf = wall_faces_[w];
+    const auto ijk = geom.cellIjk(wf.cell);
+    std::array<int, 3> left{ijk.i, ijk.j, ijk.k};
+    if (wf.side == 0) left[wf.dir] -= 1;
+    double F[Nv];
+    faceFlux(geom, W, wf.dir, wf.face, padded(left[0], left[1], left[2]), F);
+    const double outward = wf.side == 0 ? -1.0 : 1.0;
+    for (int v = 0; v < Nv; ++v) flux[w * Nv + v] = outward * F[v];
+  }
+}
+
+template <int Dim>
+std::vector<double> EulerResidual<Dim>::boundaryFluxSum(const mesh::BlockMetrics& geom, const double* U) const {
+  ResidualWorkspace<double> ws;
+  ws.primitive.assign(npadded_ * Nv, 1.0);
+  double* W = ws.primitive.data();
+  for (std::size_t c = 0; c < ncells_; ++c)
+    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
+  fillGhosts(geom, W);
+  std::vector<double> sum(Nv, 0.0);
+  for (const Ghost& g : ghosts_) {
+    if (g.kind == BoundaryKind::CMeshCut) continue;
+    // One face per ghost column: take layer 1 only (the ghost adjacent to the face).
+    const auto fd = geom.faceDims(g.dir);
+    std::array<int, 3> fi{0, 0, 0};
+    std::size_t f = g.face;
+    fi[0] = static_cast<int>(f % fd[0]);
+    f /= fd[0];
+    fi[1] = static_cast<int>(f % fd[1]);
+    fi[2] = static_cast<int>(f / fd[1]);
+    std::array<int, 3> left = fi;
+    left[g.dir] -= 1;
+    const std::size_t pl = padded(left[0], left[1], left[2]);
+    const std::size_t layer1 = g.outward < 0 ? pl : pl + stride_[g.dir];
+    if (g.padded != layer1) continue;
+    double F[Nv];
+    faceFlux(geom, W, g.dir, g.face, pl, F);
+    for (int v = 0; v < Nv; ++v) sum[v] += g.outward * F[v];
+  }
+  return sum;
+}
+
+template <int Dim>
+std::vector<std::vector<std::size_t>> EulerResidual<Dim>::dependencyStencil(int radius) const {
+  std::vector<std::vector<std::size_t>> dep(ncells_);
+  mesh::BlockMetrics idx;
+  idx.cells = cells_;
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    const auto ijk = idx.cellIjk(c);
+    auto& s = dep[c];
+    s.push_back(c);
+    for (int d = 0; d < Dim; ++d)
+      for (int o = -radius; o <= radius; ++o) {
+        if (o == 0) continue;
+        std::array<int, 3> n{ijk.i, ijk.j, ijk.k};
+        n[d] += o;
+        if (n[d] >= 0 && n[d] < cells_[d]) {
+          s.push_back(idx.cell(n[0], n[1], n[2]));
+        } else if (n[d] >= -2 && n[d] < cells_[d] + 2) {
+          const long donor = ghost_donor_[padded(n[0], n[1], n[2])];
+          if (donor >= 0) s.push_back(static_cast<std::size_t>(donor));
+        }
+      }
+    std::sort(s.begin(), s.end());
+    s.erase(std::unique(s.begin(), s.end()), s.end());
+  }
+  return dep;
+}
+
+template <int Dim>
+void EulerResidual<Dim>::spectralRadius(const mesh::BlockMetrics& geom, const double* U,
+                                        std::vector<double>& lambda) const {
+  lambda.assign(ncells_, 0.0);
+  const double gamma = free_stream_.gamma;
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    double W[Nv];
+    consToPrim<Dim>(U + c * Nv, gamma, W);
+    const double a = std::sqrt(gamma * W[Dim + 1] / W[0]);
+    const auto ijk = geom.cellIjk(c);
+    double lam = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      std::array<int, 3> lo{ijk.i, ijk.j, ijk.k}, hi = lo;
+      hi[d] += 1;
+      const std::size_t fl = geom.face(d, lo[0], lo[1], lo[2]), fh = geom.face(d, hi[0], hi[1], hi[2]);
+      double un = 0.0, s2 = 0.0;
+      for (int e = 0; e < Dim; ++e) {
+        const double S = 0.5 * (geom.face_area[d][fl][e] + geom.face_area[d][fh][e]);
+        un += W[1 + e] * S;
+        s2 += S * S;
+      }
+      const double g = 0.5 * (geom.face_grid_flux[d][fl] + geom.face_grid_flux[d][fh]);
+      lam += std::fabs(un - g) + a * std::sqrt(s2);
+    }
+    lambda[c] = lam;
+  }
+}
+
+template <int Dim> std::vector<double> EulerResidual<Dim>::freeStreamState() const {
+  std::vector<double> U(size());
+  const auto w = free_stream_.template primitive<Dim>();
+  double u[Nv];
+  primToCons<Dim>(w.data(), free_stream_.gamma, u);
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int v = 0; v < Nv; ++v) U[c * Nv + v] = u[v];
+  return U;
+}
+
+template class EulerResidual<2>;
+template class EulerResidual<3>;
+template void EulerResidual<2>::evaluate<double>(const mesh::BlockMetrics&, const double*, double*,
+                                                 ResidualWorkspace<double>&) const;
+template void EulerResidual<2>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
+                                                  ResidualWorkspace<Complex>&) const;
+template void EulerResidual<3>::evaluate<double>(const mesh::BlockMetrics&, const double*, double*,
+                                                 ResidualWorkspace<double>&) const;
+template void EulerResidual<3>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
+                                                  ResidualWorkspace<Complex>&) const;
+
+}  // namespace aeromol::flow

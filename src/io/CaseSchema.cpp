@@ -1,0 +1,303 @@
+// The case-file schema: every key, its type, default, constraints and meaning; and the helpers
+// that describe keys in text (also used for docs/case-reference.md).
+#include "io/Case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace aeromol::io {
+
+namespace {
+
+// Small builder so that the schema table below reads one key per statement.
+class Def {
+public:
+  Def(std::string key, ValueType type, Value default_value, std::string description) {
+    d_.key = std::move(key);
+    d_.type = type;
+    d_.default_value = std::move(default_value);
+    d_.description = std::move(description);
+  }
+  Def& atLeast(double v) { d_.min = v; d_.min_exclusive = false; return *this; }
+  Def& above(double v) { d_.min = v; d_.min_exclusive = true; return *this; }
+  Def& atMost(double v) { d_.max = v; d_.max_exclusive = false; return *this; }
+  Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
+  Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
+  Def& odd() { d_.odd = true; return *this; }
+  Def& matching(std::string regex, std::string hint) {
+    d_.pattern = std::move(regex);
+    d_.pattern_hint = std::move(hint);
+    return *this;
+  }
+  operator KeyDef() const { return d_; }
+
+private:
+  KeyDef d_;
+};
+
+constexpr ValueType kBool = ValueType::Boolean;
+constexpr ValueType kInt = ValueType::Integer;
+constexpr ValueType kReal = ValueType::Real;
+constexpr ValueType kText = ValueType::String;
+
+std::vector<KeyDef> buildSchema() {
+  std::vector<KeyDef> s;
+  auto add = [&s](const KeyDef& d) { s.push_back(d); };
+  using I = std::int64_t;
+
+  // [analysis]
+  add(Def("analysis.type", kText, std::string("steady"),
+          "Analysis to run; so far only the steady solution of the Euler equations is available.")
+          .oneOf({"steady"}));
+
+  // [mesh]
+  add(Def("mesh.file", kText, std::string(""),
+          "Plot3D grid file to use instead of the built-in C-mesh generator (relative paths are "
+          "relative to the case file's directory; empty means generate the mesh)."));
+  add(Def("mesh.airfoil", kText, std::string("naca0012"),
+          "Airfoil section used by the built-in C-mesh generator.")
+          .matching("naca####|naca64a010|naca65a004",
+                    "'naca' followed by 4 digits such as naca0012 or naca2412, or one of "
+                    "naca64a010, naca65a004"));
+  add(Def("mesh.ni", kInt, I{159},
+          "Number of grid points in the wrap-around direction of the C-mesh (along the wake cut, "
+          "around the airfoil and back).")
+          .atLeast(21).odd());
+  add(Def("mesh.nj", kInt, I{49},
+          "Number of grid points in the normal direction, from the airfoil to the outer boundary.")
+          .atLeast(5));
+  add(Def("mesh.airfoil_points", kInt, I{111},
+          "Number of the wrap-around points that lie on the airfoil surface, so it must be smaller "
+          "than mesh.ni.")
+          .atLeast(11).odd());
+  add(Def("mesh.far_field_chords", kReal, 15.0,
+          "Distance of the outer boundary from the airfoil, in chords.")
+          .above(1));
+  add(Def("mesh.wall_spacing", kReal, 0.004, "Height of the first cell at the wall, in chords.")
+          .above(0).below(0.1));
+  add(Def("mesh.smoothing_iterations", kInt, I{300},
+          "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
+          "keeps the algebraic mesh).")
+          .atLeast(0));
+
+  // [flow]
+  add(Def("flow.mach", kReal, 0.8, "Free-stream Mach number.").above(0));
+  add(Def("flow.alpha_deg", kReal, 0.0, "Angle of attack, in degrees.").atLeast(-30).atMost(30));
+  add(Def("flow.gamma", kReal, 1.4, "Ratio of specific heats of the gas.").above(1));
+
+  // [scheme]
+  add(Def("scheme.flux", kText, std::string("van-leer"),
+          "Inviscid flux function: van Leer flux-vector splitting or Roe's approximate Riemann "
+          "solver.")
+          .oneOf({"van-leer", "roe"}));
+  add(Def("scheme.kappa", kReal, 1.0 / 3.0,
+          "MUSCL reconstruction parameter: 1/3 gives the third-order upwind-biased scheme, -1 the "
+          "second-order fully upwind scheme and 0 Fromm's scheme.")
+          .atLeast(-1).atMost(1));
+  add(Def("scheme.limiter", kText, std::string("van-albada"),
+          "Slope limiter applied to the MUSCL reconstruction (none gives the unlimited scheme, "
+          "suitable only for flows without shocks).")
+          .oneOf({"none", "minmod", "van-albada"}));
+  add(Def("scheme.order", kInt, I{2},
+          "Spatial order: 1 is first order without reconstruction, 2 is second-order MUSCL.")
+          .atLeast(1).atMost(2));
+  add(Def("scheme.entropy_fix", kReal, 0.05,
+          "Width of Harten's entropy fix for the Roe flux, as a fraction of the spectral radius.")
+          .atLeast(0).below(1));
+
+  // [steady]
+  add(Def("steady.max_iterations", kInt, I{300},
+          "Maximum number of nonlinear (pseudo-time) iterations.")
+          .atLeast(1));
+  add(Def("steady.residual_drop", kReal, 10.0,
+          "Target drop of the residual L2 norm, in orders of magnitude, at which the solution "
+          "counts as converged.")
+          .above(0));
+  add(Def("steady.cfl_initial", kReal, 5.0, "CFL number of the first iteration.").above(0));
+  add(Def("steady.cfl_max", kReal, 1.0e12, "Upper limit of the CFL number as it grows.").above(0));
+  add(Def("steady.ser_exponent", kReal, 1.0,
+          "Switched-evolution-relaxation exponent p in CFL = cfl_initial * (R0/R)^p, with R0 the "
+          "first and R the current residual norm (0 keeps the CFL fixed).")
+          .atLeast(0));
+  add(Def("steady.linear_solver", kText, std::string("newton-krylov"),
+          "Linear solver of each Newton step: newton-krylov runs GMRES on the exact "
+          "Jacobian-vector product with a KLU-factored first-order preconditioner, klu-direct "
+          "factors the full second-order Jacobian with KLU, defect-correction factors only the "
+          "first-order Jacobian with KLU.")
+          .oneOf({"newton-krylov", "klu-direct", "defect-correction"}));
+  add(Def("steady.krylov_tolerance", kReal, 0.01,
+          "Relative tolerance of each linear solve (reduction of the GMRES residual).")
+          .above(0).below(1));
+  add(Def("steady.krylov_max_iterations", kInt, I{60},
+          "Maximum number of GMRES iterations per linear solve.")
+          .atLeast(1));
+  add(Def("steady.preconditioner_lag", kInt, I{5},
+          "Number of Newton iterations between refactorizations of the preconditioner (1 "
+          "refactors it every iteration).")
+          .atLeast(1));
+
+  // [output]
+  add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));
+  add(Def("output.residual_every", kInt, I{1}, "Log the residual every n iterations.")
+          .atLeast(1));
+  return s;
+}
+
+std::string formatNumber(double v, ValueType type) {
+  if (type == ValueType::Integer && std::nearbyint(v) == v) {
+    return fmt::format("{}", static_cast<std::int64_t>(v));
+  }
+  return fmt::format("{}", v);
+}
+
+std::string escapeMarkdownCell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<KeyDef>& caseSchema() {
+  static const std::vector<KeyDef> schema = buildSchema();
+  return schema;
+}
+
+const KeyDef* findKeyDef(const std::string& key) {
+  for (const KeyDef& d : caseSchema()) {
+    if (d.key == key) return &d;
+  }
+  return nullptr;
+}
+
+bool matchesPattern(const std::string& value, const std::string& pattern) {
+  if (pattern.empty()) return true;
+  std::size_t begin = 0;
+  while (begin <= pattern.size()) {
+    const std::size_t end = std::min(pattern.find('|', begin), pattern.size());
+    const std::size_t length = end - begin;
+    if (value.size() == length) {
+      bool match = true;
+      for (std::size_t i = 0; i < length && match; ++i) {
+        const char p = pattern[begin + i];
+        match = p == '#' ? (value[i] >= '0' && value[i] <= '9') : value[i] == p;
+      }
+      if (match) return true;
+    }
+    begin = end + 1;
+  }
+  return false;
+}
+
+std::string typeName(ValueType type) {
+  switch (type) {
+    case ValueType::Boolean: return "boolean";
+    case ValueType::Integer: return "integer";
+    case ValueType::Real: return "real";
+    case ValueType::String: return "string";
+  }
+  return "?";
+}
+
+std::string formatValue(const Value& v) {
+  struct Visitor {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return fmt::format("{}", i); }
+    std::string operator()(double d) const {
+      if (std::isnan(d)) return "nan";
+      if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+      const double magnitude = std::abs(d);
+      if (magnitude >= 1e7 || (magnitude != 0.0 && magnitude < 1e-4)) {
+        // Shortest exponent form that reads back exactly: 1e+12, 2.5e-06.
+        for (int digits = 0; digits < 17; ++digits) {
+          const std::string s = fmt::format("{:.{}e}", d, digits);
+          if (std::strtod(s.c_str(), nullptr) == d) return s;
+        }
+        return fmt::format("{:.17e}", d);
+      }
+      std::string s = fmt::format("{}", d);
+      if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+      return s;
+    }
+    std::string operator()(const std::string& s) const {
+      std::string out = "\"";
+      for (char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        switch (c) {
+          case '"': out += "\\\""; break;
+          case '\\': out += "\\\\"; break;
+          case '\b': out += "\\b"; break;
+          case '\t': out += "\\t"; break;
+          case '\n': out += "\\n"; break;
+          case '\f': out += "\\f"; break;
+          case '\r': out += "\\r"; break;
+          default:
+            if (u < 0x20 || u == 0x7f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+            else out += c;
+        }
+      }
+      out += '"';
+      return out;
+    }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+std::string rangeText(const KeyDef& def) {
+  std::string lower, upper;
+  if (def.min) lower = fmt::format("{} {}", def.min_exclusive ? ">" : ">=", formatNumber(*def.min, def.type));
+  if (def.max) upper = fmt::format("{} {}", def.max_exclusive ? "<" : "<=", formatNumber(*def.max, def.type));
+  if (!lower.empty() && !upper.empty()) return lower + " and " + upper;
+  return lower + upper;
+}
+
+std::string caseReferenceMarkdown() {
+  std::string md;
+  md += "# Case file reference\n\n";
+  md += "<!-- Generated from src/io/CaseSchema.cpp (aeromol::io::caseReferenceMarkdown); do not "
+        "edit by hand. -->\n\n";
+  md += "A case file is a TOML file with one table per section and `name = value` pairs inside "
+        "each (`[flow]` then `mach = 0.8`); deeper nesting is not allowed. Keys that are not given "
+        "take the default below. Any key can be overridden on the command line with "
+        "`--set section.name=value`, e.g. `--set flow.mach=0.5`. An integer may be given for a "
+        "real key, but not a real for an integer key; reals must be finite.\n";
+
+  std::string section;
+  for (const KeyDef& d : caseSchema()) {
+    const auto dot = d.key.find('.');
+    const std::string sec = d.key.substr(0, dot);
+    const std::string name = d.key.substr(dot + 1);
+    if (sec != section) {
+      section = sec;
+      md += fmt::format("\n## `[{}]`\n\n", sec);
+      md += "| Key | Type | Default | Allowed | Meaning |\n";
+      md += "|-----|------|---------|---------|---------|\n";
+    }
+    std::vector<std::string> allowed;
+    if (d.odd) allowed.push_back("odd");
+    if (const std::string r = rangeText(d); !r.empty()) allowed.push_back(r);
+    if (!d.choices.empty()) {
+      std::string c;
+      for (const auto& choice : d.choices) c += (c.empty() ? "" : ", ") + ("`" + choice + "`");
+      allowed.push_back(c);
+    }
+    if (!d.pattern_hint.empty()) allowed.push_back(d.pattern_hint);
+    std::string allowed_text;
+    for (const auto& a : allowed) allowed_text += (allowed_text.empty() ? "" : "; ") + a;
+    if (allowed_text.empty()) allowed_text = "any";
+    md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", name, typeName(d.type),
+                      formatValue(d.default_value), escapeMarkdownCell(allowed_text),
+                      escapeMarkdownCell(d.description));
+  }
+  return md;
+}
+
+}  // namespace aeromol::io

@@ -1,0 +1,81 @@
+#include "io/Output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <stdexcept>
+
+namespace aeromol::io {
+
+void ensureDirectory(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create output directory ({})", path, ec.message()));
+}
+
+void writeVtkStructuredGrid(const std::string& path, const mesh::StructuredBlock& block,
+                            const std::vector<CellField>& fields) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  const int ni = block.ni(), nj = block.nj(), nk = block.nk();
+  const std::string extent = fmt::format("0 {} 0 {} 0 {}", ni - 1, nj - 1, nk - 1);
+  fmt::print(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+  fmt::print(f, "<StructuredGrid WholeExtent=\"{}\">\n<Piece Extent=\"{}\">\n", extent, extent);
+  fmt::print(f, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  for (const auto& p : block.nodes()) fmt::print(f, "{:.15g} {:.15g} {:.15g}\n", p[0], p[1], p[2]);
+  fmt::print(f, "</DataArray>\n</Points>\n<CellData>\n");
+  for (const auto& fld : fields) {
+    fmt::print(f, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", fld.name,
+               fld.components);
+    for (std::size_t i = 0; i < fld.values.size(); ++i)
+      fmt::print(f, "{:.12g}{}", fld.values[i], (i + 1) % fld.components == 0 ? "\n" : " ");
+    fmt::print(f, "</DataArray>\n");
+  }
+  fmt::print(f, "</CellData>\n</Piece>\n</StructuredGrid>\n</VTKFile>\n");
+  if (std::fclose(f) != 0) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+void writePvdCollection(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, file] : entries)
+    out << fmt::format("<DataSet timestep=\"{:.12g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+  out << "</Collection>\n</VTKFile>\n";
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
+    : path_(path), columns_(header.size()) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  for (std::size_t i = 0; i < header.size(); ++i) fmt::print(file_, "{}{}", header[i], i + 1 < header.size() ? "," : "\n");
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  if (values.size() != columns_)
+    throw std::logic_error(fmt::format("{}: row has {} values, header {}", path_, values.size(), columns_));
+  for (std::size_t i = 0; i < values.size(); ++i) fmt::print(file_, "{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
+}
+
+void CsvWriter::close() {
+  if (file_ && std::fclose(file_) != 0) {
+    file_ = nullptr;
+    throw std::runtime_error(fmt::format("{}: write failed", path_));
+  }
+  file_ = nullptr;
+}
+
+CsvWriter::~CsvWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void writeJson(const std::string& path, const nlohmann::json& document) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  out << document.dump(2) << "\n";
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+}  // namespace aeromol::io

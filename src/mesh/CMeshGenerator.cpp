@@ -1,0 +1,162 @@
+#include "mesh/CMeshGenerator.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+#include <vector>
+
+namespace aeromol::mesh {
+namespace {
+
+// Ratio r of a geometric series with first step h and n steps summing to L.
+double geometricRatio(double h, int n, double L) {
+  if (h * n >= L) throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
+  double lo = 1.0 + 1e-12, hi = 2.0;
+  auto sum = [&](double r) { return h * (std::pow(r, n) - 1.0) / (r - 1.0); };
+  while (sum(hi) < L) hi *= 1.5;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (sum(mid) < L ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
+  const int ni = spec.ni, nj = spec.nj, naf = spec.airfoil_points;
+  if (ni % 2 == 0 || naf % 2 == 0 || naf >= ni || naf < 11 || nj < 3)
+    throw std::runtime_error(fmt::format("mesh: need odd ni > airfoil_points >= 11 (odd) and nj >= 3, got ni={}, "
+                                         "airfoil_points={}, nj={}", ni, naf, nj));
+  const int ite = (ni - naf) / 2;          // lower trailing-edge node
+  const int imid = (ni - 1) / 2;           // leading-edge node
+  const int nhalf = (naf - 1) / 2;         // intervals per surface
+  const double R = spec.far_field;
+  StructuredBlock b(ni, nj);
+
+  // Inner boundary j = 0: surface with cosine clustering, then the wake along y = 0.
+  for (int m = 0; m <= nhalf; ++m) {
+    // u: 0 at the leading edge, 1 at the trailing edge. Mostly cosine (clusters both edges), blended
+    // with a half-cosine (leading edge only) so that the trailing-edge cells are not needlessly small.
+    const double u = 1.0 - double(m) / nhalf;
+    const double x = 0.8 * 0.5 * (1.0 - std::cos(M_PI * u)) + 0.2 * (1.0 - std::cos(0.5 * M_PI * u));
+    b.at(ite + m, 0) = {x, af.lower(x), 0.0};
+    b.at(ni - 1 - ite - m, 0) = {x, af.upper(x), 0.0};
+  }
+  b.at(imid, 0) = {0.0, af.lower(0.0), 0.0};
+  const double te_step = 1.0 - b.at(ite + 1, 0)[0];
+  if (ite > 0) {
+    const double r = geometricRatio(te_step, ite, R);
+    double x = 1.0, h = te_step;
+    for (int m = 1; m <= ite; ++m) {
+      x += h;
+      h *= r;
+      const double xm = (m == ite) ? 1.0 + R : x;
+      b.at(ite - m, 0) = {xm, 0.0, 0.0};
+      b.at(ni - 1 - ite + m, 0) = {xm, 0.0, 0.0};
+    }
+  }
+
+  // Outer boundary j = nj-1: semicircle of radius R about the trailing edge, mapped by the
+  // normalized arc length of the surface; straight lines y = -/+R above the wake.
+  std::vector<double> arc(ni, 0.0);
+  for (int i = ite + 1; i <= ni - 1 - ite; ++i)
+    arc[i] = arc[i - 1] + std::hypot(b.at(i, 0)[0] - b.at(i - 1, 0)[0], b.at(i, 0)[1] - b.at(i - 1, 0)[1]);
+  const double total = arc[ni - 1 - ite];
+  std::vector<Vec3> outer(ni);
+  for (int i = 0; i < ni; ++i) {
+    // Above the wake, the outer points are spread more evenly than the geometrically stretched
+    // wake nodes so that the lines leaving the trailing-edge region fan out.
+    if (i < ite || i > ni - 1 - ite) {
+      const int m = i < ite ? ite - i : i - (ni - 1 - ite);
+      const double x = 0.5 * b.at(i, 0)[0] + 0.5 * (1.0 + R * double(m) / ite);
+      outer[i] = {x, i < ite ? -R : R, 0.0};
+    } else {
+      // Blend of arc length and index fraction: follows the surface clustering without piling
+      // the outer points up at the trailing edge.
+      const double f = 0.5 * (arc[i] - arc[ite]) / total + 0.5 * double(i - ite) / double(ni - 1 - 2 * ite);
+      const double phi = -0.5 * M_PI - M_PI * f;
+      outer[i] = {1.0 + R * std::cos(phi), R * std::sin(phi), 0.0};
+    }
+  }
+
+  // Wall-normal directions at j = 0 (for the wake: -/+y; at the trailing edge, the bisector).
+  std::vector<Vec3> normal(ni);
+  for (int i = 0; i < ni; ++i) {
+    if (i < ite) { normal[i] = {0.0, -1.0, 0.0}; continue; }
+    if (i > ni - 1 - ite) { normal[i] = {0.0, 1.0, 0.0}; continue; }
+    const Vec3& a = b.at(std::max(i - 1, 0), 0);
+    const Vec3& c = b.at(std::min(i + 1, ni - 1), 0);
+    double tx = c[0] - a[0], ty = c[1] - a[1];
+    const double l = std::hypot(tx, ty);
+    tx /= l;
+    ty /= l;
+    normal[i] = {-ty, tx, 0.0};  // outward: the wall tangent rotated by +90 degrees (right-handed block)
+  }
+  for (int i : {ite, ni - 1 - ite}) {
+    const double sgn = (i == ite) ? -1.0 : 1.0;
+    const Vec3 n = normal[i];
+    double nx = 0.5 * (n[0] + 0.0), ny = 0.5 * (n[1] + sgn);
+    const double l = std::hypot(nx, ny);
+    normal[i] = {nx / l, ny / l, 0.0};
+  }
+
+  // Normalized distribution along the lines: geometric from the wall spacing.
+  std::vector<double> s(nj, 0.0);
+  {
+    const double r = geometricRatio(spec.wall_spacing, nj - 1, R);
+    double h = spec.wall_spacing, acc = 0.0;
+    for (int j = 1; j < nj; ++j) {
+      acc += h;
+      h *= r;
+      s[j] = acc / R;
+    }
+    for (int j = 1; j < nj; ++j) s[j] /= s[nj - 1];
+  }
+  for (int i = 0; i < ni; ++i) {
+    const Vec3 p0 = b.at(i, 0), p1 = outer[i];
+    const double L = std::hypot(p1[0] - p0[0], p1[1] - p0[1]);
+    const Vec3 t0{normal[i][0] * 0.25 * L, normal[i][1] * 0.25 * L, 0.0};  // leaves the wall orthogonally
+    const Vec3 t1{p1[0] - p0[0], p1[1] - p0[1], 0.0};
+    for (int j = 1; j < nj; ++j) {
+      const double u = s[j];
+      const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
+      const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
+      b.at(i, j) = {h00 * p0[0] + h10 * t0[0] + h01 * p1[0] + h11 * t1[0],
+                    h00 * p0[1] + h10 * t0[1] + h01 * p1[1] + h11 * t1[1], 0.0};
+    }
+  }
+
+  if (spec.smoothing_iterations > 0 && nj > 2) {
+    // Winslow (harmonic-map) smoothing, relaxed with a weight that vanishes at the wall: the far
+    // field becomes smooth while the wall spacing and orthogonality of the algebraic grid survive.
+    // Jacobi sweeps (not Gauss-Seidel): the result stays exactly mirror-symmetric for a symmetric
+    // section, so a symmetric flow gives CL = 0 to round-off.
+    StructuredBlock old = b;
+    auto X = [&](int i, int j) -> const Vec3& { return old.at(i, j); };
+    std::vector<double> weight(nj);
+    for (int j = 0; j < nj; ++j) weight[j] = 0.5 * std::sqrt(s[j]);
+    for (int it = 0; it < spec.smoothing_iterations; ++it) {
+      old.nodes() = b.nodes();
+      for (int j = 1; j < nj - 1; ++j)
+        for (int i = 1; i < ni - 1; ++i) {
+          Vec3& x = b.at(i, j);
+          const double xe = 0.5 * (X(i + 1, j)[0] - X(i - 1, j)[0]), ye = 0.5 * (X(i + 1, j)[1] - X(i - 1, j)[1]);
+          const double xn = 0.5 * (X(i, j + 1)[0] - X(i, j - 1)[0]), yn = 0.5 * (X(i, j + 1)[1] - X(i, j - 1)[1]);
+          const double xen = 0.25 * (X(i + 1, j + 1)[0] - X(i - 1, j + 1)[0] - X(i + 1, j - 1)[0] + X(i - 1, j - 1)[0]);
+          const double yen = 0.25 * (X(i + 1, j + 1)[1] - X(i - 1, j + 1)[1] - X(i + 1, j - 1)[1] + X(i - 1, j - 1)[1]);
+          const double al = xn * xn + yn * yn, be = xe * xn + ye * yn, ga = xe * xe + ye * ye;
+          const double denom = 2.0 * (al + ga);
+          const double xnew = (al * (X(i + 1, j)[0] + X(i - 1, j)[0]) + ga * (X(i, j + 1)[0] + X(i, j - 1)[0]) -
+                               2 * be * xen) / denom;
+          const double ynew = (al * (X(i + 1, j)[1] + X(i - 1, j)[1]) + ga * (X(i, j + 1)[1] + X(i, j - 1)[1]) -
+                               2 * be * yen) / denom;
+          x[0] = X(i, j)[0] + weight[j] * (xnew - X(i, j)[0]);
+          x[1] = X(i, j)[1] + weight[j] * (ynew - X(i, j)[1]);
+        }
+    }
+  }
+  return b;
+}
+
+}  // namespace aeromol::mesh

@@ -1,0 +1,30 @@
+#pragma once
+// Built-in C-mesh generator for airfoil sections (2-D, unit span).
+//   i: wrap-around, from the lower wake outflow (i = 0) along the lower wake, around the airfoil
+//      from the lower trailing edge through the leading edge to the upper trailing edge, and along
+//      the upper wake (i = ni-1); j: outward. The block is right-handed (positive cell areas).
+// Construction: cosine clustering on the surface (fine at leading and trailing edges), geometric
+// stretching along the wake and away from the wall; wall-orthogonal Hermite lines to a C-shaped
+// outer boundary (semicircle about the trailing edge plus straight downstream lines); then
+// elliptic smoothing (Winslow equations with control functions taken from the algebraic grid and
+// smoothed along i), which keeps the wall spacing but removes the algebraic grid's kinks.
+#include "mesh/Airfoil.hpp"
+#include "mesh/StructuredBlock.hpp"
+
+namespace aeromol::mesh {
+
+struct CMeshSpec {
+  int ni = 159;
+  int nj = 49;
+  int airfoil_points = 111;     // nodes on the airfoil surface (trailing edge counted twice)
+  double far_field = 15.0;      // outer boundary distance in chords
+  double wall_spacing = 0.004;  // first cell height at the wall, chords
+  int smoothing_iterations = 300;
+};
+
+StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);
+
+// First-node index of the trailing edge on the lower surface: (ni - airfoil_points) / 2.
+inline int trailingEdgeIndex(const CMeshSpec& s) { return (s.ni - s.airfoil_points) / 2; }
+
+}  // namespace aeromol::mesh

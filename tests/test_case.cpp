@@ -1,0 +1,494 @@
+#define BOOST_TEST_MODULE case
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "io/Case.hpp"
+
+using aeromol::io::Case;
+using aeromol::io::CaseError;
+using aeromol::io::Value;
+
+namespace {
+
+// The message of the CaseError thrown by `f`; fails the test if nothing (or something else) is thrown.
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  BOOST_FAIL("expected a CaseError");
+  return {};
+}
+
+std::string errorFromString(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return errorOf([&] { Case::fromString(text, "case.toml", overrides); });
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// A scratch directory removed at the end of the test.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::random_device rd;
+    path = std::filesystem::temp_directory_path() / ("aeromol_test_case_" + std::to_string(rd()));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto file = path / name;
+    std::ofstream(file) << text;
+    return file.string();
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(defaults) {
+  const Case c = Case::fromString("", "case.toml");
+  BOOST_TEST(c.source() == "case.toml");
+  BOOST_TEST(c.text("analysis.type") == "steady");
+  BOOST_TEST(c.text("mesh.file").empty());
+  BOOST_TEST(c.text("mesh.airfoil") == "naca0012");
+  BOOST_TEST(c.integer("mesh.ni") == 159);
+  BOOST_TEST(c.integer("mesh.nj") == 49);
+  BOOST_TEST(c.integer("mesh.airfoil_points") == 111);
+  BOOST_TEST(c.real("mesh.far_field_chords") == 15.0);
+  BOOST_TEST(c.real("mesh.wall_spacing") == 0.004);
+  BOOST_TEST(c.integer("mesh.smoothing_iterations") == 300);
+  BOOST_TEST(c.real("flow.mach") == 0.8);
+  BOOST_TEST(c.real("flow.alpha_deg") == 0.0);
+  BOOST_TEST(c.real("flow.gamma") == 1.4);
+  BOOST_TEST(c.text("scheme.flux") == "van-leer");
+  BOOST_TEST(std::abs(c.real("scheme.kappa") - 1.0 / 3.0) < 1e-15);
+  BOOST_TEST(c.text("scheme.limiter") == "van-albada");
+  BOOST_TEST(c.integer("scheme.order") == 2);
+  BOOST_TEST(c.real("scheme.entropy_fix") == 0.05);
+  BOOST_TEST(c.integer("steady.max_iterations") == 300);
+  BOOST_TEST(c.real("steady.residual_drop") == 10.0);
+  BOOST_TEST(c.real("steady.cfl_initial") == 5.0);
+  BOOST_TEST(c.real("steady.cfl_max") == 1.0e12);
+  BOOST_TEST(c.real("steady.ser_exponent") == 1.0);
+  BOOST_TEST(c.text("steady.linear_solver") == "newton-krylov");
+  BOOST_TEST(c.real("steady.krylov_tolerance") == 0.01);
+  BOOST_TEST(c.integer("steady.krylov_max_iterations") == 60);
+  BOOST_TEST(c.integer("steady.preconditioner_lag") == 5);
+  BOOST_TEST(c.flag("output.vtk") == true);
+  BOOST_TEST(c.integer("output.residual_every") == 1);
+
+  for (const auto& d : aeromol::io::caseSchema()) {
+    BOOST_TEST_CONTEXT(d.key) {
+      BOOST_TEST(!c.isSet(d.key));
+      BOOST_TEST(d.default_value.index() == static_cast<std::size_t>(d.type));
+      BOOST_TEST(!d.description.empty());
+      BOOST_TEST(d.description.back() == '.');
+      BOOST_TEST(d.key.find('.') != std::string::npos);
+    }
+  }
+  BOOST_TEST(aeromol::io::findKeyDef("mesh.file_planes") == nullptr);
+}
+
+BOOST_AUTO_TEST_CASE(file_values) {
+  const Case c = Case::fromString(R"(
+# a transonic case
+[mesh]
+airfoil = "naca2412"
+ni = 201
+airfoil_points = 121
+
+[flow]
+mach = 0.73
+alpha_deg = -2.5
+
+[scheme]
+flux = "roe"
+limiter = 'minmod'
+
+[output]
+vtk = false
+)",
+                                  "case.toml");
+  BOOST_TEST(c.text("mesh.airfoil") == "naca2412");
+  BOOST_TEST(c.integer("mesh.ni") == 201);
+  BOOST_TEST(c.integer("mesh.airfoil_points") == 121);
+  BOOST_TEST(c.real("flow.mach") == 0.73);
+  BOOST_TEST(c.real("flow.alpha_deg") == -2.5);
+  BOOST_TEST(c.text("scheme.flux") == "roe");
+  BOOST_TEST(c.text("scheme.limiter") == "minmod");
+  BOOST_TEST(c.flag("output.vtk") == false);
+  BOOST_TEST(c.isSet("flow.mach"));
+  BOOST_TEST(c.isSet("output.vtk"));
+  BOOST_TEST(!c.isSet("flow.gamma"));
+  BOOST_TEST(c.real("flow.gamma") == 1.4);
+
+  // The other accepted airfoil names, and dotted keys at the top level.
+  BOOST_TEST(Case::fromString("mesh.airfoil = \"naca64a010\"", "c").text("mesh.airfoil") == "naca64a010");
+  BOOST_TEST(Case::fromString("[mesh]\nairfoil = \"naca65a004\"", "c").text("mesh.airfoil") == "naca65a004");
+}
+
+BOOST_AUTO_TEST_CASE(integer_for_real) {
+  const Case c = Case::fromString("[flow]\nmach = 1\nalpha_deg = -3\n[steady]\ncfl_max = 1000000\n", "case.toml");
+  BOOST_TEST(c.real("flow.mach") == 1.0);
+  BOOST_TEST(c.real("flow.alpha_deg") == -3.0);
+  BOOST_TEST(c.real("steady.cfl_max") == 1.0e6);
+  BOOST_TEST(c.toJson()["flow"]["mach"].is_number_float());
+
+  // A real for an integer key is rejected even when it is integral.
+  BOOST_TEST(errorFromString("[mesh]\nni = 97.0\n") == "case.toml: mesh.ni = 97.0: expected an integer");
+  BOOST_TEST(errorFromString("[mesh]\nnj = \"49\"\n") == "case.toml: mesh.nj = \"49\": expected an integer");
+  BOOST_TEST(errorFromString("[flow]\nmach = \"fast\"\n") == "case.toml: flow.mach = \"fast\": expected a real number");
+  BOOST_TEST(errorFromString("[flow]\nmach = [0.5, 0.6]\n") == "case.toml: flow.mach = [...]: expected a real number");
+  BOOST_TEST(errorFromString("[output]\nvtk = 1\n") == "case.toml: output.vtk = 1: expected a boolean (true or false)");
+  BOOST_TEST(errorFromString("[scheme]\nflux = 3\n") == "case.toml: scheme.flux = 3: expected a quoted string");
+}
+
+BOOST_AUTO_TEST_CASE(overrides) {
+  const Case c = Case::fromString("[flow]\nmach = 0.8\n", "case.toml",
+                                  {"flow.mach=0.5", "flow.alpha_deg=1.25", "mesh.airfoil_points=61", "mesh.ni=97"});
+  BOOST_TEST(c.real("flow.mach") == 0.5);
+  BOOST_TEST(c.real("flow.alpha_deg") == 1.25);
+  BOOST_TEST(c.integer("mesh.ni") == 97);
+  BOOST_TEST(c.integer("mesh.airfoil_points") == 61);
+  BOOST_TEST(c.isSet("flow.alpha_deg"));
+  BOOST_TEST(c.isSet("mesh.ni"));
+
+  // Integers are fine for reals, later overrides win, whitespace and quotes are stripped.
+  const Case d = Case::fromString("", "case.toml",
+                                  {"flow.mach=1", "flow.mach = 0.6", "scheme.flux=\"roe\"", "scheme.limiter='none'",
+                                   "steady.cfl_max=1e8", "mesh.file=grids/my grid.x", "steady.max_iterations=+50"});
+  BOOST_TEST(d.real("flow.mach") == 0.6);
+  BOOST_TEST(d.text("scheme.flux") == "roe");
+  BOOST_TEST(d.text("scheme.limiter") == "none");
+  BOOST_TEST(d.real("steady.cfl_max") == 1e8);
+  BOOST_TEST(d.text("mesh.file") == "grids/my grid.x");
+  BOOST_TEST(d.integer("steady.max_iterations") == 50);
+
+  for (const std::string yes : {"true", "1", "yes", "True", "YES"}) {
+    BOOST_TEST(Case::fromString("[output]\nvtk = false", "c", {"output.vtk=" + yes}).flag("output.vtk") == true);
+  }
+  for (const std::string no : {"false", "0", "no", "FALSE"}) {
+    BOOST_TEST(Case::fromString("", "c", {"output.vtk=" + no}).flag("output.vtk") == false);
+  }
+
+  BOOST_TEST(errorFromString("", {"mesh.ni=97.5"}) == "--set mesh.ni=97.5: expected an integer");
+  BOOST_TEST(errorFromString("", {"mesh.ni=abc"}) == "--set mesh.ni=abc: expected an integer");
+  BOOST_TEST(errorFromString("", {"flow.mach=abc"}) == "--set flow.mach=abc: expected a real number");
+  BOOST_TEST(errorFromString("", {"flow.mach=0.5x"}) == "--set flow.mach=0.5x: expected a real number");
+  BOOST_TEST(errorFromString("", {"flow.mach="}) == "--set flow.mach=: expected a real number");
+  BOOST_TEST(errorFromString("", {"flow.mach=nan"}) == "--set flow.mach=nan: expected a finite real number");
+  BOOST_TEST(errorFromString("", {"flow.mach=inf"}) == "--set flow.mach=inf: expected a finite real number");
+  BOOST_TEST(errorFromString("", {"mesh.ni"}) == "--set mesh.ni: expected key=value");
+  BOOST_TEST(errorFromString("", {"=3"}) == "--set =3: expected key=value");
+  BOOST_TEST(contains(errorFromString("", {"output.vtk=maybe"}), "--set output.vtk=maybe: expected a boolean"));
+  BOOST_TEST(errorFromString("", {"flow.mach=-0.5"}) == "--set flow.mach=-0.5 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("", {"scheme.flux=upwind"}) == "--set scheme.flux=upwind is not one of: van-leer, roe");
+  BOOST_TEST(errorFromString("", {"flow.mahc=0.5"}) ==
+             "--set flow.mahc=0.5: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
+  BOOST_TEST(errorFromString("", {"mach=0.5"}) == "--set mach=0.5: unknown key 'mach' (did you mean 'flow.mach'?)");
+  // An override can break a file value only through a cross-key rule.
+  BOOST_TEST(errorFromString("", {"mesh.ni=97"}) ==
+             "case.toml: mesh.airfoil_points = 111 (default) must be less than mesh.ni = 97 (from --set)");
+}
+
+BOOST_AUTO_TEST_CASE(unknown_key) {
+  BOOST_TEST(errorFromString("[flow]\nmahc = 0.8\n") == "case.toml: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
+  // Same name in another section: the section was mixed up.
+  BOOST_TEST(errorFromString("[flow]\nkappa = 0.5\n") ==
+             "case.toml: unknown key 'flow.kappa' (did you mean 'scheme.kappa'?)");
+  BOOST_TEST(errorFromString("[steady]\nni = 97\n") == "case.toml: unknown key 'steady.ni' (did you mean 'mesh.ni'?)");
+  // Nothing close: no suggestion.
+  BOOST_TEST(errorFromString("[flow]\nreynolds_number = 1e6\n") == "case.toml: unknown key 'flow.reynolds_number'");
+  // Keys must be inside a section, and sections are not nested.
+  BOOST_TEST(errorFromString("mach = 0.8\n") == "case.toml: key 'mach' must be inside a section (did you mean 'flow.mach'?)");
+  BOOST_TEST(contains(errorFromString("[flow.inlet]\nmach = 0.8\n"), "case.toml: nested table [flow.inlet] is not allowed"));
+  BOOST_TEST(contains(errorFromString("flow = 3\n"), "case.toml: 'flow' must be a section [flow]"));
+  BOOST_TEST(contains(errorFromString("[[flow]]\nmach = 0.8\n"), "case.toml: [[flow]] is not allowed"));
+}
+
+BOOST_AUTO_TEST_CASE(unknown_section) {
+  BOOST_TEST(errorFromString("[flwo]\nmach = 0.8\n") == "case.toml: unknown section [flwo] (did you mean [flow]?)");
+  BOOST_TEST(errorFromString("[meshes]\nni = 97\n") == "case.toml: unknown section [meshes] (did you mean [mesh]?)");
+  BOOST_TEST(errorFromString("[turbulence]\nmodel = \"sa\"\n") == "case.toml: unknown section [turbulence]");
+}
+
+BOOST_AUTO_TEST_CASE(first_error_in_file_order) {
+  // Tables iterate alphabetically; the message must still be about the first problem in the file.
+  BOOST_TEST(errorFromString("[steady]\ncfl_initial = -1\n[flow]\nmach = -1\n") ==
+             "case.toml: steady.cfl_initial = -1 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = 2\nzzz = 1\nalpha_deg = 90\n") == "case.toml: unknown key 'flow.zzz'");
+}
+
+BOOST_AUTO_TEST_CASE(out_of_range) {
+  BOOST_TEST(errorFromString("[flow]\nmach = -1\n") == "case.toml: flow.mach = -1 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = 0\n") == "case.toml: flow.mach = 0 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = 0.0\n") == "case.toml: flow.mach = 0.0 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = -0.5\n") == "case.toml: flow.mach = -0.5 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = nan\n") == "case.toml: flow.mach = nan: expected a finite real number");
+  BOOST_TEST(errorFromString("[flow]\nalpha_deg = 30.5\n") ==
+             "case.toml: flow.alpha_deg = 30.5 is out of range (expected >= -30 and <= 30)");
+  BOOST_TEST(errorFromString("[mesh]\nwall_spacing = 0.1\n") ==
+             "case.toml: mesh.wall_spacing = 0.1 is out of range (expected > 0 and < 0.1)");
+  BOOST_TEST(errorFromString("[mesh]\nni = 19\n") == "case.toml: mesh.ni = 19 is out of range (expected >= 21)");
+  BOOST_TEST(errorFromString("[scheme]\norder = 3\n") ==
+             "case.toml: scheme.order = 3 is out of range (expected >= 1 and <= 2)");
+  // Boundaries that are inclusive are accepted.
+  const Case c = Case::fromString("[flow]\nalpha_deg = -30\n[scheme]\nkappa = -1\nentropy_fix = 0\n", "case.toml");
+  BOOST_TEST(c.real("flow.alpha_deg") == -30.0);
+  BOOST_TEST(c.real("scheme.kappa") == -1.0);
+  BOOST_TEST(c.real("scheme.entropy_fix") == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(bad_choice) {
+  BOOST_TEST(errorFromString("[scheme]\nflux = \"upwind\"\n") ==
+             "case.toml: scheme.flux = \"upwind\" is not one of: van-leer, roe");
+  BOOST_TEST(errorFromString("[steady]\nlinear_solver = \"gmres\"\n") ==
+             "case.toml: steady.linear_solver = \"gmres\" is not one of: newton-krylov, klu-direct, defect-correction");
+  BOOST_TEST(errorFromString("[analysis]\ntype = \"unsteady\"\n") ==
+             "case.toml: analysis.type = \"unsteady\" is not one of: steady");
+  for (const std::string bad : {"naca12", "NACA0012", "naca00123", "clark-y", ""}) {
+    BOOST_TEST_CONTEXT(bad) {
+      const std::string msg = errorFromString("[mesh]\nairfoil = \"" + bad + "\"\n");
+      BOOST_TEST(contains(msg, "case.toml: mesh.airfoil = \"" + bad + "\" is not accepted"));
+      BOOST_TEST(contains(msg, "naca0012"));
+      BOOST_TEST(contains(msg, "naca64a010"));
+      BOOST_TEST(contains(msg, "naca65a004"));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(odd_counts) {
+  BOOST_TEST(errorFromString("[mesh]\nni = 160\n") == "case.toml: mesh.ni = 160: expected an odd integer");
+  BOOST_TEST(errorFromString("[mesh]\nairfoil_points = 100\n") ==
+             "case.toml: mesh.airfoil_points = 100: expected an odd integer");
+  BOOST_TEST(errorFromString("", {"mesh.ni=98"}) == "--set mesh.ni=98: expected an odd integer");
+  BOOST_TEST(Case::fromString("[mesh]\nnj = 50\n", "case.toml").integer("mesh.nj") == 50);
+}
+
+BOOST_AUTO_TEST_CASE(cross_keys) {
+  BOOST_TEST(errorFromString("[mesh]\nni = 159\nairfoil_points = 159\n") ==
+             "case.toml: mesh.airfoil_points = 159 must be less than mesh.ni = 159");
+  BOOST_TEST(errorFromString("[mesh]\nni = 101\n") ==
+             "case.toml: mesh.airfoil_points = 111 (default) must be less than mesh.ni = 101");
+  BOOST_TEST(Case::fromString("[mesh]\nni = 113\n", "case.toml").integer("mesh.ni") == 113);
+}
+
+BOOST_AUTO_TEST_CASE(parse_error) {
+  const std::string msg = errorFromString("[flow]\nmach = 0.8\nalpha_deg = = 1\n");
+  BOOST_TEST(contains(msg, "case.toml: parse error at line 3, column "));
+  BOOST_TEST(msg.size() > std::string("case.toml: parse error at line 3, column 1: ").size());
+
+  // Duplicate keys and unterminated strings are parse errors as well.
+  BOOST_TEST(contains(errorFromString("[flow]\nmach = 0.8\nmach = 0.7\n"), "case.toml: parse error at line 3, column"));
+  BOOST_TEST(contains(errorFromString("[scheme]\n\nflux = \"roe\n"), "case.toml: parse error at line 3, column"));
+}
+
+BOOST_AUTO_TEST_CASE(json_and_toml_round_trip) {
+  const Case c = Case::fromString("[flow]\nmach = 0.7\nalpha_deg = 1\n[mesh]\nfile = \"a \\\"quoted\\\" name.x\"\n",
+                                  "case.toml", {"mesh.nj=65", "output.vtk=no", "scheme.flux=roe"});
+  const nlohmann::json j = c.toJson();
+
+  std::size_t count = 0;
+  for (const auto& [section, keys] : j.items()) count += keys.size();
+  BOOST_TEST(count == aeromol::io::caseSchema().size());
+
+  BOOST_TEST(j["flow"]["mach"].is_number_float());
+  BOOST_TEST(j["flow"]["mach"].get<double>() == 0.7);
+  BOOST_TEST(j["flow"]["alpha_deg"].is_number_float());
+  BOOST_TEST(j["flow"]["alpha_deg"].get<double>() == 1.0);
+  BOOST_TEST(j["mesh"]["ni"].is_number_integer());
+  BOOST_TEST(j["mesh"]["ni"].get<std::int64_t>() == 159);
+  BOOST_TEST(j["mesh"]["nj"].get<std::int64_t>() == 65);
+  BOOST_TEST(j["mesh"]["far_field_chords"].is_number_float());
+  BOOST_TEST(j["output"]["vtk"].is_boolean());
+  BOOST_TEST(j["output"]["vtk"].get<bool>() == false);
+  BOOST_TEST(j["scheme"]["flux"].get<std::string>() == "roe");
+  BOOST_TEST(j["mesh"]["file"].get<std::string>() == "a \"quoted\" name.x");
+  BOOST_TEST(j.dump().find("\"far_field_chords\":15.0") != std::string::npos);
+
+  // JSON -> text -> JSON is lossless, and so is the TOML written by toToml().
+  BOOST_TEST(nlohmann::json::parse(j.dump()) == j);
+  const std::string toml = c.toToml();
+  const Case back = Case::fromString(toml, "written.toml");
+  BOOST_TEST(back.toJson() == j);
+  BOOST_TEST(back.real("scheme.kappa") == c.real("scheme.kappa"));
+  BOOST_TEST(back.real("steady.cfl_max") == 1.0e12);
+}
+
+BOOST_AUTO_TEST_CASE(files_and_paths) {
+  const std::string missing = "no/such/dir/case.toml";
+  BOOST_TEST(errorOf([&] { Case::fromFile(missing); }) == "no/such/dir/case.toml: cannot open case file");
+
+  TempDir dir;
+  const std::string path = dir.write("case.toml", "[mesh]\nfile = \"grids/naca.x\"\n[flow]\nmach = 0.5\n");
+  const Case c = Case::fromFile(path, {"flow.alpha_deg=2"});
+  BOOST_TEST(c.source() == path);
+  BOOST_TEST(c.real("flow.mach") == 0.5);
+  BOOST_TEST(c.real("flow.alpha_deg") == 2.0);
+  BOOST_TEST(c.resolvePath("mesh.file") == (dir.path / "grids" / "naca.x").string());
+
+  BOOST_TEST(Case::fromFile(path, {"mesh.file=/abs/grid.x"}).resolvePath("mesh.file") == "/abs/grid.x");
+  BOOST_TEST(Case::fromFile(path, {"mesh.file="}).resolvePath("mesh.file").empty());
+  BOOST_TEST(Case::fromString("[mesh]\nfile = \"g.x\"\n", "mem").resolvePath("mesh.file") == "g.x");
+
+  // Errors from a file name the path as given.
+  const std::string bad = dir.write("bad.toml", "[flow]\nmach = -2\n");
+  BOOST_TEST(errorOf([&] { Case::fromFile(bad); }) == bad + ": flow.mach = -2 is out of range (expected > 0)");
+  BOOST_TEST(errorOf([&] { Case::fromFile(dir.path.string()); }) == dir.path.string() + ": cannot open case file");
+}
+
+BOOST_AUTO_TEST_CASE(programmatic_set) {
+  Case c = Case::fromString("", "case.toml");
+  c.set("flow.mach", 0.3);
+  c.set("flow.alpha_deg", std::int64_t{4});  // integers are fine for reals
+  c.set("mesh.airfoil_points", std::int64_t{51});
+  c.set("mesh.ni", std::int64_t{81});
+  c.set("scheme.flux", std::string("roe"));
+  c.set("output.vtk", false);
+  BOOST_TEST(c.real("flow.mach") == 0.3);
+  BOOST_TEST(c.real("flow.alpha_deg") == 4.0);
+  BOOST_TEST(c.integer("mesh.ni") == 81);
+  BOOST_TEST(c.text("scheme.flux") == "roe");
+  BOOST_TEST(!c.flag("output.vtk"));
+  BOOST_TEST(c.isSet("flow.mach"));
+
+  BOOST_TEST(errorOf([&] { c.set("flow.mach", -1.0); }) == "Case::set: flow.mach = -1.0 is out of range (expected > 0)");
+  BOOST_TEST(errorOf([&] { c.set("mesh.ni", std::int64_t{80}); }) == "Case::set: mesh.ni = 80: expected an odd integer");
+  BOOST_TEST(errorOf([&] { c.set("flow.mach", std::nan("")); }) == "Case::set: flow.mach = nan: expected a finite real number");
+  // A cross-key violation leaves the case unchanged.
+  BOOST_TEST(contains(errorOf([&] { c.set("mesh.ni", std::int64_t{51}); }), "mesh.airfoil_points = 51"));
+  BOOST_TEST(c.integer("mesh.ni") == 81);
+  BOOST_TEST(c.real("flow.mach") == 0.3);
+
+  BOOST_CHECK_THROW(c.set("flow.mach", std::string("fast")), std::logic_error);
+  BOOST_CHECK_THROW(c.set("mesh.ni", 97.0), std::logic_error);
+  BOOST_CHECK_THROW(c.set("flow.mahc", 0.5), std::logic_error);
+}
+
+BOOST_AUTO_TEST_CASE(programming_errors) {
+  const Case c = Case::fromString("", "case.toml");
+  BOOST_CHECK_THROW(c.real("flow.mahc"), std::logic_error);
+  BOOST_CHECK_THROW(c.isSet("nope"), std::logic_error);
+  BOOST_CHECK_THROW(c.integer("flow.mach"), std::logic_error);
+  BOOST_CHECK_THROW(c.real("mesh.ni"), std::logic_error);
+  BOOST_CHECK_THROW(c.flag("scheme.flux"), std::logic_error);
+  BOOST_CHECK_THROW(c.text("output.vtk"), std::logic_error);
+  BOOST_CHECK_THROW(c.resolvePath("mesh.ni"), std::logic_error);
+  try {
+    c.real("flow.mahc");
+  } catch (const std::logic_error& e) {
+    BOOST_TEST(contains(e.what(), "flow.mach"));
+  }
+  // Programming errors are not case errors.
+  try {
+    c.integer("flow.mach");
+  } catch (const CaseError&) {
+    BOOST_FAIL("wrong accessor must not throw CaseError");
+  } catch (const std::logic_error&) {
+  }
+}
+
+BOOST_AUTO_TEST_CASE(messages_are_one_line_and_name_source_and_key) {
+  struct Bad {
+    std::string text;
+    std::vector<std::string> overrides;
+    std::string source;  // expected in the message
+    std::string key;     // expected in the message
+  };
+  const std::vector<Bad> cases = {
+      {"[flow]\nmahc = 0.8\n", {}, "case.toml", "flow.mahc"},
+      {"[flwo]\nmach = 0.8\n", {}, "case.toml", "flwo"},
+      {"[flow]\nmach = \"fast\"\n", {}, "case.toml", "flow.mach"},
+      {"[flow]\nmach = -1\n", {}, "case.toml", "flow.mach"},
+      {"[flow]\nmach = 0\n", {}, "case.toml", "flow.mach"},
+      {"[scheme]\nflux = \"upwind\"\n", {}, "case.toml", "scheme.flux"},
+      {"[scheme]\nflux = \"up\\nwind\"\n", {}, "case.toml", "scheme.flux"},
+      {"[mesh]\nni = 160\n", {}, "case.toml", "mesh.ni"},
+      {"[mesh]\nni = 97.5\n", {}, "case.toml", "mesh.ni"},
+      {"[mesh]\nairfoil = \"naca12\"\n", {}, "case.toml", "mesh.airfoil"},
+      {"[mesh]\nairfoil_points = 161\n", {}, "case.toml", "mesh.airfoil_points"},
+      {"[mesh]\nairfoil_points = 161\n", {}, "case.toml", "mesh.ni"},
+      {"[flow.x]\ny = 1\n", {}, "case.toml", "flow.x"},
+      {"", {"mesh.ni=97.5"}, "--set", "mesh.ni"},
+      {"", {"flow.mach=abc"}, "--set", "flow.mach"},
+      {"", {"mesh.ni"}, "--set", "mesh.ni"},
+      {"", {"flow.mahc=1"}, "--set", "flow.mahc"},
+      {"", {"scheme.limiter=superbee"}, "--set", "scheme.limiter"},
+      {"", {"output.vtk=maybe"}, "--set", "output.vtk"},
+      {"", {"mesh.airfoil=naca\n12"}, "--set", "mesh.airfoil"},
+  };
+  for (const Bad& b : cases) {
+    BOOST_TEST_CONTEXT(b.text << " / " << (b.overrides.empty() ? "" : b.overrides[0])) {
+      const std::string msg = errorFromString(b.text, b.overrides);
+      BOOST_TEST(msg.find('\n') == std::string::npos);
+      BOOST_TEST(msg.find('\r') == std::string::npos);
+      BOOST_TEST(contains(msg, b.source));
+      BOOST_TEST(contains(msg, b.key));
+    }
+  }
+  // A parse error names the source and the line.
+  const std::string parse = errorFromString("[flow]\nmach = 0.8\nalpha_deg = = 1\n");
+  BOOST_TEST(parse.find('\n') == std::string::npos);
+  BOOST_TEST(contains(parse, "case.toml"));
+  BOOST_TEST(contains(parse, "line 3"));
+}
+
+BOOST_AUTO_TEST_CASE(reference_markdown) {
+  const std::string md = aeromol::io::caseReferenceMarkdown();
+  for (const std::string section : {"analysis", "mesh", "flow", "scheme", "steady", "output"}) {
+    BOOST_TEST(contains(md, "## `[" + section + "]`"));
+  }
+  std::set<std::string> sections;
+  for (const auto& d : aeromol::io::caseSchema()) {
+    BOOST_TEST_CONTEXT(d.key) {
+      const std::string name = d.key.substr(d.key.find('.') + 1);
+      BOOST_TEST(contains(md, "| `" + name + "` | " + aeromol::io::typeName(d.type) + " | `" +
+                                  aeromol::io::formatValue(d.default_value) + "` |"));
+      BOOST_TEST(contains(md, d.description));
+    }
+  }
+  BOOST_TEST(contains(md, "| `mach` | real | `0.8` | > 0 | Free-stream Mach number. |"));
+  BOOST_TEST(contains(md, "| `ni` | integer | `159` | odd; >= 21 |"));
+  BOOST_TEST(contains(md, "`van-leer`, `roe`"));
+}
+
+BOOST_AUTO_TEST_CASE(value_formatting) {
+  using aeromol::io::formatValue;
+  BOOST_TEST(formatValue(Value(15.0)) == "15.0");
+  BOOST_TEST(formatValue(Value(0.004)) == "0.004");
+  BOOST_TEST(formatValue(Value(1.0e12)) == "1e+12");
+  BOOST_TEST(formatValue(Value(2.5e-6)) == "2.5e-06");
+  BOOST_TEST(formatValue(Value(std::int64_t{-7})) == "-7");
+  BOOST_TEST(formatValue(Value(true)) == "true");
+  BOOST_TEST(formatValue(Value(std::string("a\"b\\c\nd"))) == "\"a\\\"b\\\\c\\nd\"");
+  // Values written this way read back exactly.
+  for (const double x : {1.0 / 3.0, 1e12, 2.5e-6, 0.1, 123456789.125}) {
+    Case c = Case::fromString("", "c");
+    c.set("steady.cfl_max", x);
+    BOOST_TEST(Case::fromString(c.toToml(), "c").real("steady.cfl_max") == x);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(patterns) {
+  using aeromol::io::matchesPattern;
+  BOOST_TEST(matchesPattern("anything", ""));
+  BOOST_TEST(matchesPattern("naca0012", "naca####|naca64a010"));
+  BOOST_TEST(matchesPattern("naca64a010", "naca####|naca64a010"));
+  BOOST_TEST(!matchesPattern("naca001", "naca####|naca64a010"));
+  BOOST_TEST(!matchesPattern("naca00a2", "naca####|naca64a010"));
+  BOOST_TEST(!matchesPattern("", "naca####|naca64a010"));
+  BOOST_TEST(matchesPattern("", "naca####|"));
+}
