@@ -49,6 +49,7 @@ set_target_properties(aeromol PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 
 add_executable(aeromol_bench verification/bench/bench_steady.cpp)
 target_link_libraries(aeromol_bench PRIVATE aeromol_lib)
+target_compile_definitions(aeromol_bench PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")
 
 enable_testing()
 add_subdirectory(tests)

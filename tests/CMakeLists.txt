@@ -14,3 +14,9 @@ foreach(src ${test_sources})
   string(REPLACE "test_" "" name ${stem})
   aeromol_test(${name})
 endforeach()
+
+# docs/case-reference.md must be what the schema renders.
+add_test(NAME docs_case_reference
+  COMMAND ${CMAKE_COMMAND} -DAEROMOL=$<TARGET_FILE:aeromol> -DDOC=${PROJECT_SOURCE_DIR}/docs/case-reference.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/case-reference.md -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_keys.cmake)
+set_tests_properties(docs_case_reference PROPERTIES LABELS fast)

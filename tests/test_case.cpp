@@ -66,7 +66,7 @@ BOOST_AUTO_TEST_CASE(defaults) {
   BOOST_TEST(c.text("mesh.airfoil") == "naca0012");
   BOOST_TEST(c.integer("mesh.ni") == 159);
   BOOST_TEST(c.integer("mesh.nj") == 49);
-  BOOST_TEST(c.integer("mesh.airfoil_points") == 111);
+  BOOST_TEST(c.integer("mesh.airfoil_points") == 0);  // automatic
   BOOST_TEST(c.real("mesh.far_field_chords") == 15.0);
   BOOST_TEST(c.real("mesh.wall_spacing") == 0.004);
   BOOST_TEST(c.integer("mesh.smoothing_iterations") == 300);
@@ -200,8 +200,10 @@ BOOST_AUTO_TEST_CASE(overrides) {
              "--set flow.mahc=0.5: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
   BOOST_TEST(errorFromString("", {"mach=0.5"}) == "--set mach=0.5: unknown key 'mach' (did you mean 'flow.mach'?)");
   // An override can break a file value only through a cross-key rule.
-  BOOST_TEST(errorFromString("", {"mesh.ni=97"}) ==
-             "case.toml: mesh.airfoil_points = 111 (default) must be less than mesh.ni = 97 (from --set)");
+  BOOST_TEST(errorFromString("[mesh]\nairfoil_points = 111\n", {"mesh.ni=97"}) ==
+             "case.toml: mesh.airfoil_points = 111 must be less than mesh.ni = 97 (from --set)");
+  // With the automatic airfoil point count, mesh.ni alone can be changed.
+  BOOST_TEST(Case::fromString("", "case.toml", {"mesh.ni=97"}).integer("mesh.ni") == 97);
 }
 
 BOOST_AUTO_TEST_CASE(unknown_key) {
@@ -273,7 +275,7 @@ BOOST_AUTO_TEST_CASE(bad_choice) {
 BOOST_AUTO_TEST_CASE(odd_counts) {
   BOOST_TEST(errorFromString("[mesh]\nni = 160\n") == "case.toml: mesh.ni = 160: expected an odd integer");
   BOOST_TEST(errorFromString("[mesh]\nairfoil_points = 100\n") ==
-             "case.toml: mesh.airfoil_points = 100: expected an odd integer");
+             "case.toml: mesh.airfoil_points = 100: expected 0 (automatic) or an odd integer >= 11");
   BOOST_TEST(errorFromString("", {"mesh.ni=98"}) == "--set mesh.ni=98: expected an odd integer");
   BOOST_TEST(Case::fromString("[mesh]\nnj = 50\n", "case.toml").integer("mesh.nj") == 50);
 }
@@ -281,8 +283,8 @@ BOOST_AUTO_TEST_CASE(odd_counts) {
 BOOST_AUTO_TEST_CASE(cross_keys) {
   BOOST_TEST(errorFromString("[mesh]\nni = 159\nairfoil_points = 159\n") ==
              "case.toml: mesh.airfoil_points = 159 must be less than mesh.ni = 159");
-  BOOST_TEST(errorFromString("[mesh]\nni = 101\n") ==
-             "case.toml: mesh.airfoil_points = 111 (default) must be less than mesh.ni = 101");
+  BOOST_TEST(errorFromString("[mesh]\nni = 101\nairfoil_points = 111\n") ==
+             "case.toml: mesh.airfoil_points = 111 must be less than mesh.ni = 101");
   BOOST_TEST(Case::fromString("[mesh]\nni = 113\n", "case.toml").integer("mesh.ni") == 113);
 }
 

@@ -1,0 +1,22 @@
+# Long verification runs (CTest label "verification"): ctest --test-dir build -L verification
+find_program(SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SYSTEM_PYTHON)
+  find_program(SYSTEM_PYTHON python3)
+endif()
+set(VOUT ${CMAKE_BINARY_DIR}/verification)
+
+add_test(NAME verification_steady_naca0012
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/steady_naca0012/check.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/steady_naca0012)
+add_test(NAME verification_grid_convergence
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/grid_convergence/run.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/grid_convergence)
+add_executable(aeromol_verify_invariants invariants/verify_invariants.cpp)
+target_link_libraries(aeromol_verify_invariants PRIVATE aeromol_lib)
+target_compile_definitions(aeromol_verify_invariants PRIVATE
+  AEROMOL_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/models/airfoils")
+add_test(NAME verification_invariants
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/invariants/plot.py
+          $<TARGET_FILE:aeromol_verify_invariants> ${VOUT}/invariants)
+set_tests_properties(verification_steady_naca0012 verification_grid_convergence verification_invariants
+  PROPERTIES LABELS verification TIMEOUT 3600)

@@ -34,6 +34,19 @@ nlohmann::json MeshSetup::toJson() const {
   return j;
 }
 
+mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::string& what) {
+  for (int d = 0; d < b.dimension(); ++d)
+    if ((b.dims()[d] - 1) % n != 0)
+      throw std::runtime_error(fmt::format("{}: mesh.coarsening = {} needs (points - 1) divisible by {} in every "
+                                           "direction, but the mesh is {}x{}x{}", what, n, n, b.ni(), b.nj(), b.nk()));
+  const int nk = b.dimension() == 2 ? 1 : (b.nk() - 1) / n + 1;
+  mesh::StructuredBlock r((b.ni() - 1) / n + 1, (b.nj() - 1) / n + 1, nk);
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < r.nj(); ++j)
+      for (int i = 0; i < r.ni(); ++i) r.at(i, j, k) = b.at(i * n, j * n, k * n);
+  return r;
+}
+
 MeshSetup buildMesh(const io::Case& c) {
   MeshSetup m;
   const std::string file = c.resolvePath("mesh.file");
@@ -52,11 +65,17 @@ MeshSetup buildMesh(const io::Case& c) {
     spec.ni = static_cast<int>(c.integer("mesh.ni"));
     spec.nj = static_cast<int>(c.integer("mesh.nj"));
     spec.airfoil_points = static_cast<int>(c.integer("mesh.airfoil_points"));
+    if (spec.airfoil_points == 0) spec.airfoil_points = 2 * static_cast<int>(0.35 * spec.ni) + 1;
     spec.far_field = c.real("mesh.far_field_chords");
     spec.wall_spacing = c.real("mesh.wall_spacing");
     spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
     m.block = mesh::generateCMesh(airfoil, spec);
     m.origin = fmt::format("generated {} {}x{}", airfoil.name(), spec.ni, spec.nj);
+  }
+  const int coarsening = static_cast<int>(c.integer("mesh.coarsening"));
+  if (coarsening > 1) {
+    m.block = coarsen(m.block, coarsening, file.empty() ? c.source() : file);
+    m.origin += fmt::format(" coarsened by {} to {}x{}", coarsening, m.block.ni(), m.block.nj());
   }
   const std::string what = file.empty() ? m.origin : file;
   m.metrics = mesh::computeMetrics(m.block);

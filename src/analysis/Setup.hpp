@@ -22,6 +22,9 @@ struct MeshSetup {
 // Directory of the airfoil ordinate tables: $AEROMOL_DATA_DIR, else the source tree's models/airfoils.
 std::string airfoilDataDirectory();
 
+// Every n-th node in each direction (throws naming `what` unless (points-1) is divisible by n).
+mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::string& what);
+
 // Builds and checks the mesh (non-positive volumes are refused naming the cell).
 MeshSetup buildMesh(const io::Case& c);
 

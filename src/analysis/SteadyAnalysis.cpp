@@ -116,6 +116,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
                      {"factorizations", st.factorizations},
                      {"linear_iterations", st.linear_iterations},
                      {"preconditioner_solves", st.preconditioner_solves},
+                     {"lu_nonzeros", st.lu_nonzeros},
                      {"seconds_assembly", st.seconds_assembly},
                      {"seconds_factorization", st.seconds_factor},
                      {"seconds_linear_solves", st.seconds_linear},

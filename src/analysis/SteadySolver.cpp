@@ -63,6 +63,19 @@ bool physical(const double* u, int nv, double gamma) {
   return p > 0.0 && std::isfinite(p);
 }
 
+std::string cellName(const mesh::BlockMetrics& geom, std::size_t c) {
+  const auto ijk = geom.cellIjk(c);
+  return geom.dim == 2 ? fmt::format("cell (i={}, j={})", ijk.i, ijk.j)
+                       : fmt::format("cell (i={}, j={}, k={})", ijk.i, ijk.j, ijk.k);
+}
+
+// Index of the first cell with a non-finite entry among its nv values, or npos.
+std::size_t firstNonFinite(const std::vector<double>& v, int nv) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return i / static_cast<std::size_t>(nv);
+  return std::string::npos;
+}
+
 }  // namespace
 
 template <int Dim>
@@ -129,7 +142,9 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
     rec.residual = res;
     rec.drop_orders = res > 0.0 ? std::log10(res0 / res) : 16.0;
     if (!std::isfinite(res)) {
-      out.failure = fmt::format("residual is not finite at iteration {}", it);
+      const std::size_t bad = firstNonFinite(R, Nv);
+      out.failure = fmt::format("non-finite residual at iteration {} in {}", it,
+                                bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       break;
     }
     const double cfl = std::min(opt.cfl_max, cfl_scale * opt.cfl_initial * std::pow(res0 / res, opt.ser_exponent));
@@ -154,8 +169,11 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
 
     // (Re)factorize the matrix: always for direct solves; for the others when lagged out or when
     // the CFL number has changed by more than a factor 10 since the last factorization.
-    const bool refactor = direct || since_factor >= opt.preconditioner_lag || cfl > 10.0 * cfl_at_factor ||
-                          cfl < 0.1 * cfl_at_factor;
+    // Beyond CFL ~1e5 the pseudo-time term no longer changes the matrix appreciably, so CFL growth
+    // there is no reason to refactorize.
+    const double cfl_eff = std::min(cfl, 1e5);
+    const bool refactor = direct || since_factor >= opt.preconditioner_lag || cfl_eff > 10.0 * cfl_at_factor ||
+                          cfl_eff < 0.1 * cfl_at_factor;
     if (refactor) {
       auto t0 = Clock::now();
       factored.assemble(geom, U.data(), diag.data(), *M);
@@ -164,9 +182,10 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       t0 = Clock::now();
       time::checkLinearSolver(SUNLinSolSetup(klu.get(), M->get()), "SUNLinSolSetup(KLU)");
       out.stats.factorizations++;
+      if (const auto* num = SUNLinSol_KLUGetNumeric(klu.get())) out.stats.lu_nonzeros = num->lnz + num->unz;
       out.stats.seconds_factor += since(t0);
       since_factor = 0;
-      cfl_at_factor = cfl;
+      cfl_at_factor = cfl_eff;
     }
     ++since_factor;
 
@@ -193,13 +212,16 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
     double omega = 1.0;
     for (int halving = 0;; ++halving) {
       bool ok = true;
+      std::size_t bad = 0;
       for (std::size_t c = 0; c < ncell && ok; ++c) {
         for (int a = 0; a < Nv; ++a) Unew[c * Nv + a] = U[c * Nv + a] + omega * dx[c * Nv + a];
         ok = physical(&Unew[c * Nv], Nv, gamma);
+        bad = c;
       }
       if (ok) break;
       if (halving == 12) {
-        out.failure = fmt::format("update at iteration {} leaves a non-physical state even when relaxed", it);
+        out.failure = fmt::format("update at iteration {} gives negative density or pressure (or NaN) in {} even "
+                                  "when relaxed by 1/4096", it, cellName(geom, bad));
         break;
       }
       omega *= 0.5;
@@ -210,7 +232,9 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
     U.swap(Unew);
     const double res_new = evalResidual(U);
     if (!std::isfinite(res_new)) {
-      out.failure = fmt::format("residual became non-finite after iteration {}", it);
+      const std::size_t bad = firstNonFinite(R, Nv);
+      out.failure = fmt::format("non-finite residual after iteration {} in {}", it,
+                                bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       rec.wall_seconds = since(t_start);
       out.history.push_back(rec);
       break;

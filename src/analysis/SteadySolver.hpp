@@ -51,6 +51,7 @@ struct SteadyStatistics {
   double seconds_linear = 0.0;      // whole linear solves, including the two below
   double seconds_jv = 0.0, seconds_psolve = 0.0;
   long preconditioner_solves = 0;
+  long lu_nonzeros = 0;             // nonzeros of the KLU factors L + U (last factorization)
 };
 
 struct SteadyResult {

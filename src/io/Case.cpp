@@ -428,6 +428,10 @@ std::string Case::describeOrigin(const std::string& key) const {
 void Case::validateCrossKeys() const {
   const std::int64_t ni = integer("mesh.ni");
   const std::int64_t airfoil_points = integer("mesh.airfoil_points");
+  if (airfoil_points != 0 && (airfoil_points % 2 == 0 || airfoil_points < 11)) {
+    throw CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
+                                source_, airfoil_points, describeOrigin("mesh.airfoil_points")));
+  }
   if (airfoil_points >= ni) {
     throw CaseError(fmt::format("{}: mesh.airfoil_points = {}{} must be less than mesh.ni = {}{}", source_,
                                 airfoil_points, describeOrigin("mesh.airfoil_points"), ni,

@@ -28,8 +28,8 @@ public:
   Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
   Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
   Def& odd() { d_.odd = true; return *this; }
-  Def& matching(std::string regex, std::string hint) {
-    d_.pattern = std::move(regex);
+  Def& matching(std::string forms, std::string hint) {
+    d_.pattern = std::move(forms);
     d_.pattern_hint = std::move(hint);
     return *this;
   }
@@ -70,10 +70,10 @@ std::vector<KeyDef> buildSchema() {
   add(Def("mesh.nj", kInt, I{49},
           "Number of grid points in the normal direction, from the airfoil to the outer boundary.")
           .atLeast(5));
-  add(Def("mesh.airfoil_points", kInt, I{111},
-          "Number of the wrap-around points that lie on the airfoil surface, so it must be smaller "
-          "than mesh.ni.")
-          .atLeast(11).odd());
+  add(Def("mesh.airfoil_points", kInt, I{0},
+          "Number of the wrap-around points that lie on the airfoil surface (odd, at least 11, less "
+          "than mesh.ni); 0 chooses 2 floor(0.35 mesh.ni) + 1 (111 for 159).")
+          .atLeast(0));
   add(Def("mesh.far_field_chords", kReal, 15.0,
           "Distance of the outer boundary from the airfoil, in chords.")
           .above(1));
@@ -83,6 +83,10 @@ std::vector<KeyDef> buildSchema() {
           "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
           "keeps the algebraic mesh).")
           .atLeast(0));
+  add(Def("mesh.coarsening", kInt, I{1},
+          "Keep every n-th grid line in each direction of the generated or read mesh (1 keeps all): "
+          "exactly nested meshes for grid-convergence studies.")
+          .atLeast(1));
 
   // [flow]
   add(Def("flow.mach", kReal, 0.8, "Free-stream Mach number.").above(0));

@@ -1,0 +1,8 @@
+execute_process(COMMAND ${AEROMOL} keys OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "aeromol keys failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${DOC} RESULT_VARIABLE diff)
+if(NOT diff EQUAL 0)
+  message(FATAL_ERROR "docs/case-reference.md is out of date: regenerate with `aeromol keys > docs/case-reference.md`")
+endif()

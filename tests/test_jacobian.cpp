@@ -1,0 +1,262 @@
+#define BOOST_TEST_MODULE jacobian
+#include <boost/test/unit_test.hpp>
+
+// The complex-step sparse Jacobian (flow/Jacobian.hpp) against central finite differences of the
+// residual, against its own matrix-free product, against exact complex-step columns (which checks
+// the colouring and the sparsity pattern), and the pseudo-time diagonal term.
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "analysis/Setup.hpp"
+#include "flow/EulerResidual.hpp"
+#include "flow/Jacobian.hpp"
+#include "mesh/Airfoil.hpp"
+#include "mesh/CMeshGenerator.hpp"
+#include "mesh/Metrics.hpp"
+#include "time/Sundials.hpp"
+
+using namespace aeromol;
+using flow::FluxScheme;
+using flow::Limiter;
+
+namespace {
+
+constexpr double kGamma = 1.4;
+constexpr int Nv = 4;
+
+struct Problem {
+  mesh::StructuredBlock block;
+  mesh::BlockMetrics geom;
+  flow::BoundaryLayout layout;
+  flow::FreeStream fs;
+  std::vector<double> U;  // perturbed free stream
+};
+
+const Problem& problem() {
+  static const Problem p = [] {
+    Problem q;
+    mesh::CMeshSpec spec;
+    spec.ni = 41;
+    spec.nj = 11;
+    spec.airfoil_points = 25;
+    spec.smoothing_iterations = 50;
+    q.block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), spec);
+    q.geom = mesh::computeMetrics(q.block);
+    q.layout = flow::detectCMesh(q.block, "small C-mesh");
+    q.fs.mach = 0.8;
+    q.fs.alpha_deg = 1.25;  // nonzero: no far-field face has a free-stream normal velocity of exactly zero
+    q.fs.gamma = kGamma;
+    std::mt19937 rng(2024);
+    std::uniform_real_distribution<double> u(-0.01, 0.01);
+    const auto w = q.fs.primitive<2>();
+    q.U.resize(q.geom.cellCount() * Nv);
+    for (std::size_t c = 0; c < q.geom.cellCount(); ++c) {
+      const double W[4] = {w[0] * (1 + u(rng)), w[1] + q.fs.mach * u(rng), w[2] + q.fs.mach * u(rng),
+                           w[3] * (1 + u(rng))};
+      flow::primToCons<2>(W, kGamma, &q.U[c * Nv]);
+    }
+    return q;
+  }();
+  return p;
+}
+
+flow::SpatialScheme scheme(FluxScheme flux, int order, Limiter lim) {
+  flow::SpatialScheme s;
+  s.flux = flux;
+  s.reconstruction.order = order;
+  s.reconstruction.kappa = 1.0 / 3.0;
+  s.reconstruction.limiter = lim;
+  return s;
+}
+
+struct Config {
+  FluxScheme flux;
+  int order;
+  Limiter limiter;
+  const char* name;
+};
+
+const Config kConfigs[] = {{FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2 van-albada"},
+                           {FluxScheme::VanLeer, 1, Limiter::VanAlbada, "van-leer order 1"},
+                           {FluxScheme::Roe, 2, Limiter::VanAlbada, "roe order 2 van-albada"}};
+
+// Dense copy of a CSR matrix (small problem: 1760 x 1760).
+std::vector<double> dense(const time::SparseMatrix& J) {
+  const auto n = static_cast<std::size_t>(J.rows());
+  std::vector<double> A(n * n, 0.0);
+  const sunindextype* rp = J.rowPointers();
+  const sunindextype* ci = J.columnIndices();
+  for (std::size_t r = 0; r < n; ++r)
+    for (sunindextype k = rp[r]; k < rp[r + 1]; ++k) A[r * n + static_cast<std::size_t>(ci[k])] += J.values()[k];
+  return A;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(assembled_columns_match_central_differences) {
+  const Problem& P = problem();
+  time::Context ctx;
+  for (const Config& cfg : kConfigs) {
+    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+    flow::JacobianAssembler<2> jac(res);
+    auto J = jac.createMatrix(ctx);
+    BOOST_REQUIRE_EQUAL(static_cast<std::size_t>(J->nnz()), jac.nonzeros());
+    jac.assemble(P.geom, P.U.data(), nullptr, *J);
+    const std::size_t N = res.size();
+    const auto A = dense(*J);
+
+    std::mt19937 rng(99);
+    std::uniform_int_distribution<std::size_t> pick(0, N - 1);
+    std::set<std::size_t> columns;
+    // Random columns, plus columns of cells next to the wall, the wake cut and the far field.
+    while (columns.size() < 30) columns.insert(pick(rng));
+    const int te = P.layout.te_lower_node, nci = P.geom.cells[0], ncj = P.geom.cells[1];
+    for (std::size_t c : {P.geom.cell(nci / 2, 0), P.geom.cell(te, 0), P.geom.cell(te - 1, 0), P.geom.cell(1, 1),
+                          P.geom.cell(nci / 3, ncj - 1), P.geom.cell(0, ncj / 2)})
+      for (int v = 0; v < Nv; ++v) columns.insert(c * Nv + v);
+
+    double worst = 0.0;
+    std::vector<double> Up(P.U), Rp(N), Rm(N);
+    for (std::size_t col : columns) {
+      const double h = 1e-7 * std::max(1.0, std::fabs(P.U[col]));
+      Up[col] = P.U[col] + h;
+      res.evaluate(P.geom, Up.data(), Rp.data());
+      Up[col] = P.U[col] - h;
+      res.evaluate(P.geom, Up.data(), Rm.data());
+      Up[col] = P.U[col];
+      double err = 0.0, norm = 0.0;
+      for (std::size_t r = 0; r < N; ++r) {
+        const double fd = (Rp[r] - Rm[r]) / (2.0 * h);
+        const double cs = A[r * N + col];
+        err = std::max(err, std::fabs(fd - cs));
+        norm = std::max(norm, std::fabs(cs));
+      }
+      worst = std::max(worst, err / norm);
+      BOOST_TEST_CONTEXT(cfg.name << " column " << col << " (cell " << col / Nv << ", variable " << col % Nv << ")") {
+        BOOST_TEST(norm > 0.0);
+        BOOST_TEST(err <= 1e-6 * norm);
+      }
+    }
+    BOOST_TEST_MESSAGE(cfg.name << ": " << jac.colorCount() << " colours, " << jac.nonzeros()
+                                << " nonzeros, worst column error vs finite differences " << worst);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(matrix_free_product_matches_assembled_matrix) {
+  const Problem& P = problem();
+  time::Context ctx;
+  for (const Config& cfg : kConfigs) {
+    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+    flow::JacobianAssembler<2> jac(res);
+    auto J = jac.createMatrix(ctx);
+    jac.assemble(P.geom, P.U.data(), nullptr, *J);
+    const std::size_t N = res.size();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<double> v(N), Jv(N), Av(N);
+      for (double& x : v) x = u(rng);
+      jac.multiply(P.geom, P.U.data(), v.data(), Jv.data());
+      J->multiply(v.data(), Av.data());
+      double err = 0.0, norm = 0.0;
+      for (std::size_t i = 0; i < N; ++i) {
+        err = std::max(err, std::fabs(Jv[i] - Av[i]));
+        norm = std::max(norm, std::fabs(Av[i]));
+      }
+      BOOST_TEST_CONTEXT(cfg.name << " trial " << trial) {
+        BOOST_TEST(norm > 0.0);
+        BOOST_TEST(err <= 1e-10 * norm);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(colouring_and_pattern_are_valid) {
+  // The colours themselves are private; what blockRows() and colorCount() expose is checked
+  // directly, and the colouring is checked through its effect: every assembled column must equal
+  // the exact complex-step column J e_j (multiply), which fails if two columns of one colour share
+  // a row (their derivatives would be summed into both) or if the pattern misses a dependency.
+  const Problem& P = problem();
+  time::Context ctx;
+  const Config& cfg = kConfigs[0];
+  flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+  flow::JacobianAssembler<2> jac(res);
+  const auto& rows = jac.blockRows();
+  const std::size_t n = res.cellCount();
+  BOOST_REQUIRE_EQUAL(rows.size(), n);
+  std::size_t max_row = 0, blocks = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    BOOST_TEST(std::is_sorted(rows[r].begin(), rows[r].end()));
+    BOOST_TEST((std::adjacent_find(rows[r].begin(), rows[r].end()) == rows[r].end()));
+    BOOST_TEST(std::binary_search(rows[r].begin(), rows[r].end(), r));  // diagonal block present
+    for (std::size_t c : rows[r]) BOOST_TEST(c < n);
+    max_row = std::max(max_row, rows[r].size());
+    blocks += rows[r].size();
+    // MUSCL in 2-D: at most the cell and 2 neighbours in each of the 4 index directions (ghost
+    // cells resolve to their donors: wake-cut twins, the wall's mirror cells, the far-field cell).
+    BOOST_TEST(rows[r].size() <= 9u);
+  }
+  BOOST_TEST(jac.nonzeros() == blocks * Nv * Nv);
+  // All columns of one row need distinct colours.
+  BOOST_TEST(jac.colorCount() >= max_row);
+  BOOST_TEST(jac.colorCount() < n / 4);  // and the colouring is actually useful
+
+  auto J = jac.createMatrix(ctx);
+  jac.assemble(P.geom, P.U.data(), nullptr, *J);
+  const std::size_t N = res.size();
+  const auto A = dense(*J);
+  std::vector<double> e(N, 0.0), col(N);
+  double worst = 0.0;
+  std::size_t bad_columns = 0;
+  for (std::size_t j = 0; j < N; ++j) {
+    e[j] = 1.0;
+    jac.multiply(P.geom, P.U.data(), e.data(), col.data());
+    e[j] = 0.0;
+    double err = 0.0, norm = 0.0;
+    for (std::size_t r = 0; r < N; ++r) {
+      err = std::max(err, std::fabs(col[r] - A[r * N + j]));
+      norm = std::max(norm, std::fabs(col[r]));
+    }
+    worst = std::max(worst, err / std::max(norm, 1e-300));
+    if (!(err <= 1e-12 * norm)) ++bad_columns;
+  }
+  BOOST_TEST_MESSAGE("exact columns: worst relative difference " << worst);
+  BOOST_TEST(bad_columns == 0u);
+}
+
+BOOST_AUTO_TEST_CASE(diagonal_term_is_added_exactly) {
+  const Problem& P = problem();
+  time::Context ctx;
+  const Config& cfg = kConfigs[0];
+  flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+  flow::JacobianAssembler<2> jac(res);
+  auto J0 = jac.createMatrix(ctx);
+  auto Jd = jac.createMatrix(ctx);
+  jac.assemble(P.geom, P.U.data(), nullptr, *J0);
+  std::vector<double> diag(res.cellCount());
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.1, 100.0);
+  for (double& d : diag) d = u(rng);
+  jac.assemble(P.geom, P.U.data(), diag.data(), *Jd);
+  const sunindextype* rp = J0->rowPointers();
+  const sunindextype* ci = J0->columnIndices();
+  std::size_t diagonal_entries = 0, wrong = 0;
+  for (sunindextype r = 0; r < J0->rows(); ++r)
+    for (sunindextype k = rp[r]; k < rp[r + 1]; ++k) {
+      BOOST_REQUIRE_EQUAL(ci[k], Jd->columnIndices()[k]);
+      const double expected = ci[k] == r ? J0->values()[k] + diag[static_cast<std::size_t>(r) / Nv] : J0->values()[k];
+      if (ci[k] == r) ++diagonal_entries;
+      if (Jd->values()[k] != expected) ++wrong;
+    }
+  BOOST_TEST(diagonal_entries == res.size());
+  BOOST_TEST(wrong == 0u);
+  // Reassembling into the same matrix overwrites (does not accumulate).
+  jac.assemble(P.geom, P.U.data(), nullptr, *Jd);
+  BOOST_TEST(std::equal(J0->values(), J0->values() + J0->nnz(), Jd->values()));
+}

@@ -1,0 +1,510 @@
+#define BOOST_TEST_MODULE residual
+#include <boost/test/unit_test.hpp>
+
+// Discrete properties of the Euler residual (flow/EulerResidual.hpp) on a small generated C-mesh:
+// free-stream preservation (2-D, curved perturbed mesh, 3-D extruded mesh), discrete conservation,
+// mirror symmetry, agreement of the extruded 3-D residual with the 2-D one, and Galilean
+// invariance on a translating mesh.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "analysis/Setup.hpp"
+#include "flow/Boundary.hpp"
+#include "flow/EulerResidual.hpp"
+#include "flow/Gas.hpp"
+#include "mesh/Airfoil.hpp"
+#include "mesh/CMeshGenerator.hpp"
+#include "mesh/Metrics.hpp"
+
+using namespace aeromol;
+using flow::BoundaryKind;
+using flow::FluxScheme;
+using flow::Limiter;
+
+namespace {
+
+constexpr double kGamma = 1.4;
+
+mesh::CMeshSpec smallSpec() {
+  mesh::CMeshSpec s;
+  s.ni = 41;
+  s.nj = 11;
+  s.airfoil_points = 25;
+  s.smoothing_iterations = 50;
+  return s;
+}
+
+mesh::StructuredBlock smallMesh() {
+  static const mesh::StructuredBlock b =
+      mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), smallSpec());
+  return b;
+}
+
+// Random node displacements of up to `fraction` of the shortest edge at each node. Wake-cut node
+// pairs move together (the cut stays closed); the outer boundary and the i = 0 / i = ni-1 lines
+// stay in place.
+mesh::StructuredBlock perturbedMesh(double fraction, unsigned seed) {
+  const mesh::StructuredBlock base = smallMesh();
+  mesh::StructuredBlock b = base;
+  const int ni = b.ni(), nj = b.nj();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto shortest = [&](int i, int j) {
+    double h = 1e300;
+    const auto& p = base.at(i, j);
+    const int di[] = {1, -1, 0, 0}, dj[] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int a = i + di[k], c = j + dj[k];
+      if (a < 0 || a >= ni || c < 0 || c >= nj) continue;
+      const auto& q = base.at(a, c);
+      const double d = std::hypot(q[0] - p[0], q[1] - p[1]);
+      if (d > 0.0) h = std::min(h, d);
+    }
+    return h;
+  };
+  const int te = mesh::trailingEdgeIndex(smallSpec());
+  for (int j = 0; j < nj - 1; ++j)
+    for (int i = 1; i < ni - 1; ++i) {
+      if (j == 0 && (i == te || i == ni - 1 - te)) continue;  // keep the trailing edge closed
+      if (j == 0 && i > ni - 1 - te) continue;                // upper wake: set from its lower twin
+      const double h = fraction * std::min(shortest(i, j), j == 0 && i < te ? shortest(ni - 1 - i, j) : 1e300);
+      const double dx = h * u(rng), dy = h * u(rng);
+      b.at(i, j)[0] += dx;
+      b.at(i, j)[1] += dy;
+      if (j == 0 && i < te) b.at(ni - 1 - i, j) = b.at(i, j);
+    }
+  return b;
+}
+
+mesh::StructuredBlock extrude(const mesh::StructuredBlock& b2, const std::vector<double>& z) {
+  mesh::StructuredBlock b(b2.ni(), b2.nj(), static_cast<int>(z.size()));
+  for (int k = 0; k < b.nk(); ++k)
+    for (int j = 0; j < b.nj(); ++j)
+      for (int i = 0; i < b.ni(); ++i) b.at(i, j, k) = {b2.at(i, j)[0], b2.at(i, j)[1], z[k]};
+  return b;
+}
+
+// The C-mesh layout with the wall replaced by far field: a uniform free stream is then a solution.
+flow::BoundaryLayout withoutWall(flow::BoundaryLayout L) {
+  for (auto& s : L.segments)
+    if (s.kind == BoundaryKind::Wall) s.kind = BoundaryKind::FarField;
+  return L;
+}
+
+flow::FreeStream freeStream(double mach, double alpha_deg) {
+  flow::FreeStream fs;
+  fs.mach = mach;
+  fs.alpha_deg = alpha_deg;
+  fs.gamma = kGamma;
+  return fs;
+}
+
+flow::SpatialScheme scheme(FluxScheme flux, int order, Limiter lim) {
+  flow::SpatialScheme s;
+  s.flux = flux;
+  s.reconstruction.order = order;
+  s.reconstruction.kappa = 1.0 / 3.0;
+  s.reconstruction.limiter = lim;
+  return s;
+}
+
+struct Config {
+  FluxScheme flux;
+  int order;
+  Limiter limiter;
+};
+
+std::vector<Config> allConfigs() {
+  std::vector<Config> c;
+  for (FluxScheme f : {FluxScheme::VanLeer, FluxScheme::Roe}) {
+    c.push_back({f, 1, Limiter::None});
+    for (Limiter l : {Limiter::None, Limiter::MinMod, Limiter::VanAlbada}) c.push_back({f, 2, l});
+  }
+  return c;
+}
+
+std::string describe(const Config& c) {
+  const char* lim[] = {"none", "minmod", "van-albada"};
+  return std::string(c.flux == FluxScheme::VanLeer ? "van-leer" : "roe") + " order " + std::to_string(c.order) +
+         " limiter " + lim[static_cast<int>(c.limiter)];
+}
+
+double maxFaceArea(const mesh::BlockMetrics& g) {
+  double m = 0.0;
+  for (int d = 0; d < g.dim; ++d)
+    for (const auto& S : g.face_area[d]) m = std::max(m, std::sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2]));
+  return m;
+}
+
+double maxAbs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+// Conserved state from a primitive field given per cell centre.
+template <int Dim, class F> std::vector<double> stateFrom(const mesh::BlockMetrics& g, F primitive) {
+  constexpr int Nv = Dim + 2;
+  std::vector<double> U(g.cellCount() * Nv);
+  for (std::size_t c = 0; c < g.cellCount(); ++c) {
+    const std::array<double, Nv> W = primitive(c, g.cell_center[c]);
+    flow::primToCons<Dim>(W.data(), kGamma, &U[c * Nv]);
+  }
+  return U;
+}
+
+// A smooth, clearly non-uniform state around the free stream (2-D).
+std::vector<double> smoothState(const mesh::BlockMetrics& g, const flow::FreeStream& fs, double amp = 0.1) {
+  const auto w = fs.primitive<2>();
+  return stateFrom<2>(g, [&](std::size_t, const mesh::Vec3& x) {
+    const double a = std::sin(0.7 * x[0] + 0.3) * std::cos(0.5 * x[1]);
+    const double b = std::cos(0.4 * x[0] - 0.9 * x[1] + 1.1);
+    const double r = std::exp(-0.05 * (x[0] * x[0] + x[1] * x[1]));
+    return std::array<double, 4>{w[0] * (1.0 + amp * a), w[1] + amp * b + 0.2 * r, w[2] + amp * a * b - 0.1 * r,
+                                 w[3] * (1.0 + amp * b * r)};
+  });
+}
+
+// A natural magnitude of the residual: max face area times the largest flux density of the state.
+double fluxScale(const mesh::BlockMetrics& g, const std::vector<double>& U, int dim) {
+  const int nv = dim + 2;
+  double m = 0.0;
+  for (std::size_t c = 0; c < g.cellCount(); ++c) {
+    const double* u = &U[c * nv];
+    double q2 = 0.0;
+    for (int d = 0; d < dim; ++d) q2 += (u[1 + d] / u[0]) * (u[1 + d] / u[0]);
+    const double p = (kGamma - 1.0) * (u[dim + 1] - 0.5 * u[0] * q2);
+    const double s = std::sqrt(q2) + std::sqrt(kGamma * p / u[0]);
+    m = std::max(m, (u[0] * s * s + p) * (1.0 + s));
+  }
+  return m * maxFaceArea(g);
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------------------------
+// (a) free-stream preservation
+
+BOOST_AUTO_TEST_CASE(free_stream_preserved_on_generated_mesh) {
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  mesh::requirePositiveVolumes(geom, "small C-mesh");
+  const auto layout = withoutWall(flow::detectCMesh(block, "small C-mesh"));
+  const double area = maxFaceArea(geom);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
+    const auto U = res.freeStreamState();
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    BOOST_TEST_CONTEXT(describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(free_stream_preserved_on_perturbed_curved_mesh) {
+  for (unsigned seed : {1u, 2u}) {
+    const auto block = perturbedMesh(0.25, seed);
+    const auto geom = mesh::computeMetrics(block);
+    mesh::requirePositiveVolumes(geom, "perturbed C-mesh");
+    // The perturbation really changed the mesh.
+    const auto base = smallMesh();
+    double moved = 0.0;
+    for (std::size_t n = 0; n < block.nodeCount(); ++n)
+      moved = std::max(moved, std::hypot(block.nodes()[n][0] - base.nodes()[n][0], block.nodes()[n][1] - base.nodes()[n][1]));
+    BOOST_TEST(moved > 1e-3);
+    const auto layout = withoutWall(flow::detectCMesh(block, "perturbed C-mesh"));
+    const double area = maxFaceArea(geom);
+    for (const Config& c : allConfigs()) {
+      flow::EulerResidual<2> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
+      const auto U = res.freeStreamState();
+      std::vector<double> R(res.size());
+      res.evaluate(geom, U.data(), R.data());
+      BOOST_TEST_CONTEXT("seed " << seed << " " << describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(free_stream_with_wall_disturbs_only_the_cells_next_to_the_wall) {
+  // With the real slip wall, a uniform stream through the airfoil is not a solution; the residual
+  // must then be confined to the cells the wall ghosts reach: j = 0 (first order) or j <= 1 (MUSCL),
+  // and only along the airfoil (not along the wake cut).
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small C-mesh");
+  const int te = layout.te_lower_node, nci = geom.cells[0];
+  BOOST_TEST(te == mesh::trailingEdgeIndex(smallSpec()));
+  const double area = maxFaceArea(geom);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
+    const auto U = res.freeStreamState();
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    double outside = 0.0, inside = 0.0;
+    for (std::size_t cell = 0; cell < res.cellCount(); ++cell) {
+      const auto ijk = geom.cellIjk(cell);
+      const bool reached = ijk.i >= te && ijk.i < nci - te && ijk.j < c.order;
+      const double r = std::max({std::fabs(R[cell * 4]), std::fabs(R[cell * 4 + 1]), std::fabs(R[cell * 4 + 2]),
+                                 std::fabs(R[cell * 4 + 3])});
+      (reached ? inside : outside) = std::max(reached ? inside : outside, r);
+    }
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(outside / area < 1e-12);
+      BOOST_TEST(inside / area > 1e-4);
+    }
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// (b) discrete conservation
+
+BOOST_AUTO_TEST_CASE(sum_of_residuals_equals_boundary_flux) {
+  for (int mesh_kind = 0; mesh_kind < 2; ++mesh_kind) {
+    const auto block = mesh_kind == 0 ? smallMesh() : perturbedMesh(0.25, 3);
+    const auto geom = mesh::computeMetrics(block);
+    const auto layout = flow::detectCMesh(block, "C-mesh");
+    const auto fs = freeStream(0.7, 1.5);
+    const auto U = smoothState(geom, fs);
+    const double scale = fluxScale(geom, U, 2);
+    for (const Config& c : allConfigs()) {
+      flow::EulerResidual<2> res(geom, layout, fs, scheme(c.flux, c.order, c.limiter));
+      std::vector<double> R(res.size());
+      res.evaluate(geom, U.data(), R.data());
+      const auto boundary = res.boundaryFluxSum(geom, U.data());
+      BOOST_REQUIRE_EQUAL(boundary.size(), 4u);
+      double sum[4] = {0, 0, 0, 0};
+      for (std::size_t cell = 0; cell < res.cellCount(); ++cell)
+        for (int v = 0; v < 4; ++v) sum[v] += R[cell * 4 + v];
+      BOOST_TEST_CONTEXT((mesh_kind ? "perturbed " : "generated ") << describe(c)) {
+        // The state is far from steady: the boundary flux is not small, so the check is not void.
+        BOOST_TEST(std::max({std::fabs(boundary[0]), std::fabs(boundary[1]), std::fabs(boundary[2]),
+                             std::fabs(boundary[3])}) > 1e-3 * scale);
+        for (int v = 0; v < 4; ++v) BOOST_TEST(std::fabs(sum[v] - boundary[v]) <= 1e-12 * scale);
+      }
+    }
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// (c) mirror symmetry
+
+BOOST_AUTO_TEST_CASE(mirrored_state_gives_mirrored_residual) {
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small C-mesh");
+  const int nci = geom.cells[0], ncj = geom.cells[1];
+  BOOST_REQUIRE(nci % 2 == 0);
+  // The generated NACA 0012 mesh is itself mirror-symmetric: node (i, j) <-> (ni-1-i, j), y -> -y.
+  double asym = 0.0;
+  for (int j = 0; j < block.nj(); ++j)
+    for (int i = 0; i < block.ni(); ++i) {
+      const auto& a = block.at(i, j);
+      const auto& b = block.at(block.ni() - 1 - i, j);
+      asym = std::max({asym, std::fabs(a[0] - b[0]), std::fabs(a[1] + b[1])});
+    }
+  BOOST_TEST(asym <= 1e-12);
+
+  const auto fs = freeStream(0.8, 0.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pert(-0.1, 0.1);
+  const auto winf = fs.primitive<2>();
+  std::vector<std::array<double, 4>> W(geom.cellCount());
+  for (int j = 0; j < ncj; ++j)
+    for (int i = 0; i < nci / 2; ++i) {
+      std::array<double, 4> w{winf[0] * (1 + pert(rng)), winf[1] + pert(rng), winf[2] + pert(rng),
+                              winf[3] * (1 + pert(rng))};
+      W[geom.cell(i, j)] = w;
+      w[2] = -w[2];
+      W[geom.cell(nci - 1 - i, j)] = w;
+    }
+  std::vector<double> U(geom.cellCount() * 4);
+  for (std::size_t c = 0; c < geom.cellCount(); ++c) flow::primToCons<2>(W[c].data(), kGamma, &U[c * 4]);
+  const double scale = fluxScale(geom, U, 2);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> res(geom, layout, fs, scheme(c.flux, c.order, c.limiter));
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    double err = 0.0;
+    for (int j = 0; j < ncj; ++j)
+      for (int i = 0; i < nci; ++i) {
+        const double* a = &R[geom.cell(i, j) * 4];
+        const double* b = &R[geom.cell(nci - 1 - i, j) * 4];
+        err = std::max({err, std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] + b[2]),
+                        std::fabs(a[3] - b[3])});
+      }
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(maxAbs(R) > 1e-3 * scale);  // not trivially zero
+      BOOST_TEST(err <= 1e-12 * scale);
+    }
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// (d) 3-D: the 2-D mesh extruded to three k-planes (two cell layers), symmetry planes at both k faces
+
+BOOST_AUTO_TEST_CASE(free_stream_preserved_3d_extruded) {
+  const auto block = extrude(smallMesh(), {0.0, 0.5, 1.0});
+  BOOST_REQUIRE_EQUAL(block.dimension(), 3);
+  const auto geom = mesh::computeMetrics(block);
+  BOOST_REQUIRE_EQUAL(geom.dim, 3);
+  mesh::requirePositiveVolumes(geom, "extruded C-mesh");
+  const auto full = flow::detectCMesh(block, "extruded C-mesh");
+  int symmetry = 0;
+  for (const auto& s : full.segments)
+    if (s.kind == BoundaryKind::Symmetry) {
+      ++symmetry;
+      BOOST_TEST(s.dir == 2);
+    }
+  BOOST_TEST(symmetry == 2);
+  const auto layout = withoutWall(full);
+  const double area = maxFaceArea(geom);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<3> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
+    BOOST_REQUIRE_EQUAL(res.cellCount(), geom.cellCount());
+    const auto U = res.freeStreamState();
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    BOOST_TEST_CONTEXT(describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
+  // A z-independent state with w = 0 on the extruded mesh (walls included): every k-layer of
+  // thickness 0.5 sees the 2-D residual times 0.5, and the z-momentum residual vanishes (the
+  // pressure on the two k faces of a cell cancels; the symmetry ghosts mirror w = 0).
+  const auto block2 = smallMesh();
+  const auto geom2 = mesh::computeMetrics(block2);
+  const auto block3 = extrude(block2, {0.0, 0.5, 1.0});
+  const auto geom3 = mesh::computeMetrics(block3);
+  const auto fs = freeStream(0.75, 2.0);
+  const auto U2 = smoothState(geom2, fs);
+  std::vector<double> U3(geom3.cellCount() * 5);
+  for (int k = 0; k < geom3.cells[2]; ++k)
+    for (int j = 0; j < geom3.cells[1]; ++j)
+      for (int i = 0; i < geom3.cells[0]; ++i) {
+        const double* u = &U2[geom2.cell(i, j) * 4];
+        double* v = &U3[geom3.cell(i, j, k) * 5];
+        v[0] = u[0];
+        v[1] = u[1];
+        v[2] = u[2];
+        v[3] = 0.0;
+        v[4] = u[3];
+      }
+  const double scale = fluxScale(geom2, U2, 2);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, scheme(c.flux, c.order, c.limiter));
+    flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, scheme(c.flux, c.order, c.limiter));
+    std::vector<double> R2(r2.size()), R3(r3.size());
+    r2.evaluate(geom2, U2.data(), R2.data());
+    r3.evaluate(geom3, U3.data(), R3.data());
+    double err = 0.0, wmom = 0.0;
+    for (int k = 0; k < geom3.cells[2]; ++k)
+      for (int j = 0; j < geom3.cells[1]; ++j)
+        for (int i = 0; i < geom3.cells[0]; ++i) {
+          const double* a = &R2[geom2.cell(i, j) * 4];
+          const double* b = &R3[geom3.cell(i, j, k) * 5];
+          err = std::max({err, std::fabs(b[0] - 0.5 * a[0]), std::fabs(b[1] - 0.5 * a[1]), std::fabs(b[2] - 0.5 * a[2]),
+                          std::fabs(b[4] - 0.5 * a[3])});
+          wmom = std::max(wmom, std::fabs(b[3]));
+        }
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(maxAbs(R2) > 1e-3 * scale);
+      BOOST_TEST(err <= 1e-12 * scale);
+      BOOST_TEST(wmom <= 1e-12 * scale);
+    }
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// (e) moving mesh: uniform translation V of every node (wall included)
+
+namespace {
+
+std::vector<mesh::Vec3> uniformVelocity(const mesh::StructuredBlock& b, const mesh::Vec3& V) {
+  return std::vector<mesh::Vec3>(b.nodeCount(), V);
+}
+
+flow::FreeStream freeStreamWithVelocity(double ux, double uy) {
+  return freeStream(std::hypot(ux, uy), std::atan2(uy, ux) * 180.0 / M_PI);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(grid_fluxes_of_a_translation) {
+  const auto block = smallMesh();
+  const mesh::Vec3 V{0.45, -0.2, 0.0};
+  const auto vel = uniformVelocity(block, V);
+  const auto geom = mesh::computeMetrics(block, &vel);
+  for (int d = 0; d < 2; ++d)
+    for (std::size_t f = 0; f < geom.face_area[d].size(); ++f) {
+      const auto& S = geom.face_area[d][f];
+      BOOST_TEST(std::fabs(geom.face_grid_flux[d][f] - (V[0] * S[0] + V[1] * S[1])) <= 1e-15 * (std::fabs(S[0]) + std::fabs(S[1])) * 4);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(translating_mesh_in_a_stream_moving_with_it_has_zero_residual) {
+  // The air moves with the mesh (free stream = V): no relative motion anywhere, so the slip wall
+  // reflects nothing and the residual vanishes, walls included.
+  for (int mesh_kind = 0; mesh_kind < 2; ++mesh_kind) {
+    const auto block = mesh_kind == 0 ? smallMesh() : perturbedMesh(0.25, 4);
+    const mesh::Vec3 V{0.6, 0.25, 0.0};
+    const auto vel = uniformVelocity(block, V);
+    const auto geom = mesh::computeMetrics(block, &vel);
+    const auto layout = flow::detectCMesh(block, "moving C-mesh");
+    const double area = maxFaceArea(geom);
+    for (const Config& c : allConfigs()) {
+      flow::EulerResidual<2> res(geom, layout, freeStreamWithVelocity(V[0], V[1]), scheme(c.flux, c.order, c.limiter));
+      const auto U = res.freeStreamState();
+      std::vector<double> R(res.size());
+      res.evaluate(geom, U.data(), R.data());
+      BOOST_TEST_CONTEXT((mesh_kind ? "perturbed " : "generated ") << describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(galilean_invariance_of_the_residual) {
+  // State W on the fixed mesh with free stream u_inf, versus W + V (velocity shifted) on the mesh
+  // translating with V and free stream u_inf + V: the fluxes relative to the moving faces are the
+  // same, so R' = (R_mass, R_mom + V R_mass, R_E + V.R_mom + |V|^2/2 R_mass).
+  const auto block = perturbedMesh(0.2, 5);
+  const mesh::Vec3 V{-0.3, 0.2, 0.0};
+  const auto vel = uniformVelocity(block, V);
+  const auto fixed = mesh::computeMetrics(block);
+  const auto moving = mesh::computeMetrics(block, &vel);
+  const auto layout = flow::detectCMesh(block, "C-mesh");
+  const auto fs0 = freeStream(0.6, 2.0);
+  const auto u0 = fs0.velocity();
+  const auto fs1 = freeStreamWithVelocity(u0[0] + V[0], u0[1] + V[1]);
+  const auto U0 = smoothState(fixed, fs0);
+  std::vector<double> U1(U0.size());
+  for (std::size_t c = 0; c < fixed.cellCount(); ++c) {
+    double W[4];
+    flow::consToPrim<2>(&U0[c * 4], kGamma, W);
+    W[1] += V[0];
+    W[2] += V[1];
+    flow::primToCons<2>(W, kGamma, &U1[c * 4]);
+  }
+  const double scale = fluxScale(moving, U1, 2);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> r0(fixed, layout, fs0, scheme(c.flux, c.order, c.limiter));
+    flow::EulerResidual<2> r1(moving, layout, fs1, scheme(c.flux, c.order, c.limiter));
+    std::vector<double> R0(r0.size()), R1(r1.size());
+    r0.evaluate(fixed, U0.data(), R0.data());
+    r1.evaluate(moving, U1.data(), R1.data());
+    double err = 0.0;
+    for (std::size_t cell = 0; cell < fixed.cellCount(); ++cell) {
+      const double* a = &R0[cell * 4];
+      const double* b = &R1[cell * 4];
+      const double e[4] = {a[0], a[1] + V[0] * a[0], a[2] + V[1] * a[0],
+                           a[3] + V[0] * a[1] + V[1] * a[2] + 0.5 * (V[0] * V[0] + V[1] * V[1]) * a[0]};
+      for (int v = 0; v < 4; ++v) err = std::max(err, std::fabs(b[v] - e[v]));
+    }
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(maxAbs(R0) > 1e-3 * scale);
+      BOOST_TEST(err <= 1e-12 * scale);
+    }
+  }
+}
