@@ -25,6 +25,7 @@ SteadyOptions steadyOptions(const io::Case& c) {
                     : ls == "defect-correction" ? SteadyLinearSolver::DefectCorrection
                                                 : SteadyLinearSolver::NewtonKrylov;
   o.krylov_tolerance = c.real("steady.krylov_tolerance");
+  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
   o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
   o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
   return o;

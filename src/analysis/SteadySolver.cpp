@@ -135,6 +135,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   double cfl_scale = 1.0;   // reduced after a relaxed (positivity-limited) update
   int since_factor = opt.preconditioner_lag;
   double cfl_at_factor = 0.0;
+  double eta_prev = opt.krylov_tolerance;
   out.state = U;
   for (int it = 0;; ++it) {
     SteadyIteration rec;
@@ -197,7 +198,17 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       double bnorm = 0.0;
       for (std::size_t i = 0; i < N; ++i) bnorm += bb[i] * bb[i];
       bnorm = std::sqrt(bnorm);
-      const int flag = SUNLinSolSolve(gmres.get(), nullptr, x.get(), b.get(), opt.krylov_tolerance * bnorm);
+      // Linear tolerance: constant, or Eisenstat & Walker's choice 2 (eta = 0.9 (R_k/R_{k-1})^2,
+      // safeguarded), which spends few Krylov iterations while the nonlinear residual falls slowly.
+      double eta = opt.krylov_tolerance;
+      if (opt.eisenstat_walker && it > 0) {
+        const double prev = out.history.back().residual;
+        double e = 0.9 * (res / prev) * (res / prev);
+        if (0.9 * eta_prev * eta_prev > 0.1) e = std::max(e, 0.9 * eta_prev * eta_prev);
+        eta = std::clamp(e, opt.krylov_tolerance * 0.1, 0.5);
+      }
+      eta_prev = eta;
+      const int flag = SUNLinSolSolve(gmres.get(), nullptr, x.get(), b.get(), eta * bnorm);
       time::checkLinearSolver(flag, "SUNLinSolSolve(SPGMR)");
       rec.linear_iterations = SUNLinSolNumIters(gmres.get());
     } else {

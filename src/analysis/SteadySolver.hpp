@@ -27,6 +27,7 @@ struct SteadyOptions {
   double ser_exponent = 1.0;
   SteadyLinearSolver linear_solver = SteadyLinearSolver::NewtonKrylov;
   double krylov_tolerance = 0.01;
+  bool eisenstat_walker = true;   // adaptive linear tolerance (krylov_tolerance/10 ... 0.5)
   int krylov_max_iterations = 60;
   int preconditioner_lag = 5;
 };

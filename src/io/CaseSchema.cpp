@@ -136,6 +136,10 @@ std::vector<KeyDef> buildSchema() {
   add(Def("steady.krylov_tolerance", kReal, 0.01,
           "Relative tolerance of each linear solve (reduction of the GMRES residual).")
           .above(0).below(1));
+  add(Def("steady.krylov_forcing", kText, std::string("eisenstat-walker"),
+          "Linear tolerance of each Newton step: constant (steady.krylov_tolerance) or eisenstat-walker "
+          "(0.9 (R_k/R_k-1)^2, safeguarded, between krylov_tolerance/10 and 0.5).")
+          .oneOf({"constant", "eisenstat-walker"}));
   add(Def("steady.krylov_max_iterations", kInt, I{60},
           "Maximum number of GMRES iterations per linear solve.")
           .atLeast(1));
