@@ -28,7 +28,8 @@ struct Reconstruction {
         return q0 + 0.25 * ((1.0 - kappa) * minmod(dm, b * dp) + (1.0 + kappa) * minmod(dp, b * dm));
       }
       case Limiter::VanAlbada: {
-        // Smooth limiter of Anderson, Thomas & van Leer: s -> 1 in smooth regions, -> 0 at extrema.
+        // Smooth limiter of Anderson, Thomas & van Leer: s -> 1 where the two slopes agree, s -> 0
+        // where one slope vanishes, s < 0 where they have opposite signs (as published; not TVD).
         const T s = (2.0 * dm * dp + epsilon) / (dm * dm + dp * dp + epsilon);
         return q0 + 0.25 * s * ((1.0 - kappa * s) * dm + (1.0 + kappa * s) * dp);
       }

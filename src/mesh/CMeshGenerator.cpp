@@ -101,7 +101,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     normal[i] = {nx / l, ny / l, 0.0};
   }
 
-  // Normalized distribution along the lines: geometric from the wall spacing.
+  // Normalized geometric distribution from the wall spacing: sets the smoothing weights.
   std::vector<double> s(nj, 0.0);
   {
     const double r = geometricRatio(spec.wall_spacing, nj - 1, R);
@@ -118,8 +118,22 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     const double L = std::hypot(p1[0] - p0[0], p1[1] - p0[1]);
     const Vec3 t0{normal[i][0] * 0.25 * L, normal[i][1] * 0.25 * L, 0.0};  // leaves the wall orthogonally
     const Vec3 t1{p1[0] - p0[0], p1[1] - p0[1], 0.0};
+    // Near the wall the Hermite line advances |t0| per unit of its parameter, so the parameter's
+    // first step is wall_spacing / |t0| (geometric growth to 1 over the line).
+    std::vector<double> u_line(nj, 0.0);
+    {
+      const double first = spec.wall_spacing / (0.25 * L);
+      const double r = geometricRatio(first, nj - 1, 1.0);
+      double h = first, acc = 0.0;
+      for (int j = 1; j < nj; ++j) {
+        acc += h;
+        h *= r;
+        u_line[j] = acc;
+      }
+      for (int j = 1; j < nj; ++j) u_line[j] /= u_line[nj - 1];
+    }
     for (int j = 1; j < nj; ++j) {
-      const double u = s[j];
+      const double u = u_line[j];
       const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
       const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
       b.at(i, j) = {h00 * p0[0] + h10 * t0[0] + h01 * p1[0] + h11 * t1[0],

@@ -1,0 +1,276 @@
+#define BOOST_TEST_MODULE cli
+#include <boost/test/unit_test.hpp>
+
+// End-to-end checks of the aeromol command line ($AEROMOL_BIN): a small steady run and its output
+// files, one-line error messages for bad input (unknown key, bad value, missing case file,
+// truncated or folded Plot3D grid), and the round trip generated mesh -> Plot3D file -> run.
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/Setup.hpp"
+#include "mesh/Airfoil.hpp"
+#include "mesh/CMeshGenerator.hpp"
+#include "mesh/Metrics.hpp"
+#include "mesh/Plot3D.hpp"
+
+namespace fs = std::filesystem;
+using aeromol::mesh::StructuredBlock;
+
+namespace {
+
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+std::string aeromolBin() { return env("AEROMOL_BIN"); }
+std::string sourceDir() { return env("AEROMOL_SOURCE"); }
+std::string caseFile() { return sourceDir() + "/models/naca0012_steady.toml"; }
+
+// Small mesh for fast runs (< 1 s each).
+const std::vector<std::string> kSmallMesh = {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25"};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::size_t lineCount(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::random_device rd;
+    path = fs::temp_directory_path() / ("aeromol_test_cli_" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs aeromol with the given arguments; stdout and stderr go to files in `dir`.
+Result run(const TempDir& dir, const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string tag = std::to_string(counter++);
+  const fs::path out = dir.path / ("stdout" + tag), err = dir.path / ("stderr" + tag);
+  std::string cmd = quote(aeromolBin());
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  BOOST_TEST_MESSAGE("$ " << cmd << "\n  -> exit " << r.code << "; stderr: " << r.err);
+  return r;
+}
+
+std::vector<std::string> withSets(std::vector<std::string> args, const std::vector<std::string>& sets) {
+  for (const auto& s : sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  return args;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  BOOST_REQUIRE_MESSAGE(in.good(), "cannot open " << p);
+  return nlohmann::json::parse(in);
+}
+
+StructuredBlock smallMesh() {
+  aeromol::mesh::CMeshSpec spec;
+  spec.ni = 41;
+  spec.nj = 13;
+  spec.airfoil_points = 25;
+  return aeromol::mesh::generateCMesh(
+      aeromol::mesh::Airfoil::byName("naca0012", aeromol::analysis::airfoilDataDirectory()), spec);
+}
+
+struct Setup {
+  Setup() {
+    BOOST_REQUIRE_MESSAGE(!aeromolBin().empty(), "AEROMOL_BIN is not set");
+    BOOST_REQUIRE_MESSAGE(fs::exists(aeromolBin()), "AEROMOL_BIN does not exist: " << aeromolBin());
+    BOOST_REQUIRE_MESSAGE(fs::exists(caseFile()), "case file not found (AEROMOL_SOURCE?): " << caseFile());
+  }
+};
+
+// A one-line message on stderr, and nothing else.
+void checkOneLineError(const Result& r) {
+  BOOST_TEST(r.code != 0);
+  BOOST_TEST(lineCount(r.err) == 1u, "stderr: [" << r.err << "]");
+  BOOST_TEST(!r.err.empty());
+  if (!r.err.empty()) BOOST_TEST(r.err.back() == '\n');
+}
+
+}  // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(Setup);
+
+BOOST_AUTO_TEST_CASE(small_steady_run_writes_all_outputs) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "run";
+  const auto r2 = run(tmp, withSets({"run", caseFile(), "--out", out.string()},
+                                    {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25", "flow.mach=0.5"}));
+  BOOST_REQUIRE_EQUAL(r2.code, 0);
+  BOOST_TEST(r2.err.empty(), "stderr: " << r2.err);
+  BOOST_TEST(r2.out.find("converged") != std::string::npos);
+
+  const auto s = readJson(out / "summary.json");
+  for (const char* key : {"cl", "cd", "cm", "iterations", "residual_drop_orders", "wall_seconds", "case"})
+    BOOST_TEST(s.contains(key), "summary.json lacks " << key);
+  BOOST_TEST(std::fabs(s["cl"].get<double>()) < 1e-10);  // symmetric section at zero incidence
+  BOOST_TEST(std::fabs(s["cm"].get<double>()) < 1e-10);
+  BOOST_TEST(s["cd"].get<double>() > 0.0);  // spurious (numerical) drag on this coarse mesh
+  BOOST_TEST(s["residual_drop_orders"].get<double>() >= 10.0);
+  BOOST_TEST(s["iterations"].get<int>() > 0);
+  BOOST_TEST(s["wall_seconds"].get<double>() > 0.0);
+  BOOST_TEST(s["case"]["mesh"]["ni"].get<int>() == 41);
+  BOOST_TEST(s["case"]["mesh"]["nj"].get<int>() == 13);
+  BOOST_TEST(s["case"]["flow"]["mach"].get<double>() == 0.5);
+
+  const std::string surface = slurp(out / "surface.csv");
+  BOOST_TEST(surface.substr(0, surface.find('\n')) == "x,y,cp");
+  BOOST_TEST(lineCount(surface) == 1u + 24u);  // header + one row per wall face (airfoil_points - 1)
+  const std::string residual = slurp(out / "residual.csv");
+  BOOST_TEST(residual.rfind("iteration,", 0) == 0u);
+  // Header, then one row per iteration 0 .. iterations.
+  BOOST_TEST(lineCount(residual) == 2u + static_cast<std::size_t>(s["iterations"].get<int>()));
+  const std::string vts = slurp(out / "flow.vts");
+  BOOST_TEST(vts.find("<VTKFile") != std::string::npos);
+  BOOST_TEST(vts.find("StructuredGrid") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(unknown_key_suggests_the_right_one) {
+  TempDir tmp;
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"flow.mahc=0.5"}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("did you mean") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("flow.mach") != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(bad_value_is_one_line) {
+  TempDir tmp;
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"flow.mach=abc"}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("flow.mach") != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(missing_case_file_is_named) {
+  TempDir tmp;
+  const std::string missing = (tmp.path / "no_such_case.toml").string();
+  const auto r = run(tmp, {"run", missing, "--out", (tmp.path / "o").string()});
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find(missing) != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(truncated_plot3d_file_is_named) {
+  TempDir tmp;
+  const fs::path grid = tmp.path / "truncated.x";
+  aeromol::mesh::writePlot3D(grid.string(), {smallMesh()}, aeromol::mesh::Plot3DFormat::Unformatted, true);
+  const auto size = fs::file_size(grid);
+  fs::resize_file(grid, size / 2);
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find(grid.string()) != std::string::npos, r.err);
+
+  // The same for a formatted file cut in the middle of the coordinates.
+  const fs::path text = tmp.path / "truncated.fmt";
+  aeromol::mesh::writePlot3D(text.string(), {smallMesh()}, aeromol::mesh::Plot3DFormat::Formatted, true);
+  std::string content = slurp(text);
+  content.resize(content.size() / 2);
+  content = content.substr(0, content.find_last_of(" \n"));  // do not leave half a number
+  std::ofstream(text, std::ios::binary | std::ios::trunc) << content << "\n";
+  const auto r2 = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + text.string()}));
+  checkOneLineError(r2);
+  BOOST_TEST(r2.err.find(text.string()) != std::string::npos, r2.err);
+}
+
+BOOST_AUTO_TEST_CASE(plot3d_round_trip_gives_the_same_forces) {
+  TempDir tmp;
+  const fs::path grid = tmp.path / "g.x";
+  const auto m = run(tmp, withSets({"mesh", caseFile(), "--write", grid.string()}, kSmallMesh));
+  BOOST_REQUIRE_EQUAL(m.code, 0);
+  BOOST_TEST(m.err.empty(), m.err);
+  BOOST_REQUIRE(fs::exists(grid));
+  // The file holds the generated mesh.
+  const auto blocks = aeromol::mesh::readPlot3D(grid.string());
+  BOOST_REQUIRE_EQUAL(blocks.size(), 1u);
+  const auto ref = smallMesh();
+  BOOST_REQUIRE_EQUAL(blocks[0].ni(), ref.ni());
+  BOOST_REQUIRE_EQUAL(blocks[0].nj(), ref.nj());
+  BOOST_TEST(blocks[0].nodes() == ref.nodes());
+
+  const std::vector<std::string> flow = {"flow.mach=0.5", "flow.alpha_deg=2.0"};
+  auto generated_sets = kSmallMesh;
+  generated_sets.insert(generated_sets.end(), flow.begin(), flow.end());
+  auto file_sets = flow;
+  file_sets.push_back("mesh.file=" + grid.string());
+  const auto a = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "gen").string(), "-q"}, generated_sets));
+  const auto b = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "file").string(), "-q"}, file_sets));
+  BOOST_REQUIRE_EQUAL(a.code, 0);
+  BOOST_REQUIRE_EQUAL(b.code, 0);
+  const auto sa = readJson(tmp.path / "gen" / "summary.json");
+  const auto sb = readJson(tmp.path / "file" / "summary.json");
+  for (const char* k : {"cl", "cd", "cm"}) {
+    const double x = sa[k].get<double>(), y = sb[k].get<double>();
+    BOOST_TEST_CONTEXT(k << ": generated " << x << ", from file " << y) {
+      BOOST_TEST(std::fabs(x - y) <= 1e-12 * std::max(1.0, std::fabs(x)));
+    }
+  }
+  BOOST_TEST(sa["cl"].get<double>() > 0.1);  // alpha = 2 deg: a real lift to compare
+  BOOST_TEST(sa["iterations"].get<int>() == sb["iterations"].get<int>());
+}
+
+BOOST_AUTO_TEST_CASE(folded_cell_is_named) {
+  TempDir tmp;
+  StructuredBlock b = smallMesh();
+  // Swap two neighbouring interior nodes: the cells between them fold (negative area).
+  std::swap(b.at(20, 5), b.at(21, 5));
+  const auto m = aeromol::mesh::computeMetrics(b);
+  BOOST_REQUIRE(*std::min_element(m.volume.begin(), m.volume.end()) < 0.0);
+  const fs::path grid = tmp.path / "folded.x";
+  aeromol::mesh::writePlot3D(grid.string(), {b}, aeromol::mesh::Plot3DFormat::Unformatted, true);
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("(i=") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find(grid.string()) != std::string::npos, r.err);
+  // The mesh command refuses it the same way.
+  const auto r2 = run(tmp, withSets({"mesh", caseFile()}, {"mesh.file=" + grid.string()}));
+  checkOneLineError(r2);
+  BOOST_TEST(r2.err.find("(i=") != std::string::npos, r2.err);
+}
