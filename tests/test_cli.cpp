@@ -274,3 +274,29 @@ BOOST_AUTO_TEST_CASE(folded_cell_is_named) {
   checkOneLineError(r2);
   BOOST_TEST(r2.err.find("(i=") != std::string::npos, r2.err);
 }
+
+BOOST_AUTO_TEST_CASE(non_convergence_is_reported_and_keeps_the_state) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "run";
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", out.string(), "-q"},
+                                   {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25", "steady.max_iterations=2"}));
+  BOOST_TEST(r.code == 2);
+  BOOST_TEST(r.out.find("not converged") != std::string::npos, r.out);
+  BOOST_TEST(lineCount(r.out) == 1u);
+  BOOST_TEST(fs::exists(out / "state.bin"));
+  const auto s = readJson(out / "summary.json");
+  BOOST_TEST(s["converged"].get<bool>() == false);
+  BOOST_TEST(s["iterations"].get<int>() == 2);
+}
+
+BOOST_AUTO_TEST_CASE(non_physical_state_names_the_cell) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "run";
+  // A huge first pseudo-time step from the free stream at M = 3 drives the state non-physical.
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", out.string(), "-q"},
+                                   {"mesh.ni=81", "mesh.nj=25", "flow.mach=3", "steady.cfl_initial=1e6",
+                                    "steady.max_iterations=30", "output.vtk=false"}));
+  BOOST_TEST(r.code == 2);
+  BOOST_TEST(r.out.find("cell (i=") != std::string::npos, r.out);
+  BOOST_TEST(fs::exists(out / "state.bin"));
+}

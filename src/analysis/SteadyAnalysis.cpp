@@ -134,8 +134,8 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
                             out_dir);
   } else {
     o.exit_code = 2;
-    o.message = fmt::format("{}: {}; last good state written to {}/state.bin and {}/flow.vts", c.source(),
-                            result.failure, out_dir, out_dir);
+    o.message = fmt::format("{}: {}; last good state written to {}/state.bin{}", c.source(), result.failure, out_dir,
+                            c.flag("output.vtk") ? fmt::format(" and {}/flow.vts", out_dir) : std::string());
   }
   return o;
 }
