@@ -81,7 +81,7 @@ std::vector<KeyDef> buildSchema() {
           .above(0).below(0.1));
   add(Def("mesh.smoothing_iterations", kInt, I{300},
           "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
-          "keeps the algebraic mesh).")
+          "keeps the algebraic mesh); if cells are still folded, sweeps are added until all are valid.")
           .atLeast(0));
   add(Def("mesh.coarsening", kInt, I{1},
           "Keep every n-th grid line in each direction of the generated or read mesh (1 keeps all): "

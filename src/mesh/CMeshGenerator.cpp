@@ -1,5 +1,9 @@
 #include "mesh/CMeshGenerator.hpp"
 
+#include "mesh/Metrics.hpp"
+
+#include <algorithm>
+
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -150,7 +154,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     auto X = [&](int i, int j) -> const Vec3& { return old.at(i, j); };
     std::vector<double> weight(nj);
     for (int j = 0; j < nj; ++j) weight[j] = 0.5 * std::sqrt(s[j]);
-    for (int it = 0; it < spec.smoothing_iterations; ++it) {
+    auto sweep = [&]() {
       old.nodes() = b.nodes();
       for (int j = 1; j < nj - 1; ++j)
         for (int i = 1; i < ni - 1; ++i) {
@@ -168,7 +172,16 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
           x[0] = X(i, j)[0] + weight[j] * (xnew - X(i, j)[0]);
           x[1] = X(i, j)[1] + weight[j] * (ynew - X(i, j)[1]);
         }
-    }
+    };
+    for (int it = 0; it < spec.smoothing_iterations; ++it) sweep();
+    // Fine meshes need more sweeps to untangle the algebraic grid at the trailing edge: keep
+    // smoothing (in batches) until every cell is valid, within a generous bound.
+    auto valid = [&]() {
+      const auto m = computeMetrics(b);
+      return std::all_of(m.volume.begin(), m.volume.end(), [](double v) { return v > 0.0; });
+    };
+    for (int extra = 0; !valid() && extra < 40 * (ni + nj); extra += 100)
+      for (int it = 0; it < 100; ++it) sweep();
   }
   return b;
 }

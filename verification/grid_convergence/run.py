@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Verification (b): grid convergence of CD for NACA 0012, M 0.8, alpha 0.
 
-usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [--levels 3]
-Three exactly nested C-meshes: the 321x97 mesh (225 points on the airfoil, wall spacing 0.002 c)
-and its coarsenings by 2 (161x49) and 4 (81x25) (mesh.coarsening keeps every n-th grid line).
-Reports CD per level, the observed order p = log2((CD4 - CD2) / (CD2 - CD1)) and the Richardson
-estimate CD1 + (CD1 - CD2) / (2^p - 1); writes OUT_DIR/grid_convergence.{csv,json,png}.
-Checks that CD converges monotonically with an observed order > 1."""
+usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [LEVELS]
+LEVELS (default 3) exactly nested C-meshes: the finest has (80*2^(L-1)+1) x (24*2^(L-1)+1) points,
+56*2^(L-1)+1 on the airfoil and wall spacing 0.004/2^(L-2) c (L = 3: 321x97, 0.002 c); the others
+are its coarsenings by 2, 4, ... (mesh.coarsening keeps every n-th grid line), down to 81x25.
+Reports CD per level, the observed order from the three finest levels,
+p = log2((CD_4h - CD_2h) / (CD_2h - CD_h)), and the Richardson estimate CD_h + (CD_h - CD_2h)/(2^p - 1);
+writes OUT_DIR/grid_convergence.{csv,json,png}. Checks that CD converges monotonically and that
+the observed order is at least 1."""
 import csv, json, math, os, subprocess, sys
 
 import matplotlib
@@ -16,12 +18,16 @@ import matplotlib.pyplot as plt
 
 def main():
     exe, src, out = sys.argv[1:4]
+    levels = int(sys.argv[4]) if len(sys.argv) > 4 else 3
     os.makedirs(out, exist_ok=True)
     case = os.path.join(src, "models", "naca0012_steady.toml")
-    base = ["--set", "mesh.ni=321", "--set", "mesh.nj=97", "--set", "mesh.airfoil_points=225",
-            "--set", "mesh.wall_spacing=0.002", "--set", "output.vtk=false"]
+    f = 2 ** (levels - 1)
+    base = ["--set", f"mesh.ni={80 * f + 1}", "--set", f"mesh.nj={24 * f + 1}",
+            "--set", f"mesh.airfoil_points={56 * f + 1}",
+            "--set", f"mesh.wall_spacing={0.004 / 2 ** (levels - 2)}", "--set", "output.vtk=false",
+            "--set", "steady.max_iterations=100"]
     rows = []
-    for n in (4, 2, 1):
+    for n in [2 ** k for k in range(levels - 1, -1, -1)]:
         d = os.path.join(out, f"coarsening{n}")
         subprocess.run([exe, "run", case, "--out", d, "-q", "--set", f"mesh.coarsening={n}"] + base, check=True)
         with open(os.path.join(d, "summary.json")) as f:
@@ -30,7 +36,7 @@ def main():
                      "cd": s["cd"], "cl": s["cl"], "drop": s["residual_drop_orders"], "wall_seconds": s["wall_seconds"]})
         print(f"{s['mesh']['ni']}x{s['mesh']['nj']}: CD = {s['cd']:.7f} (drop {s['residual_drop_orders']:.1f}, "
               f"{s['wall_seconds']:.1f} s)")
-    c4, c2, c1 = (r["cd"] for r in rows)
+    c4, c2, c1 = (r["cd"] for r in rows[-3:])
     ratio = (c4 - c2) / (c2 - c1)
     p = math.log(ratio) / math.log(2.0) if ratio > 0 else float("nan")
     rich = c1 + (c1 - c2) / (2.0 ** p - 1.0) if ratio > 0 else float("nan")
@@ -52,13 +58,14 @@ def main():
     ax[0].grid(True, lw=0.3)
     err = [abs(r["cd"] - rich) for r in rows]
     ax[1].loglog(h, err, "o-", label="|CD - CD_Richardson|")
-    ax[1].loglog(h, [err[-1] * (hh / h[-1]) ** 2 for hh in h], "k--", lw=0.8, label="slope 2")
+    ax[1].loglog(h, [err[-2] * (hh / h[-2]) ** 2 for hh in h], "k--", lw=0.8, label="slope 2")
     ax[1].set_xlabel("h")
     ax[1].legend()
     ax[1].grid(True, which="both", lw=0.3)
     fig.suptitle("NACA 0012, M 0.8, alpha 0: grid convergence of CD (nested C-meshes)")
     fig.savefig(os.path.join(out, "grid_convergence.png"), dpi=110, bbox_inches="tight")
-    ok = c4 > c2 > c1 and p > 1.0
+    cds = [r["cd"] for r in rows]
+    ok = all(a > b for a, b in zip(cds, cds[1:])) and p >= 1.0
     sys.exit(0 if ok else 1)
 
 
