@@ -20,3 +20,11 @@ add_test(NAME verification_invariants
           $<TARGET_FILE:aeromol_verify_invariants> ${VOUT}/invariants)
 set_tests_properties(verification_steady_naca0012 verification_grid_convergence verification_invariants
   PROPERTIES LABELS verification TIMEOUT 3600)
+
+add_executable(aeromol_fig1_plunge deforming_mesh/fig1_plunge.cpp)
+target_link_libraries(aeromol_fig1_plunge PRIVATE aeromol_lib)
+target_compile_definitions(aeromol_fig1_plunge PRIVATE AEROMOL_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/models/airfoils")
+add_test(NAME verification_fig1_deforming_mesh
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/deforming_mesh/plot_fig1.py
+          $<TARGET_FILE:aeromol_fig1_plunge> ${VOUT}/deforming_mesh)
+set_tests_properties(verification_fig1_deforming_mesh PROPERTIES LABELS verification)

@@ -31,6 +31,14 @@ nlohmann::json MeshSetup::toJson() const {
   j["max_aspect_ratio"] = quality.max_aspect_ratio;
   j["max_skew_deg"] = quality.max_skew_deg;
   j["max_volume_ratio"] = quality.max_volume_ratio;
+  j["boundaries"] = nlohmann::json::array();
+  for (const auto& seg : layout.segments) {
+    const char* dn[] = {"i", "j", "k"};
+    j["boundaries"].push_back({{"face", fmt::format("{}-{}", dn[seg.dir], seg.side == 0 ? "min" : "max")},
+                               {"kind", flow::toString(seg.kind)},
+                               {"cells_lo", seg.lo},
+                               {"cells_hi", seg.hi}});
+  }
   return j;
 }
 

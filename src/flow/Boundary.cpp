@@ -23,7 +23,7 @@ std::string BoundaryLayout::describe() const {
     const char* dn[] = {"i", "j", "k"};
     s += fmt::format("{}-{} face", dn[b.dir], b.side == 0 ? "min" : "max");
     for (int d = 0; d < 3; ++d)
-      if (d != b.dir && b.hi[d] > b.lo[d] + 0) s += fmt::format(" {}=[{},{})", dn[d], b.lo[d], b.hi[d]);
+      if (d != b.dir && !(d == 2 && b.hi[2] <= 1)) s += fmt::format(" {}=[{},{})", dn[d], b.lo[d], b.hi[d]);
     s += fmt::format(": {}\n", toString(b.kind));
   }
   return s;
