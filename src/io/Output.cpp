@@ -57,6 +57,7 @@ void CsvWriter::row(const std::vector<double>& values) {
   if (values.size() != columns_)
     throw std::logic_error(fmt::format("{}: row has {} values, header {}", path_, values.size(), columns_));
   for (std::size_t i = 0; i < values.size(); ++i) fmt::print(file_, "{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
+  std::fflush(file_);  // histories of long runs can be watched while they grow
 }
 
 void CsvWriter::close() {
