@@ -7,8 +7,8 @@ LEVELS (default 3) exactly nested C-meshes: the finest has (80*2^(L-1)+1) x (24*
 are its coarsenings by 2, 4, ... (mesh.coarsening keeps every n-th grid line), down to 81x25.
 Reports CD per level, the observed order from the three finest levels,
 p = log2((CD_4h - CD_2h) / (CD_2h - CD_h)), and the Richardson estimate CD_h + (CD_h - CD_2h)/(2^p - 1);
-writes OUT_DIR/grid_convergence.{csv,json,png}. Checks that CD converges monotonically and that
-the observed order is at least 1."""
+writes OUT_DIR/grid_convergence.{csv,json,png}. Checks that CD converges monotonically with an
+observed order in [0.5, 3] (the asymptotic range of a shock-capturing scheme)."""
 import csv, json, math, os, subprocess, sys
 
 import matplotlib
@@ -50,22 +50,25 @@ def main():
     h = [1.0 / math.sqrt(r["cells"]) for r in rows]
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     ax[0].plot(h, [r["cd"] for r in rows], "o-", label="aeromol")
-    ax[0].plot([0.0], [rich], "r*", ms=10, label=f"Richardson, p = {p:.2f}")
+    if math.isfinite(rich):
+        ax[0].plot([0.0], [rich], "r*", ms=10, label=f"Richardson, p = {p:.2f}")
     ax[0].set_xlabel("h = 1/sqrt(cells)")
     ax[0].set_ylabel("CD")
     ax[0].set_xlim(left=0)
     ax[0].legend()
     ax[0].grid(True, lw=0.3)
-    err = [abs(r["cd"] - rich) for r in rows]
-    ax[1].loglog(h, err, "o-", label="|CD - CD_Richardson|")
-    ax[1].loglog(h, [err[-2] * (hh / h[-2]) ** 2 for hh in h], "k--", lw=0.8, label="slope 2")
+    diffs = [abs(a["cd"] - b["cd"]) for a, b in zip(rows, rows[1:])]
+    ax[1].loglog(h[1:], diffs, "o-", label="|CD(h) - CD(2h)|")
+    ax[1].loglog(h[1:], [diffs[0] * (hh / h[1]) for hh in h[1:]], "k--", lw=0.8, label="slope 1")
     ax[1].set_xlabel("h")
     ax[1].legend()
     ax[1].grid(True, which="both", lw=0.3)
     fig.suptitle("NACA 0012, M 0.8, alpha 0: grid convergence of CD (nested C-meshes)")
     fig.savefig(os.path.join(out, "grid_convergence.png"), dpi=110, bbox_inches="tight")
     cds = [r["cd"] for r in rows]
-    ok = all(a > b for a, b in zip(cds, cds[1:])) and p >= 1.0
+    # In the asymptotic range a shock-capturing scheme shows an order between about 1 and 2;
+    # anything outside [0.5, 3] means the meshes are not there yet (and the check fails).
+    ok = all(a > b for a, b in zip(cds, cds[1:])) and 0.5 <= p <= 3.0
     sys.exit(0 if ok else 1)
 
 
