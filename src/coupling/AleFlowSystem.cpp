@@ -1,0 +1,147 @@
+#include "coupling/AleFlowSystem.hpp"
+
+#include <sunlinsol/sunlinsol_klu.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace aeromol::coupling {
+
+namespace {
+constexpr double kStep = 1.0e-30;
+}
+
+template <int Dim>
+AleFlowSystem<Dim>::AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                                  const motion::MeshMotion& motion)
+    : residual_(residual), first_order_(first_order), motion_(motion), ncells_(residual.cellCount()),
+      block_(motion.reference()), assembler_(first_order) {}
+
+template <int Dim> AleFlowSystem<Dim>::~AleFlowSystem() = default;
+
+template <int Dim> const mesh::BlockMetrics& AleFlowSystem<Dim>::geometry(double t) {
+  if (!cached_ || t != cached_t_) {
+    motion_.evaluate(t, x_, xdot_);
+    block_.nodes() = x_;
+    geom_ = mesh::computeMetrics(block_, &xdot_);
+    cached_t_ = t;
+    cached_ = true;
+  }
+  return geom_;
+}
+
+template <int Dim> mesh::StructuredBlock AleFlowSystem<Dim>::meshAt(double t) const {
+  std::vector<mesh::Vec3> x, xd;
+  motion_.evaluate(t, x, xd);
+  mesh::StructuredBlock b = motion_.reference();
+  b.nodes() = x;
+  return b;
+}
+
+template <int Dim>
+std::vector<double> AleFlowSystem<Dim>::initialState(double t, const std::vector<double>& U) {
+  const auto& g = geometry(t);
+  std::vector<double> y(size());
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    for (int a = 0; a < Nv; ++a) y[c * Nv + a] = g.volume[c] * U[c * Nv + a];
+    y[ncells_ * Nv + c] = g.volume[c];
+  }
+  return y;
+}
+
+template <int Dim> std::vector<double> AleFlowSystem<Dim>::conserved(const double* y) const {
+  std::vector<double> U(ncells_ * Nv);
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) U[c * Nv + a] = y[c * Nv + a] / y[ncells_ * Nv + c];
+  return U;
+}
+
+template <int Dim> void AleFlowSystem<Dim>::rhs(double t, const double* y, double* ydot) {
+  const auto& g = geometry(t);
+  const std::vector<double> U = conserved(y);
+  residual_.evaluate(g, U.data(), ydot);
+  for (std::size_t i = 0; i < ncells_ * Nv; ++i) ydot[i] = -ydot[i];
+  // Swept-volume rate of every cell: its outward face grid fluxes.
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    const auto ijk = g.cellIjk(c);
+    double rate = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      std::array<int, 3> lo{ijk.i, ijk.j, ijk.k}, hi = lo;
+      hi[d] += 1;
+      rate += g.face_grid_flux[d][g.face(d, hi[0], hi[1], hi[2])] - g.face_grid_flux[d][g.face(d, lo[0], lo[1], lo[2])];
+    }
+    ydot[ncells_ * Nv + c] = rate;
+  }
+  ++rhs_count_;
+}
+
+template <int Dim> void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* v, double* Jv) {
+  const auto& g = geometry(t);
+  std::vector<flow::Complex> U(ncells_ * Nv), R(ncells_ * Nv);
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    const flow::Complex V(y[ncells_ * Nv + c], kStep * v[ncells_ * Nv + c]);
+    for (int a = 0; a < Nv; ++a) U[c * Nv + a] = flow::Complex(y[c * Nv + a], kStep * v[c * Nv + a]) / V;
+  }
+  flow::ResidualWorkspace<flow::Complex> ws;
+  residual_.evaluate(g, U.data(), R.data(), ws);
+  for (std::size_t i = 0; i < ncells_ * Nv; ++i) Jv[i] = -R[i].imag() / kStep;
+  for (std::size_t c = 0; c < ncells_; ++c) Jv[ncells_ * Nv + c] = 0.0;  // dV/dt does not depend on y
+}
+
+template <int Dim>
+bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) {
+  const std::size_t n = ncells_ * Nv;
+  if (!jac_) {
+    jac_ = assembler_.createMatrix(ctx_);
+    pre_ = assembler_.createMatrix(ctx_);
+    rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
+    zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
+    klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
+    if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
+    time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
+    time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
+  }
+  const bool recompute = !jacobian_ok || !have_jacobian_;
+  if (recompute) {
+    const auto& g = geometry(t);
+    const std::vector<double> U = conserved(y);
+    assembler_.assemble(g, U.data(), nullptr, *jac_);
+    col_volume_.assign(y + n, y + n + ncells_);
+    col_state_ = U;
+    have_jacobian_ = true;
+  }
+  // P = I + gamma J1 diag(1/V): rows of J1 are scaled column by column.
+  const sunindextype* rp = jac_->rowPointers();
+  const sunindextype* ci = jac_->columnIndices();
+  const double* jv = jac_->values();
+  double* pv = pre_->values();
+  for (std::size_t r = 0; r < n; ++r)
+    for (sunindextype k = rp[r]; k < rp[r + 1]; ++k) {
+      const std::size_t col = static_cast<std::size_t>(ci[k]);
+      pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
+    }
+  time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
+  gamma_ = gamma;
+  return recompute;
+}
+
+template <int Dim> void AleFlowSystem<Dim>::preconditionerSolve(const double* r, double* z) {
+  const std::size_t n = ncells_ * Nv;
+  // z_V = r_V; right-hand side of the W block: r_W + gamma J1 q, q_c = U_c z_V,c / V_c.
+  work_.resize(n);
+  work2_.resize(n);
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) work_[c * Nv + a] = col_state_[c * Nv + a] * r[n + c] / col_volume_[c];
+  jac_->multiply(work_.data(), work2_.data());
+  double* rv = rvec_->data();
+  for (std::size_t i = 0; i < n; ++i) rv[i] = r[i] + gamma_ * work2_[i];
+  time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
+                          "SUNLinSolSolve(KLU preconditioner)");
+  std::copy(zvec_->data(), zvec_->data() + n, z);
+  std::copy(r + n, r + n + ncells_, z + n);
+}
+
+template class AleFlowSystem<2>;
+template class AleFlowSystem<3>;
+
+}  // namespace aeromol::coupling

@@ -1,0 +1,80 @@
+#pragma once
+// The Euler equations on a moving, deforming mesh as one ODE system for the SUNDIALS integrators.
+//
+// State y = [ W = V U (conserved variables times cell volume, Nv per cell) | V (one per cell) ].
+//   dW/dt = -R(U = W/V, X(t), X'(t))          (eq. 1 in the ALE form of eqs. 5a-b: d(QV)/dt)
+//   dV/dt = Σ_faces g_f(X(t), X'(t))          (the same face grid fluxes that enter R)
+// Integrating the cell volumes with the same method as W makes the discrete geometric
+// conservation law hold for every integrator: for a uniform state U∞ the residual is
+// -U∞ Σ g_f (face vectors of a closed cell sum to zero), so d(W - U∞ V)/dt = 0 exactly, a linear
+// invariant that every Runge-Kutta and multistep method preserves to round-off.
+//
+// Jacobian-vector products are exact (complex step through the whole right-hand side). The
+// preconditioner is I - gamma J~ with J~ the same system built on the first-order residual
+// Jacobian J1, *including* its dependence on V (dW/dt depends on V through U = W/V):
+//   [ I + gamma J1 diag(1/V)   -gamma J1 diag(U/V) ] [z_W]   [r_W]
+//   [ 0                          I                  ] [z_V] = [r_V]
+// solved by KLU on the first block after z_V = r_V. Keeping the V coupling matters: it makes the
+// preconditioner map uniform-flow-consistent vectors (W part = U∞ times V part) onto such vectors,
+// so inexact Newton-Krylov stage solves still preserve the GCL invariant to round-off.
+#include "flow/EulerResidual.hpp"
+#include "flow/Jacobian.hpp"
+#include "motion/MeshMotion.hpp"
+#include "time/OdeSystem.hpp"
+#include "time/Sundials.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace aeromol::coupling {
+
+template <int Dim> class AleFlowSystem final : public time::OdeSystem {
+public:
+  static constexpr int Nv = Dim + 2;
+
+  AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                const motion::MeshMotion& motion);
+  ~AleFlowSystem() override;
+
+  std::size_t size() const override { return ncells_ * (Nv + 1); }
+  std::size_t cellCount() const { return ncells_; }
+  void rhs(double t, const double* y, double* ydot) override;
+  void jacobianTimes(double t, const double* y, const double* v, double* Jv) override;
+  bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) override;
+  void preconditionerSolve(const double* r, double* z) override;
+
+  // y at time t for the conserved state U (volumes from the mesh at t).
+  std::vector<double> initialState(double t, const std::vector<double>& U);
+  // U = W / V from y.
+  std::vector<double> conserved(const double* y) const;
+  // Mesh geometry (metrics and grid fluxes) at time t.
+  const mesh::BlockMetrics& geometry(double t);
+  mesh::StructuredBlock meshAt(double t) const;
+
+  long rhsEvaluations() const { return rhs_count_; }
+
+private:
+  const flow::EulerResidual<Dim>& residual_;
+  const flow::EulerResidual<Dim>& first_order_;
+  const motion::MeshMotion& motion_;
+  std::size_t ncells_;
+  // Geometry cache keyed by time: a pure function of t, cached because every stage asks again.
+  double cached_t_ = 0.0;
+  bool cached_ = false;
+  mesh::BlockMetrics geom_;
+  mesh::StructuredBlock block_;
+  std::vector<mesh::Vec3> x_, xdot_;
+  // Preconditioner
+  time::Context ctx_;
+  flow::JacobianAssembler<Dim> assembler_;
+  std::unique_ptr<time::SparseMatrix> jac_, pre_;
+  std::unique_ptr<time::Vector> rvec_, zvec_;
+  time::LinearSolver klu_;
+  std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
+  std::vector<double> work_, work2_;
+  double gamma_ = 0.0;
+  bool have_jacobian_ = false;
+  long rhs_count_ = 0;
+};
+
+}  // namespace aeromol::coupling

@@ -1,0 +1,233 @@
+#include "time/Integrator.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <cvode/cvode.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fmt/format.h>
+
+namespace aeromol::time {
+namespace {
+
+struct Bridge {
+  OdeSystem* system = nullptr;
+  long preconditioner_solves = 0;
+};
+
+int rhsFn(double t, N_Vector y, N_Vector ydot, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  try {
+    b->system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  } catch (...) {
+    return -1;  // unrecoverable: SUNDIALS reports it, and the exception text is lost only here
+  }
+  return 0;
+}
+
+int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector, void* data, N_Vector) {
+  auto* b = static_cast<Bridge*>(data);
+  b->system->jacobianTimes(t, N_VGetArrayPointer(y), N_VGetArrayPointer(v), N_VGetArrayPointer(Jv));
+  return 0;
+}
+
+int psetupFn(double t, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur, double gamma, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  try {
+    *jcur = b->system->preconditionerSetup(t, N_VGetArrayPointer(y), gamma, jok) ? SUNTRUE : SUNFALSE;
+  } catch (...) {
+    return 1;  // recoverable: the integrator retries with a smaller step
+  }
+  return 0;
+}
+
+int psolveFn(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double, int, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  b->system->preconditionerSolve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+  b->preconditioner_solves++;
+  return 0;
+}
+
+std::string arkFlag(int flag) {
+  char* name = ARKStepGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown";
+  std::free(name);
+  return s;
+}
+std::string cvFlag(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown";
+  std::free(name);
+  return s;
+}
+
+class ArkodeIntegrator final : public Integrator {
+public:
+  ArkodeIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
+      : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_) {
+    bridge_.system = &system;
+    std::copy(y0, y0 + system.size(), y_.data());
+    const bool implicit = o.kind == IntegratorKind::ArkodeDirk;
+    mem_ = ARKStepCreate(implicit ? nullptr : rhsFn, implicit ? rhsFn : nullptr, t0, y_.get(), ctx_.get());
+    if (!mem_) throw SundialsError("ARKStepCreate failed");
+    t_ = t0;
+    check(ARKStepSetUserData(mem_, &bridge_), "ARKStepSetUserData");
+    table_ = o.table.empty() ? (implicit ? "ARKODE_ESDIRK324L2SA_4_2_3" : "ARKODE_BOGACKI_SHAMPINE_4_2_3") : o.table;
+    check(implicit ? ARKStepSetTableName(mem_, table_.c_str(), "ARKODE_ERK_NONE")
+                   : ARKStepSetTableName(mem_, "ARKODE_DIRK_NONE", table_.c_str()),
+          ("ARKStepSetTableName(" + table_ + ")").c_str());
+    check(ARKStepSStolerances(mem_, o.rtol, o.atol), "ARKStepSStolerances");
+    check(ARKStepSetMaxNumSteps(mem_, o.max_steps), "ARKStepSetMaxNumSteps");
+    if (o.fixed_step) check(ARKStepSetFixedStep(mem_, o.dt), "ARKStepSetFixedStep");
+    else {
+      if (o.dt > 0) check(ARKStepSetInitStep(mem_, o.dt), "ARKStepSetInitStep");
+      if (o.max_step > 0) check(ARKStepSetMaxStep(mem_, o.max_step), "ARKStepSetMaxStep");
+    }
+    if (implicit) {
+      ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
+      if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+      check(ARKStepSetLinearSolver(mem_, ls_.get(), nullptr), "ARKStepSetLinearSolver");
+      check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
+      check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
+      check(ARKStepSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "ARKStepSetMaxNonlinIters");
+    }
+  }
+  ~ArkodeIntegrator() override { ARKStepFree(&mem_); }
+
+  void advance(double t_out, double* y) override {
+    check(ARKStepSetStopTime(mem_, t_out), "ARKStepSetStopTime");
+    double tret = t_;
+    const int flag = ARKStepEvolve(mem_, t_out, y_.get(), &tret, ARK_NORMAL);
+    if (flag < 0) {
+      long steps = 0;
+      ARKStepGetNumSteps(mem_, &steps);
+      throw SundialsError(fmt::format("ARKStepEvolve ({}) failed: {} at t = {:.9g} after step {}", table_,
+                                      arkFlag(flag), tret, steps));
+    }
+    t_ = tret;
+    std::copy(y_.data(), y_.data() + y_.size(), y);
+  }
+  double time() const override { return t_; }
+  IntegratorStatistics statistics() const override {
+    IntegratorStatistics s;
+    ARKStepGetNumSteps(mem_, &s.steps);
+    ARKStepGetNumRhsEvals(mem_, &s.rhs_explicit, &s.rhs_implicit);
+    ARKStepGetNumErrTestFails(mem_, &s.error_test_failures);
+    if (opt_.kind == IntegratorKind::ArkodeDirk) {
+      ARKStepGetNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
+      ARKStepGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
+      ARKStepGetNumLinIters(mem_, &s.linear_iterations);
+      ARKStepGetNumLinConvFails(mem_, &s.linear_failures);
+      ARKStepGetNumPrecEvals(mem_, &s.preconditioner_setups);
+      ARKStepGetNumJtimesEvals(mem_, &s.jacobian_times);
+    }
+    s.preconditioner_solves = bridge_.preconditioner_solves;
+    return s;
+  }
+  std::string description() const override {
+    return fmt::format("ARKODE ARKStep {} ({}{})", table_, opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ",
+                       opt_.fixed_step ? opt_.dt : opt_.rtol);
+  }
+
+private:
+  static void check(int flag, const char* call) {
+    if (flag < 0) throw SundialsError(fmt::format("{} failed: {}", call, arkFlag(flag)));
+  }
+  IntegratorOptions opt_;
+  Context ctx_;
+  Vector y_;
+  LinearSolver ls_;
+  Bridge bridge_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+  std::string table_;
+};
+
+class CvodeIntegrator final : public Integrator {
+public:
+  CvodeIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
+      : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_) {
+    bridge_.system = &system;
+    std::copy(y0, y0 + system.size(), y_.data());
+    mem_ = CVodeCreate(CV_BDF, ctx_.get());
+    if (!mem_) throw SundialsError("CVodeCreate failed");
+    t_ = t0;
+    check(CVodeInit(mem_, rhsFn, t0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(mem_, &bridge_), "CVodeSetUserData");
+    check(CVodeSStolerances(mem_, o.rtol, o.atol), "CVodeSStolerances");
+    check(CVodeSetMaxNumSteps(mem_, o.max_steps), "CVodeSetMaxNumSteps");
+    if (o.dt > 0) check(CVodeSetInitStep(mem_, o.dt), "CVodeSetInitStep");
+    if (o.max_step > 0) check(CVodeSetMaxStep(mem_, o.max_step), "CVodeSetMaxStep");
+    ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
+    if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+    check(CVodeSetLinearSolver(mem_, ls_.get(), nullptr), "CVodeSetLinearSolver");
+    check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
+    check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
+    check(CVodeSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
+    if (o.max_order > 0) check(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
+  }
+  ~CvodeIntegrator() override { CVodeFree(&mem_); }
+
+  void advance(double t_out, double* y) override {
+    check(CVodeSetStopTime(mem_, t_out), "CVodeSetStopTime");
+    double tret = t_;
+    const int flag = CVode(mem_, t_out, y_.get(), &tret, CV_NORMAL);
+    if (flag < 0) {
+      long steps = 0;
+      CVodeGetNumSteps(mem_, &steps);
+      throw SundialsError(fmt::format("CVode (BDF) failed: {} at t = {:.9g} after step {}", cvFlag(flag), tret, steps));
+    }
+    t_ = tret;
+    std::copy(y_.data(), y_.data() + y_.size(), y);
+  }
+  double time() const override { return t_; }
+  IntegratorStatistics statistics() const override {
+    IntegratorStatistics s;
+    CVodeGetNumSteps(mem_, &s.steps);
+    CVodeGetNumRhsEvals(mem_, &s.rhs_implicit);
+    CVodeGetNumErrTestFails(mem_, &s.error_test_failures);
+    CVodeGetNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
+    CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
+    CVodeGetNumLinIters(mem_, &s.linear_iterations);
+    CVodeGetNumLinConvFails(mem_, &s.linear_failures);
+    CVodeGetNumPrecEvals(mem_, &s.preconditioner_setups);
+    CVodeGetNumJtimesEvals(mem_, &s.jacobian_times);
+    s.preconditioner_solves = bridge_.preconditioner_solves;
+    return s;
+  }
+  std::string description() const override {
+    return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {})", opt_.rtol, opt_.max_order > 0 ? opt_.max_order : 5);
+  }
+
+private:
+  static void check(int flag, const char* call) {
+    if (flag < 0) throw SundialsError(fmt::format("{} failed: {}", call, cvFlag(flag)));
+  }
+  IntegratorOptions opt_;
+  Context ctx_;
+  Vector y_;
+  LinearSolver ls_;
+  Bridge bridge_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+const char* toString(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::ArkodeDirk: return "arkode-dirk";
+    case IntegratorKind::ArkodeErk: return "arkode-erk";
+    case IntegratorKind::CvodeBdf: return "cvode-bdf";
+  }
+  return "?";
+}
+
+std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const double* y0,
+                                           const IntegratorOptions& options) {
+  if (options.kind == IntegratorKind::CvodeBdf) return std::make_unique<CvodeIntegrator>(system, t0, y0, options);
+  return std::make_unique<ArkodeIntegrator>(system, t0, y0, options);
+}
+
+}  // namespace aeromol::time

@@ -1,0 +1,51 @@
+#pragma once
+// Time integrators from SUNDIALS behind one interface: ARKODE ARKStep with a diagonally implicit
+// (DIRK/ESDIRK/SDIRK) or an explicit (ERK) Butcher table, fixed step or adaptive; CVODE BDF
+// (adaptive, variable order). Implicit methods use Newton's method with SUNDIALS' GMRES on the
+// system's exact Jacobian-vector product, preconditioned by the system's own preconditioner.
+// Every SUNDIALS failure becomes an exception naming the flag, the time and the step.
+#include "time/OdeSystem.hpp"
+#include "time/Sundials.hpp"
+
+#include <memory>
+#include <string>
+
+namespace aeromol::time {
+
+enum class IntegratorKind { ArkodeDirk, ArkodeErk, CvodeBdf };
+
+struct IntegratorOptions {
+  IntegratorKind kind = IntegratorKind::ArkodeDirk;
+  std::string table;             // ARKODE Butcher table name; empty = a default per kind
+  bool fixed_step = true;        // ARKODE only (CVODE is always adaptive)
+  double dt = 0.01;              // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
+  double rtol = 1e-6, atol = 1e-9;
+  long max_steps = 100000;       // per advance() call
+  int krylov_dimension = 30;
+  int max_nonlinear_iterations = 8;
+  double max_step = 0.0;         // adaptive: largest step (0: unlimited)
+  int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
+};
+
+struct IntegratorStatistics {
+  long steps = 0, rhs_explicit = 0, rhs_implicit = 0, nonlinear_iterations = 0, nonlinear_failures = 0;
+  long linear_iterations = 0, linear_failures = 0, preconditioner_setups = 0, preconditioner_solves = 0;
+  long jacobian_times = 0, error_test_failures = 0;
+};
+
+class Integrator {
+public:
+  virtual ~Integrator() = default;
+  // Integrates from the current time to t_out; y holds the state at t_out afterwards.
+  virtual void advance(double t_out, double* y) = 0;
+  virtual double time() const = 0;
+  virtual IntegratorStatistics statistics() const = 0;
+  virtual std::string description() const = 0;
+};
+
+std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const double* y0,
+                                           const IntegratorOptions& options);
+
+const char* toString(IntegratorKind k);
+
+}  // namespace aeromol::time

@@ -1,0 +1,25 @@
+#pragma once
+// The method-of-lines contract between physics and time integrators (compare MFEM's
+// TimeDependentOperator): dy/dt = f(t, y), with f a pure function of (t, y) so that any method,
+// step size or retry is valid; the Jacobian enters only through products J v and through a
+// preconditioner for I - gamma J that the system builds itself (e.g. a KLU-factored approximate
+// Jacobian). Integrators never see what the state means.
+#include <cstddef>
+
+namespace aeromol::time {
+
+class OdeSystem {
+public:
+  virtual ~OdeSystem() = default;
+  virtual std::size_t size() const = 0;
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+  // Jv = (df/dy)(t, y) v
+  virtual void jacobianTimes(double t, const double* y, const double* v, double* Jv) = 0;
+  // Prepares a preconditioner for I - gamma df/dy at (t, y). jacobian_ok: the integrator allows
+  // reusing Jacobian data from an earlier call. Returns true if Jacobian data were recomputed.
+  virtual bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) = 0;
+  // z ~= (I - gamma df/dy)^{-1} r
+  virtual void preconditionerSolve(const double* r, double* z) = 0;
+};
+
+}  // namespace aeromol::time

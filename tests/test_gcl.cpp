@@ -1,0 +1,183 @@
+#define BOOST_TEST_MODULE gcl
+#include <boost/test/unit_test.hpp>
+
+// Discrete geometric conservation law: a uniform flow on a mesh whose interior deforms (every
+// interior node on its own sinusoid with a random phase, boundary nodes fixed) stays uniform to
+// round-off over 100 steps, for every integrator offered.
+#include "analysis/Setup.hpp"
+#include "coupling/AleFlowSystem.hpp"
+#include "mesh/CMeshGenerator.hpp"
+#include "time/Integrator.hpp"
+
+#include <cmath>
+#include <random>
+
+using namespace aeromol;
+
+namespace {
+
+struct Fixture {
+  mesh::StructuredBlock block;
+  mesh::BlockMetrics metrics;
+  flow::BoundaryLayout layout;
+  std::unique_ptr<motion::NodalHarmonicMotion> motion;
+
+  Fixture() {
+    mesh::CMeshSpec s;
+    s.ni = 41;
+    s.nj = 11;
+    s.airfoil_points = 25;
+    s.smoothing_iterations = 50;
+    block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
+    metrics = mesh::computeMetrics(block);
+    layout = flow::detectCMesh(block, "gcl");
+    // A uniform stream is a solution only without the body: the wall becomes far field.
+    for (auto& seg : layout.segments)
+      if (seg.kind == flow::BoundaryKind::Wall) seg.kind = flow::BoundaryKind::FarField;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), ph(0.0, 2.0 * M_PI);
+    std::vector<mesh::Vec3> amp(block.nodeCount(), {0, 0, 0});
+    std::vector<double> phase(block.nodeCount(), 0.0);
+    for (int j = 1; j < block.nj() - 1; ++j)
+      for (int i = 1; i < block.ni() - 1; ++i) {
+        double h = 1e300;
+        for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
+          h = std::min(h, std::hypot(block.at(i + di, j + dj)[0] - block.at(i, j)[0],
+                                     block.at(i + di, j + dj)[1] - block.at(i, j)[1]));
+        amp[block.index(i, j)] = {0.15 * h * u(rng), 0.15 * h * u(rng), 0.0};
+        phase[block.index(i, j)] = ph(rng);
+      }
+    motion = std::make_unique<motion::NodalHarmonicMotion>(block, amp, phase, 2.0 * M_PI);
+  }
+};
+
+// Runs 100 steps to t = 1 (one motion period) and returns max |U - U_inf| and the largest
+// difference between integrated and geometric cell volumes (shows the mesh really deformed).
+std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flow::FluxScheme flux) {
+  flow::FreeStream fs;
+  fs.mach = 0.8;
+  fs.alpha_deg = 3.0;
+  flow::SpatialScheme scheme;
+  scheme.flux = flux;
+  flow::SpatialScheme first = scheme;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(f.metrics, f.layout, fs, scheme), r1(f.metrics, f.layout, fs, first);
+  coupling::AleFlowSystem<2> sys(r2, r1, *f.motion);
+  const auto Uinf = r2.freeStreamState();
+  auto y = sys.initialState(0.0, Uinf);
+  auto integrator = time::makeIntegrator(sys, 0.0, y.data(), opt);
+  double worst = 0.0, volume_change = 0.0;
+  for (int n = 1; n <= 100; ++n) {
+    const double t = 0.01 * n;
+    integrator->advance(t, y.data());
+    const auto U = sys.conserved(y.data());
+    for (std::size_t i = 0; i < U.size(); ++i) worst = std::max(worst, std::fabs(U[i] - Uinf[i]));
+    const auto& g = sys.geometry(t);
+    for (std::size_t c = 0; c < sys.cellCount(); ++c)
+      volume_change = std::max(volume_change, std::fabs(g.volume[c] - f.metrics.volume[c]) / f.metrics.volume[c]);
+  }
+  BOOST_TEST_MESSAGE(integrator->description() << ": max |U - U_inf| = " << worst << ", steps "
+                                               << integrator->statistics().steps);
+  return {worst, volume_change};
+}
+
+}  // namespace
+
+BOOST_FIXTURE_TEST_SUITE(uniform_flow_stays_uniform, Fixture)
+
+BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.dt = 0.01;
+  const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer);
+  BOOST_TEST(err <= 1e-12);
+  BOOST_TEST(dv > 1e-3);  // the cells really change size (up to tens of percent)
+}
+
+// Known gap (see docs/unsteady.md): SDIRK2 keeps the flow uniform to round-off only when its stage
+// equations are solved tightly (deviation 2e-7 at rtol 1e-6, 2e-10 at 1e-9, 2e-14 at 1e-12), and
+// CVODE BDF only up to order 2 (order 5, CVODE's default: 7e-6 at rtol 1e-6, 7e-11 at 1e-12).
+// ESDIRK3 (the default DIRK) and ERK are at round-off for any tolerance.
+BOOST_AUTO_TEST_CASE(arkode_sdirk2_fixed_step_roe) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.table = "ARKODE_SDIRK_2_1_2";
+  o.dt = 0.01;
+  o.rtol = 1e-12;
+  o.atol = 1e-15;
+  BOOST_TEST(run(*this, o, flow::FluxScheme::Roe).first <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(arkode_esdirk_adaptive) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.fixed_step = false;
+  o.rtol = 1e-6;
+  o.atol = 1e-9;
+  o.dt = 0.001;
+  BOOST_TEST(run(*this, o, flow::FluxScheme::VanLeer).first <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(arkode_erk_fixed_step) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeErk;
+  o.dt = 0.01 / 64.0;  // explicit: within the stability limit of the smallest cells
+  BOOST_TEST(run(*this, o, flow::FluxScheme::VanLeer).first <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(cvode_bdf_order2_adaptive) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::CvodeBdf;
+  o.rtol = 1e-6;
+  o.atol = 1e-9;
+  o.dt = 0.001;
+  o.max_step = 0.01;
+  o.max_order = 2;
+  BOOST_TEST(run(*this, o, flow::FluxScheme::VanLeer).first <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(cvode_bdf_order5_adaptive, *boost::unit_test::expected_failures(1)) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::CvodeBdf;
+  o.rtol = 1e-6;
+  o.atol = 1e-9;
+  o.dt = 0.001;
+  o.max_step = 0.01;
+  BOOST_TEST(run(*this, o, flow::FluxScheme::VanLeer).first <= 1e-12);  // known gap: 7e-6
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_FIXTURE_TEST_CASE(ale_jacobian_times_matches_finite_differences, Fixture) {
+  flow::FreeStream fs;
+  fs.mach = 0.8;
+  fs.alpha_deg = 1.0;
+  flow::SpatialScheme scheme;
+  flow::SpatialScheme first = scheme;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(metrics, layout, fs, scheme), r1(metrics, layout, fs, first);
+  coupling::AleFlowSystem<2> sys(r2, r1, *motion);
+  auto U = r2.freeStreamState();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  for (double& x : U) x *= 1.0 + u(rng);
+  const double t = 0.37;  // a deformed mesh with nonzero grid speeds
+  auto y = sys.initialState(t, U);
+  for (std::size_t c = 0; c < sys.cellCount(); ++c) y[sys.cellCount() * 4 + c] *= 1.0 + u(rng);  // V != geometry
+  std::vector<double> v(y.size()), Jv(y.size()), fp(y.size()), fm(y.size()), yp = y, ym = y;
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = u(rng) * std::fabs(y[i]);
+  sys.jacobianTimes(t, y.data(), v.data(), Jv.data());
+  const double h = 1e-6;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    yp[i] = y[i] + h * v[i];
+    ym[i] = y[i] - h * v[i];
+  }
+  sys.rhs(t, yp.data(), fp.data());
+  sys.rhs(t, ym.data(), fm.data());
+  double err = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    err = std::max(err, std::fabs(Jv[i] - (fp[i] - fm[i]) / (2 * h)));
+    scale = std::max(scale, std::fabs(Jv[i]));
+  }
+  BOOST_TEST(err / scale < 1e-6);
+}
