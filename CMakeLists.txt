@@ -54,3 +54,6 @@ target_compile_definitions(aeromol_bench PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMA
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(verification)
+add_executable(aeromol_bench_unsteady verification/bench/bench_unsteady.cpp)
+target_link_libraries(aeromol_bench_unsteady PRIVATE aeromol_lib)
+target_compile_definitions(aeromol_bench_unsteady PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")

@@ -164,7 +164,7 @@ BOOST_AUTO_TEST_CASE(small_steady_run_writes_all_outputs) {
   BOOST_TEST(s["case"]["flow"]["mach"].get<double>() == 0.5);
 
   const std::string surface = slurp(out / "surface.csv");
-  BOOST_TEST(surface.substr(0, surface.find('\n')) == "x,y,cp");
+  BOOST_TEST(surface.substr(0, surface.find('\n')) == "x,y,cp,cp_extrapolated");
   BOOST_TEST(lineCount(surface) == 1u + 24u);  // header + one row per wall face (airfoil_points - 1)
   const std::string residual = slurp(out / "residual.csv");
   BOOST_TEST(residual.rfind("iteration,", 0) == 0u);

@@ -90,8 +90,8 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
   const auto surface = flow::surfacePressure<2>(residual, m.metrics, result.state.data());
   const auto forces = flow::integrateForces(surface, fs, 0.25);
   {
-    io::CsvWriter csv(out_dir + "/surface.csv", {"x", "y", "cp"});
-    for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp});
+    io::CsvWriter csv(out_dir + "/surface.csv", {"x", "y", "cp", "cp_extrapolated"});
+    for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp, sp.cp_extrapolated});
     csv.close();
   }
   writeState(out_dir + "/state.bin", result.state, residual.cellCount(), 4);

@@ -11,6 +11,8 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
   const FreeStream& fs = residual.freeStream();
   std::vector<SurfacePoint> out;
   out.reserve(residual.wallFaces().size());
+  std::vector<double> flux;
+  residual.wallFluxes(geom, U, flux);
   auto pressureOf = [&](std::size_t c) {
     double W[Nv];
     consToPrim<Dim>(U + c * Nv, fs.gamma, W);
@@ -19,7 +21,8 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
   auto dist = [](const mesh::Vec3& a, const mesh::Vec3& b) {
     return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
   };
-  for (const WallFace& wf : residual.wallFaces()) {
+  for (std::size_t w = 0; w < residual.wallFaces().size(); ++w) {
+    const WallFace& wf = residual.wallFaces()[w];
     SurfacePoint sp;
     sp.cell = wf.cell;
     sp.x = geom.face_center[wf.dir][wf.face];
@@ -34,7 +37,12 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
     const std::size_t c1 = geom.cell(n[0], n[1], n[2]);
     const double p0 = pressureOf(wf.cell), p1 = pressureOf(c1);
     const double d0 = dist(geom.cell_center[wf.cell], sp.x), d1 = dist(geom.cell_center[c1], sp.x);
-    sp.pressure = d1 > d0 ? p0 + (p0 - p1) * d0 / (d1 - d0) : p0;
+    sp.pressure_extrapolated = d1 > d0 ? p0 + (p0 - p1) * d0 / (d1 - d0) : p0;
+    sp.cp_extrapolated = (sp.pressure_extrapolated - fs.pressure()) / fs.dynamicPressure();
+    // Momentum flux out of the fluid through the wall face = p_w * (area vector into the body).
+    double pn = 0.0;
+    for (int d = 0; d < Dim; ++d) pn -= flux[w * Nv + 1 + d] * sp.normal[d];
+    sp.pressure = pn / sp.area;
     sp.cp = (sp.pressure - fs.pressure()) / fs.dynamicPressure();
     out.push_back(sp);
   }

@@ -1,8 +1,10 @@
 #pragma once
 // Surface pressure and integrated force coefficients on the wall faces.
-// The wall pressure is the cell-centre pressure linearly extrapolated from the first two cells off
-// the wall to the face (as CFL3D reports surface pressures); forces integrate (p - p_inf) over the
-// wall faces, so a closed body in uniform flow feels exactly zero force.
+// The wall pressure is the scheme's own: the normal momentum flux through each wall face (the
+// Riemann solution between the wall cell and its mirror ghost), so the forces are exactly those of
+// the discrete momentum balance. (A cell-centre pressure extrapolated to the wall, also reported,
+// made CD converge non-monotonically on nested meshes; see docs/verification.md.)
+// Forces integrate (p - p_inf) over the wall faces, so a closed body in uniform flow feels none.
 #include "flow/EulerResidual.hpp"
 
 #include <vector>
@@ -13,8 +15,10 @@ struct SurfacePoint {
   mesh::Vec3 x{0, 0, 0};       // face centre
   mesh::Vec3 normal{0, 0, 0};  // unit normal out of the body (into the fluid)
   double area = 0.0;
-  double pressure = 0.0;
+  double pressure = 0.0;               // from the wall-face momentum flux (used for forces)
   double cp = 0.0;
+  double pressure_extrapolated = 0.0;  // cell-centre pressure extrapolated from two cells
+  double cp_extrapolated = 0.0;
   std::size_t cell = 0;
 };
 
