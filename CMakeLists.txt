@@ -25,6 +25,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -41,7 +42,7 @@ target_link_libraries(aeromol_lib PUBLIC
   SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::ida_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
   SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
-  ${KLU_LIBRARY} Eigen3::Eigen PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json)
+  ${KLU_LIBRARY} Eigen3::Eigen PkgConfig::TOMLPP PkgConfig::FFTW fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(aeromol src/app/main.cpp)
 target_link_libraries(aeromol PRIVATE aeromol_lib CLI11::CLI11)
