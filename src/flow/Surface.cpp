@@ -49,7 +49,8 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
   return out;
 }
 
-ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs, double x_ref) {
+ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs, double x_ref,
+                                  double y_ref) {
   ForceCoefficients c;
   double mz = 0.0;
   for (const auto& sp : surface) {
@@ -57,7 +58,7 @@ ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, cons
     const double dp = sp.pressure - fs.pressure();
     const mesh::Vec3 f{-dp * sp.normal[0] * sp.area, -dp * sp.normal[1] * sp.area, -dp * sp.normal[2] * sp.area};
     for (int d = 0; d < 3; ++d) c.force[d] += f[d];
-    mz += (sp.x[0] - x_ref) * f[1] - sp.x[1] * f[0];
+    mz += (sp.x[0] - x_ref) * f[1] - (sp.x[1] - y_ref) * f[0];
   }
   const double a = fs.alpha_deg * M_PI / 180.0;
   const double q = fs.dynamicPressure();

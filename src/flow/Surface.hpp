@@ -31,8 +31,9 @@ template <int Dim>
 std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, const mesh::BlockMetrics& geom,
                                           const double* U);
 
-// Reference length = chord 1, reference point (x_ref, 0, 0) (default quarter chord).
+// Reference length = chord 1, moment reference point (x_ref, y_ref) (default the quarter chord of
+// the airfoil at rest; a plunging airfoil carries its reference point along).
 ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs,
-                                  double x_ref = 0.25);
+                                  double x_ref = 0.25, double y_ref = 0.0);
 
 }  // namespace aeromol::flow

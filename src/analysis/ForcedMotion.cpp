@@ -1,0 +1,104 @@
+#include "analysis/ForcedMotion.hpp"
+
+#include "analysis/Spectral.hpp"
+#include "coupling/AleFlowSystem.hpp"
+#include "flow/Surface.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace aeromol::analysis {
+
+const char* toString(RigidMode m) { return m == RigidMode::Plunge ? "plunge" : "pitch"; }
+const char* toString(MeshMovement m) { return m == MeshMovement::Deforming ? "deforming" : "rigid"; }
+
+namespace {
+constexpr double kPivotX = 0.25;
+
+mesh::Vec3 unitDisplacement(const mesh::Vec3& x, RigidMode mode) {
+  if (mode == RigidMode::Plunge) return {0.0, 1.0, 0.0};
+  return {-(x[1] - 0.0), x[0] - kPivotX, 0.0};  // unit rotation (nose up) about the quarter chord
+}
+}  // namespace
+
+std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
+                                  MeshMovement movement, const motion::SpringOptions& springs) {
+  std::vector<mesh::Vec3> d(block.nodeCount(), {0, 0, 0});
+  if (movement == MeshMovement::Rigid) {
+    for (std::size_t n = 0; n < d.size(); ++n) d[n] = unitDisplacement(block.nodes()[n], mode);
+    return d;
+  }
+  const auto sm = motion::SpringMesh::forCMesh(block, layout.te_lower_node, springs);
+  for (std::size_t n = 0; n < d.size(); ++n)
+    if (sm.roles()[n] == motion::NodeRole::Prescribed) d[n] = unitDisplacement(block.nodes()[n], mode);
+  // The equilibrium is linear in the wall displacement for a fixed (reference) stiffness.
+  return sm.solveEquilibrium(d, std::vector<mesh::Vec3>(d.size(), {0, 0, 0}));
+}
+
+HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+                           const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
+                           const std::vector<double>& steady_state, const HarmonicOptions& o) {
+  if (o.reduced_frequency <= 0.0) throw std::invalid_argument("runHarmonic: reduced frequency must be > 0");
+  const auto t_start = std::chrono::steady_clock::now();
+  const flow::FreeStream& fs = residual.freeStream();
+  const double omega = 2.0 * o.reduced_frequency * fs.mach;  // k = omega c / (2 U), c = 1, U = M
+  const double period = 2.0 * M_PI / omega, dt = period / o.steps_per_cycle;
+  const double A = o.amplitude;
+  motion::ShapeMotion motion(block, shape, [A, omega](double t) {
+    return std::pair{A * std::sin(omega * t), A * omega * std::cos(omega * t)};
+  });
+  coupling::AleFlowSystem<2> system(residual, first_order, motion);
+  auto y = system.initialState(0.0, steady_state);
+  time::IntegratorOptions io = o.integrator;
+  io.dt = dt;
+  if (!io.fixed_step && io.max_step == 0.0) io.max_step = dt;
+  auto integrator = time::makeIntegrator(system, 0.0, y.data(), io);
+
+  HarmonicResult r;
+  r.reduced_frequency = o.reduced_frequency;
+  auto sample = [&](double t) {
+    const auto& g = system.geometry(t);
+    const auto U = system.conserved(y.data());
+    const auto surface = flow::surfacePressure<2>(residual, g, U.data());
+    const double a = A * std::sin(omega * t);
+    const auto f = mode == RigidMode::Plunge ? flow::integrateForces(surface, fs, kPivotX, a)
+                                             : flow::integrateForces(surface, fs, kPivotX, 0.0);
+    r.history.push_back({t, a, f.cl, f.cd, f.cm});
+  };
+  sample(0.0);
+  const std::complex<double> a_hat(0.0, -A);  // first harmonic of A sin(omega t)
+  for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
+    for (int n = 1; n <= o.steps_per_cycle; ++n) {
+      const double t = ((cycle - 1) * o.steps_per_cycle + n) * dt;
+      integrator->advance(t, y.data());
+      sample(t);
+    }
+    std::vector<double> cl(o.steps_per_cycle + 1), cm(o.steps_per_cycle + 1);
+    const std::size_t first = r.history.size() - o.steps_per_cycle - 1;
+    for (int n = 0; n <= o.steps_per_cycle; ++n) {
+      cl[n] = r.history[first + n].cl;
+      cm[n] = r.history[first + n].cm;
+    }
+    const double t0 = r.history[first].t;
+    const auto lift = firstHarmonic(cl, t0, dt, omega) / a_hat;
+    const auto moment = firstHarmonic(cm, t0, dt, omega) / a_hat;
+    if (!r.per_cycle.empty()) {
+      const auto& [pl, pm] = r.per_cycle.back();
+      r.last_change = std::max(std::abs(lift - pl) / std::abs(lift), std::abs(moment - pm) / std::abs(moment));
+    }
+    r.per_cycle.push_back({lift, moment});
+    r.lift = lift;
+    r.moment = moment;
+    r.cycles = cycle;
+    if (cycle > 1 && r.last_change < o.tolerance) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.statistics = integrator->statistics();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return r;
+}
+
+}  // namespace aeromol::analysis

@@ -1,0 +1,61 @@
+#pragma once
+// Forced harmonic motion of a rigid airfoil section in plunge (mode 1) or pitch about the quarter
+// chord (mode 2), the flow integrated by the ALE method-of-lines system with a SUNDIALS
+// integrator, and the generalized aerodynamic forces A_1j = CL, A_2j = CM per unit amplitude from
+// the first Fourier harmonic of each cycle (definitions: docs/gaf.md).
+//
+// Mesh motion as a pure function of time: X = X0 + a(t) S_j, with S_j the static spring-mesh
+// response to the unit wall displacement of mode j (reference stiffness; "deforming") or the unit
+// displacement applied to every node ("rigid"). Pitch uses the linearized rotation, exact to
+// O(a^2) = 3e-6 relative for the paper's 0.1 degree.
+#include "flow/EulerResidual.hpp"
+#include "motion/SpringMesh.hpp"
+#include "time/Integrator.hpp"
+
+#include <complex>
+#include <vector>
+
+namespace aeromol::analysis {
+
+enum class RigidMode { Plunge, Pitch };
+enum class MeshMovement { Deforming, Rigid };
+
+const char* toString(RigidMode m);
+const char* toString(MeshMovement m);
+
+// Node displacements for a unit amplitude of the mode (1 chord up; 1 radian nose up about
+// (0.25, 0)); the wall nodes of the C-mesh are those between the trailing-edge nodes of `layout`.
+std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
+                                  MeshMovement movement, const motion::SpringOptions& springs);
+
+struct HarmonicOptions {
+  double amplitude = 0.01;       // chords (plunge) or radians (pitch)
+  double reduced_frequency = 0.5;
+  int steps_per_cycle = 64;
+  int max_cycles = 8;
+  double tolerance = 0.005;      // stop when A_1j and A_2j change less than this (relative) between cycles
+  time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
+};
+
+struct HarmonicSample {
+  double t, a, cl, cd, cm;
+};
+
+struct HarmonicResult {
+  double reduced_frequency = 0.0;
+  std::complex<double> lift{0.0, 0.0}, moment{0.0, 0.0};  // A_1j, A_2j of the last cycle
+  std::vector<std::pair<std::complex<double>, std::complex<double>>> per_cycle;
+  std::vector<HarmonicSample> history;
+  int cycles = 0;
+  bool converged = false;
+  double last_change = 0.0;
+  time::IntegratorStatistics statistics;
+  double wall_seconds = 0.0;
+};
+
+// Starts from steady_state (conserved variables on the mesh at rest).
+HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+                           const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
+                           const std::vector<double>& steady_state, const HarmonicOptions& options);
+
+}  // namespace aeromol::analysis

@@ -1,0 +1,59 @@
+#define BOOST_TEST_MODULE forced
+#include <boost/test/unit_test.hpp>
+
+// Forced harmonic plunge of a NACA 0012 on a coarse C-mesh at M 0.5 (subsonic: close to linear
+// theory), rigid and deforming mesh: cycle-to-cycle convergence of the first-harmonic lift, the
+// sign and size of A_11 against quasi-steady theory, and agreement of the two mesh movements.
+#include "analysis/ForcedMotion.hpp"
+#include "analysis/Setup.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "mesh/CMeshGenerator.hpp"
+
+#include <cmath>
+
+using namespace aeromol;
+
+BOOST_AUTO_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes) {
+  mesh::CMeshSpec s;
+  s.ni = 41;
+  s.nj = 13;
+  s.airfoil_points = 27;
+  s.wall_spacing = 0.01;
+  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "forced");
+  flow::FreeStream fs;
+  fs.mach = 0.5;
+  flow::SpatialScheme scheme, first;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
+  BOOST_REQUIRE(steady.converged);
+
+  analysis::HarmonicOptions o;
+  o.amplitude = 0.01;
+  o.reduced_frequency = 0.5;
+  o.steps_per_cycle = 24;
+  o.max_cycles = 6;
+  o.tolerance = 0.005;
+  std::complex<double> a11[2];
+  for (int m = 0; m < 2; ++m) {
+    const auto movement = m == 0 ? analysis::MeshMovement::Rigid : analysis::MeshMovement::Deforming;
+    const auto shape = analysis::modeShape(block, layout, analysis::RigidMode::Plunge, movement, motion::SpringOptions{});
+    const auto r = analysis::runHarmonic(r2, r1, block, shape, analysis::RigidMode::Plunge, steady.state, o);
+    BOOST_TEST_MESSAGE(analysis::toString(movement) << ": A11 = " << r.lift << ", A21 = " << r.moment << " after "
+                                                     << r.cycles << " cycles (change " << r.last_change << "), "
+                                                     << r.wall_seconds << " s");
+    BOOST_TEST(r.converged);
+    a11[m] = r.lift;
+  }
+  // Quasi-steady theory: CL = -CL_alpha h'/U, i.e. Im A11 = -2k CL_alpha; with the circulation lag
+  // (Theodorsen |C(0.5)| ~ 0.6) and this coarse mesh the magnitude lies well inside [0.2, 1.2] of it.
+  const double cla = 2.0 * M_PI / std::sqrt(1.0 - fs.mach * fs.mach);
+  const double quasi = 2.0 * o.reduced_frequency * cla;
+  BOOST_TEST(a11[0].imag() < 0.0);
+  BOOST_TEST(std::abs(a11[0]) > 0.2 * quasi);
+  BOOST_TEST(std::abs(a11[0]) < 1.2 * quasi);
+  // Rigid and deforming mesh describe the same motion of the body.
+  BOOST_TEST(std::abs(a11[0] - a11[1]) / std::abs(a11[0]) < 0.02);
+}
