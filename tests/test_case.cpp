@@ -260,7 +260,7 @@ BOOST_AUTO_TEST_CASE(bad_choice) {
   BOOST_TEST(errorFromString("[steady]\nlinear_solver = \"gmres\"\n") ==
              "case.toml: steady.linear_solver = \"gmres\" is not one of: newton-krylov, klu-direct, defect-correction");
   BOOST_TEST(errorFromString("[analysis]\ntype = \"unsteady\"\n") ==
-             "case.toml: analysis.type = \"unsteady\" is not one of: steady");
+             "case.toml: analysis.type = \"unsteady\" is not one of: steady, forced");
   for (const std::string bad : {"naca12", "NACA0012", "naca00123", "clark-y", ""}) {
     BOOST_TEST_CONTEXT(bad) {
       const std::string msg = errorFromString("[mesh]\nairfoil = \"" + bad + "\"\n");
@@ -328,6 +328,239 @@ BOOST_AUTO_TEST_CASE(json_and_toml_round_trip) {
   BOOST_TEST(back.toJson() == j);
   BOOST_TEST(back.real("scheme.kappa") == c.real("scheme.kappa"));
   BOOST_TEST(back.real("steady.cfl_max") == 1.0e12);
+}
+
+BOOST_AUTO_TEST_CASE(forced_motion_defaults) {
+  const Case c = Case::fromString("", "case.toml");
+  BOOST_TEST(c.text("motion.mode") == "both");
+  BOOST_TEST(c.text("motion.mesh") == "deforming");
+  BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.125, 0.25, 0.5, 0.75, 1.0}),
+             boost::test_tools::per_element());
+  BOOST_TEST(c.real("motion.plunge_amplitude") == 0.01);
+  BOOST_TEST(c.real("motion.pitch_amplitude_deg") == 0.1);
+  BOOST_TEST(c.real("motion.spring_power") == 2.0);
+  BOOST_TEST(c.text("time.integrator") == "arkode-dirk");
+  BOOST_TEST(c.text("time.table").empty());
+  BOOST_TEST(c.flag("time.adaptive") == false);
+  BOOST_TEST(c.integer("time.steps_per_cycle") == 64);
+  BOOST_TEST(c.integer("time.max_cycles") == 8);
+  BOOST_TEST(c.real("time.cycle_tolerance") == 0.005);
+  BOOST_TEST(c.real("time.rtol") == 1e-6);
+  BOOST_TEST(c.real("time.atol") == 1e-9);
+  BOOST_TEST(!c.isSet("motion.reduced_frequencies"));
+
+  const aeromol::io::KeyDef* k = aeromol::io::findKeyDef("motion.reduced_frequencies");
+  BOOST_REQUIRE(k != nullptr);
+  BOOST_TEST(k->min_size == 1u);
+  BOOST_TEST(k->max_size.value_or(0) == 10u);
+  BOOST_TEST(aeromol::io::findKeyDef("mesh.ni")->min_size == 0u);
+  BOOST_TEST(!aeromol::io::findKeyDef("mesh.ni")->max_size);
+}
+
+BOOST_AUTO_TEST_CASE(forced_analysis_and_motion_keys) {
+  const Case c = Case::fromString(R"(
+[analysis]
+type = "forced"
+[motion]
+mode = "pitch"
+mesh = "rigid"
+pitch_amplitude_deg = 0.5
+spring_power = 0
+[time]
+integrator = "cvode-bdf"
+table = "ARKODE_SDIRK_2_1_2"
+adaptive = true
+steps_per_cycle = 4
+max_cycles = 2
+rtol = 1e-5
+)",
+                                  "case.toml");
+  BOOST_TEST(c.text("analysis.type") == "forced");
+  BOOST_TEST(c.text("motion.mode") == "pitch");
+  BOOST_TEST(c.text("motion.mesh") == "rigid");
+  BOOST_TEST(c.real("motion.pitch_amplitude_deg") == 0.5);
+  BOOST_TEST(c.real("motion.spring_power") == 0.0);
+  BOOST_TEST(c.text("time.integrator") == "cvode-bdf");
+  BOOST_TEST(c.text("time.table") == "ARKODE_SDIRK_2_1_2");
+  BOOST_TEST(c.flag("time.adaptive"));
+  BOOST_TEST(c.integer("time.steps_per_cycle") == 4);
+  BOOST_TEST(c.integer("time.max_cycles") == 2);
+  BOOST_TEST(c.real("time.rtol") == 1e-5);
+  BOOST_TEST(Case::fromString("", "c", {"analysis.type=forced"}).text("analysis.type") == "forced");
+
+  BOOST_TEST(errorFromString("[motion]\nmode = \"heave\"\n") ==
+             "case.toml: motion.mode = \"heave\" is not one of: plunge, pitch, both");
+  BOOST_TEST(errorFromString("", {"time.integrator=rk4"}) ==
+             "--set time.integrator=rk4 is not one of: arkode-dirk, arkode-erk, cvode-bdf");
+  BOOST_TEST(errorFromString("[motion]\nplunge_amplitude = 0\n") ==
+             "case.toml: motion.plunge_amplitude = 0 is out of range (expected > 0 and <= 0.5)");
+  BOOST_TEST(errorFromString("[motion]\npitch_amplitude_deg = 5.5\n") ==
+             "case.toml: motion.pitch_amplitude_deg = 5.5 is out of range (expected > 0 and <= 5)");
+  BOOST_TEST(errorFromString("[motion]\nspring_power = 4.5\n") ==
+             "case.toml: motion.spring_power = 4.5 is out of range (expected >= 0 and <= 4)");
+  BOOST_TEST(errorFromString("[time]\nsteps_per_cycle = 3\n") ==
+             "case.toml: time.steps_per_cycle = 3 is out of range (expected >= 4)");
+  BOOST_TEST(errorFromString("[time]\nmax_cycles = 1\n") ==
+             "case.toml: time.max_cycles = 1 is out of range (expected >= 2)");
+  BOOST_TEST(errorFromString("[time]\ncycle_tolerance = 1\n") ==
+             "case.toml: time.cycle_tolerance = 1 is out of range (expected > 0 and < 1)");
+  BOOST_TEST(errorFromString("[time]\natol = 0\n") == "case.toml: time.atol = 0 is out of range (expected > 0)");
+}
+
+BOOST_AUTO_TEST_CASE(real_list_from_toml) {
+  using List = std::vector<double>;
+  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0, 0.125, 0.5]\n", "c").reals(
+                 "motion.reduced_frequencies") == (List{0.0, 0.125, 0.5}),
+             boost::test_tools::per_element());
+  // Integers only, reals only, a single element, several lines with a trailing comma, a dotted key.
+  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [1, 2, 3]\n", "c").reals(
+                 "motion.reduced_frequencies") == (List{1.0, 2.0, 3.0}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0.25, 1e-3]\n", "c").reals(
+                 "motion.reduced_frequencies") == (List{0.25, 1e-3}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0.75]\n", "c").reals(
+                 "motion.reduced_frequencies") == (List{0.75}),
+             boost::test_tools::per_element());
+  const Case c = Case::fromString("[motion]\nreduced_frequencies = [\n  0.0,  # steady\n  0.5,\n  2,\n]\n", "c");
+  BOOST_TEST(c.reals("motion.reduced_frequencies") == (List{0.0, 0.5, 2.0}), boost::test_tools::per_element());
+  BOOST_TEST(c.isSet("motion.reduced_frequencies"));
+  BOOST_TEST(Case::fromString("motion.reduced_frequencies = [0.1]", "c").reals("motion.reduced_frequencies") ==
+                 (List{0.1}),
+             boost::test_tools::per_element());
+  // Ten elements is the limit.
+  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n", "c")
+                 .reals("motion.reduced_frequencies")
+                 .size() == 10u);
+}
+
+BOOST_AUTO_TEST_CASE(real_list_from_set) {
+  using List = std::vector<double>;
+  const std::string key = "motion.reduced_frequencies";
+  BOOST_TEST(Case::fromString("", "c", {key + "=0,0.25,0.5"}).reals(key) == (List{0.0, 0.25, 0.5}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("", "c", {key + "=[0, 0.25, 0.5]"}).reals(key) == (List{0.0, 0.25, 0.5}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("", "c", {key + " = [ 0 ,0.25 , 0.5 ] "}).reals(key) == (List{0.0, 0.25, 0.5}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("", "c", {key + "=0, 0.25, 1e-2, +2"}).reals(key) == (List{0.0, 0.25, 0.01, 2.0}),
+             boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("", "c", {key + "=0.5"}).reals(key) == (List{0.5}), boost::test_tools::per_element());
+  BOOST_TEST(Case::fromString("", "c", {key + "=[1]"}).reals(key) == (List{1.0}), boost::test_tools::per_element());
+  // An override replaces the list of the file as a whole.
+  const Case c = Case::fromString("[motion]\nreduced_frequencies = [0, 0.1, 0.2]\n", "c", {key + "=0.3"});
+  BOOST_TEST(c.reals(key) == (List{0.3}), boost::test_tools::per_element());
+  BOOST_TEST(c.isSet(key));
+}
+
+BOOST_AUTO_TEST_CASE(real_list_bad_elements) {
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0, \"a\"]\n") ==
+             "case.toml: motion.reduced_frequencies = [0, \"a\"]: expected a list of real numbers");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [true, 0.5]\n") ==
+             "case.toml: motion.reduced_frequencies = [true, 0.5]: expected a list of real numbers");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0, [0.5]]\n") ==
+             "case.toml: motion.reduced_frequencies = [0, [...]]: expected a list of real numbers");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = 0.5\n") ==
+             "case.toml: motion.reduced_frequencies = 0.5: expected a list of real numbers");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = \"0, 0.5\"\n") ==
+             "case.toml: motion.reduced_frequencies = \"0, 0.5\": expected a list of real numbers");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0, nan]\n") ==
+             "case.toml: motion.reduced_frequencies = [0, nan]: element nan is not a finite real number");
+
+  const std::string key = "motion.reduced_frequencies";
+  BOOST_TEST(errorFromString("", {key + "=0,a"}) ==
+             "--set motion.reduced_frequencies=0,a: expected a list of real numbers ('a' is not a number)");
+  BOOST_TEST(errorFromString("", {key + "=[0, 0.5x]"}) ==
+             "--set motion.reduced_frequencies=[0, 0.5x]: expected a list of real numbers ('0.5x' is not a number)");
+  BOOST_TEST(contains(errorFromString("", {key + "=0,,1"}), "--set motion.reduced_frequencies=0,,1: expected a list"));
+  BOOST_TEST(contains(errorFromString("", {key + "=0,1,"}), "--set motion.reduced_frequencies=0,1,: expected a list"));
+  BOOST_TEST(contains(errorFromString("", {key + "=[0,1"}), "unbalanced brackets"));
+  BOOST_TEST(contains(errorFromString("", {key + "=0,1]"}), "unbalanced brackets"));
+  BOOST_TEST(contains(errorFromString("", {key + "=["}), "unbalanced brackets"));
+  BOOST_TEST(errorFromString("", {key + "=0,inf"}) ==
+             "--set motion.reduced_frequencies=0,inf: element inf is not a finite real number");
+  BOOST_TEST(errorFromString("", {key + "=1e999"}) ==
+             "--set motion.reduced_frequencies=1e999: element 1e999 is not a finite real number");
+}
+
+BOOST_AUTO_TEST_CASE(real_list_out_of_range) {
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0, -1]\n") ==
+             "case.toml: motion.reduced_frequencies = [0, -1]: element -1 is out of range (expected >= 0)");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0.5, -0.25, -1]\n") ==
+             "case.toml: motion.reduced_frequencies = [0.5, -0.25, -1]: element -0.25 is out of range (expected >= 0)");
+  BOOST_TEST(errorFromString("", {"motion.reduced_frequencies=0,-1"}) ==
+             "--set motion.reduced_frequencies=0,-1: element -1 is out of range (expected >= 0)");
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n") ==
+             "case.toml: motion.reduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]: expected at most 10 real "
+             "numbers (got 11)");
+  // The first problem in the file is reported, also when it is inside a list.
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = [-1]\n[flow]\nmach = -1\n") ==
+             "case.toml: motion.reduced_frequencies = [-1]: element -1 is out of range (expected >= 0)");
+}
+
+BOOST_AUTO_TEST_CASE(real_list_empty_rejected) {
+  // motion.reduced_frequencies has min_size 1.
+  BOOST_TEST(errorFromString("[motion]\nreduced_frequencies = []\n") ==
+             "case.toml: motion.reduced_frequencies = []: expected at least one real number");
+  BOOST_TEST(errorFromString("", {"motion.reduced_frequencies=[]"}) ==
+             "--set motion.reduced_frequencies=[]: expected at least one real number");
+  BOOST_TEST(errorFromString("", {"motion.reduced_frequencies=[ ]"}) ==
+             "--set motion.reduced_frequencies=[ ]: expected at least one real number");
+  BOOST_TEST(errorFromString("", {"motion.reduced_frequencies="}) ==
+             "--set motion.reduced_frequencies=: expected at least one real number");
+  Case c = Case::fromString("", "c");
+  BOOST_TEST(errorOf([&] { c.set("motion.reduced_frequencies", std::vector<double>{}); }) ==
+             "Case::set: motion.reduced_frequencies = []: expected at least one real number");
+}
+
+BOOST_AUTO_TEST_CASE(real_list_set_and_accessors) {
+  Case c = Case::fromString("", "c");
+  c.set("motion.reduced_frequencies", std::vector<double>{0.0, 0.5});
+  BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.5}), boost::test_tools::per_element());
+  BOOST_TEST(c.isSet("motion.reduced_frequencies"));
+  BOOST_TEST(errorOf([&] { c.set("motion.reduced_frequencies", std::vector<double>{0.0, -1.0}); }) ==
+             "Case::set: motion.reduced_frequencies = [0.0, -1.0]: element -1.0 is out of range (expected >= 0)");
+  BOOST_TEST(c.reals("motion.reduced_frequencies").size() == 2u);  // unchanged
+
+  BOOST_CHECK_THROW(c.set("motion.reduced_frequencies", 0.5), std::logic_error);
+  BOOST_CHECK_THROW(c.set("flow.mach", std::vector<double>{0.5}), std::logic_error);
+  BOOST_CHECK_THROW(c.reals("flow.mach"), std::logic_error);
+  BOOST_CHECK_THROW(c.real("motion.reduced_frequencies"), std::logic_error);
+  BOOST_CHECK_THROW(c.reals("motion.reduced_frequency"), std::logic_error);
+  try {
+    c.real("motion.reduced_frequencies");
+  } catch (const std::logic_error& e) {
+    BOOST_TEST(contains(e.what(), "list of reals"));
+    BOOST_TEST(contains(e.what(), "Case::reals"));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(real_list_json_and_toml) {
+  const Case c = Case::fromString("[motion]\nreduced_frequencies = [0, 0.1, 1e-7, 2]\n", "case.toml");
+  const nlohmann::json j = c.toJson();
+  const nlohmann::json& list = j["motion"]["reduced_frequencies"];
+  BOOST_REQUIRE(list.is_array());
+  BOOST_TEST(list.size() == 4u);
+  for (const auto& x : list) BOOST_TEST(x.is_number_float());
+  BOOST_TEST(list.get<std::vector<double>>() == (std::vector<double>{0.0, 0.1, 1e-7, 2.0}),
+             boost::test_tools::per_element());
+  BOOST_TEST(contains(j.dump(), "\"reduced_frequencies\":[0.0,0.1,1e-07,2.0]"));
+  BOOST_TEST(contains(Case::fromString("", "c").toJson().dump(),
+                      "\"reduced_frequencies\":[0.0,0.125,0.25,0.5,0.75,1.0]"));
+
+  const std::string toml = c.toToml();
+  BOOST_TEST(contains(toml, "\nreduced_frequencies = [0.0, 0.1, 1e-07, 2.0]\n"));
+  const Case back = Case::fromString(toml, "written.toml");
+  BOOST_TEST(back.reals("motion.reduced_frequencies") == c.reals("motion.reduced_frequencies"),
+             boost::test_tools::per_element());
+  BOOST_TEST(back.toJson() == j);
+
+  // Values that need all their digits read back exactly as well.
+  Case d = Case::fromString("", "c");
+  d.set("motion.reduced_frequencies", std::vector<double>{1.0 / 3.0, 0.1, 123456789.125, 2.5e-6});
+  BOOST_TEST(Case::fromString(d.toToml(), "c").reals("motion.reduced_frequencies") ==
+                 d.reals("motion.reduced_frequencies"),
+             boost::test_tools::per_element());
 }
 
 BOOST_AUTO_TEST_CASE(files_and_paths) {
@@ -431,6 +664,11 @@ BOOST_AUTO_TEST_CASE(messages_are_one_line_and_name_source_and_key) {
       {"", {"scheme.limiter=superbee"}, "--set", "scheme.limiter"},
       {"", {"output.vtk=maybe"}, "--set", "output.vtk"},
       {"", {"mesh.airfoil=naca\n12"}, "--set", "mesh.airfoil"},
+      {"[motion]\nreduced_frequencies = [0, \"a\"]\n", {}, "case.toml", "motion.reduced_frequencies"},
+      {"[motion]\nreduced_frequencies = [\n  0,\n  -1,\n]\n", {}, "case.toml", "motion.reduced_frequencies"},
+      {"[motion]\nreduced_frequencies = [\"a\\nb\"]\n", {}, "case.toml", "motion.reduced_frequencies"},
+      {"", {"motion.reduced_frequencies=0,\n-1"}, "--set", "motion.reduced_frequencies"},
+      {"", {"motion.reduced_frequencies=0,x\ny"}, "--set", "motion.reduced_frequencies"},
   };
   for (const Bad& b : cases) {
     BOOST_TEST_CONTEXT(b.text << " / " << (b.overrides.empty() ? "" : b.overrides[0])) {
@@ -450,7 +688,7 @@ BOOST_AUTO_TEST_CASE(messages_are_one_line_and_name_source_and_key) {
 
 BOOST_AUTO_TEST_CASE(reference_markdown) {
   const std::string md = aeromol::io::caseReferenceMarkdown();
-  for (const std::string section : {"analysis", "mesh", "flow", "scheme", "steady", "output"}) {
+  for (const std::string section : {"analysis", "mesh", "flow", "scheme", "steady", "motion", "time", "output"}) {
     BOOST_TEST(contains(md, "## `[" + section + "]`"));
   }
   std::set<std::string> sections;
@@ -465,6 +703,9 @@ BOOST_AUTO_TEST_CASE(reference_markdown) {
   BOOST_TEST(contains(md, "| `mach` | real | `0.8` | > 0 | Free-stream Mach number. |"));
   BOOST_TEST(contains(md, "| `ni` | integer | `159` | odd; >= 21 |"));
   BOOST_TEST(contains(md, "`van-leer`, `roe`"));
+  BOOST_TEST(contains(md, "| `reduced_frequencies` | list of reals | `[0.0, 0.125, 0.25, 0.5, 0.75, 1.0]` | "
+                          "each >= 0; 1 to 10 values |"));
+  BOOST_TEST(contains(md, "| `type` | string | `\"steady\"` | `steady`, `forced` |"));
 }
 
 BOOST_AUTO_TEST_CASE(value_formatting) {
@@ -476,6 +717,9 @@ BOOST_AUTO_TEST_CASE(value_formatting) {
   BOOST_TEST(formatValue(Value(std::int64_t{-7})) == "-7");
   BOOST_TEST(formatValue(Value(true)) == "true");
   BOOST_TEST(formatValue(Value(std::string("a\"b\\c\nd"))) == "\"a\\\"b\\\\c\\nd\"");
+  BOOST_TEST(formatValue(Value(std::vector<double>{0.0, 0.125, 2.5e-6})) == "[0.0, 0.125, 2.5e-06]");
+  BOOST_TEST(formatValue(Value(std::vector<double>{})) == "[]");
+  BOOST_TEST(aeromol::io::typeName(aeromol::io::ValueType::RealList) == "list of reals");
   // Values written this way read back exactly.
   for (const double x : {1.0 / 3.0, 1e12, 2.5e-6, 0.1, 123456789.125}) {
     Case c = Case::fromString("", "c");

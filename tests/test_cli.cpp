@@ -300,3 +300,24 @@ BOOST_AUTO_TEST_CASE(non_physical_state_names_the_cell) {
   BOOST_TEST(r.out.find("cell (i=") != std::string::npos, r.out);
   BOOST_TEST(fs::exists(out / "state.bin"));
 }
+
+BOOST_AUTO_TEST_CASE(forced_analysis_writes_gaf_tables) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "forced";
+  const std::string harmonic = sourceDir() + "/models/naca0012_harmonic.toml";
+  const auto r = run(tmp, withSets({"run", harmonic, "--out", out.string(), "-q"},
+                                   {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=27", "flow.mach=0.5",
+                                    "motion.mode=pitch", "motion.reduced_frequencies=0,0.5", "time.steps_per_cycle=16",
+                                    "time.max_cycles=3", "time.cycle_tolerance=0.05"}));
+  BOOST_REQUIRE_EQUAL(r.code, 0);
+  const auto s = readJson(out / "summary.json");
+  const auto& g = s["gaf"];
+  BOOST_TEST(g["k"].size() == 2u);
+  // Pitch: lift per radian of nose-up pitch is positive at k = 0 (steady lift slope) ...
+  BOOST_TEST(g["A12_re"][0].get<double>() > 3.0);
+  BOOST_TEST(g["A12_im"][0].get<double>() == 0.0);
+  // ... and plunge was not run: its entries are null.
+  BOOST_TEST(g["A11_re"][0].is_null());
+  BOOST_TEST(fs::exists(out / "gaf.csv"));
+  BOOST_TEST(fs::exists(out / "history_pitch_k0.5.csv"));
+}

@@ -18,7 +18,8 @@ constexpr double kPivotX = 0.25;
 
 mesh::Vec3 unitDisplacement(const mesh::Vec3& x, RigidMode mode) {
   if (mode == RigidMode::Plunge) return {0.0, 1.0, 0.0};
-  return {-(x[1] - 0.0), x[0] - kPivotX, 0.0};  // unit rotation (nose up) about the quarter chord
+  // Unit rotation about the quarter chord, nose up: clockwise in the x (downstream) - y (up) plane.
+  return {x[1] - 0.0, -(x[0] - kPivotX), 0.0};
 }
 }  // namespace
 

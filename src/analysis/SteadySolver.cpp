@@ -131,7 +131,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   };
 
   double res = evalResidual(U);
-  const double res0 = res;
+  const double res0 = opt.reference_residual > 0.0 ? opt.reference_residual : res;
   double cfl_scale = 1.0;   // reduced after a relaxed (positivity-limited) update
   int since_factor = opt.preconditioner_lag;
   double cfl_at_factor = 0.0;

@@ -30,6 +30,9 @@ struct SteadyOptions {
   bool eisenstat_walker = true;   // adaptive linear tolerance (krylov_tolerance/10 ... 0.5)
   int krylov_max_iterations = 60;
   int preconditioner_lag = 5;
+  // Residual the drop is measured against (0: the initial residual). A restart from a nearly
+  // converged state (e.g. on a slightly displaced mesh) passes the original run's initial residual.
+  double reference_residual = 0.0;
 };
 
 struct SteadyIteration {

@@ -1,5 +1,6 @@
 // aeromol command line: `aeromol run CASE.toml [--out DIR] [--set key=value ...]` and helpers.
 #include "analysis/Setup.hpp"
+#include "analysis/ForcedAnalysis.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "io/Case.hpp"
 #include "mesh/Plot3D.hpp"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   std::string case_path, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
-  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type (today: steady).\n"
+  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced.\n"
                                         "Writes DIR/summary.json, surface.csv, residual.csv, flow.vts, state.bin.");
   run->add_option("case", case_path, "Case file (TOML)")->required();
   run->add_option("--out", out_dir, "Output directory (default results/<case name>)");
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
     const std::string type = c.text("analysis.type");
     analysis::RunOutcome outcome;
     if (type == "steady") outcome = analysis::runSteadyAnalysis(c, out_dir, !quiet);
+    else if (type == "forced") outcome = analysis::runForcedAnalysis(c, out_dir, !quiet);
     fmt::print("{}\n", outcome.message);
     return outcome.exit_code;
   } catch (const std::exception& e) {

@@ -5,8 +5,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <tuple>
@@ -132,6 +134,7 @@ std::size_t variantIndex(ValueType type) {
     case ValueType::Integer: return 1;
     case ValueType::Real: return 2;
     case ValueType::String: return 3;
+    case ValueType::RealList: return 4;
   }
   return 0;
 }
@@ -142,6 +145,7 @@ const char* accessorFor(ValueType type) {
     case ValueType::Integer: return "integer";
     case ValueType::Real: return "real";
     case ValueType::String: return "text";
+    case ValueType::RealList: return "reals";
   }
   return "?";
 }
@@ -158,9 +162,39 @@ const KeyDef& requireKeyDef(const std::string& key, const char* caller) {
 // ---------------------------------------------------------------------------------------------
 // Validation
 
+bool inRange(const KeyDef& def, double x) {
+  const bool below_min = def.min && (def.min_exclusive ? x <= *def.min : x < *def.min);
+  const bool above_max = def.max && (def.max_exclusive ? x >= *def.max : x > *def.max);
+  return !below_min && !above_max;
+}
+
+// Checks a list of reals against the size limits of `def` and every element against its range.
+// `element_text` is how the elements were written (file or override), used in messages when it
+// has one entry per element; otherwise the elements are shown with formatValue.
+std::string checkList(const KeyDef& def, const std::vector<double>& list,
+                      const std::vector<std::string>& element_text) {
+  if (list.size() < def.min_size) {
+    return def.min_size == 1 ? std::string(": expected at least one real number")
+                             : fmt::format(": expected at least {} real numbers", def.min_size);
+  }
+  if (def.max_size && list.size() > *def.max_size) {
+    return fmt::format(": expected at most {} real number{} (got {})", *def.max_size, *def.max_size == 1 ? "" : "s",
+                       list.size());
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const double x = list[i];
+    const std::string shown = element_text.size() == list.size() ? element_text[i] : formatValue(Value(x));
+    if (!std::isfinite(x)) return fmt::format(": element {} is not a finite real number", shown);
+    if (!inRange(def, x)) return fmt::format(": element {} is out of range (expected {})", shown, rangeText(def));
+  }
+  return {};
+}
+
 // Checks a value of the right type against the constraints of `def`. Returns "" if it is
 // acceptable, otherwise the tail of the message that follows "<source>: <key> = <value>".
-std::string checkValue(const KeyDef& def, const Value& v) {
+// `element_text`: see checkList (lists only).
+std::string checkValue(const KeyDef& def, const Value& v, const std::vector<std::string>& element_text = {}) {
+  if (def.type == ValueType::RealList) return checkList(def, std::get<std::vector<double>>(v), element_text);
   double x = 0.0;
   bool numeric = false;
   if (def.type == ValueType::Real) {
@@ -171,11 +205,7 @@ std::string checkValue(const KeyDef& def, const Value& v) {
     x = static_cast<double>(std::get<std::int64_t>(v));
     numeric = true;
   }
-  if (numeric) {
-    const bool below_min = def.min && (def.min_exclusive ? x <= *def.min : x < *def.min);
-    const bool above_max = def.max && (def.max_exclusive ? x >= *def.max : x > *def.max);
-    if (below_min || above_max) return fmt::format(" is out of range (expected {})", rangeText(def));
-  }
+  if (numeric && !inRange(def, x)) return fmt::format(" is out of range (expected {})", rangeText(def));
   if (def.type == ValueType::Integer && def.odd && std::get<std::int64_t>(v) % 2 == 0) {
     return ": expected an odd integer";
   }
@@ -196,12 +226,18 @@ std::string checkValue(const KeyDef& def, const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // Values from TOML nodes and from override text
 
-// How a TOML node is shown in messages.
-std::string describeNode(const toml::node& node) {
+// How a TOML node is shown in messages. Arrays are shown as "[...]" unless `expand_array`, then
+// with their elements (nested arrays and tables abbreviated).
+std::string describeNode(const toml::node& node, bool expand_array = false) {
   if (auto b = node.as_boolean()) return formatValue(Value(b->get()));
   if (auto i = node.as_integer()) return formatValue(Value(i->get()));
   if (auto f = node.as_floating_point()) return formatValue(Value(f->get()));
   if (auto s = node.as_string()) return formatValue(Value(s->get()));
+  if (auto a = node.as_array(); a && expand_array) {
+    std::string out = "[";
+    for (const toml::node& element : *a) out += (out.size() > 1 ? ", " : "") + describeNode(element);
+    return out + "]";
+  }
   if (node.is_array()) return "[...]";
   if (node.is_table()) return "{...}";
   std::ostringstream os;
@@ -212,8 +248,9 @@ std::string describeNode(const toml::node& node) {
 }
 
 // Converts a TOML node to the schema type of `def`. Returns "" on success, otherwise the tail of
-// the message ("expected ...").
-std::string valueFromNode(const KeyDef& def, const toml::node& node, Value& out) {
+// the message ("expected ..."). For lists, `element_text` receives how each element was written.
+std::string valueFromNode(const KeyDef& def, const toml::node& node, Value& out,
+                          std::vector<std::string>& element_text) {
   switch (def.type) {
     case ValueType::Boolean:
       if (auto b = node.as_boolean()) { out = b->get(); return {}; }
@@ -228,12 +265,44 @@ std::string valueFromNode(const KeyDef& def, const toml::node& node, Value& out)
     case ValueType::String:
       if (auto s = node.as_string()) { out = s->get(); return {}; }
       return ": expected a quoted string";
+    case ValueType::RealList: {
+      const toml::array* array = node.as_array();
+      if (!array) return ": expected a list of real numbers";
+      std::vector<double> list;
+      list.reserve(array->size());
+      element_text.clear();
+      for (const toml::node& element : *array) {
+        if (auto f = element.as_floating_point()) list.push_back(f->get());
+        else if (auto i = element.as_integer()) list.push_back(static_cast<double>(i->get()));
+        else return ": expected a list of real numbers";
+        element_text.push_back(describeNode(element));
+      }
+      out = std::move(list);
+      return {};
+    }
   }
   return ": unsupported type";
 }
 
+// Parses a real number written on the command line (a leading '+' is allowed); non-finite
+// values are returned as parsed and rejected by checkValue.
+bool parseReal(const std::string& text, double& out) {
+  std::string number = text;
+  if (!number.empty() && number[0] == '+') number.erase(0, 1);
+  if (number.empty() || number[0] == '+') return false;
+  const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), out);
+  if (ec == std::errc::result_out_of_range) {
+    // Overflow gives +-inf (rejected later as not finite), underflow a tiny value or 0.
+    out = std::strtod(number.c_str(), nullptr);
+    return ptr == number.data() + number.size();
+  }
+  return ec == std::errc() && ptr == number.data() + number.size();
+}
+
 // Parses override text according to the schema type of `def`; same convention as valueFromNode.
-std::string valueFromText(const KeyDef& def, const std::string& text, Value& out) {
+// A list is written as comma-separated numbers, optionally in brackets: 0,0.25 or [0, 0.25].
+std::string valueFromText(const KeyDef& def, const std::string& text, Value& out,
+                          std::vector<std::string>& element_text) {
   switch (def.type) {
     case ValueType::Boolean: {
       const std::string t = lower(text);
@@ -257,14 +326,34 @@ std::string valueFromText(const KeyDef& def, const std::string& text, Value& out
       return {};
     }
     case ValueType::Real: {
-      std::string number = text;
-      if (!number.empty() && number[0] == '+') number.erase(0, 1);
-      if (number.empty() || number[0] == '+') return ": expected a real number";
       double value = 0.0;
-      const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
-      if (ec == std::errc::result_out_of_range) return ": expected a finite real number";
-      if (ec != std::errc() || ptr != number.data() + number.size()) return ": expected a real number";
+      if (!parseReal(text, value)) return ": expected a real number";
       out = value;
+      return {};
+    }
+    case ValueType::RealList: {
+      std::string body = text;
+      const bool open = !body.empty() && body.front() == '[';
+      const bool close = !body.empty() && body.back() == ']';
+      if (open != close || (open && body.size() < 2)) return ": expected a list of real numbers (unbalanced brackets)";
+      if (open) body = trim(body.substr(1, body.size() - 2));
+      std::vector<double> list;
+      element_text.clear();
+      if (!body.empty()) {
+        std::size_t begin = 0;
+        while (true) {
+          const std::size_t comma = std::min(body.find(',', begin), body.size());
+          const std::string item = trim(body.substr(begin, comma - begin));
+          double value = 0.0;
+          if (item.empty()) return ": expected a list of real numbers separated by commas (empty element)";
+          if (!parseReal(item, value)) return fmt::format(": expected a list of real numbers ('{}' is not a number)", item);
+          list.push_back(value);
+          element_text.push_back(item);
+          if (comma == body.size()) break;
+          begin = comma + 1;
+        }
+      }
+      out = std::move(list);
       return {};
     }
     case ValueType::String: {
@@ -285,6 +374,11 @@ nlohmann::json toJsonValue(const Value& v) {
     nlohmann::json operator()(std::int64_t i) const { return nlohmann::json(i); }
     nlohmann::json operator()(double d) const { return nlohmann::json(d); }
     nlohmann::json operator()(const std::string& s) const { return nlohmann::json(s); }
+    nlohmann::json operator()(const std::vector<double>& list) const {
+      nlohmann::json array = nlohmann::json::array();
+      for (const double x : list) array.push_back(x);
+      return array;
+    }
   };
   return std::visit(Visitor{}, v);
 }
@@ -381,10 +475,12 @@ void Case::loadToml(const std::string& toml_text) {
         continue;
       }
       Value v;
-      std::string problem = valueFromNode(*def, node, v);
-      if (problem.empty()) problem = checkValue(*def, v);
+      std::vector<std::string> element_text;
+      std::string problem = valueFromNode(*def, node, v, element_text);
+      if (problem.empty()) problem = checkValue(*def, v, element_text);
       if (!problem.empty()) {
-        report(at, fmt::format("{}: {} = {}{}", source_, key, describeNode(node), problem));
+        report(at, fmt::format("{}: {} = {}{}", source_, key,
+                               describeNode(node, def->type == ValueType::RealList), problem));
         continue;
       }
       values_[key] = Entry{std::move(v), Origin::File};
@@ -409,8 +505,9 @@ void Case::applyOverride(const std::string& assignment) {
   if (!def) throw CaseError(fmt::format("{}: unknown key '{}'{}", subject, key, keySuggestion(key)));
 
   Value v;
-  std::string problem = valueFromText(*def, trim(assignment.substr(eq + 1)), v);
-  if (problem.empty()) problem = checkValue(*def, v);
+  std::vector<std::string> element_text;
+  std::string problem = valueFromText(*def, trim(assignment.substr(eq + 1)), v, element_text);
+  if (problem.empty()) problem = checkValue(*def, v, element_text);
   if (!problem.empty()) throw CaseError(subject + problem);
   values_[key] = Entry{std::move(v), Origin::Override};
 }
@@ -464,6 +561,10 @@ const std::string& Case::text(const std::string& key) const {
   return std::get<std::string>(entry(key, ValueType::String, "text").value);
 }
 
+const std::vector<double>& Case::reals(const std::string& key) const {
+  return std::get<std::vector<double>>(entry(key, ValueType::RealList, "reals").value);
+}
+
 bool Case::isSet(const std::string& key) const {
   requireKeyDef(key, "isSet");
   return values_.at(key).origin != Origin::Default;
@@ -475,7 +576,8 @@ void Case::set(const std::string& key, Value v) {
     v = static_cast<double>(std::get<std::int64_t>(v));
   }
   if (v.index() != variantIndex(def.type)) {
-    static const char* const held[] = {"boolean", "integer", "real", "string"};
+    static const char* const held[] = {"boolean", "integer", "real", "string", "list of reals"};
+    static_assert(std::size(held) == std::variant_size_v<Value>);
     throw std::logic_error(fmt::format("aeromol::io::Case::set: key '{}' is a {}, not a {}", key,
                                        typeName(def.type), held[v.index()]));
   }

@@ -7,11 +7,14 @@
 //   mach = 0.8
 //   alpha_deg = 1.25
 //
-// Every key has a type, a default and optional constraints (range, choices, pattern, odd), all
-// listed in caseSchema(). Values may also be overridden from the command line with strings
-// "key=value" (`--set flow.mach=0.5`). Mistakes in the file or in an override raise CaseError
+// Every key has a type, a default and optional constraints (range, choices, pattern, odd, list
+// size), all listed in caseSchema(). A list of reals is a TOML array of numbers
+// (`reduced_frequencies = [0, 0.125, 0.5]`). Values may also be overridden from the command line with strings
+// "key=value" (`--set flow.mach=0.5`; lists as `--set motion.reduced_frequencies=0,0.25,0.5`
+// or `[0, 0.25, 0.5]`). Mistakes in the file or in an override raise CaseError
 // with a one-line message naming the source, the key and what was expected; mistakes in C++
 // code that uses a Case (unknown key, wrong accessor type) raise std::logic_error.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -24,22 +27,25 @@
 
 namespace aeromol::io {
 
-enum class ValueType { Boolean, Integer, Real, String };
+// The alternatives of Value are in the order of ValueType: Value::index() == ValueType.
+enum class ValueType { Boolean, Integer, Real, String, RealList };
 
-using Value = std::variant<bool, std::int64_t, double, std::string>;
+using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
 
 struct KeyDef {
   std::string key;  // "section.name"
   ValueType type;
   Value default_value;
-  std::optional<double> min, max;  // numeric range; inclusive unless *_exclusive
-  bool min_exclusive = false, max_exclusive = false;
+  std::optional<double> min, max;  // numeric range (for lists: of every element); inclusive
+  bool min_exclusive = false, max_exclusive = false;  // unless *_exclusive
   std::vector<std::string> choices;  // for strings, empty = any
   std::string description;           // one sentence, used in docs and in toToml() comments
   bool odd = false;                  // integers: value must be odd
   std::string pattern;               // strings: accepted forms separated by '|', '#' = any digit
                                      // (e.g. "naca####|naca64a010"); empty = any
   std::string pattern_hint;          // strings: human-readable form of `pattern` for messages and docs
+  std::size_t min_size = 0;          // lists: fewest elements (0 allows an empty list)
+  std::optional<std::size_t> max_size;  // lists: most elements; unset = no limit
 };
 
 // The schema, in documentation order (sections appear in the order of their first key).
@@ -52,14 +58,15 @@ const KeyDef* findKeyDef(const std::string& key);
 // matches everything.
 bool matchesPattern(const std::string& value, const std::string& pattern);
 
-// "boolean", "integer", "real" or "string".
+// "boolean", "integer", "real", "string" or "list of reals".
 std::string typeName(ValueType type);
 
-// A value written as a TOML literal: true, 159, 0.8, 15.0, "van-leer" (strings quoted and escaped;
-// reals always carry a decimal point or an exponent).
+// A value written as a TOML literal: true, 159, 0.8, 15.0, "van-leer", [0.0, 0.5] (strings quoted
+// and escaped; reals, also in lists, always carry a decimal point or an exponent).
 std::string formatValue(const Value& v);
 
-// The numeric range of `def` as text, e.g. "> 0", ">= -30 and <= 30"; empty if unbounded.
+// The numeric range of `def` as text, e.g. "> 0", ">= -30 and <= 30"; empty if unbounded. For
+// lists it is the range of each element (without the word "each").
 std::string rangeText(const KeyDef& def);
 
 // The schema rendered as Markdown (one table per section: key, type, default, allowed, meaning);
@@ -90,6 +97,7 @@ public:
   std::int64_t integer(const std::string& key) const;
   double real(const std::string& key) const;
   const std::string& text(const std::string& key) const;
+  const std::vector<double>& reals(const std::string& key) const;
 
   // True if the key was given in the file, by an override or by set(); false if it holds its
   // default.
@@ -111,7 +119,7 @@ public:
   std::string resolvePath(const std::string& key) const;
 
   // The effective case, every key including defaults: {"section": {"name": value}}. Integers are
-  // JSON integers, reals JSON reals.
+  // JSON integers, reals JSON reals, lists of reals JSON arrays of reals.
   nlohmann::json toJson() const;
   // The effective case as a TOML case file (with the descriptions as comments); reading it back
   // gives the same values.

@@ -28,6 +28,11 @@ public:
   Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
   Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
   Def& odd() { d_.odd = true; return *this; }
+  Def& sizeBetween(std::size_t min_size, std::size_t max_size) {
+    d_.min_size = min_size;
+    d_.max_size = max_size;
+    return *this;
+  }
   Def& matching(std::string forms, std::string hint) {
     d_.pattern = std::move(forms);
     d_.pattern_hint = std::move(hint);
@@ -43,16 +48,20 @@ constexpr ValueType kBool = ValueType::Boolean;
 constexpr ValueType kInt = ValueType::Integer;
 constexpr ValueType kReal = ValueType::Real;
 constexpr ValueType kText = ValueType::String;
+constexpr ValueType kList = ValueType::RealList;
 
 std::vector<KeyDef> buildSchema() {
   std::vector<KeyDef> s;
   auto add = [&s](const KeyDef& d) { s.push_back(d); };
   using I = std::int64_t;
+  using List = std::vector<double>;
 
   // [analysis]
   add(Def("analysis.type", kText, std::string("steady"),
-          "Analysis to run; so far only the steady solution of the Euler equations is available.")
-          .oneOf({"steady"}));
+          "Analysis to run: steady solves the steady Euler equations, forced also runs forced "
+          "harmonic rigid-body motions about that steady solution (see [motion] and [time]) and "
+          "computes the generalized aerodynamic forces.")
+          .oneOf({"steady", "forced"}));
 
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
@@ -148,6 +157,55 @@ std::vector<KeyDef> buildSchema() {
           "refactors it every iteration).")
           .atLeast(1));
 
+  // [motion]
+  add(Def("motion.mode", kText, std::string("both"),
+          "Rigid-body mode(s) forced: plunge (mode 1), pitch about the quarter chord (mode 2), or "
+          "both (two runs, one per mode).")
+          .oneOf({"plunge", "pitch", "both"}));
+  add(Def("motion.mesh", kText, std::string("deforming"),
+          "How the mesh follows the body: deforming moves the interior nodes by the static response "
+          "of a spring mesh to the displaced wall, rigid moves the whole mesh with the body.")
+          .oneOf({"deforming", "rigid"}));
+  add(Def("motion.reduced_frequencies", kList, List{0.0, 0.125, 0.25, 0.5, 0.75, 1.0},
+          "Reduced frequencies k = omega c / (2 U) of the harmonic runs; k = 0 gives the steady "
+          "derivative from two statically displaced steady solutions.")
+          .atLeast(0)
+          .sizeBetween(1, 10));
+  add(Def("motion.plunge_amplitude", kReal, 0.01, "Amplitude of the plunge motion, in chords.")
+          .above(0).atMost(0.5));
+  add(Def("motion.pitch_amplitude_deg", kReal, 0.1,
+          "Amplitude of the pitch motion about the quarter chord, in degrees.")
+          .above(0).atMost(5));
+  add(Def("motion.spring_power", kReal, 2.0,
+          "Exponent p of the spring stiffness 1/L^p of a mesh edge of length L in the deforming "
+          "mesh (paper eq. 2).")
+          .atLeast(0).atMost(4));
+
+  // [time]
+  add(Def("time.integrator", kText, std::string("arkode-dirk"),
+          "SUNDIALS time integrator: arkode-dirk (ARKODE, diagonally implicit Runge-Kutta), "
+          "arkode-erk (ARKODE, explicit Runge-Kutta) or cvode-bdf (CVODE, variable-order BDF).")
+          .oneOf({"arkode-dirk", "arkode-erk", "cvode-bdf"}));
+  add(Def("time.table", kText, std::string(""),
+          "ARKODE Butcher table name (e.g. ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_SDIRK_2_1_2, "
+          "ARKODE_BOGACKI_SHAMPINE_4_2_3); empty chooses the default of the integrator."));
+  add(Def("time.adaptive", kBool, false,
+          "Take adaptive time steps controlled by time.rtol and time.atol instead of fixed steps "
+          "(CVODE is always adaptive, with the step limited to 1/time.steps_per_cycle of a cycle)."));
+  add(Def("time.steps_per_cycle", kInt, I{64},
+          "Number of time steps per cycle of the forced motion.")
+          .atLeast(4));
+  add(Def("time.max_cycles", kInt, I{8}, "Maximum number of cycles simulated per reduced frequency.")
+          .atLeast(2));
+  add(Def("time.cycle_tolerance", kReal, 0.005,
+          "Relative change of the generalized forces between two successive cycles below which "
+          "the motion counts as periodic and the run stops.")
+          .above(0).below(1));
+  add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.")
+          .above(0).below(1));
+  add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")
+          .above(0));
+
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));
   add(Def("output.residual_every", kInt, I{1}, "Log the residual every n iterations.")
@@ -211,6 +269,7 @@ std::string typeName(ValueType type) {
     case ValueType::Integer: return "integer";
     case ValueType::Real: return "real";
     case ValueType::String: return "string";
+    case ValueType::RealList: return "list of reals";
   }
   return "?";
 }
@@ -255,6 +314,11 @@ std::string formatValue(const Value& v) {
       out += '"';
       return out;
     }
+    std::string operator()(const std::vector<double>& list) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < list.size(); ++i) out += (i == 0 ? "" : ", ") + (*this)(list[i]);
+      return out + "]";
+    }
   };
   return std::visit(Visitor{}, v);
 }
@@ -276,7 +340,10 @@ std::string caseReferenceMarkdown() {
         "each (`[flow]` then `mach = 0.8`); deeper nesting is not allowed. Keys that are not given "
         "take the default below. Any key can be overridden on the command line with "
         "`--set section.name=value`, e.g. `--set flow.mach=0.5`. An integer may be given for a "
-        "real key, but not a real for an integer key; reals must be finite.\n";
+        "real key, but not a real for an integer key; reals must be finite. A list of reals is a "
+        "TOML array of numbers (`reduced_frequencies = [0, 0.125, 0.5]`); on the command line it "
+        "is written as comma-separated numbers, with or without brackets "
+        "(`--set motion.reduced_frequencies=0,0.25,0.5` or `--set \"motion.reduced_frequencies=[0, 0.25, 0.5]\"`).\n";
 
   std::string section;
   for (const KeyDef& d : caseSchema()) {
@@ -291,7 +358,19 @@ std::string caseReferenceMarkdown() {
     }
     std::vector<std::string> allowed;
     if (d.odd) allowed.push_back("odd");
-    if (const std::string r = rangeText(d); !r.empty()) allowed.push_back(r);
+    if (const std::string r = rangeText(d); !r.empty()) {
+      allowed.push_back(d.type == ValueType::RealList ? "each " + r : r);
+    }
+    if (d.type == ValueType::RealList) {
+      const auto count = [](std::size_t n) { return fmt::format("{} value{}", n, n == 1 ? "" : "s"); };
+      if (d.max_size && d.min_size > 0) {
+        allowed.push_back(fmt::format("{} to {}", d.min_size, count(*d.max_size)));
+      } else if (d.max_size) {
+        allowed.push_back("at most " + count(*d.max_size));
+      } else if (d.min_size > 0) {
+        allowed.push_back("at least " + count(d.min_size));
+      }
+    }
     if (!d.choices.empty()) {
       std::string c;
       for (const auto& choice : d.choices) c += (c.empty() ? "" : ", ") + ("`" + choice + "`");

@@ -1,0 +1,191 @@
+#include "analysis/ForcedAnalysis.hpp"
+
+#include "analysis/ForcedMotion.hpp"
+#include "analysis/Setup.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "flow/Surface.hpp"
+#include "io/Output.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace aeromol::analysis {
+namespace {
+
+SteadyOptions steadyOptionsOf(const io::Case& c) {
+  SteadyOptions o;
+  o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
+  o.residual_drop = c.real("steady.residual_drop");
+  o.cfl_initial = c.real("steady.cfl_initial");
+  o.cfl_max = c.real("steady.cfl_max");
+  o.ser_exponent = c.real("steady.ser_exponent");
+  o.krylov_tolerance = c.real("steady.krylov_tolerance");
+  o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
+  o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
+  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
+  return o;
+}
+
+time::IntegratorOptions integratorOf(const io::Case& c) {
+  time::IntegratorOptions o;
+  const std::string& kind = c.text("time.integrator");
+  o.kind = kind == "cvode-bdf"    ? time::IntegratorKind::CvodeBdf
+           : kind == "arkode-erk" ? time::IntegratorKind::ArkodeErk
+                                  : time::IntegratorKind::ArkodeDirk;
+  o.table = c.text("time.table");
+  o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
+  o.rtol = c.real("time.rtol");
+  o.atol = c.real("time.atol");
+  return o;
+}
+
+struct Forces {
+  double cl, cm;
+};
+
+// Steady forces on the mesh displaced statically by a * shape (k = 0 limit of the harmonic GAFs).
+Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape, double a, RigidMode mode,
+                       const flow::FreeStream& fs, const flow::SpatialScheme& scheme, const SteadyOptions& opt,
+                       const std::vector<double>& start) {
+  mesh::StructuredBlock b = m.block;
+  for (std::size_t n = 0; n < shape.size(); ++n)
+    for (int q = 0; q < 3; ++q) b.nodes()[n][q] += a * shape[n][q];
+  const auto g = mesh::computeMetrics(b);
+  mesh::requirePositiveVolumes(g, fmt::format("statically displaced mesh ({} {:.4g})", toString(mode), a));
+  flow::SpatialScheme first = scheme;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(g, m.layout, fs, scheme), r1(g, m.layout, fs, first);
+  const auto res = solveSteady<2>(r2, r1, g, start, opt);
+  if (!res.converged) throw std::runtime_error("steady solution on the displaced mesh: " + res.failure);
+  const auto f = flow::integrateForces(flow::surfacePressure<2>(r2, g, res.state.data()), fs, 0.25,
+                                       mode == RigidMode::Plunge ? a : 0.0);
+  return {f.cl, f.cm};
+}
+
+}  // namespace
+
+RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
+  const auto t0 = std::chrono::steady_clock::now();
+  io::ensureDirectory(out_dir);
+  const MeshSetup m = buildMesh(c);
+  const flow::FreeStream fs = freeStreamFromCase(c);
+  const flow::SpatialScheme scheme = schemeFromCase(c);
+  flow::SpatialScheme first = scheme;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(m.metrics, m.layout, fs, scheme), r1(m.metrics, m.layout, fs, first);
+  const SteadyOptions sopt = steadyOptionsOf(c);
+  if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
+  const auto steady = solveSteady<2>(r2, r1, m.metrics, r2.freeStreamState(), sopt);
+  if (!steady.converged) {
+    RunOutcome o;
+    o.exit_code = 2;
+    o.message = fmt::format("{}: steady start: {}", c.source(), steady.failure);
+    return o;
+  }
+  if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
+  SteadyOptions restart = sopt;  // displaced-mesh solutions converge to the same absolute level
+  restart.reference_residual = steady.history.front().residual;
+
+  const std::string mode_key = c.text("motion.mode");
+  std::vector<RigidMode> modes;
+  if (mode_key != "pitch") modes.push_back(RigidMode::Plunge);
+  if (mode_key != "plunge") modes.push_back(RigidMode::Pitch);
+  const MeshMovement movement = c.text("motion.mesh") == "rigid" ? MeshMovement::Rigid : MeshMovement::Deforming;
+  motion::SpringOptions springs;
+  springs.stiffness_power = c.real("motion.spring_power");
+  const std::vector<double>& ks = c.reals("motion.reduced_frequencies");
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  nlohmann::json gaf;
+  gaf["k"] = ks;
+  for (const char* n : {"A11", "A21", "A12", "A22"}) {
+    gaf[std::string(n) + "_re"] = std::vector<double>(ks.size(), nan);
+    gaf[std::string(n) + "_im"] = std::vector<double>(ks.size(), nan);
+  }
+  nlohmann::json runs = nlohmann::json::array();
+  io::CsvWriter table(out_dir + "/gaf.csv", {"k", "mode", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "cycles", "converged"});
+  bool all_converged = true;
+  for (RigidMode mode : modes) {
+    const int j = mode == RigidMode::Plunge ? 1 : 2;
+    const double amplitude =
+        mode == RigidMode::Plunge ? c.real("motion.plunge_amplitude") : c.real("motion.pitch_amplitude_deg") * M_PI / 180.0;
+    const auto shape = modeShape(m.block, m.layout, mode, movement, springs);
+    for (std::size_t ik = 0; ik < ks.size(); ++ik) {
+      const double k = ks[ik];
+      std::complex<double> lift, moment;
+      nlohmann::json run{{"mode", toString(mode)}, {"k", k}};
+      if (k == 0.0) {
+        const auto plus = displacedSteady(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
+        const auto minus = displacedSteady(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
+        lift = (plus.cl - minus.cl) / (2.0 * amplitude);
+        moment = (plus.cm - minus.cm) / (2.0 * amplitude);
+        run["method"] = "steady central difference";
+        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0, 1.0});
+      } else {
+        HarmonicOptions ho;
+        ho.amplitude = amplitude;
+        ho.reduced_frequency = k;
+        ho.steps_per_cycle = static_cast<int>(c.integer("time.steps_per_cycle"));
+        ho.max_cycles = static_cast<int>(c.integer("time.max_cycles"));
+        ho.tolerance = c.real("time.cycle_tolerance");
+        ho.integrator = integratorOf(c);
+        const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
+        lift = r.lift;
+        moment = r.moment;
+        all_converged = all_converged && r.converged;
+        io::CsvWriter h(fmt::format("{}/history_{}_k{}.csv", out_dir, toString(mode), k),
+                        {"t", "displacement", "cl", "cd", "cm"});
+        for (const auto& s : r.history) h.row({s.t, s.a, s.cl, s.cd, s.cm});
+        h.close();
+        run["method"] = "harmonic, first Fourier harmonic of the last cycle";
+        run["cycles"] = r.cycles;
+        run["converged"] = r.converged;
+        run["last_cycle_change"] = r.last_change;
+        run["wall_seconds"] = r.wall_seconds;
+        run["statistics"] = {{"steps", r.statistics.steps},
+                             {"nonlinear_iterations", r.statistics.nonlinear_iterations},
+                             {"nonlinear_failures", r.statistics.nonlinear_failures},
+                             {"linear_iterations", r.statistics.linear_iterations},
+                             {"preconditioner_setups", r.statistics.preconditioner_setups},
+                             {"jacobian_times", r.statistics.jacobian_times},
+                             {"error_test_failures", r.statistics.error_test_failures},
+                             {"rhs_evaluations", r.statistics.rhs_explicit + r.statistics.rhs_implicit}};
+        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), double(r.cycles),
+                   r.converged ? 1.0 : 0.0});
+      }
+      gaf[fmt::format("A1{}_re", j)][ik] = lift.real();
+      gaf[fmt::format("A1{}_im", j)][ik] = lift.imag();
+      gaf[fmt::format("A2{}_re", j)][ik] = moment.real();
+      gaf[fmt::format("A2{}_im", j)][ik] = moment.imag();
+      run["A1j"] = {lift.real(), lift.imag()};
+      run["A2j"] = {moment.real(), moment.imag()};
+      runs.push_back(run);
+      if (verbose)
+        fmt::print("{} k = {:.4g}: A1{} = {:.5f} {:+.5f}i, A2{} = {:.5f} {:+.5f}i\n", toString(mode), k, j, lift.real(),
+                   lift.imag(), j, moment.real(), moment.imag());
+    }
+  }
+  table.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s;
+  s["analysis"] = "forced";
+  s["gaf"] = gaf;
+  s["runs"] = runs;
+  s["mesh_motion"] = toString(movement);
+  s["steady"] = {{"iterations", steady.history.back().iteration}, {"residual_drop_orders", steady.drop_orders}};
+  s["wall_seconds"] = wall;
+  s["mesh"] = m.toJson();
+  s["case"] = c.toJson();
+  io::writeJson(out_dir + "/summary.json", s);
+  RunOutcome o;
+  o.exit_code = all_converged ? 0 : 2;
+  o.message = all_converged
+                  ? fmt::format("forced: {} runs in {:.1f} s; results in {}", runs.size(), wall, out_dir)
+                  : fmt::format("{}: forced: some runs did not converge to time.cycle_tolerance within "
+                                "time.max_cycles (see {}/summary.json)", c.source(), out_dir);
+  return o;
+}
+
+}  // namespace aeromol::analysis
