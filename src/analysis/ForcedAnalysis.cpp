@@ -14,20 +14,6 @@
 namespace aeromol::analysis {
 namespace {
 
-SteadyOptions steadyOptionsOf(const io::Case& c) {
-  SteadyOptions o;
-  o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
-  o.residual_drop = c.real("steady.residual_drop");
-  o.cfl_initial = c.real("steady.cfl_initial");
-  o.cfl_max = c.real("steady.cfl_max");
-  o.ser_exponent = c.real("steady.ser_exponent");
-  o.krylov_tolerance = c.real("steady.krylov_tolerance");
-  o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
-  o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
-  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
-  return o;
-}
-
 time::IntegratorOptions integratorOf(const io::Case& c) {
   time::IntegratorOptions o;
   const std::string& kind = c.text("time.integrator");
@@ -75,7 +61,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
   flow::SpatialScheme first = scheme;
   first.reconstruction.order = 1;
   flow::EulerResidual<2> r2(m.metrics, m.layout, fs, scheme), r1(m.metrics, m.layout, fs, first);
-  const SteadyOptions sopt = steadyOptionsOf(c);
+  const SteadyOptions sopt = steadyOptionsFromCase(c);
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
   const auto steady = solveSteady<2>(r2, r1, m.metrics, r2.freeStreamState(), sopt);
   if (!steady.converged) {

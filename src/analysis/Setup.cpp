@@ -126,4 +126,22 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
   return s;
 }
 
+SteadyOptions steadyOptionsFromCase(const io::Case& c) {
+  SteadyOptions o;
+  o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
+  o.residual_drop = c.real("steady.residual_drop");
+  o.cfl_initial = c.real("steady.cfl_initial");
+  o.cfl_max = c.real("steady.cfl_max");
+  o.ser_exponent = c.real("steady.ser_exponent");
+  const std::string& ls = c.text("steady.linear_solver");
+  o.linear_solver = ls == "klu-direct"          ? SteadyLinearSolver::KluDirect
+                    : ls == "defect-correction" ? SteadyLinearSolver::DefectCorrection
+                                                : SteadyLinearSolver::NewtonKrylov;
+  o.krylov_tolerance = c.real("steady.krylov_tolerance");
+  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
+  o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
+  o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
+  return o;
+}
+
 }  // namespace aeromol::analysis

@@ -1,6 +1,7 @@
 #pragma once
 // Translation of a case (io::Case) into the solver's objects: the mesh (built-in C-mesh
 // generator or a Plot3D file), its boundary layout, the free stream and the spatial scheme.
+#include "analysis/SteadySolver.hpp"
 #include "flow/EulerResidual.hpp"
 #include "io/Case.hpp"
 #include "mesh/MeshQuality.hpp"
@@ -30,5 +31,6 @@ MeshSetup buildMesh(const io::Case& c);
 
 flow::FreeStream freeStreamFromCase(const io::Case& c);
 flow::SpatialScheme schemeFromCase(const io::Case& c);
+SteadyOptions steadyOptionsFromCase(const io::Case& c);
 
 }  // namespace aeromol::analysis

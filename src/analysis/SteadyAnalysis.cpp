@@ -13,24 +13,6 @@
 namespace aeromol::analysis {
 namespace {
 
-SteadyOptions steadyOptions(const io::Case& c) {
-  SteadyOptions o;
-  o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
-  o.residual_drop = c.real("steady.residual_drop");
-  o.cfl_initial = c.real("steady.cfl_initial");
-  o.cfl_max = c.real("steady.cfl_max");
-  o.ser_exponent = c.real("steady.ser_exponent");
-  const std::string& ls = c.text("steady.linear_solver");
-  o.linear_solver = ls == "klu-direct"          ? SteadyLinearSolver::KluDirect
-                    : ls == "defect-correction" ? SteadyLinearSolver::DefectCorrection
-                                                : SteadyLinearSolver::NewtonKrylov;
-  o.krylov_tolerance = c.real("steady.krylov_tolerance");
-  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
-  o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
-  o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
-  return o;
-}
-
 void writeState(const std::string& path, const std::vector<double>& U, std::size_t cells, int nv) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
@@ -84,7 +66,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
                  r.residual, r.drop_orders, r.cfl, r.linear_iterations, r.wall_seconds);
   };
   const SteadyResult result = solveSteady<2>(residual, first_order, m.metrics, residual.freeStreamState(),
-                                             steadyOptions(c), progress);
+                                             steadyOptionsFromCase(c), progress);
   history.close();
 
   const auto surface = flow::surfacePressure<2>(residual, m.metrics, result.state.data());
