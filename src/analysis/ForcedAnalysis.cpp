@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <algorithm>
 #include <limits>
 
 namespace aeromol::analysis {
@@ -71,8 +72,13 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
     return o;
   }
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
-  SteadyOptions restart = sopt;  // displaced-mesh solutions converge to the same absolute level
+  // Displaced-mesh solutions restart from the steady state and are measured against its initial
+  // residual. 6 orders below it suffice for the k = 0 derivative (forces then change by < 1e-6 of
+  // the force differences at 0.1 degree), and on the statically deformed 159 x 49 mesh at M 0.8 the
+  // Newton-Krylov solver stalls near 6.5-7.5 orders (open problem, see docs/gaf.md).
+  SteadyOptions restart = sopt;
   restart.reference_residual = steady.history.front().residual;
+  restart.residual_drop = std::min(sopt.residual_drop, 6.0);
 
   const std::string mode_key = c.text("motion.mode");
   std::vector<RigidMode> modes;
