@@ -123,6 +123,7 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
                              : lim == "minmod" ? flow::Limiter::MinMod
                                                : flow::Limiter::VanAlbada;
   s.entropy_fix = c.real("scheme.entropy_fix");
+  s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
   return s;
 }
 

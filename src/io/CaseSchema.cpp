@@ -115,6 +115,10 @@ std::vector<KeyDef> buildSchema() {
           "Slope limiter applied to the MUSCL reconstruction (none gives the unlimited scheme, "
           "suitable only for flows without shocks).")
           .oneOf({"none", "minmod", "van-albada"}));
+  add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
+          "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
+          "the limiter smoother (better Newton convergence) and less active.")
+          .above(0).below(1));
   add(Def("scheme.order", kInt, I{2},
           "Spatial order: 1 is first order without reconstruction, 2 is second-order MUSCL.")
           .atLeast(1).atMost(2));
