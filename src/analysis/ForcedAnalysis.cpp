@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <limits>
+#include <tuple>
 
 namespace aeromol::analysis {
 namespace {
@@ -88,6 +89,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
   motion::SpringOptions springs;
   springs.stiffness_power = c.real("motion.spring_power");
   const std::vector<double>& ks = c.reals("motion.reduced_frequencies");
+  const bool pulse_mode = c.text("analysis.type") == "pulse";
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   nlohmann::json gaf;
@@ -104,11 +106,39 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
     const double amplitude =
         mode == RigidMode::Plunge ? c.real("motion.plunge_amplitude") : c.real("motion.pitch_amplitude_deg") * M_PI / 180.0;
     const auto shape = modeShape(m.block, m.layout, mode, movement, springs);
+    PulseResult pulse;
     for (std::size_t ik = 0; ik < ks.size(); ++ik) {
       const double k = ks[ik];
       std::complex<double> lift, moment;
       nlohmann::json run{{"mode", toString(mode)}, {"k", k}};
-      if (k == 0.0) {
+      if (pulse_mode) {
+        if (ik == 0) {
+          PulseOptions po;
+          po.amplitude = amplitude;
+          po.width = c.real("motion.pulse_width");
+          po.duration = c.real("time.pulse_duration");
+          po.dt = c.real("time.pulse_dt");
+          po.integrator = integratorOf(c);
+          pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
+          io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
+                          {"t", "displacement", "cl", "cd", "cm"});
+          for (const auto& smp : pulse.history) h.row({smp.t, smp.a, smp.cl, smp.cd, smp.cm});
+          h.close();
+          io::CsvWriter sp(fmt::format("{}/transfer_{}.csv", out_dir, toString(mode)),
+                           {"k", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "input_magnitude"});
+          for (std::size_t b = 0; b < pulse.k.size() && pulse.k[b] <= 1.5; ++b)
+            sp.row({pulse.k[b], pulse.lift[b].real(), pulse.lift[b].imag(), pulse.moment[b].real(),
+                    pulse.moment[b].imag(), pulse.input_magnitude[b]});
+          sp.close();
+        }
+        std::tie(lift, moment) = pulse.at(k, fs.mach);
+        run["method"] = "pulse transfer function";
+        run["final_force_ratio"] = pulse.final_force_ratio;
+        run["wall_seconds"] = pulse.wall_seconds;
+        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0,
+                   pulse.final_force_ratio < 0.01 ? 1.0 : 0.0});
+        all_converged = all_converged && pulse.final_force_ratio < 0.01;
+      } else if (k == 0.0) {
         const auto plus = displacedSteady(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
         const auto minus = displacedSteady(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
         lift = (plus.cl - minus.cl) / (2.0 * amplitude);
@@ -162,7 +192,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
   table.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json s;
-  s["analysis"] = "forced";
+  s["analysis"] = pulse_mode ? "pulse" : "forced";
   s["gaf"] = gaf;
   s["runs"] = runs;
   s["mesh_motion"] = toString(movement);
@@ -174,9 +204,13 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
   RunOutcome o;
   o.exit_code = all_converged ? 0 : 2;
   o.message = all_converged
-                  ? fmt::format("forced: {} runs in {:.1f} s; results in {}", runs.size(), wall, out_dir)
-                  : fmt::format("{}: forced: some runs did not converge to time.cycle_tolerance within "
-                                "time.max_cycles (see {}/summary.json)", c.source(), out_dir);
+                  ? fmt::format("{}: {} results in {:.1f} s; results in {}", pulse_mode ? "pulse" : "forced", runs.size(),
+                                wall, out_dir)
+                  : fmt::format("{}: {}", c.source(),
+                                pulse_mode ? "pulse: the forces had not decayed to 1 % of their peak by "
+                                             "time.pulse_duration (see summary.json)"
+                                           : "forced: some runs did not converge to time.cycle_tolerance within "
+                                             "time.max_cycles (see summary.json)");
   return o;
 }
 

@@ -1,6 +1,8 @@
 #include "analysis/ForcedMotion.hpp"
 
 #include "analysis/Spectral.hpp"
+
+#include <algorithm>
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/Surface.hpp"
 
@@ -100,6 +102,68 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
   r.statistics = integrator->statistics();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
+}
+
+
+PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+                     const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
+                     const std::vector<double>& steady_state, const PulseOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const flow::FreeStream& fs = residual.freeStream();
+  const GaussianPulse pulse{o.amplitude, 4.0 * o.width, o.width};
+  motion::ShapeMotion motion(block, shape, [pulse](double t) { return std::pair{pulse.value(t), pulse.rate(t)}; });
+  coupling::AleFlowSystem<2> system(residual, first_order, motion);
+  auto y = system.initialState(0.0, steady_state);
+  time::IntegratorOptions io = o.integrator;
+  io.dt = o.dt;
+  if (!io.fixed_step && io.max_step == 0.0) io.max_step = o.dt;
+  auto integrator = time::makeIntegrator(system, 0.0, y.data(), io);
+  PulseResult r;
+  auto sample = [&](double t) {
+    const auto& g = system.geometry(t);
+    const auto U = system.conserved(y.data());
+    const auto surface = flow::surfacePressure<2>(residual, g, U.data());
+    const double a = pulse.value(t);
+    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0);
+    r.history.push_back({t, a, f.cl, f.cd, f.cm});
+  };
+  sample(0.0);
+  const int steps = static_cast<int>(std::ceil(o.duration / o.dt - 1e-9));
+  for (int n = 1; n <= steps; ++n) {
+    integrator->advance(n * o.dt, y.data());
+    sample(n * o.dt);
+  }
+  std::vector<double> a(r.history.size()), cl(a.size()), cm(a.size());
+  double peak = 0.0;
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    a[n] = r.history[n].a;
+    cl[n] = r.history[n].cl - r.history[0].cl;
+    cm[n] = r.history[n].cm - r.history[0].cm;
+    peak = std::max({peak, std::fabs(cl[n]), std::fabs(cm[n])});
+  }
+  r.final_force_ratio = peak > 0.0 ? std::max(std::fabs(cl.back()), std::fabs(cm.back())) / peak : 0.0;
+  const auto tl = transferFunction(a, cl, o.dt), tm = transferFunction(a, cm, o.dt);
+  for (std::size_t k = 0; k < tl.omega.size(); ++k) {
+    r.k.push_back(tl.omega[k] / (2.0 * fs.mach));
+    r.lift.push_back(tl.value[k]);
+    r.moment.push_back(tm.value[k]);
+    r.input_magnitude.push_back(tl.input_magnitude[k]);
+  }
+  r.statistics = integrator->statistics();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return r;
+}
+
+std::pair<std::complex<double>, std::complex<double>> PulseResult::at(double k, double mach) const {
+  const double omega = 2.0 * k * mach;
+  std::complex<double> A(0, 0), L(0, 0), M(0, 0);
+  for (const auto& s : history) {
+    const std::complex<double> e(std::cos(omega * s.t), -std::sin(omega * s.t));
+    A += s.a * e;
+    L += (s.cl - history.front().cl) * e;
+    M += (s.cm - history.front().cm) * e;
+  }
+  return {L / A, M / A};
 }
 
 }  // namespace aeromol::analysis

@@ -58,4 +58,29 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
                            const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
                            const std::vector<double>& steady_state, const HarmonicOptions& options);
 
+struct PulseOptions {
+  double amplitude = 0.01;   // peak of the pulse, chords or radians
+  double width = 1.0;        // w of a(t) = A exp(-((t - 4w)/w)^2), time units c/a_inf
+  double duration = 60.0;    // simulated time (the forces must have decayed by then)
+  double dt = 0.05;
+  time::IntegratorOptions integrator;
+};
+
+struct PulseResult {
+  std::vector<HarmonicSample> history;
+  std::vector<double> k;                                   // FFT bins as reduced frequencies
+  std::vector<std::complex<double>> lift, moment;          // A_1j(k), A_2j(k) at the bins
+  std::vector<double> input_magnitude;                     // |F[a]| at the bins
+  time::IntegratorStatistics statistics;
+  double wall_seconds = 0.0;
+  double final_force_ratio = 0.0;  // max |Q(t_end) - Q(0)| / max |Q(t) - Q(0)|: has the response decayed?
+  // A_1j, A_2j at arbitrary reduced frequencies by direct Fourier sums of the same samples.
+  std::pair<std::complex<double>, std::complex<double>> at(double k, double mach) const;
+};
+
+// Pulse transfer-function analysis (paper): one flow run per mode, A_ij(k) = F[Q_i - Q_i(0)] / F[a_j].
+PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+                     const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
+                     const std::vector<double>& steady_state, const PulseOptions& options);
+
 }  // namespace aeromol::analysis

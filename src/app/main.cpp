@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   std::string case_path, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
-  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced.\n"
+  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced, pulse.\n"
                                         "Writes DIR/summary.json, surface.csv, residual.csv, flow.vts, state.bin.");
   run->add_option("case", case_path, "Case file (TOML)")->required();
   run->add_option("--out", out_dir, "Output directory (default results/<case name>)");
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     const std::string type = c.text("analysis.type");
     analysis::RunOutcome outcome;
     if (type == "steady") outcome = analysis::runSteadyAnalysis(c, out_dir, !quiet);
-    else if (type == "forced") outcome = analysis::runForcedAnalysis(c, out_dir, !quiet);
+    else if (type == "forced" || type == "pulse") outcome = analysis::runForcedAnalysis(c, out_dir, !quiet);
     fmt::print("{}\n", outcome.message);
     return outcome.exit_code;
   } catch (const std::exception& e) {

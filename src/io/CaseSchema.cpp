@@ -60,8 +60,9 @@ std::vector<KeyDef> buildSchema() {
   add(Def("analysis.type", kText, std::string("steady"),
           "Analysis to run: steady solves the steady Euler equations, forced also runs forced "
           "harmonic rigid-body motions about that steady solution (see [motion] and [time]) and "
-          "computes the generalized aerodynamic forces.")
-          .oneOf({"steady", "forced"}));
+          "computes the generalized aerodynamic forces, pulse obtains them for all reduced "
+          "frequencies from one exponentially shaped pulse of motion per mode (FFT transfer function).")
+          .oneOf({"steady", "forced", "pulse"}));
 
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
@@ -184,6 +185,10 @@ std::vector<KeyDef> buildSchema() {
           "Exponent p of the spring stiffness 1/L^p of a mesh edge of length L in the deforming "
           "mesh (paper eq. 2).")
           .atLeast(0).atMost(4));
+  add(Def("motion.pulse_width", kReal, 1.0,
+          "Width w of the pulse a(t) = A exp(-((t - 4w)/w)^2), in time units c/a_inf; its spectrum "
+          "exp(-(omega w/2)^2) must cover the reduced frequencies of interest.")
+          .above(0).atMost(20));
 
   // [time]
   add(Def("time.integrator", kText, std::string("arkode-dirk"),
@@ -201,6 +206,10 @@ std::vector<KeyDef> buildSchema() {
           .atLeast(4));
   add(Def("time.max_cycles", kInt, I{8}, "Maximum number of cycles simulated per reduced frequency.")
           .atLeast(2));
+  add(Def("time.pulse_duration", kReal, 60.0,
+          "Simulated time of a pulse run (c/a_inf); the forces must have decayed by its end.")
+          .above(0));
+  add(Def("time.pulse_dt", kReal, 0.05, "Time step of a pulse run (c/a_inf).").above(0));
   add(Def("time.cycle_tolerance", kReal, 0.005,
           "Relative change of the generalized forces between two successive cycles below which "
           "the motion counts as periodic and the run stops.")
