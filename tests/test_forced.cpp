@@ -57,3 +57,43 @@ BOOST_AUTO_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes) {
   // Rigid and deforming mesh describe the same motion of the body.
   BOOST_TEST(std::abs(a11[0] - a11[1]) / std::abs(a11[0]) < 0.02);
 }
+
+// Pulse transfer function vs harmonic oscillation (paper Fig. 4: "agree well"), pitch at k = 0.5.
+BOOST_AUTO_TEST_CASE(pulse_and_harmonic_pitch_agree) {
+  mesh::CMeshSpec s;
+  s.ni = 41;
+  s.nj = 13;
+  s.airfoil_points = 27;
+  s.wall_spacing = 0.01;
+  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "pulse");
+  flow::FreeStream fs;
+  fs.mach = 0.5;
+  flow::SpatialScheme scheme, first;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
+  BOOST_REQUIRE(steady.converged);
+  const double amp = 0.1 * M_PI / 180.0;
+  const auto shape = analysis::modeShape(block, layout, analysis::RigidMode::Pitch, analysis::MeshMovement::Deforming,
+                                         motion::SpringOptions{});
+  analysis::HarmonicOptions ho;
+  ho.amplitude = amp;
+  ho.reduced_frequency = 0.5;
+  ho.steps_per_cycle = 32;
+  const auto h = analysis::runHarmonic(r2, r1, block, shape, analysis::RigidMode::Pitch, steady.state, ho);
+  analysis::PulseOptions po;
+  po.amplitude = amp;
+  po.dt = 0.1;
+  po.duration = 40.0;
+  const auto p = analysis::runPulse(r2, r1, block, shape, analysis::RigidMode::Pitch, steady.state, po);
+  const auto [pl, pm] = p.at(0.5, fs.mach);
+  BOOST_TEST_MESSAGE("harmonic A12 = " << h.lift << ", A22 = " << h.moment << "; pulse A12 = " << pl << ", A22 = " << pm
+                                       << "; final force ratio " << p.final_force_ratio);
+  BOOST_TEST(h.converged);
+  BOOST_TEST(p.final_force_ratio < 0.01);  // the response has decayed
+  const double scale = std::abs(h.lift);
+  BOOST_TEST(std::abs(h.lift - pl) / scale < 0.02);
+  BOOST_TEST(std::abs(h.moment - pm) / scale < 0.02);
+}
