@@ -111,71 +111,79 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
       const double k = ks[ik];
       std::complex<double> lift, moment;
       nlohmann::json run{{"mode", toString(mode)}, {"k", k}};
-      if (pulse_mode) {
-        if (ik == 0) {
-          PulseOptions po;
-          po.amplitude = amplitude;
-          po.width = c.real("motion.pulse_width");
-          po.duration = c.real("time.pulse_duration");
-          po.dt = c.real("time.pulse_dt");
-          po.integrator = integratorOf(c);
-          pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
-          io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
+      try {
+        if (pulse_mode) {
+          if (ik == 0) {
+            PulseOptions po;
+            po.amplitude = amplitude;
+            po.width = c.real("motion.pulse_width");
+            po.duration = c.real("time.pulse_duration");
+            po.dt = c.real("time.pulse_dt");
+            po.integrator = integratorOf(c);
+            pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
+            io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
+                            {"t", "displacement", "cl", "cd", "cm"});
+            for (const auto& smp : pulse.history) h.row({smp.t, smp.a, smp.cl, smp.cd, smp.cm});
+            h.close();
+            io::CsvWriter sp(fmt::format("{}/transfer_{}.csv", out_dir, toString(mode)),
+                             {"k", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "input_magnitude"});
+            for (std::size_t b = 0; b < pulse.k.size() && pulse.k[b] <= 1.5; ++b)
+              sp.row({pulse.k[b], pulse.lift[b].real(), pulse.lift[b].imag(), pulse.moment[b].real(),
+                      pulse.moment[b].imag(), pulse.input_magnitude[b]});
+            sp.close();
+          }
+          std::tie(lift, moment) = pulse.at(k, fs.mach);
+          run["method"] = "pulse transfer function";
+          run["final_force_ratio"] = pulse.final_force_ratio;
+          run["wall_seconds"] = pulse.wall_seconds;
+          table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0,
+                     pulse.final_force_ratio < 0.01 ? 1.0 : 0.0});
+          all_converged = all_converged && pulse.final_force_ratio < 0.01;
+        } else if (k == 0.0) {
+          const auto plus = displacedSteady(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
+          const auto minus = displacedSteady(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
+          lift = (plus.cl - minus.cl) / (2.0 * amplitude);
+          moment = (plus.cm - minus.cm) / (2.0 * amplitude);
+          run["method"] = "steady central difference";
+          table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0, 1.0});
+        } else {
+          HarmonicOptions ho;
+          ho.amplitude = amplitude;
+          ho.reduced_frequency = k;
+          ho.steps_per_cycle = static_cast<int>(c.integer("time.steps_per_cycle"));
+          ho.max_cycles = static_cast<int>(c.integer("time.max_cycles"));
+          ho.tolerance = c.real("time.cycle_tolerance");
+          ho.integrator = integratorOf(c);
+          const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
+          lift = r.lift;
+          moment = r.moment;
+          all_converged = all_converged && r.converged;
+          io::CsvWriter h(fmt::format("{}/history_{}_k{}.csv", out_dir, toString(mode), k),
                           {"t", "displacement", "cl", "cd", "cm"});
-          for (const auto& smp : pulse.history) h.row({smp.t, smp.a, smp.cl, smp.cd, smp.cm});
+          for (const auto& s : r.history) h.row({s.t, s.a, s.cl, s.cd, s.cm});
           h.close();
-          io::CsvWriter sp(fmt::format("{}/transfer_{}.csv", out_dir, toString(mode)),
-                           {"k", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "input_magnitude"});
-          for (std::size_t b = 0; b < pulse.k.size() && pulse.k[b] <= 1.5; ++b)
-            sp.row({pulse.k[b], pulse.lift[b].real(), pulse.lift[b].imag(), pulse.moment[b].real(),
-                    pulse.moment[b].imag(), pulse.input_magnitude[b]});
-          sp.close();
+          run["method"] = "harmonic, first Fourier harmonic of the last cycle";
+          run["cycles"] = r.cycles;
+          run["converged"] = r.converged;
+          run["last_cycle_change"] = r.last_change;
+          run["wall_seconds"] = r.wall_seconds;
+          run["statistics"] = {{"steps", r.statistics.steps},
+                               {"nonlinear_iterations", r.statistics.nonlinear_iterations},
+                               {"nonlinear_failures", r.statistics.nonlinear_failures},
+                               {"linear_iterations", r.statistics.linear_iterations},
+                               {"preconditioner_setups", r.statistics.preconditioner_setups},
+                               {"jacobian_times", r.statistics.jacobian_times},
+                               {"error_test_failures", r.statistics.error_test_failures},
+                               {"rhs_evaluations", r.statistics.rhs_explicit + r.statistics.rhs_implicit}};
+          table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), double(r.cycles),
+                     r.converged ? 1.0 : 0.0});
         }
-        std::tie(lift, moment) = pulse.at(k, fs.mach);
-        run["method"] = "pulse transfer function";
-        run["final_force_ratio"] = pulse.final_force_ratio;
-        run["wall_seconds"] = pulse.wall_seconds;
-        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0,
-                   pulse.final_force_ratio < 0.01 ? 1.0 : 0.0});
-        all_converged = all_converged && pulse.final_force_ratio < 0.01;
-      } else if (k == 0.0) {
-        const auto plus = displacedSteady(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
-        const auto minus = displacedSteady(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
-        lift = (plus.cl - minus.cl) / (2.0 * amplitude);
-        moment = (plus.cm - minus.cm) / (2.0 * amplitude);
-        run["method"] = "steady central difference";
-        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), 0.0, 1.0});
-      } else {
-        HarmonicOptions ho;
-        ho.amplitude = amplitude;
-        ho.reduced_frequency = k;
-        ho.steps_per_cycle = static_cast<int>(c.integer("time.steps_per_cycle"));
-        ho.max_cycles = static_cast<int>(c.integer("time.max_cycles"));
-        ho.tolerance = c.real("time.cycle_tolerance");
-        ho.integrator = integratorOf(c);
-        const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
-        lift = r.lift;
-        moment = r.moment;
-        all_converged = all_converged && r.converged;
-        io::CsvWriter h(fmt::format("{}/history_{}_k{}.csv", out_dir, toString(mode), k),
-                        {"t", "displacement", "cl", "cd", "cm"});
-        for (const auto& s : r.history) h.row({s.t, s.a, s.cl, s.cd, s.cm});
-        h.close();
-        run["method"] = "harmonic, first Fourier harmonic of the last cycle";
-        run["cycles"] = r.cycles;
-        run["converged"] = r.converged;
-        run["last_cycle_change"] = r.last_change;
-        run["wall_seconds"] = r.wall_seconds;
-        run["statistics"] = {{"steps", r.statistics.steps},
-                             {"nonlinear_iterations", r.statistics.nonlinear_iterations},
-                             {"nonlinear_failures", r.statistics.nonlinear_failures},
-                             {"linear_iterations", r.statistics.linear_iterations},
-                             {"preconditioner_setups", r.statistics.preconditioner_setups},
-                             {"jacobian_times", r.statistics.jacobian_times},
-                             {"error_test_failures", r.statistics.error_test_failures},
-                             {"rhs_evaluations", r.statistics.rhs_explicit + r.statistics.rhs_implicit}};
-        table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), double(r.cycles),
-                   r.converged ? 1.0 : 0.0});
+      } catch (const std::exception& e) {
+        // One failed run (e.g. a SUNDIALS convergence failure) is reported; the others go on.
+        run["failure"] = e.what();
+        all_converged = false;
+        lift = moment = std::complex<double>(nan, nan);
+        if (verbose) fmt::print(stderr, "{} k = {}: {}\n", toString(mode), k, e.what());
       }
       gaf[fmt::format("A1{}_re", j)][ik] = lift.real();
       gaf[fmt::format("A1{}_im", j)][ik] = lift.imag();
