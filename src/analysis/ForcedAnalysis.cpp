@@ -26,6 +26,7 @@ time::IntegratorOptions integratorOf(const io::Case& c) {
   o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
   o.rtol = c.real("time.rtol");
   o.atol = c.real("time.atol");
+  o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   return o;
 }
 

@@ -210,6 +210,10 @@ std::vector<KeyDef> buildSchema() {
           "Simulated time of a pulse run (c/a_inf); the forces must have decayed by its end.")
           .above(0));
   add(Def("time.pulse_dt", kReal, 0.05, "Time step of a pulse run (c/a_inf).").above(0));
+  add(Def("time.bdf_max_order", kInt, I{2},
+          "Highest order of CVODE's BDF method; above 2 BDF is not A-stable and amplifies round-off in "
+          "these flows (see docs/unsteady.md).")
+          .atLeast(1).atMost(5));
   add(Def("time.cycle_tolerance", kReal, 0.005,
           "Relative change of the generalized forces between two successive cycles below which "
           "the motion counts as periodic and the run stops.")
