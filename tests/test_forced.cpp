@@ -10,25 +10,46 @@
 #include "mesh/CMeshGenerator.hpp"
 
 #include <cmath>
+#include <memory>
 
 using namespace aeromol;
 
-BOOST_AUTO_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes) {
-  mesh::CMeshSpec s;
-  s.ni = 41;
-  s.nj = 13;
-  s.airfoil_points = 27;
-  s.wall_spacing = 0.01;
-  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
-  const auto geom = mesh::computeMetrics(block);
-  const auto layout = flow::detectCMesh(block, "forced");
+namespace {
+
+// NACA 0012 on a coarse 41 x 13 C-mesh at M 0.5, with its converged steady solution.
+struct CoarseCase {
+  mesh::StructuredBlock block;
+  mesh::BlockMetrics geom;
+  flow::BoundaryLayout layout;
   flow::FreeStream fs;
-  fs.mach = 0.5;
-  flow::SpatialScheme scheme, first;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
-  const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
-  BOOST_REQUIRE(steady.converged);
+  std::unique_ptr<flow::EulerResidual<2>> r2_, r1_;
+  analysis::SteadyResult steady;
+
+  CoarseCase() {
+    mesh::CMeshSpec s;
+    s.ni = 41;
+    s.nj = 13;
+    s.airfoil_points = 27;
+    s.wall_spacing = 0.01;
+    block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
+    geom = mesh::computeMetrics(block);
+    layout = flow::detectCMesh(block, "coarse case");
+    fs.mach = 0.5;
+    flow::SpatialScheme scheme, first;
+    first.reconstruction.order = 1;
+    r2_ = std::make_unique<flow::EulerResidual<2>>(geom, layout, fs, scheme);
+    r1_ = std::make_unique<flow::EulerResidual<2>>(geom, layout, fs, first);
+    steady = analysis::solveSteady<2>(*r2_, *r1_, geom, r2_->freeStreamState(), analysis::SteadyOptions{});
+    BOOST_REQUIRE(steady.converged);
+  }
+};
+
+}  // namespace
+
+
+BOOST_FIXTURE_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes, CoarseCase) {
+  const auto& r2 = *r2_;
+  const auto& r1 = *r1_;
 
   analysis::HarmonicOptions o;
   o.amplitude = 0.01;
@@ -59,22 +80,9 @@ BOOST_AUTO_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes) {
 }
 
 // Pulse transfer function vs harmonic oscillation (paper Fig. 4: "agree well"), pitch at k = 0.5.
-BOOST_AUTO_TEST_CASE(pulse_and_harmonic_pitch_agree) {
-  mesh::CMeshSpec s;
-  s.ni = 41;
-  s.nj = 13;
-  s.airfoil_points = 27;
-  s.wall_spacing = 0.01;
-  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
-  const auto geom = mesh::computeMetrics(block);
-  const auto layout = flow::detectCMesh(block, "pulse");
-  flow::FreeStream fs;
-  fs.mach = 0.5;
-  flow::SpatialScheme scheme, first;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
-  const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
-  BOOST_REQUIRE(steady.converged);
+BOOST_FIXTURE_TEST_CASE(pulse_and_harmonic_pitch_agree, CoarseCase) {
+  const auto& r2 = *r2_;
+  const auto& r1 = *r1_;
   const double amp = 0.1 * M_PI / 180.0;
   const auto shape = analysis::modeShape(block, layout, analysis::RigidMode::Pitch, analysis::MeshMovement::Deforming,
                                          motion::SpringOptions{});
