@@ -199,12 +199,19 @@ void EulerResidual<Dim>::faceFlux(const mesh::BlockMetrics& geom, const T* W, in
 
 template <int Dim>
 template <class T>
-void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const {
-  const double gamma = free_stream_.gamma;
+const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws) const {
   ws.primitive.assign(npadded_ * Nv, T(1.0));
   T* W = ws.primitive.data();
-  for (std::size_t c = 0; c < ncells_; ++c) consToPrim<Dim>(U + c * Nv, gamma, W + interior_padded_[c] * Nv);
+  for (std::size_t c = 0; c < ncells_; ++c)
+    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
   fillGhosts(geom, W);
+  return W;
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const {
+  const T* W = paddedPrimitive(geom, U, ws);
   std::fill(R, R + ncells_ * Nv, T(0.0));
   T F[Nv];
   for (int d = 0; d < Dim; ++d) {
@@ -239,11 +246,7 @@ void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* 
 template <int Dim>
 void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const double* U, std::vector<double>& flux) const {
   ResidualWorkspace<double> ws;
-  ws.primitive.assign(npadded_ * Nv, 1.0);
-  double* W = ws.primitive.data();
-  for (std::size_t c = 0; c < ncells_; ++c)
-    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
-  fillGhosts(geom, W);
+  const double* W = paddedPrimitive(geom, U, ws);
   flux.assign(wall_faces_.size() * Nv, 0.0);
   for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
     const WallFace& wf = wall_faces_[w];
@@ -260,11 +263,7 @@ void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const double
 template <int Dim>
 std::vector<double> EulerResidual<Dim>::boundaryFluxSum(const mesh::BlockMetrics& geom, const double* U) const {
   ResidualWorkspace<double> ws;
-  ws.primitive.assign(npadded_ * Nv, 1.0);
-  double* W = ws.primitive.data();
-  for (std::size_t c = 0; c < ncells_; ++c)
-    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
-  fillGhosts(geom, W);
+  const double* W = paddedPrimitive(geom, U, ws);
   std::vector<double> sum(Nv, 0.0);
   for (const Ghost& g : ghosts_) {
     if (g.kind == BoundaryKind::CMeshCut) continue;

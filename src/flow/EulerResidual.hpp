@@ -86,6 +86,9 @@ private:
            pdims_[1] * static_cast<std::size_t>(Dim == 3 ? k + 2 : 0));
   }
   template <class T> void fillGhosts(const mesh::BlockMetrics& geom, T* W) const;
+  // Primitive variables of every cell and ghost, in the workspace's padded layout.
+  template <class T>
+  const T* paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws) const;
   template <class T>
   void faceFlux(const mesh::BlockMetrics& geom, const T* W, int d, std::size_t f, std::size_t pl, T* F) const;
 
