@@ -53,7 +53,8 @@ struct Fixture {
 
 // Runs 100 steps to t = 1 (one motion period) and returns max |U - U_inf| and the largest
 // difference between integrated and geometric cell volumes (shows the mesh really deformed).
-std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flow::FluxScheme flux) {
+std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flow::FluxScheme flux,
+                              coupling::PreconditionerKind pk = coupling::PreconditionerKind::Klu) {
   flow::FreeStream fs;
   fs.mach = 0.8;
   fs.alpha_deg = 3.0;
@@ -62,7 +63,7 @@ std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flo
   flow::SpatialScheme first = scheme;
   first.reconstruction.order = 1;
   flow::EulerResidual<2> r2(f.metrics, f.layout, fs, scheme), r1(f.metrics, f.layout, fs, first);
-  coupling::AleFlowSystem<2> sys(r2, r1, *f.motion);
+  coupling::AleFlowSystem<2> sys(r2, r1, *f.motion, pk);
   const auto Uinf = r2.freeStreamState();
   auto y = sys.initialState(0.0, Uinf);
   auto integrator = time::makeIntegrator(sys, 0.0, y.data(), opt);
@@ -92,6 +93,14 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step) {
   const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer);
   BOOST_TEST(err <= 1e-12);
   BOOST_TEST(dv > 1e-3);  // the cells really change size (up to tens of percent)
+}
+
+BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.dt = 0.01;
+  const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0);
+  BOOST_TEST(err <= 1e-12);
 }
 
 // Known gap (see docs/unsteady.md): SDIRK2 keeps the flow uniform to round-off only when its stage
@@ -166,7 +175,8 @@ BOOST_FIXTURE_TEST_CASE(ale_jacobian_times_matches_finite_differences, Fixture) 
   for (std::size_t c = 0; c < sys.cellCount(); ++c) y[sys.cellCount() * 4 + c] *= 1.0 + u(rng);  // V != geometry
   std::vector<double> v(y.size()), Jv(y.size()), fp(y.size()), fm(y.size()), yp = y, ym = y;
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = u(rng) * std::fabs(y[i]);
-  sys.jacobianTimes(t, y.data(), v.data(), Jv.data());
+  sys.setExactJacobianProducts(true);
+  sys.jacobianTimes(t, y.data(), nullptr, v.data(), Jv.data());
   const double h = 1e-6;
   for (std::size_t i = 0; i < y.size(); ++i) {
     yp[i] = y[i] + h * v[i];
@@ -180,4 +190,12 @@ BOOST_FIXTURE_TEST_CASE(ale_jacobian_times_matches_finite_differences, Fixture) 
     scale = std::max(scale, std::fabs(Jv[i]));
   }
   BOOST_TEST(err / scale < 1e-6);
+  // The one-sided real difference used by default agrees with the exact product.
+  std::vector<double> fy(y.size()), Jv_fd(y.size());
+  sys.rhs(t, y.data(), fy.data());
+  sys.setExactJacobianProducts(false);
+  sys.jacobianTimes(t, y.data(), fy.data(), v.data(), Jv_fd.data());
+  double err_fd = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) err_fd = std::max(err_fd, std::fabs(Jv_fd[i] - Jv[i]));
+  BOOST_TEST(err_fd / scale < 1e-5);
 }

@@ -30,6 +30,11 @@ time::IntegratorOptions integratorOf(const io::Case& c) {
   return o;
 }
 
+coupling::PreconditionerKind preconditionerOf(const io::Case& c) {
+  return c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
+                                                : coupling::PreconditionerKind::BlockIlu0;
+}
+
 struct Forces {
   double cl, cm;
 };
@@ -121,6 +126,8 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
             po.duration = c.real("time.pulse_duration");
             po.dt = c.real("time.pulse_dt");
             po.integrator = integratorOf(c);
+          po.preconditioner = preconditionerOf(c);
+          po.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
             pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
                             {"t", "displacement", "cl", "cd", "cm"});
@@ -155,6 +162,8 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
           ho.max_cycles = static_cast<int>(c.integer("time.max_cycles"));
           ho.tolerance = c.real("time.cycle_tolerance");
           ho.integrator = integratorOf(c);
+          ho.preconditioner = preconditionerOf(c);
+          ho.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
           const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
           lift = r.lift;
           moment = r.moment;

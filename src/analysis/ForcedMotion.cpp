@@ -51,7 +51,8 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
   motion::ShapeMotion motion(block, shape, [A, omega](double t) {
     return std::pair{A * std::sin(omega * t), A * omega * std::cos(omega * t)};
   });
-  coupling::AleFlowSystem<2> system(residual, first_order, motion);
+  coupling::AleFlowSystem<2> system(residual, first_order, motion, o.preconditioner);
+  system.setExactJacobianProducts(o.exact_jacobian_products);
   auto y = system.initialState(0.0, steady_state);
   time::IntegratorOptions io = o.integrator;
   io.dt = dt;
@@ -112,7 +113,8 @@ PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerRe
   const flow::FreeStream& fs = residual.freeStream();
   const GaussianPulse pulse{o.amplitude, 4.0 * o.width, o.width};
   motion::ShapeMotion motion(block, shape, [pulse](double t) { return std::pair{pulse.value(t), pulse.rate(t)}; });
-  coupling::AleFlowSystem<2> system(residual, first_order, motion);
+  coupling::AleFlowSystem<2> system(residual, first_order, motion, o.preconditioner);
+  system.setExactJacobianProducts(o.exact_jacobian_products);
   auto y = system.initialState(0.0, steady_state);
   time::IntegratorOptions io = o.integrator;
   io.dt = o.dt;

@@ -8,6 +8,7 @@
 // response to the unit wall displacement of mode j (reference stiffness; "deforming") or the unit
 // displacement applied to every node ("rigid"). Pitch uses the linearized rotation, exact to
 // O(a^2) = 3e-6 relative for the paper's 0.1 degree.
+#include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "motion/SpringMesh.hpp"
 #include "time/Integrator.hpp"
@@ -35,6 +36,8 @@ struct HarmonicOptions {
   int max_cycles = 8;
   double tolerance = 0.005;      // stop when A_1j and A_2j change less than this (relative) between cycles
   time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
+  coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  bool exact_jacobian_products = false;
 };
 
 struct HarmonicSample {
@@ -64,6 +67,8 @@ struct PulseOptions {
   double duration = 60.0;    // simulated time (the forces must have decayed by then)
   double dt = 0.05;
   time::IntegratorOptions integrator;
+  coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  bool exact_jacobian_products = false;
 };
 
 struct PulseResult {

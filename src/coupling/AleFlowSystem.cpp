@@ -13,9 +13,20 @@ constexpr double kStep = 1.0e-30;
 
 template <int Dim>
 AleFlowSystem<Dim>::AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                                  const motion::MeshMotion& motion)
+                                  const motion::MeshMotion& motion, PreconditionerKind preconditioner)
     : residual_(residual), first_order_(first_order), motion_(motion), ncells_(residual.cellCount()),
-      block_(motion.reference()), assembler_(first_order) {}
+      block_(motion.reference()),
+      assembler_(preconditioner == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
+      preconditioner_(preconditioner) {}
+
+const char* toString(PreconditionerKind k) {
+  switch (k) {
+  case PreconditionerKind::Klu: return "klu";
+  case PreconditionerKind::BlockIlu0: return "ilu0";
+  case PreconditionerKind::BlockIlu0Muscl: return "ilu0-muscl";
+  }
+  return "?";
+}
 
 template <int Dim> AleFlowSystem<Dim>::~AleFlowSystem() = default;
 
@@ -75,7 +86,29 @@ template <int Dim> void AleFlowSystem<Dim>::rhs(double t, const double* y, doubl
   ++rhs_count_;
 }
 
-template <int Dim> void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* v, double* Jv) {
+template <int Dim>
+void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) {
+  const std::size_t n = size();
+  if (!exact_products_ && fy) {
+    // sigma = sqrt(eps) (1 + rms y) / rms v: the perturbation sits ~8 digits below the state.
+    double yy = 0.0, vv = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      yy += y[i] * y[i];
+      vv += v[i] * v[i];
+    }
+    if (vv == 0.0) {
+      std::fill(Jv, Jv + n, 0.0);
+      return;
+    }
+    const double sigma = 1.4901161193847656e-8 * (1.0 + std::sqrt(yy / n)) / std::sqrt(vv / n);
+    yp_.resize(n);
+    fp_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) yp_[i] = y[i] + sigma * v[i];
+    rhs(t, yp_.data(), fp_.data());
+    for (std::size_t i = 0; i < n; ++i) Jv[i] = (fp_[i] - fy[i]) / sigma;
+    for (std::size_t c = 0; c < ncells_; ++c) Jv[ncells_ * Nv + c] = 0.0;  // exactly: dV/dt does not depend on y
+    return;
+  }
   const auto& g = geometry(t);
   std::vector<flow::Complex> U(ncells_ * Nv), R(ncells_ * Nv);
   for (std::size_t c = 0; c < ncells_; ++c) {
@@ -96,10 +129,14 @@ bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double g
     pre_ = assembler_.createMatrix(ctx_);
     rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
     zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
-    klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
-    if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
-    time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
-    time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
+    if (preconditioner_ == PreconditionerKind::Klu) {
+      klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
+      if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
+      time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
+      time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
+    } else {
+      ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
+    }
   }
   const bool recompute = !jacobian_ok || !have_jacobian_;
   if (recompute) {
@@ -120,24 +157,31 @@ bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double g
       const std::size_t col = static_cast<std::size_t>(ci[k]);
       pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
     }
-  time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
+  if (ilu_)
+    ilu_->factorize(*pre_);
+  else
+    time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
   gamma_ = gamma;
   return recompute;
 }
 
 template <int Dim> void AleFlowSystem<Dim>::preconditionerSolve(const double* r, double* z) {
   const std::size_t n = ncells_ * Nv;
-  // z_V = r_V; right-hand side of the W block: r_W + gamma J1 q, q_c = U_c z_V,c / V_c.
-  work_.resize(n);
-  work2_.resize(n);
-  for (std::size_t c = 0; c < ncells_; ++c)
-    for (int a = 0; a < Nv; ++a) work_[c * Nv + a] = col_state_[c * Nv + a] * r[n + c] / col_volume_[c];
-  jac_->multiply(work_.data(), work2_.data());
+  // z_V = r_V. Writing z_W = U z_V + w turns the W block into P_WW w = r_W - U z_V (the
+  // gamma J1 diag(1/V) U z_V terms cancel), so a uniform-flow-consistent r (r_W = U r_V) gives
+  // w = 0 exactly whatever the accuracy of the P_WW solve (KLU or ILU(0)).
   double* rv = rvec_->data();
-  for (std::size_t i = 0; i < n; ++i) rv[i] = r[i] + gamma_ * work2_[i];
-  time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
-                          "SUNLinSolSolve(KLU preconditioner)");
-  std::copy(zvec_->data(), zvec_->data() + n, z);
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) rv[c * Nv + a] = r[c * Nv + a] - col_state_[c * Nv + a] * r[n + c];
+  if (ilu_) {
+    ilu_->solve(rv, z);
+  } else {
+    time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
+                            "SUNLinSolSolve(KLU preconditioner)");
+    std::copy(zvec_->data(), zvec_->data() + n, z);
+  }
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) z[c * Nv + a] += col_state_[c * Nv + a] * r[n + c];
   std::copy(r + n, r + n + ncells_, z + n);
 }
 

@@ -14,12 +14,16 @@
 // Jacobian J1, *including* its dependence on V (dW/dt depends on V through U = W/V):
 //   [ I + gamma J1 diag(1/V)   -gamma J1 diag(U/V) ] [z_W]   [r_W]
 //   [ 0                          I                  ] [z_V] = [r_V]
-// solved by KLU on the first block after z_V = r_V. Keeping the V coupling matters: it makes the
+// solved on the first block after z_V = r_V, in the form z_W = U z_V + w (see preconditionerSolve). Keeping the V coupling matters: it makes the
 // preconditioner map uniform-flow-consistent vectors (W part = U∞ times V part) onto such vectors,
 // so inexact Newton-Krylov stage solves still preserve the GCL invariant to round-off.
+// The W block is factored either exactly by KLU or incompletely by block ILU(0) (4x4 / 5x5 blocks
+// of a cell); ILU(0) is ~15x cheaper per solve and, at unsteady time steps, needs few more GMRES
+// iterations (docs/performance.md).
 #include "flow/EulerResidual.hpp"
 #include "flow/Jacobian.hpp"
 #include "motion/MeshMotion.hpp"
+#include "time/BlockIlu.hpp"
 #include "time/OdeSystem.hpp"
 #include "time/Sundials.hpp"
 
@@ -28,18 +32,27 @@
 
 namespace aeromol::coupling {
 
+// klu: exact LU of the first-order Jacobian system; ilu0: block ILU(0) of the same; ilu0-muscl:
+// block ILU(0) of the full (MUSCL) Jacobian system, closer to the true Jacobian, costlier to assemble.
+enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
+const char* toString(PreconditionerKind k);
+
 template <int Dim> class AleFlowSystem final : public time::OdeSystem {
 public:
   static constexpr int Nv = Dim + 2;
 
   AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                const motion::MeshMotion& motion);
+                const motion::MeshMotion& motion, PreconditionerKind preconditioner = PreconditionerKind::Klu);
   ~AleFlowSystem() override;
 
   std::size_t size() const override { return ncells_ * (Nv + 1); }
   std::size_t cellCount() const { return ncells_; }
   void rhs(double t, const double* y, double* ydot) override;
-  void jacobianTimes(double t, const double* y, const double* v, double* Jv) override;
+  void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override;
+  // Jv by a one-sided real difference from fy (default: one residual evaluation, relative error
+  // ~1e-8, ample for inexact Newton; the GCL test holds to round-off with it) or by complex step
+  // (exact, ~4.5 residual evaluations).
+  void setExactJacobianProducts(bool exact) { exact_products_ = exact; }
   bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) override;
   void preconditionerSolve(const double* r, double* z) override;
 
@@ -70,11 +83,14 @@ private:
   std::unique_ptr<time::SparseMatrix> jac_, pre_;
   std::unique_ptr<time::Vector> rvec_, zvec_;
   time::LinearSolver klu_;
+  PreconditionerKind preconditioner_;
+  std::unique_ptr<time::BlockIlu0<Nv>> ilu_;
   std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
-  std::vector<double> work_, work2_;
   double gamma_ = 0.0;
   bool have_jacobian_ = false;
   long rhs_count_ = 0;
+  bool exact_products_ = false;
+  std::vector<double> yp_, fp_;
 };
 
 }  // namespace aeromol::coupling

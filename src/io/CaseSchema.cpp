@@ -218,6 +218,14 @@ std::vector<KeyDef> buildSchema() {
           "Relative change of the generalized forces between two successive cycles below which "
           "the motion counts as periodic and the run stops.")
           .above(0).below(1));
+  add(Def("time.preconditioner", kText, std::string("ilu0"),
+          "Preconditioner of the Newton-Krylov stage solves, built on the first-order Jacobian: ilu0 "
+          "(block incomplete LU without fill, cheap per solve) or klu (exact sparse LU, SuiteSparse KLU).")
+          .oneOf({"ilu0", "klu"}));
+  add(Def("time.jacobian_product", kText, std::string("finite-difference"),
+          "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
+          "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
+          .oneOf({"finite-difference", "complex-step"}));
   add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.")
           .above(0).below(1));
   add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")

@@ -26,9 +26,10 @@ int rhsFn(double t, N_Vector y, N_Vector ydot, void* data) {
   return 0;
 }
 
-int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector, void* data, N_Vector) {
+int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* data, N_Vector) {
   auto* b = static_cast<Bridge*>(data);
-  b->system->jacobianTimes(t, N_VGetArrayPointer(y), N_VGetArrayPointer(v), N_VGetArrayPointer(Jv));
+  b->system->jacobianTimes(t, N_VGetArrayPointer(y), fy ? N_VGetArrayPointer(fy) : nullptr, N_VGetArrayPointer(v),
+                           N_VGetArrayPointer(Jv));
   return 0;
 }
 
@@ -87,10 +88,12 @@ public:
     if (implicit) {
       ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
       if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+      if (SUNLinSol_SPGMRSetMaxRestarts(ls_.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
       check(ARKStepSetLinearSolver(mem_, ls_.get(), nullptr), "ARKStepSetLinearSolver");
       check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
       check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
       check(ARKStepSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "ARKStepSetMaxNonlinIters");
+      check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
     }
   }
   ~ArkodeIntegrator() override { ARKStepFree(&mem_); }
@@ -161,6 +164,7 @@ public:
     if (o.max_step > 0) check(CVodeSetMaxStep(mem_, o.max_step), "CVodeSetMaxStep");
     ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
     if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+    if (SUNLinSol_SPGMRSetMaxRestarts(ls_.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
     check(CVodeSetLinearSolver(mem_, ls_.get(), nullptr), "CVodeSetLinearSolver");
     check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
     check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");

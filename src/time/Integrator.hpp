@@ -22,9 +22,12 @@ struct IntegratorOptions {
   double rtol = 1e-6, atol = 1e-9;
   long max_steps = 100000;       // per advance() call
   int krylov_dimension = 30;
+  int krylov_restarts = 2;       // GMRES restarts before a linear solve counts as failed
   int max_nonlinear_iterations = 8;
   double max_step = 0.0;         // adaptive: largest step (0: unlimited)
   int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
+  int stage_predictor = 0;       // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
+                                 // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
 };
 
 struct IntegratorStatistics {

@@ -13,8 +13,9 @@ public:
   virtual ~OdeSystem() = default;
   virtual std::size_t size() const = 0;
   virtual void rhs(double t, const double* y, double* ydot) = 0;
-  // Jv = (df/dy)(t, y) v
-  virtual void jacobianTimes(double t, const double* y, const double* v, double* Jv) = 0;
+  // Jv = (df/dy)(t, y) v. fy = f(t, y) when the integrator has it (else nullptr), for systems that
+  // form the product by a one-sided difference.
+  virtual void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) = 0;
   // Prepares a preconditioner for I - gamma df/dy at (t, y). jacobian_ok: the integrator allows
   // reusing Jacobian data from an earlier call. Returns true if Jacobian data were recomputed.
   virtual bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) = 0;

@@ -2,7 +2,7 @@
 //  - one spring-mesh update (predictor + 4 Jacobi sweeps, eqs. 3-4) against one residual evaluation;
 //  - cost per time step of each integrator for a rigid plunge h = 0.01 sin(omega t), k = 0.5,
 //    64 steps per cycle, started from the converged steady solution at M 0.8.
-// usage: aeromol_bench_unsteady [steps=8]
+// usage: aeromol_bench_unsteady [steps=8] [rtol=1e-6]  (atol = 1e-3 rtol)
 #include "analysis/SteadySolver.hpp"
 #include "coupling/AleFlowSystem.hpp"
 #include "mesh/CMeshGenerator.hpp"
@@ -24,6 +24,7 @@ static double since(Clock::time_point t0) { return std::chrono::duration<double>
 
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 8;
+  const double rtol = argc > 2 ? std::atof(argv[2]) : 1e-6;
   const char* env = std::getenv("AEROMOL_DATA_DIR");
   mesh::CMeshSpec spec;
   const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", env ? env : AEROMOL_DEFAULT_DATA_DIR), spec);
@@ -74,30 +75,36 @@ int main(int argc, char** argv) {
     time::IntegratorOptions o;
     o.kind = time::IntegratorKind::ArkodeDirk;
     o.dt = dt;
-    o.rtol = 1e-6;
-    o.atol = 1e-9;
+    o.rtol = rtol;
+    o.atol = 1e-3 * rtol;
     runs.push_back({"ESDIRK3 (ARKODE_ESDIRK324L2SA_4_2_3)", o});
     o.table = "ARKODE_SDIRK_2_1_2";
     runs.push_back({"SDIRK2 (ARKODE_SDIRK_2_1_2)", o});
     time::IntegratorOptions b;
     b.kind = time::IntegratorKind::CvodeBdf;
-    b.rtol = 1e-6;
-    b.atol = 1e-9;
+    b.rtol = rtol;
+    b.atol = 1e-3 * rtol;
     b.dt = dt;
     b.max_step = dt;
     runs.push_back({"CVODE BDF (max step dt)", b});
   }
-  for (auto& run : runs) {
-    coupling::AleFlowSystem<2> sys(r2, r1, plunge);
+  for (auto& run : runs)
+  for (auto pk : {coupling::PreconditionerKind::BlockIlu0Muscl, coupling::PreconditionerKind::BlockIlu0, coupling::PreconditionerKind::Klu}) {
+    coupling::AleFlowSystem<2> sys(r2, r1, plunge, pk);
     auto y = sys.initialState(0.0, steady.state);
     auto integ = time::makeIntegrator(sys, 0.0, y.data(), run.opt);
     t0 = Clock::now();
-    integ->advance(steps * dt, y.data());
+    try {
+      integ->advance(steps * dt, y.data());
+    } catch (const std::exception& e) {
+      fmt::print("{:<38} {:<10} failed: {}\n", run.name, coupling::toString(pk), e.what());
+      continue;
+    }
     const double wall_time = since(t0);
     const auto st = integ->statistics();
-    fmt::print("{:<38} dt = T/64 = {:.4f}: {:.2f} s per step ({} steps: {} Newton, {} GMRES, {} preconditioner setups, "
+    fmt::print("{:<38} {:<10} dt = T/64 = {:.4f}: {:.2f} s per step ({} steps: {} Newton, {} GMRES, {} preconditioner setups, "
                "{} Jv) -> {:.0f} s per cycle\n",
-               run.name, dt, wall_time / std::max<long>(st.steps, 1), st.steps, st.nonlinear_iterations,
+               run.name, coupling::toString(pk), dt, wall_time / std::max<long>(st.steps, 1), st.steps, st.nonlinear_iterations,
                st.linear_iterations, st.preconditioner_setups, st.jacobian_times,
                wall_time / (steps * dt) * period);
   }

@@ -1,0 +1,37 @@
+#pragma once
+// Block incomplete LU factorization without fill, ILU(0), of a CSR matrix whose pattern is made of
+// dense B x B blocks (one block row per cell, B unknowns per cell). The unsteady preconditioner:
+// at the time steps of forced and aeroelastic runs I - gamma J is strongly block-diagonally
+// dominant, and one ILU(0) solve costs about as much as one sparse matrix-vector product, where a
+// KLU solve of the same matrix (fill of LU ~ 40 x nnz(A)) costs as much as 15 residual evaluations.
+#include "time/Sundials.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace aeromol::time {
+
+template <int B> class BlockIlu0 {
+public:
+  // Analyses the block pattern of A (rows [0, nblocks*B)); throws if a row's pattern is not made of
+  // whole B x B blocks or a diagonal block is missing.
+  BlockIlu0(const SparseMatrix& A, std::size_t nblocks);
+
+  // Factorizes the values of A (same pattern as at construction). Throws on a singular pivot block,
+  // naming the block row.
+  void factorize(const SparseMatrix& A);
+  // z = (LU)^{-1} r; z and r may alias.
+  void solve(const double* r, double* z) const;
+
+  std::size_t blockRows() const { return nb_; }
+  std::size_t blockNonzeros() const { return cols_.size(); }
+
+private:
+  static constexpr int BB = B * B;
+  std::size_t nb_;
+  std::vector<std::size_t> row_ptr_, cols_, diag_;  // block CSR; diag_[i]: position of (i,i)
+  std::vector<std::size_t> scatter_;                // CSR entry -> position in values_ (per entry)
+  std::vector<double> values_;                      // factor blocks, row-major; diagonal: inverse
+};
+
+}  // namespace aeromol::time
