@@ -34,7 +34,7 @@ find_library(KLU_LIBRARY klu REQUIRED)
 
 # The solver library: one folder per responsibility (see docs/layout.md).
 file(GLOB AEROMOL_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/time/*.cpp src/motion/*.cpp src/flow/*.cpp src/io/*.cpp src/coupling/*.cpp src/analysis/*.cpp)
+  src/mesh/*.cpp src/structure/*.cpp src/time/*.cpp src/motion/*.cpp src/flow/*.cpp src/io/*.cpp src/coupling/*.cpp src/analysis/*.cpp)
 add_library(aeromol_lib ${AEROMOL_SOURCES})
 target_include_directories(aeromol_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${KLU_INCLUDE_DIR})
 target_compile_definitions(aeromol_lib PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")

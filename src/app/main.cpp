@@ -1,16 +1,24 @@
 // aeromol command line: `aeromol run CASE.toml [--out DIR] [--set key=value ...]` and helpers.
 #include "analysis/Setup.hpp"
+#include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/ForcedAnalysis.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "io/Case.hpp"
 #include "mesh/Plot3D.hpp"
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 
 namespace {
+
+// The one piece of process-wide state: a signal handler can only set a flag. Long analyses poll
+// it, write a checkpoint and stop.
+std::atomic<int> g_stop_signal{0};
+extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
 
 std::string defaultOutDir(const std::string& case_path) {
   return "results/" + std::filesystem::path(case_path).stem().string();
@@ -29,7 +37,7 @@ int main(int argc, char** argv) {
   std::string case_path, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
-  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced, pulse.\n"
+  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced, pulse, aeroelastic.\n"
                                         "Writes DIR/summary.json, surface.csv, residual.csv, flow.vts, state.bin.");
   run->add_option("case", case_path, "Case file (TOML)")->required();
   run->add_option("--out", out_dir, "Output directory (default results/<case name>)");
@@ -37,6 +45,8 @@ int main(int argc, char** argv) {
                                       "--set flow.alpha_deg=1.25 --set mesh.ni=97 (repeatable)")
       ->type_name("KEY=VALUE");
   run->add_flag("-q,--quiet", quiet, "Print only the final line");
+  std::string restart_dir;
+  run->add_option("--restart", restart_dir, "Continue an aeroelastic run from DIR/checkpoint.bin");
 
   std::string mesh_out, mesh_format = "unformatted";
   auto* meshcmd = app.add_subcommand("mesh", "Build the case's mesh, print its quality report and boundary layout, "
@@ -75,6 +85,17 @@ int main(int argc, char** argv) {
     analysis::RunOutcome outcome;
     if (type == "steady") outcome = analysis::runSteadyAnalysis(c, out_dir, !quiet);
     else if (type == "forced" || type == "pulse") outcome = analysis::runForcedAnalysis(c, out_dir, !quiet);
+    else if (type == "aeroelastic") {
+      std::signal(SIGINT, onStopSignal);
+      std::signal(SIGTERM, onStopSignal);
+      analysis::AeroelasticRunControl control;
+      control.restart_dir = restart_dir;
+      control.stop = &g_stop_signal;
+      control.progress = !quiet;
+      outcome = analysis::runAeroelasticAnalysis(c, out_dir, !quiet, control);
+    }
+    if (!restart_dir.empty() && type != "aeroelastic")
+      throw std::invalid_argument("--restart applies to analysis.type = \"aeroelastic\" only");
     fmt::print("{}\n", outcome.message);
     return outcome.exit_code;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace aeromol::coupling {
 
@@ -124,8 +125,8 @@ void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* 
 template <int Dim>
 bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) {
   const std::size_t n = ncells_ * Nv;
-  if (!jac_) {
-    jac_ = assembler_.createMatrix(ctx_);
+  if (!pre_) {
+    if (!jac_) jac_ = assembler_.createMatrix(ctx_);
     pre_ = assembler_.createMatrix(ctx_);
     rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
     zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
@@ -138,7 +139,8 @@ bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double g
       ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
     }
   }
-  const bool recompute = !jacobian_ok || !have_jacobian_;
+  const bool recompute = !have_jacobian_ || (!jacobian_ok && !reuse_permitted_);
+  reuse_permitted_ = false;
   if (recompute) {
     const auto& g = geometry(t);
     const std::vector<double> U = conserved(y);
@@ -146,6 +148,7 @@ bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double g
     col_volume_.assign(y + n, y + n + ncells_);
     col_state_ = U;
     have_jacobian_ = true;
+    ++jacobian_count_;
   }
   // P = I + gamma J1 diag(1/V): rows of J1 are scaled column by column.
   const sunindextype* rp = jac_->rowPointers();
@@ -183,6 +186,31 @@ template <int Dim> void AleFlowSystem<Dim>::preconditionerSolve(const double* r,
   for (std::size_t c = 0; c < ncells_; ++c)
     for (int a = 0; a < Nv; ++a) z[c * Nv + a] += col_state_[c * Nv + a] * r[n + c];
   std::copy(r + n, r + n + ncells_, z + n);
+}
+
+template <int Dim>
+typename AleFlowSystem<Dim>::PreconditionerState AleFlowSystem<Dim>::preconditionerState() const {
+  PreconditionerState s;
+  s.have_jacobian = have_jacobian_;
+  if (have_jacobian_) {
+    s.jacobian_values.assign(jac_->values(), jac_->values() + jac_->nnz());
+    s.volume = col_volume_;
+    s.state = col_state_;
+  }
+  return s;
+}
+
+template <int Dim> void AleFlowSystem<Dim>::restorePreconditionerState(const PreconditionerState& s) {
+  have_jacobian_ = false;
+  if (!s.have_jacobian) return;
+  if (!jac_) jac_ = assembler_.createMatrix(ctx_);
+  if (s.jacobian_values.size() != static_cast<std::size_t>(jac_->nnz()) || s.volume.size() != ncells_ ||
+      s.state.size() != ncells_ * Nv)
+    throw std::invalid_argument("preconditioner state does not fit this mesh");
+  std::copy(s.jacobian_values.begin(), s.jacobian_values.end(), jac_->values());
+  col_volume_ = s.volume;
+  col_state_ = s.state;
+  have_jacobian_ = true;
 }
 
 template class AleFlowSystem<2>;

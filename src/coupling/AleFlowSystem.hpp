@@ -65,6 +65,23 @@ public:
   mesh::StructuredBlock meshAt(double t) const;
 
   long rhsEvaluations() const { return rhs_count_; }
+  long jacobianEvaluations() const { return jacobian_count_; }
+
+  // The mesh motion changed (a new segment of a piecewise motion): drop the cached geometry.
+  void motionChanged() { cached_ = false; }
+  // Lets the next preconditioner setup keep the current Jacobian even if the integrator asks for
+  // a new one (it does after every rightHandSideChanged); a second request in a row recomputes it,
+  // so a convergence failure still gets a fresh Jacobian. The partitioned scheme uses this to
+  // refresh the Jacobian every few steps rather than every step.
+  void permitJacobianReuse() { reuse_permitted_ = true; }
+
+  // Everything the preconditioner depends on, for bitwise-reproducible restarts.
+  struct PreconditionerState {
+    bool have_jacobian = false;
+    std::vector<double> jacobian_values, volume, state;
+  };
+  PreconditionerState preconditionerState() const;
+  void restorePreconditionerState(const PreconditionerState& s);
 
 private:
   const flow::EulerResidual<Dim>& residual_;
@@ -90,6 +107,8 @@ private:
   bool have_jacobian_ = false;
   long rhs_count_ = 0;
   bool exact_products_ = false;
+  bool reuse_permitted_ = false;
+  long jacobian_count_ = 0;
   std::vector<double> yp_, fp_;
 };
 

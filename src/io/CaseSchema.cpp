@@ -61,8 +61,10 @@ std::vector<KeyDef> buildSchema() {
           "Analysis to run: steady solves the steady Euler equations, forced also runs forced "
           "harmonic rigid-body motions about that steady solution (see [motion] and [time]) and "
           "computes the generalized aerodynamic forces, pulse obtains them for all reduced "
-          "frequencies from one exponentially shaped pulse of motion per mode (FFT transfer function).")
-          .oneOf({"steady", "forced", "pulse"}));
+          "frequencies from one exponentially shaped pulse of motion per mode (FFT transfer function), "
+          "aeroelastic marches the typical section of [structure] in time with the flow from that "
+          "steady solution and identifies its modal damping and frequencies ([aeroelastic], [coupling]).")
+          .oneOf({"steady", "forced", "pulse", "aeroelastic"}));
 
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
@@ -230,6 +232,56 @@ std::vector<KeyDef> buildSchema() {
           .above(0).below(1));
   add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")
           .above(0));
+
+  // [structure]
+  add(Def("structure.a", kReal, -2.0,
+          "Elastic-axis position of the typical section, semichords aft of mid-chord (Isogai Case A: -2)."));
+  add(Def("structure.x_alpha", kReal, 1.8,
+          "Centre of mass aft of the elastic axis, semichords (Isogai Case A: 1.8)."));
+  add(Def("structure.r_alpha", kReal, 1.865,
+          "Radius of gyration about the elastic axis, semichords (Isogai Case A: 1.865, which gives the "
+          "paper's wind-off frequencies 71.33 and 535.65 rad/s).")
+          .above(0));
+  add(Def("structure.omega_h", kReal, 100.0, "Uncoupled plunge frequency, rad/s.").above(0));
+  add(Def("structure.omega_alpha", kReal, 100.0, "Uncoupled pitch frequency, rad/s.").above(0));
+  add(Def("structure.mu", kReal, 60.0, "Mass ratio m / (pi rho b^2).").above(0));
+  add(Def("structure.damping_ratios", kList, List{0.0, 0.0},
+          "Structural damping ratio of each coupled mode (modal damping 2 zeta omega).")
+          .sizeBetween(2, 2));
+
+  // [aeroelastic]
+  add(Def("aeroelastic.qbar", kReal, 0.5,
+          "Nondimensional dynamic pressure Qbar = (U / (b omega_alpha sqrt(mu)))^2.")
+          .above(0));
+  add(Def("aeroelastic.initial_velocity", kList, List{2.0, 0.01},
+          "Initial generalized velocities dq_i/dt of the coupled modes, in 1/s (the paper's "
+          "2.0 and 0.01; modes of unit generalized mass, see docs/aeroelastic.md).")
+          .sizeBetween(2, 2));
+  add(Def("aeroelastic.dt", kReal, 0.1, "Time step, c/a_inf.").above(0));
+  add(Def("aeroelastic.duration", kReal, 100.0, "Simulated time, c/a_inf.").above(0));
+  add(Def("aeroelastic.identify_modes", kInt, I{2},
+          "Number of damped sinusoids in the modal identification fit (eq. 9).")
+          .atLeast(1).atMost(6));
+  add(Def("aeroelastic.fit_start", kReal, 0.0,
+          "Start of the identification window, c/a_inf (0: from the start).")
+          .atLeast(0));
+  add(Def("aeroelastic.jacobian_refresh_steps", kInt, I{10},
+          "Rebuild the flow preconditioner's Jacobian every this many steps (it is reused in between).")
+          .atLeast(1));
+  add(Def("aeroelastic.checkpoint_every", kInt, I{100},
+          "Write DIR/checkpoint.bin every this many steps (also on failure, SIGINT and SIGTERM); "
+          "`aeromol run CASE --restart DIR` continues from it.")
+          .atLeast(1));
+  add(Def("aeroelastic.jacobi_sweeps", kInt, I{4},
+          "Jacobi sweeps of the spring-mesh corrector per step (eqs. 4; the paper: 2-4).")
+          .atLeast(0).atMost(100));
+
+  // [coupling]
+  add(Def("coupling.scheme", kText, std::string("stm"),
+          "Fluid-structure coupling: stm (the paper's state-transition-matrix predictor-corrector, "
+          "eqs. 8a-b) or staggered (conventional serial staggered: the structure advanced with the "
+          "load of the previous step, no corrector).")
+          .oneOf({"stm", "staggered"}));
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));

@@ -40,4 +40,29 @@ void NodalHarmonicMotion::evaluate(double t, std::vector<Vec3>& x, std::vector<V
   }
 }
 
+PiecewiseLinearMotion::PiecewiseLinearMotion(mesh::StructuredBlock reference)
+    : reference_(std::move(reference)), x0_(reference_.nodes()), x1_(reference_.nodes()) {}
+
+void PiecewiseLinearMotion::set(double t0, std::vector<Vec3> x0, double t1, std::vector<Vec3> x1) {
+  if (!(t1 > t0)) throw std::invalid_argument("PiecewiseLinearMotion: segment must have t1 > t0");
+  if (x0.size() != reference_.nodeCount() || x1.size() != reference_.nodeCount())
+    throw std::invalid_argument("PiecewiseLinearMotion: node count differs from the mesh");
+  t0_ = t0;
+  t1_ = t1;
+  x0_ = std::move(x0);
+  x1_ = std::move(x1);
+}
+
+void PiecewiseLinearMotion::evaluate(double t, std::vector<Vec3>& x, std::vector<Vec3>& xdot) const {
+  const double s = (t - t0_) / (t1_ - t0_), rate = 1.0 / (t1_ - t0_);
+  x.resize(x0_.size());
+  xdot.resize(x0_.size());
+  for (std::size_t n = 0; n < x0_.size(); ++n)
+    for (int q = 0; q < 3; ++q) {
+      const double d = x1_[n][q] - x0_[n][q];
+      x[n][q] = x0_[n][q] + s * d;
+      xdot[n][q] = rate * d;
+    }
+}
+
 }  // namespace aeromol::motion

@@ -37,6 +37,22 @@ private:
   TimeFunction amplitude_;
 };
 
+// The mesh of one step of a partitioned scheme: X moves linearly from X0 at t0 to X1 at t1 with
+// the constant velocity (X1 - X0)/(t1 - t0). set() starts the next segment; between calls the
+// motion is a pure function of t, which is all the ALE system needs within a step.
+class PiecewiseLinearMotion final : public MeshMotion {
+public:
+  explicit PiecewiseLinearMotion(mesh::StructuredBlock reference);
+  void set(double t0, std::vector<Vec3> x0, double t1, std::vector<Vec3> x1);
+  void evaluate(double t, std::vector<Vec3>& x, std::vector<Vec3>& xdot) const override;
+  const mesh::StructuredBlock& reference() const override { return reference_; }
+
+private:
+  mesh::StructuredBlock reference_;
+  double t0_ = 0.0, t1_ = 1.0;
+  std::vector<Vec3> x0_, x1_;
+};
+
 // Every node oscillates on its own: X = X0 + A_n sin(omega t + phi_n) (GCL tests).
 class NodalHarmonicMotion final : public MeshMotion {
 public:

@@ -111,6 +111,11 @@ public:
     t_ = tret;
     std::copy(y_.data(), y_.data() + y_.size(), y);
   }
+  void rightHandSideChanged(double t, const double* y) override {
+    std::copy(y, y + y_.size(), y_.data());
+    check(ARKStepReset(mem_, t, y_.get()), "ARKStepReset");
+    t_ = t;
+  }
   double time() const override { return t_; }
   IntegratorStatistics statistics() const override {
     IntegratorStatistics s;
@@ -184,6 +189,9 @@ public:
     }
     t_ = tret;
     std::copy(y_.data(), y_.data() + y_.size(), y);
+  }
+  void rightHandSideChanged(double t, const double*) override {
+    if (t != t_) throw SundialsError(fmt::format("CVODE: right-hand side changed at t = {} but the solution is at {}", t, t_));
   }
   double time() const override { return t_; }
   IntegratorStatistics statistics() const override {

@@ -41,6 +41,10 @@ public:
   virtual ~Integrator() = default;
   // Integrates from the current time to t_out; y holds the state at t_out afterwards.
   virtual void advance(double t_out, double* y) = 0;
+  // The right-hand side changes from t on (e.g. the partitioned scheme's next mesh-motion segment;
+  // its past is unchanged). One-step methods start afresh from (t, y), so that no stage value of
+  // the old right-hand side (ESDIRK's first stage) is reused; multistep methods keep their history.
+  virtual void rightHandSideChanged(double t, const double* y) = 0;
   virtual double time() const = 0;
   virtual IntegratorStatistics statistics() const = 0;
   virtual std::string description() const = 0;

@@ -1,0 +1,106 @@
+#pragma once
+// Partitioned aeroelastic time marching as in the paper: at each step
+//   structural predictor (eq. 8a) -> mesh motion (spring mesh, eqs. 3-4) -> flow step (any of the
+//   project's SUNDIALS integrators on the ALE system, the mesh moving linearly over the step) ->
+//   generalized forces -> structural corrector (eq. 8b).
+// The structure is a typical section in its coupled modes (unit generalized mass); the modal
+// equations are written in the flow's time unit c/a_inf:
+//   q_i'' + 2 zeta_i w_i q_i' + w_i^2 q_i = w_alpha^2 (2 Qbar / pi) C_Qi,
+//   w = omega c / a_inf = omega * 2 M / (omega_alpha sqrt(Qbar mu)),
+//   C_Qi = -∮ Cp n . d_i ds  (d_i: surface displacement of mode i per unit q_i, in chords).
+// Derivation, units and the inferred meaning of the paper's initial conditions: docs/aeroelastic.md.
+#include "coupling/AleFlowSystem.hpp"
+#include "flow/EulerResidual.hpp"
+#include "motion/MeshMotion.hpp"
+#include "motion/SpringMesh.hpp"
+#include "structure/ModalModel.hpp"
+#include "structure/StateTransition.hpp"
+#include "time/Integrator.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aeromol::analysis {
+
+// Partitioned schemes. Staggered: x^{n+1} = Phi x^n + Theta B u^n (load held over the step), no
+// corrector (conventional serial staggered). Stm: the paper's predictor-corrector.
+enum class CouplingScheme { Staggered, Stm };
+const char* toString(CouplingScheme s);
+
+struct AeroelasticOptions {
+  structure::TypicalSection section;
+  double qbar = 0.5;
+  std::vector<double> initial_displacement{0.0, 0.0};
+  std::vector<double> initial_velocity{2.0, 0.01};  // dq_i/dt at t = 0 in 1/s (dimensional time, as the paper)
+  std::vector<double> damping_ratio{0.0, 0.0};
+  double dt = 0.1;  // c/a_inf
+  CouplingScheme scheme = CouplingScheme::Stm;
+  motion::SpringOptions springs;
+  time::IntegratorOptions integrator;
+  coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  bool exact_jacobian_products = false;
+  int jacobian_refresh_steps = 10;  // the flow Jacobian (preconditioner) is rebuilt every this many steps
+};
+
+struct AeroelasticSample {
+  double t = 0.0;                       // c/a_inf
+  std::vector<double> q, qdot, load;    // qdot per c/a_inf; load = C_Qi
+  double cl = 0.0, cm = 0.0;            // cm about the quarter chord
+  double min_volume_ratio = 1.0;        // smallest cell volume / its reference volume
+};
+
+class AeroelasticMarch {
+public:
+  AeroelasticMarch(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+                   const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout,
+                   const std::vector<double>& steady_state, const AeroelasticOptions& options);
+  ~AeroelasticMarch();
+
+  // Advances one time step; throws (naming the step and time) on a SUNDIALS failure or a folded
+  // cell, leaving the last good step intact.
+  void step();
+
+  long stepIndex() const { return n_; }
+  double time() const { return n_ * o_.dt; }
+  const std::vector<AeroelasticSample>& history() const { return history_; }
+  const std::vector<structure::SectionMode>& modes() const { return modes_; }
+  double omegaAlphaFlow() const { return w_alpha_; }    // omega_alpha c / a_inf
+  double secondsPerFlowTime() const { return w_alpha_ / o_.section.omega_alpha; }  // c / a_inf in seconds
+  std::vector<double> conserved() const;                // U of the current step
+  mesh::StructuredBlock currentMesh() const;
+  time::IntegratorStatistics statistics() const;
+  long jacobianEvaluations() const { return system_->jacobianEvaluations(); }
+
+  // Everything the next step depends on, in one binary file (written atomically).
+  void writeCheckpoint(const std::string& path) const;
+  void readCheckpoint(const std::string& path);
+
+private:
+  std::vector<double> loads(double t, const std::vector<double>& y, AeroelasticSample& s);
+  void makeIntegrator();
+
+  const flow::EulerResidual<2>& residual_;
+  AeroelasticOptions o_;
+  mesh::StructuredBlock reference_;
+  std::vector<structure::SectionMode> modes_;
+  double w_alpha_ = 0.0;
+  motion::SpringMesh springs_;
+  std::vector<std::vector<mesh::Vec3>> wall_shape_;   // per mode: node displacement per unit q (wall nodes)
+  std::vector<std::vector<mesh::Vec3>> face_shape_;   // per mode: displacement at the wall faces' reference centres
+  std::vector<double> reference_volume_;
+  structure::StateSpace ss_;
+  std::unique_ptr<structure::StateTransitionIntegrator> stm_;
+  motion::PiecewiseLinearMotion motion_;
+  std::unique_ptr<coupling::AleFlowSystem<2>> system_;
+  std::unique_ptr<time::Integrator> integrator_;
+  time::IntegratorStatistics stats_before_;  // statistics of integrators replaced on restart
+  // State of step n
+  long n_ = 0;
+  std::vector<double> y_;
+  motion::Displacements d_n_, d_nm1_;
+  Eigen::VectorXd x_n_, u_n_, u_nm1_;
+  std::vector<AeroelasticSample> history_;
+};
+
+}  // namespace aeromol::analysis

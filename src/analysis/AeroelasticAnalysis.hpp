@@ -1,0 +1,33 @@
+#pragma once
+// Analysis type "aeroelastic": steady start, partitioned time marching of the typical section
+// (analysis/Aeroelastic.hpp), modal identification of the generalized displacements (eq. 9), and
+// the outputs: history.csv, summary.json (modes, identified damping and frequency per signal,
+// SUNDIALS statistics), checkpoint.bin (every N steps, on failure and on SIGINT/SIGTERM).
+#include "analysis/ModalIdentification.hpp"
+#include "analysis/SteadyAnalysis.hpp"
+#include "io/Case.hpp"
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace aeromol::analysis {
+
+struct AeroelasticRunControl {
+  std::string restart_dir;                   // continue from restart_dir/checkpoint.bin (empty: start anew)
+  const std::atomic<int>* stop = nullptr;    // nonzero: checkpoint and stop (set by a signal handler)
+  bool progress = false;                     // progress bar with ETA on stderr
+};
+
+RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir, bool verbose,
+                                  const AeroelasticRunControl& control);
+
+// Identification of q(t) sampled at t (flow time) with time measured in 1/omega_alpha
+// (tau = omega_alpha_flow t), so that sigma and omega come out as sigma/omega_alpha and
+// omega/omega_alpha. Samples before fit_start are skipped.
+ModalFit identifyInOmegaAlphaUnits(const std::vector<double>& t, const std::vector<double>& q, double omega_alpha_flow,
+                                   double fit_start, int modes);
+nlohmann::json toJson(const ModalFit& f);
+
+}  // namespace aeromol::analysis
