@@ -260,7 +260,7 @@ BOOST_AUTO_TEST_CASE(bad_choice) {
   BOOST_TEST(errorFromString("[steady]\nlinear_solver = \"gmres\"\n") ==
              "case.toml: steady.linear_solver = \"gmres\" is not one of: newton-krylov, klu-direct, defect-correction");
   BOOST_TEST(errorFromString("[analysis]\ntype = \"unsteady\"\n") ==
-             "case.toml: analysis.type = \"unsteady\" is not one of: steady, forced, pulse");
+             "case.toml: analysis.type = \"unsteady\" is not one of: steady, forced, pulse, aeroelastic");
   for (const std::string bad : {"naca12", "NACA0012", "naca00123", "clark-y", ""}) {
     BOOST_TEST_CONTEXT(bad) {
       const std::string msg = errorFromString("[mesh]\nairfoil = \"" + bad + "\"\n");
@@ -705,7 +705,7 @@ BOOST_AUTO_TEST_CASE(reference_markdown) {
   BOOST_TEST(contains(md, "`van-leer`, `roe`"));
   BOOST_TEST(contains(md, "| `reduced_frequencies` | list of reals | `[0.0, 0.125, 0.25, 0.5, 0.75, 1.0]` | "
                           "each >= 0; 1 to 10 values |"));
-  BOOST_TEST(contains(md, "| `type` | string | `\"steady\"` | `steady`, `forced`, `pulse` |"));
+  BOOST_TEST(contains(md, "| `type` | string | `\"steady\"` | `steady`, `forced`, `pulse`, `aeroelastic` |"));
 }
 
 BOOST_AUTO_TEST_CASE(value_formatting) {

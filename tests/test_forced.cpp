@@ -4,6 +4,7 @@
 // Forced harmonic plunge of a NACA 0012 on a coarse C-mesh at M 0.5 (subsonic: close to linear
 // theory), rigid and deforming mesh: cycle-to-cycle convergence of the first-harmonic lift, the
 // sign and size of A_11 against quasi-steady theory, and agreement of the two mesh movements.
+#include "CoarseCase.hpp"
 #include "analysis/ForcedMotion.hpp"
 #include "analysis/Setup.hpp"
 #include "analysis/SteadySolver.hpp"
@@ -13,38 +14,8 @@
 #include <memory>
 
 using namespace aeromol;
+using aeromol::testing::CoarseCase;
 
-namespace {
-
-// NACA 0012 on a coarse 41 x 13 C-mesh at M 0.5, with its converged steady solution.
-struct CoarseCase {
-  mesh::StructuredBlock block;
-  mesh::BlockMetrics geom;
-  flow::BoundaryLayout layout;
-  flow::FreeStream fs;
-  std::unique_ptr<flow::EulerResidual<2>> r2_, r1_;
-  analysis::SteadyResult steady;
-
-  CoarseCase() {
-    mesh::CMeshSpec s;
-    s.ni = 41;
-    s.nj = 13;
-    s.airfoil_points = 27;
-    s.wall_spacing = 0.01;
-    block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), s);
-    geom = mesh::computeMetrics(block);
-    layout = flow::detectCMesh(block, "coarse case");
-    fs.mach = 0.5;
-    flow::SpatialScheme scheme, first;
-    first.reconstruction.order = 1;
-    r2_ = std::make_unique<flow::EulerResidual<2>>(geom, layout, fs, scheme);
-    r1_ = std::make_unique<flow::EulerResidual<2>>(geom, layout, fs, first);
-    steady = analysis::solveSteady<2>(*r2_, *r1_, geom, r2_->freeStreamState(), analysis::SteadyOptions{});
-    BOOST_REQUIRE(steady.converged);
-  }
-};
-
-}  // namespace
 
 
 BOOST_FIXTURE_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes, CoarseCase) {

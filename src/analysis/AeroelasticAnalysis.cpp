@@ -19,7 +19,7 @@ ModalFit identifyInOmegaAlphaUnits(const std::vector<double>& t, const std::vect
                                    double fit_start, int modes) {
   std::vector<double> tau, v;
   for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= fit_start - 1e-12) {
+    if (omega_alpha_flow * t[k] >= fit_start - 1e-12) {
       tau.push_back(omega_alpha_flow * t[k]);
       v.push_back(q[k]);
     }

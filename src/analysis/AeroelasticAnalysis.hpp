@@ -25,7 +25,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
 
 // Identification of q(t) sampled at t (flow time) with time measured in 1/omega_alpha
 // (tau = omega_alpha_flow t), so that sigma and omega come out as sigma/omega_alpha and
-// omega/omega_alpha. Samples before fit_start are skipped.
+// omega/omega_alpha. Samples before tau = fit_start are skipped.
 ModalFit identifyInOmegaAlphaUnits(const std::vector<double>& t, const std::vector<double>& q, double omega_alpha_flow,
                                    double fit_start, int modes);
 nlohmann::json toJson(const ModalFit& f);

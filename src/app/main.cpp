@@ -3,7 +3,9 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/ForcedAnalysis.hpp"
 #include "analysis/SteadyAnalysis.hpp"
+#include "app/Sweep.hpp"
 #include "io/Case.hpp"
+#include "io/Output.hpp"
 #include "mesh/Plot3D.hpp"
 
 #include <CLI/CLI.hpp>
@@ -57,6 +59,36 @@ int main(int argc, char** argv) {
   meshcmd->add_option("--format", mesh_format, "Plot3D format: formatted, unformatted (Fortran records) or binary")
       ->check(CLI::IsMember({"formatted", "unformatted", "binary"}));
 
+  std::string qbar_text;
+  app::SweepRequest sweep_request;
+  auto* sweep = app.add_subcommand("sweep", "Aeroelastic transients at several Qbar in parallel (one process per core); "
+                                            "damping and frequency vs Qbar (sweep.csv, sweep.json, sweep.svg) and the "
+                                            "flutter Qbar by quadratic interpolation of the mode-1 damping.");
+  sweep->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
+  sweep->add_option("--qbar", qbar_text, "Qbar values: 0.2,0.3,0.5 or a range FIRST:LAST:STEP")->required();
+  sweep->add_option("--out", out_dir, "Output directory (default results/<case name>_sweep)");
+  sweep->add_option("--set", overrides, "Override a case key for every point (repeatable)")->type_name("KEY=VALUE");
+  sweep->add_option("--jobs", sweep_request.jobs, "Parallel runs (default: the number of cores)");
+  sweep->add_flag("--auto", sweep_request.auto_refine, "Add points until the damping crossing is bracketed and refined");
+  sweep->add_option("--resolution", sweep_request.resolution, "With --auto: refine until the bracket is this narrow");
+  sweep->add_option("--max-points", sweep_request.max_points, "With --auto: at most this many points in all");
+  sweep->add_flag("--collect", sweep_request.collect_only, "Do not run: re-identify the histories already in the output "
+                                                          "directory (e.g. with another --set aeroelastic.fit_start)");
+  sweep->add_option("--signal", sweep_request.signal, "Generalized displacement whose fit gives the damping (q1 or q2)")
+      ->check(CLI::IsMember({"q1", "q2"}));
+
+  std::string history_path, signal_name = "q2";
+  int fit_modes = 2;
+  double fit_from = 0.0, fit_to = 0.0;
+  auto* identify = app.add_subcommand("identify", "Modal identification (eq. 9) of one column of an aeroelastic "
+                                                  "history.csv against its tau = omega_alpha t column; prints JSON "
+                                                  "with sigma/omega_alpha and omega/omega_alpha per fitted mode.");
+  identify->add_option("history", history_path, "history.csv of an aeroelastic run")->required();
+  identify->add_option("--signal", signal_name, "Column to fit (q1, q2, ...)");
+  identify->add_option("--modes", fit_modes, "Number of damped sinusoids")->check(CLI::Range(1, 6));
+  identify->add_option("--from", fit_from, "Start of the window, in tau = omega_alpha t");
+  identify->add_option("--to", fit_to, "End of the window, in tau (0: the end)");
+
   auto* keys = app.add_subcommand("keys", "Print every case key with its type, default, allowed values and meaning "
                                           "(Markdown).");
 
@@ -66,7 +98,36 @@ int main(int argc, char** argv) {
       std::cout << io::caseReferenceMarkdown();
       return 0;
     }
+    if (identify->parsed()) {
+      const auto table = io::readCsvColumns(history_path, {"tau", signal_name});
+      std::vector<double> tau, q;
+      for (std::size_t k = 0; k < table[0].size(); ++k)
+        if (table[0][k] >= fit_from - 1e-12 && (fit_to <= 0 || table[0][k] <= fit_to + 1e-12)) {
+          tau.push_back(table[0][k]);
+          q.push_back(table[1][k]);
+        }
+      analysis::IdentificationOptions io;
+      io.modes = fit_modes;
+      auto j = analysis::toJson(analysis::identifyModes(tau, q, io));
+      j["signal"] = signal_name;
+      j["from_tau"] = tau.empty() ? 0.0 : tau.front();
+      j["to_tau"] = tau.empty() ? 0.0 : tau.back();
+      std::cout << j.dump() << "\n";
+      return 0;
+    }
     const io::Case c = io::Case::fromFile(case_path, overrides);
+    if (sweep->parsed()) {
+      if (c.text("analysis.type") != "aeroelastic")
+        throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a sweep");
+      sweep_request.case_path = case_path;
+      sweep_request.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_sweep" : out_dir;
+      sweep_request.overrides = overrides;
+      sweep_request.qbar = app::parseQbarList(qbar_text);
+      sweep_request.fit_start = c.real("aeroelastic.fit_start");
+      sweep_request.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
+      sweep_request.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+      return app::runSweep(sweep_request);
+    }
     if (meshcmd->parsed()) {
       const auto m = analysis::buildMesh(c);
       fmt::print("mesh: {} ({} cells)\n{}{}\n", m.origin, m.metrics.cellCount(), m.layout.describe(),

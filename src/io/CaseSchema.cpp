@@ -262,8 +262,10 @@ std::vector<KeyDef> buildSchema() {
   add(Def("aeroelastic.identify_modes", kInt, I{2},
           "Number of damped sinusoids in the modal identification fit (eq. 9).")
           .atLeast(1).atMost(6));
-  add(Def("aeroelastic.fit_start", kReal, 0.0,
-          "Start of the identification window, c/a_inf (0: from the start).")
+  add(Def("aeroelastic.fit_start", kReal, 5.0,
+          "Start of the identification window in tau = omega_alpha t (radians of the uncoupled pitch "
+          "frequency); the default skips the aerodynamic start-up transient, which two damped sinusoids "
+          "cannot represent (docs/aeroelastic.md).")
           .atLeast(0));
   add(Def("aeroelastic.jacobian_refresh_steps", kInt, I{10},
           "Rebuild the flow preconditioner's Jacobian every this many steps (it is reused in between).")

@@ -1,6 +1,8 @@
 #include "io/Output.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -77,6 +79,44 @@ void writeJson(const std::string& path, const nlohmann::json& document) {
   if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
   out << document.dump(2) << "\n";
   if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+std::vector<std::vector<double>> readCsvColumns(const std::string& path, const std::vector<std::string>& columns) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  std::string line;
+  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file");
+  const auto header = split(line);
+  std::vector<std::size_t> idx;
+  for (const auto& name : columns) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(path + ": no column '" + name + "'");
+    idx.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> out(columns.size());
+  for (std::size_t ln = 2; std::getline(f, line); ++ln) {
+    if (line.empty()) continue;
+    const auto cells = split(line);
+    for (std::size_t c = 0; c < idx.size(); ++c) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = idx[c] < cells.size() ? std::stod(cells[idx[c]], &used) : 0.0;
+      } catch (...) {
+        used = 0;
+      }
+      if (idx[c] >= cells.size() || used != cells[idx[c]].size())
+        throw std::runtime_error(fmt::format("{}:{}: column '{}' is not a number", path, ln, columns[c]));
+      out[c].push_back(v);
+    }
+  }
+  return out;
 }
 
 }  // namespace aeromol::io

@@ -23,6 +23,10 @@ void writeVtkStructuredGrid(const std::string& path, const mesh::StructuredBlock
 // Collection file (.pvd) listing (time, file) pairs for ParaView.
 void writePvdCollection(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
 
+// Reads the named columns of a CSV file with a header row (numbers only). Throws naming the file,
+// and the column or line, if a column is missing or a value is not a number.
+std::vector<std::vector<double>> readCsvColumns(const std::string& path, const std::vector<std::string>& columns);
+
 class CsvWriter {
 public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);

@@ -1,0 +1,230 @@
+#include "app/Sweep.hpp"
+
+#include "analysis/Flutter.hpp"
+#include "analysis/ModalIdentification.hpp"
+#include "io/Output.hpp"
+#include "io/SvgPlot.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace aeromol::app {
+
+std::vector<double> parseQbarList(const std::string& text) {
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(s, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != s.size() || !(v > 0) || !std::isfinite(v))
+      throw std::invalid_argument("--qbar '" + text + "': '" + s + "' is not a positive number");
+    return v;
+  };
+  std::vector<double> out;
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+    if (parts.size() != 3) throw std::invalid_argument("--qbar '" + text + "': a range is FIRST:LAST:STEP");
+    const double a = number(parts[0]), b = number(parts[1]), st = number(parts[2]);
+    if (b < a) throw std::invalid_argument("--qbar '" + text + "': LAST must not be below FIRST");
+    for (int k = 0; a + k * st <= b + 1e-9 * st; ++k) out.push_back(std::round((a + k * st) * 1e9) / 1e9);
+  } else {
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p));
+  }
+  if (out.empty()) throw std::invalid_argument("--qbar '" + text + "': no values");
+  return out;
+}
+
+namespace {
+
+struct PointResult {
+  double qbar = 0.0;
+  int exit_code = -1;
+  std::vector<double> sigma, omega;  // per identified mode, ascending frequency
+  double wall_seconds = NAN, fit_residual = NAN;
+  std::string failure;
+};
+
+std::string pointDir(const SweepRequest& r, double q) { return fmt::format("{}/qbar_{:.4f}", r.out_dir, q); }
+
+pid_t launch(const SweepRequest& r, double q) {
+  std::vector<std::string> args{r.executable, "run", r.case_path, "--out", pointDir(r, q), "-q"};
+  for (const auto& o : r.overrides) args.insert(args.end(), {"--set", o});
+  args.insert(args.end(), {"--set", fmt::format("aeroelastic.qbar={:.10g}", q)});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  io::ensureDirectory(pointDir(r, q));
+  const std::string log = pointDir(r, q) + "/log.txt";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, r.executable.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", r.executable, std::strerror(rc)));
+  return pid;
+}
+
+PointResult collect(const SweepRequest& r, double q, int exit_code) {
+  PointResult p;
+  p.qbar = q;
+  p.exit_code = exit_code;
+  const std::string path = pointDir(r, q) + "/summary.json";
+  std::ifstream f(path);
+  if (!f) {
+    p.failure = "no summary.json (see " + pointDir(r, q) + "/log.txt)";
+    return p;
+  }
+  try {
+    const auto s = nlohmann::json::parse(f);
+    if (s.contains("failure")) p.failure = s["failure"].get<std::string>();
+    p.wall_seconds = s.value("march_wall_seconds", NAN);
+    // Identified here from history.csv with the sweep's window, so that every point uses the same
+    // one and --collect can re-identify without rerunning.
+    const auto h = io::readCsvColumns(pointDir(r, q) + "/history.csv", {"tau", r.signal});
+    std::vector<double> tau, v;
+    for (std::size_t k = 0; k < h[0].size(); ++k)
+      if (h[0][k] >= r.fit_start - 1e-12) {
+        tau.push_back(h[0][k]);
+        v.push_back(h[1][k]);
+      }
+    analysis::IdentificationOptions io;
+    io.modes = r.fit_modes;
+    const auto fit = analysis::identifyModes(tau, v, io);
+    for (const auto& m : fit.modes) {
+      p.sigma.push_back(m.sigma);
+      p.omega.push_back(m.omega);
+    }
+    p.fit_residual = fit.relative_residual;
+  } catch (const std::exception& e) {
+    p.failure = path + ": " + e.what();
+  }
+  return p;
+}
+
+// Runs the given points, at most `jobs` at a time.
+void runPoints(const SweepRequest& r, const std::vector<double>& qs, int jobs, std::map<double, PointResult>& results) {
+  std::map<pid_t, double> running;
+  std::size_t next = 0;
+  while (next < qs.size() || !running.empty()) {
+    while (next < qs.size() && static_cast<int>(running.size()) < jobs) {
+      fmt::print("sweep: Qbar = {} started\n", qs[next]);
+      std::fflush(stdout);
+      running[launch(r, qs[next])] = qs[next];
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("sweep: waitpid failed");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    PointResult p = collect(r, it->second, code);
+    fmt::print("sweep: Qbar = {} done (exit {}){}\n", it->second, code,
+               p.sigma.empty() ? "" : fmt::format(": sigma/w_a = {:+.4f}, w/w_a = {:.4f}", p.sigma[0], p.omega[0]));
+    std::fflush(stdout);
+    results[it->second] = std::move(p);
+    running.erase(it);
+  }
+}
+
+}  // namespace
+
+int runSweep(const SweepRequest& r) {
+  const int jobs = r.jobs > 0 ? r.jobs : std::max(1u, std::thread::hardware_concurrency());
+  io::ensureDirectory(r.out_dir);
+  std::map<double, PointResult> results;
+  if (r.collect_only) {
+    for (double q : r.qbar) {
+      std::ifstream sj(pointDir(r, q) + "/summary.json");
+      int code = 1;
+      if (sj) code = nlohmann::json::parse(sj).contains("failure") ? 2 : 0;
+      results[q] = collect(r, q, code);
+    }
+  } else {
+    runPoints(r, r.qbar, jobs, results);
+  }
+  auto series = [&](int mode, bool sigma) {
+    std::vector<double> q, v;
+    for (const auto& [qb, p] : results) {
+      q.push_back(qb);
+      const auto& src = sigma ? p.sigma : p.omega;
+      v.push_back(static_cast<int>(src.size()) > mode ? src[static_cast<std::size_t>(mode)] : NAN);
+    }
+    return std::pair{q, v};
+  };
+  if (r.auto_refine && !r.collect_only) {
+    while (static_cast<int>(results.size()) < r.max_points) {
+      const auto [q, s] = series(0, true);
+      const auto nxt = analysis::nextSweepPoint(q, s, r.resolution);
+      if (!nxt || results.count(*nxt)) break;
+      fmt::print("sweep: adding Qbar = {} to bracket/refine the crossing\n", *nxt);
+      runPoints(r, {*nxt}, 1, results);
+    }
+  }
+  const auto [q, s1] = series(0, true);
+  const auto flutter = analysis::flutterByQuadraticInterpolation(q, s1);
+
+  io::CsvWriter csv(r.out_dir + "/sweep.csv", {"qbar", "sigma1_over_omega_alpha", "omega1_over_omega_alpha",
+                                               "sigma2_over_omega_alpha", "omega2_over_omega_alpha", "exit_code"});
+  nlohmann::json points = nlohmann::json::array();
+  bool all_ok = true;
+  for (const auto& [qb, p] : results) {
+    auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
+    csv.row({qb, at(p.sigma, 0), at(p.omega, 0), at(p.sigma, 1), at(p.omega, 1), double(p.exit_code)});
+    nlohmann::json pj{{"qbar", qb}, {"exit_code", p.exit_code}, {"sigma_over_omega_alpha", p.sigma},
+                      {"omega_over_omega_alpha", p.omega}, {"wall_seconds", p.wall_seconds}, {"fit_relative_residual", p.fit_residual},
+                      {"directory", pointDir(r, qb)}};
+    if (!p.failure.empty()) pj["failure"] = p.failure;
+    points.push_back(pj);
+    all_ok = all_ok && p.exit_code == 0;
+  }
+  csv.close();
+  nlohmann::json out{{"case", r.case_path}, {"signal", r.signal}, {"fit_start_tau", r.fit_start},
+                     {"fit_modes", r.fit_modes}, {"points", points}};
+  if (flutter)
+    out["flutter"] = {{"qbar", flutter->qbar}, {"bracket", {flutter->lo, flutter->hi}}, {"points_used", flutter->used},
+                      {"method", "quadratic interpolation of the mode-1 damping through zero"}};
+  else
+    out["flutter"] = nullptr;
+  io::writeJson(r.out_dir + "/sweep.json", out);
+  const auto [qo1, o1] = series(0, false);
+  const auto [qs2, s2] = series(1, true);
+  const auto [qo2, o2] = series(1, false);
+  io::writeSvgPlot(r.out_dir + "/sweep.svg",
+                   {{"Damping", "Qbar", "sigma / omega_alpha",
+                     {{"mode 1", q, s1, "#1f77b4"}, {"mode 2", qs2, s2, "#d62728"}}, true},
+                    {"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false},
+                    {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false}});
+  if (flutter)
+    fmt::print("sweep: flutter at Qbar = {:.4f} (crossing between {} and {}); results in {}\n", flutter->qbar, flutter->lo,
+               flutter->hi, r.out_dir);
+  else
+    fmt::print("sweep: no stable-to-unstable crossing of the mode-1 damping in the points computed; results in {}\n",
+               r.out_dir);
+  return all_ok ? 0 : 2;
+}
+
+}  // namespace aeromol::app
