@@ -132,6 +132,24 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
                md[0].omega, md[0].pivot_x, md[1].omega, md[1].pivot_x, march.omegaAlphaFlow(), steps, o.dt,
                toString(o.scheme));
   }
+  const long snapshot_every = c.integer("output.snapshot_every");
+  std::vector<std::pair<double, std::string>> snapshots;
+  auto snapshot = [&] {
+    const std::string dir = out_dir + "/snapshots";
+    io::ensureDirectory(dir);
+    const std::string name = fmt::format("flow_{:06d}.vts", march.stepIndex());
+    io::writeVtkStructuredGrid(dir + "/" + name, march.currentMesh(), flowFields(march.conserved(), fs, m.metrics.cellCount()));
+    snapshots.emplace_back(march.time(), name);
+    io::writePvdCollection(dir + "/flow.pvd", snapshots);
+  };
+  if (snapshot_every > 0) {
+    // A restarted run keeps the snapshots written before its checkpoint.
+    for (long k = 0; k < march.stepIndex(); k += snapshot_every) {
+      const std::string name = fmt::format("flow_{:06d}.vts", k);
+      if (std::filesystem::exists(out_dir + "/snapshots/" + name)) snapshots.emplace_back(k * o.dt, name);
+    }
+    if (march.stepIndex() % snapshot_every == 0) snapshot();
+  }
   const bool bar = control.progress && isatty(STDERR_FILENO);
   const long first_step = march.stepIndex();
   const auto t_loop = std::chrono::steady_clock::now();
@@ -149,6 +167,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
       break;
     }
     if (march.stepIndex() % checkpoint_every == 0) march.writeCheckpoint(checkpoint);
+    if (snapshot_every > 0 && march.stepIndex() % snapshot_every == 0) snapshot();
     if (bar) {
       const double done = double(march.stepIndex() - first_step), total = double(steps - first_step);
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_loop).count();

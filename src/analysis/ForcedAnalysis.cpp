@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <tuple>
 
 namespace aeromol::analysis {
@@ -33,6 +34,21 @@ time::IntegratorOptions integratorOf(const io::Case& c) {
 coupling::PreconditionerKind preconditionerOf(const io::Case& c) {
   return c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
                                                 : coupling::PreconditionerKind::BlockIlu0;
+}
+
+// VTK snapshots every output.snapshot_every steps into dir, listed in dir/flow.pvd.
+SnapshotHook snapshotHook(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
+  SnapshotHook h;
+  h.every = static_cast<int>(c.integer("output.snapshot_every"));
+  auto entries = std::make_shared<std::vector<std::pair<double, std::string>>>();
+  h.write = [dir, fs, entries](long step, double t, const mesh::StructuredBlock& mesh, const std::vector<double>& U) {
+    io::ensureDirectory(dir);
+    const std::string name = fmt::format("flow_{:06d}.vts", step);
+    io::writeVtkStructuredGrid(dir + "/" + name, mesh, flowFields(U, fs, U.size() / 4));
+    entries->emplace_back(t, name);
+    io::writePvdCollection(dir + "/flow.pvd", *entries);
+  };
+  return h;
 }
 
 struct Forces {
@@ -128,6 +144,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
             po.integrator = integratorOf(c);
           po.preconditioner = preconditionerOf(c);
           po.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
+          po.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
             pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
                             {"t", "displacement", "cl", "cd", "cm"});
@@ -164,6 +181,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
           ho.integrator = integratorOf(c);
           ho.preconditioner = preconditionerOf(c);
           ho.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
+          ho.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs);
           const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
           lift = r.lift;
           moment = r.moment;

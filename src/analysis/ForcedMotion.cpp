@@ -71,12 +71,14 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
+  o.snapshots(0, 0.0, system, y.data());
   const std::complex<double> a_hat(0.0, -A);  // first harmonic of A sin(omega t)
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     for (int n = 1; n <= o.steps_per_cycle; ++n) {
       const double t = ((cycle - 1) * o.steps_per_cycle + n) * dt;
       integrator->advance(t, y.data());
       sample(t);
+      o.snapshots((cycle - 1) * o.steps_per_cycle + n, t, system, y.data());
     }
     std::vector<double> cl(o.steps_per_cycle + 1), cm(o.steps_per_cycle + 1);
     const std::size_t first = r.history.size() - o.steps_per_cycle - 1;
@@ -130,10 +132,12 @@ PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerRe
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
+  o.snapshots(0, 0.0, system, y.data());
   const int steps = static_cast<int>(std::ceil(o.duration / o.dt - 1e-9));
   for (int n = 1; n <= steps; ++n) {
     integrator->advance(n * o.dt, y.data());
     sample(n * o.dt);
+    o.snapshots(n, n * o.dt, system, y.data());
   }
   std::vector<double> a(r.history.size()), cl(a.size()), cm(a.size());
   double peak = 0.0;

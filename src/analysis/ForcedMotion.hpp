@@ -14,6 +14,7 @@
 #include "time/Integrator.hpp"
 
 #include <complex>
+#include <functional>
 #include <vector>
 
 namespace aeromol::analysis {
@@ -29,6 +30,16 @@ const char* toString(MeshMovement m);
 std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
                                   MeshMovement movement, const motion::SpringOptions& springs);
 
+// Called every `every` steps (and at t = 0) with the mesh and the conserved state, e.g. to write
+// VTK snapshots; empty: never.
+struct SnapshotHook {
+  int every = 0;
+  std::function<void(long step, double t, const mesh::StructuredBlock& mesh, const std::vector<double>& U)> write;
+  void operator()(long step, double t, const coupling::AleFlowSystem<2>& system, const double* y) const {
+    if (every > 0 && write && step % every == 0) write(step, t, system.meshAt(t), system.conserved(y));
+  }
+};
+
 struct HarmonicOptions {
   double amplitude = 0.01;       // chords (plunge) or radians (pitch)
   double reduced_frequency = 0.5;
@@ -38,6 +49,7 @@ struct HarmonicOptions {
   time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
+  SnapshotHook snapshots;
 };
 
 struct HarmonicSample {
@@ -69,6 +81,7 @@ struct PulseOptions {
   time::IntegratorOptions integrator;
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
+  SnapshotHook snapshots;
 };
 
 struct PulseResult {

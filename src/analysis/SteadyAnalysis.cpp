@@ -22,6 +22,8 @@ void writeState(const std::string& path, const std::vector<double>& U, std::size
   if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
 }
 
+}  // namespace
+
 std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells) {
   io::CellField rho{"density", 1, {}}, vel{"velocity", 3, {}}, p{"pressure", 1, {}}, mach{"mach", 1, {}},
       cp{"cp", 1, {}};
@@ -36,8 +38,6 @@ std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::
   }
   return {rho, vel, p, mach, cp};
 }
-
-}  // namespace
 
 RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -2,7 +2,9 @@
 // Analysis type "steady": builds the mesh and the discretization from the case, converges the
 // steady Euler solution and writes summary.json, surface.csv, residual.csv, flow.vts and the
 // final (or last good) state.
+#include "flow/Gas.hpp"
 #include "io/Case.hpp"
+#include "io/Output.hpp"
 
 #include <string>
 
@@ -12,6 +14,9 @@ struct RunOutcome {
   int exit_code = 0;      // 0 converged, 2 not converged or stopped on a non-physical state
   std::string message;    // one line for the terminal
 };
+
+// Density, velocity, pressure, Mach number and Cp per cell (2-D conserved state U) for VTK output.
+std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells);
 
 RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool verbose);
 

@@ -287,6 +287,11 @@ std::vector<KeyDef> buildSchema() {
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));
+  add(Def("output.snapshot_every", kInt, I{0},
+          "Unsteady runs: write the flow on the moving mesh every this many steps as "
+          "snapshots/flow_<step>.vts, listed with their times in snapshots/flow.pvd for ParaView "
+          "(0: no snapshots).")
+          .atLeast(0));
   add(Def("output.residual_every", kInt, I{1}, "Log the residual every n iterations.")
           .atLeast(1));
   return s;
