@@ -321,3 +321,38 @@ BOOST_AUTO_TEST_CASE(forced_analysis_writes_gaf_tables) {
   BOOST_TEST(fs::exists(out / "gaf.csv"));
   BOOST_TEST(fs::exists(out / "history_pitch_k0.5.csv"));
 }
+
+// Aeroelastic runs: SIGTERM writes a checkpoint and exits 130; --restart continues and gives the
+// same history.csv, byte for byte, as an uninterrupted run; a restart with another dt is refused.
+BOOST_AUTO_TEST_CASE(aeroelastic_signal_checkpoint_and_restart) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::string> sets{"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25", "aeroelastic.dt=0.2",
+                                      "aeroelastic.checkpoint_every=1000"};
+  const auto cut_dir = (dir.path / "cut").string();
+  std::string cmd = quote(aeromolBin()) + " run " + quote(isogai) + " --out " + quote(cut_dir) + " -q";
+  for (const auto& s : sets) cmd += " --set " + quote(s);
+  cmd += " --set aeroelastic.duration=100000 > /dev/null 2>&1 & pid=$!; sleep 2; kill -TERM $pid; wait $pid";
+  const int status = std::system(("bash -c " + quote(cmd)).c_str());
+  BOOST_TEST(WEXITSTATUS(status) == 130);
+  BOOST_REQUIRE(fs::exists(fs::path(cut_dir) / "checkpoint.bin"));
+  const auto stopped = readJson(fs::path(cut_dir) / "summary.json");
+  BOOST_TEST(stopped.value("stopped", "") == "signal");
+  const long at = stopped["steps"].get<long>();
+  BOOST_TEST_MESSAGE("stopped at step " << at);
+  const std::string duration = "aeroelastic.duration=" + std::to_string(0.2 * (at + 10));
+  const auto cont = run(dir, withSets({"run", isogai, "--out", cut_dir, "--restart", cut_dir, "-q", "--set", duration}, sets));
+  BOOST_TEST(cont.code == 0);
+  const auto ref_dir = (dir.path / "ref").string();
+  const auto ref = run(dir, withSets({"run", isogai, "--out", ref_dir, "-q", "--set", duration}, sets));
+  BOOST_REQUIRE(ref.code == 0);
+  const std::string h_ref = slurp(fs::path(ref_dir) / "history.csv"), h_cut = slurp(fs::path(cut_dir) / "history.csv");
+  BOOST_TEST(lineCount(h_ref) == static_cast<std::size_t>(at + 12));  // header + steps 0..at+10
+  BOOST_TEST((h_ref == h_cut));
+  // A restart with another dt is refused with a one-line message.
+  const auto bad = run(dir, withSets({"run", isogai, "--out", (dir.path / "bad").string(), "--restart", cut_dir, "-q"},
+                                     {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25", "aeroelastic.dt=0.1"}));
+  BOOST_TEST(bad.code == 1);
+  BOOST_TEST(bad.err.find("dt") != std::string::npos);
+  BOOST_TEST(lineCount(bad.err) == 1u);
+}

@@ -28,3 +28,10 @@ add_test(NAME verification_fig1_deforming_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/deforming_mesh/plot_fig1.py
           $<TARGET_FILE:aeromol_fig1_plunge> ${VOUT}/deforming_mesh)
 set_tests_properties(verification_fig1_deforming_mesh PROPERTIES LABELS verification)
+
+add_executable(aeromol_verify_gcl gcl/verify_gcl.cpp)
+target_link_libraries(aeromol_verify_gcl PRIVATE aeromol_lib)
+target_compile_definitions(aeromol_verify_gcl PRIVATE AEROMOL_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/models/airfoils")
+add_test(NAME verification_gcl
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gcl/plot.py $<TARGET_FILE:aeromol_verify_gcl> ${VOUT}/gcl)
+set_tests_properties(verification_gcl PROPERTIES LABELS verification TIMEOUT 3600)
