@@ -2,7 +2,8 @@
 // integrator offered: the wall is turned into far field (a uniform stream is then an exact
 // solution), every interior node moves on its own sinusoid (amplitude 15 % of its shortest edge,
 // random phase, period 1), and max |U - U_inf| is recorded after each of 100 steps to t = 1.
-// usage: aeromol_verify_gcl OUT.csv [ni nj]   (prints one summary line per integrator)
+// usage: aeromol_verify_gcl OUT.csv [ni nj [jv]]   (prints one summary line per integrator)
+//   jv: "finite-difference" (default, as the case files) or "complex-step" Jacobian-vector products
 #include "analysis/Setup.hpp"
 #include "coupling/AleFlowSystem.hpp"
 #include "mesh/CMeshGenerator.hpp"
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   mesh::CMeshSpec spec;
   spec.ni = argc > 3 ? std::atoi(argv[2]) : 159;
   spec.nj = argc > 3 ? std::atoi(argv[3]) : 49;
+  if (const char* ap = std::getenv("AEROMOL_GCL_AIRFOIL_POINTS")) spec.airfoil_points = std::atoi(ap);
+  if (const char* ws = std::getenv("AEROMOL_GCL_WALL_SPACING")) spec.wall_spacing = std::atof(ws);
   const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", analysis::airfoilDataDirectory()), spec);
   const auto metrics = mesh::computeMetrics(block);
   auto layout = flow::detectCMesh(block, "gcl verification");
@@ -57,6 +60,9 @@ int main(int argc, char** argv) {
     time::IntegratorOptions o;
     coupling::PreconditionerKind pk = coupling::PreconditionerKind::BlockIlu0;
   };
+  const bool exact_jv = argc > 4 && std::string(argv[4]) == "complex-step";
+  // Nonlinear tolerance of the implicit methods (default 1e-6 as the case files).
+  const double rtol = std::getenv("AEROMOL_GCL_RTOL") ? std::atof(std::getenv("AEROMOL_GCL_RTOL")) : 1e-6;
   std::vector<Run> runs;
   auto dirk = [](const char* table, double rtol) {
     time::IntegratorOptions o;
@@ -67,11 +73,11 @@ int main(int argc, char** argv) {
     o.atol = 1e-3 * rtol;
     return o;
   };
-  runs.push_back({"ESDIRK3 fixed, ILU(0)", dirk("", 1e-6)});
-  runs.push_back({"ESDIRK3 fixed, KLU", dirk("", 1e-6), coupling::PreconditionerKind::Klu});
-  runs.push_back({"SDIRK2 fixed", dirk("ARKODE_SDIRK_2_1_2", 1e-6)});
+  runs.push_back({"ESDIRK3 fixed, ILU(0)", dirk("", rtol)});
+  runs.push_back({"ESDIRK3 fixed, KLU", dirk("", rtol), coupling::PreconditionerKind::Klu});
+  runs.push_back({"SDIRK2 fixed", dirk("ARKODE_SDIRK_2_1_2", rtol)});
   {
-    auto o = dirk("", 1e-6);
+    auto o = dirk("", rtol);
     o.fixed_step = false;
     o.dt = 0.001;
     o.max_step = 0.01;
@@ -86,8 +92,8 @@ int main(int argc, char** argv) {
   for (int order : {2, 5}) {
     time::IntegratorOptions o;
     o.kind = time::IntegratorKind::CvodeBdf;
-    o.rtol = 1e-6;
-    o.atol = 1e-9;
+    o.rtol = rtol;
+    o.atol = 1e-3 * rtol;
     o.dt = 0.001;
     o.max_step = 0.01;
     o.max_order = order;
@@ -95,8 +101,11 @@ int main(int argc, char** argv) {
   }
   std::ofstream csv(argv[1]);
   csv << "integrator,step,t,max_deviation\n";
+  const char* only = std::getenv("AEROMOL_GCL_ONLY");  // run only integrators whose name contains this
   for (const auto& run : runs) {
+    if (only && run.name.find(only) == std::string::npos) continue;
     coupling::AleFlowSystem<2> sys(r2, r1, motion, run.pk);
+    sys.setExactJacobianProducts(exact_jv);
     const auto Uinf = r2.freeStreamState();
     auto y = sys.initialState(0.0, Uinf);
     auto integ = time::makeIntegrator(sys, 0.0, y.data(), run.o);
