@@ -179,9 +179,11 @@ int runSweep(const SweepRequest& r) {
     while (static_cast<int>(results.size()) < r.max_points) {
       const auto [q, s] = series(0, true);
       const auto nxt = analysis::nextSweepPoint(q, s, r.resolution);
-      if (!nxt || results.count(*nxt)) break;
-      fmt::print("sweep: adding Qbar = {} to bracket/refine the crossing\n", *nxt);
-      runPoints(r, {*nxt}, 1, results);
+      if (!nxt) break;
+      const double next_q = std::round(*nxt * 1e6) / 1e6;  // 0.4, not 0.39999999999999997
+      if (results.count(next_q)) break;
+      fmt::print("sweep: adding Qbar = {} to bracket/refine the crossing\n", next_q);
+      runPoints(r, {next_q}, 1, results);
     }
   }
   const auto [q, s1] = series(0, true);
