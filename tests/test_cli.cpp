@@ -356,3 +356,18 @@ BOOST_AUTO_TEST_CASE(aeroelastic_signal_checkpoint_and_restart) {
   BOOST_TEST(bad.err.find("dt") != std::string::npos);
   BOOST_TEST(lineCount(bad.err) == 1u);
 }
+
+// aeromol sweep: bad --qbar text and a non-aeroelastic case are one-line errors (exit 1).
+BOOST_AUTO_TEST_CASE(sweep_input_errors) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  for (const char* bad : {"0.2:abc:0.1", "0.5:0.2:0.1", "0.2,-1", "0.2:0.8"}) {
+    const auto r = run(dir, {"sweep", isogai, "--qbar", bad, "--out", (dir.path / "s").string()});
+    BOOST_TEST(r.code == 1);
+    BOOST_TEST(r.err.find("--qbar") != std::string::npos);
+    BOOST_TEST(lineCount(r.err) == 1u);
+  }
+  const auto r = run(dir, {"sweep", caseFile(), "--qbar", "0.2,0.3", "--out", (dir.path / "s").string()});
+  BOOST_TEST(r.code == 1);
+  BOOST_TEST(r.err.find("aeroelastic") != std::string::npos);
+}
