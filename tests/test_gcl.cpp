@@ -34,20 +34,7 @@ struct Fixture {
     // A uniform stream is a solution only without the body: the wall becomes far field.
     for (auto& seg : layout.segments)
       if (seg.kind == flow::BoundaryKind::Wall) seg.kind = flow::BoundaryKind::FarField;
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-1.0, 1.0), ph(0.0, 2.0 * M_PI);
-    std::vector<mesh::Vec3> amp(block.nodeCount(), {0, 0, 0});
-    std::vector<double> phase(block.nodeCount(), 0.0);
-    for (int j = 1; j < block.nj() - 1; ++j)
-      for (int i = 1; i < block.ni() - 1; ++i) {
-        double h = 1e300;
-        for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
-          h = std::min(h, std::hypot(block.at(i + di, j + dj)[0] - block.at(i, j)[0],
-                                     block.at(i + di, j + dj)[1] - block.at(i, j)[1]));
-        amp[block.index(i, j)] = {0.15 * h * u(rng), 0.15 * h * u(rng), 0.0};
-        phase[block.index(i, j)] = ph(rng);
-      }
-    motion = std::make_unique<motion::NodalHarmonicMotion>(block, amp, phase, 2.0 * M_PI);
+    motion = std::make_unique<motion::NodalHarmonicMotion>(motion::randomInteriorMotion(block, 0.15, 3, 2.0 * M_PI));
   }
 };
 

@@ -130,36 +130,13 @@ void AeroelasticMarch::makeIntegrator() {
   time::IntegratorOptions io = o_.integrator;
   io.dt = o_.dt;
   if (!io.fixed_step && io.max_step == 0.0) io.max_step = o_.dt;
-  if (integrator_) {
-    const auto s = integrator_->statistics();
-    stats_before_.steps += s.steps;
-    stats_before_.rhs_explicit += s.rhs_explicit;
-    stats_before_.rhs_implicit += s.rhs_implicit;
-    stats_before_.nonlinear_iterations += s.nonlinear_iterations;
-    stats_before_.nonlinear_failures += s.nonlinear_failures;
-    stats_before_.linear_iterations += s.linear_iterations;
-    stats_before_.linear_failures += s.linear_failures;
-    stats_before_.preconditioner_setups += s.preconditioner_setups;
-    stats_before_.preconditioner_solves += s.preconditioner_solves;
-    stats_before_.jacobian_times += s.jacobian_times;
-    stats_before_.error_test_failures += s.error_test_failures;
-  }
+  if (integrator_) stats_before_ += integrator_->statistics();
   integrator_ = time::makeIntegrator(*system_, time(), y_.data(), io);
 }
 
 time::IntegratorStatistics AeroelasticMarch::statistics() const {
-  auto s = integrator_->statistics();
-  s.steps += stats_before_.steps;
-  s.rhs_explicit += stats_before_.rhs_explicit;
-  s.rhs_implicit += stats_before_.rhs_implicit;
-  s.nonlinear_iterations += stats_before_.nonlinear_iterations;
-  s.nonlinear_failures += stats_before_.nonlinear_failures;
-  s.linear_iterations += stats_before_.linear_iterations;
-  s.linear_failures += stats_before_.linear_failures;
-  s.preconditioner_setups += stats_before_.preconditioner_setups;
-  s.preconditioner_solves += stats_before_.preconditioner_solves;
-  s.jacobian_times += stats_before_.jacobian_times;
-  s.error_test_failures += stats_before_.error_test_failures;
+  auto s = stats_before_;
+  s += integrator_->statistics();
   return s;
 }
 

@@ -39,19 +39,6 @@ nlohmann::json toJson(const ModalFit& f) {
 
 namespace {
 
-time::IntegratorOptions integratorFromCase(const io::Case& c) {
-  time::IntegratorOptions o;
-  const std::string& kind = c.text("time.integrator");
-  o.kind = kind == "cvode-bdf"    ? time::IntegratorKind::CvodeBdf
-           : kind == "arkode-erk" ? time::IntegratorKind::ArkodeErk
-                                  : time::IntegratorKind::ArkodeDirk;
-  o.table = c.text("time.table");
-  o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
-  o.rtol = c.real("time.rtol");
-  o.atol = c.real("time.atol");
-  o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
-  return o;
-}
 
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -105,10 +92,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   o.scheme = c.text("coupling.scheme") == "staggered" ? CouplingScheme::Staggered : CouplingScheme::Stm;
   o.springs.stiffness_power = c.real("motion.spring_power");
   o.springs.jacobi_sweeps = static_cast<int>(c.integer("aeroelastic.jacobi_sweeps"));
-  o.integrator = integratorFromCase(c);
-  o.preconditioner = c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
-                                                            : coupling::PreconditionerKind::BlockIlu0;
-  o.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
+  o.integrator = integratorOptionsFromCase(c);
+  o.preconditioner = preconditionerFromCase(c);
+  o.exact_jacobian_products = exactJacobianProductsFromCase(c);
   o.jacobian_refresh_steps = static_cast<int>(c.integer("aeroelastic.jacobian_refresh_steps"));
   const double t_end = c.real("aeroelastic.duration");
   const long steps = std::lround(t_end / o.dt);

@@ -17,24 +17,7 @@
 namespace aeromol::analysis {
 namespace {
 
-time::IntegratorOptions integratorOf(const io::Case& c) {
-  time::IntegratorOptions o;
-  const std::string& kind = c.text("time.integrator");
-  o.kind = kind == "cvode-bdf"    ? time::IntegratorKind::CvodeBdf
-           : kind == "arkode-erk" ? time::IntegratorKind::ArkodeErk
-                                  : time::IntegratorKind::ArkodeDirk;
-  o.table = c.text("time.table");
-  o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
-  o.rtol = c.real("time.rtol");
-  o.atol = c.real("time.atol");
-  o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
-  return o;
-}
 
-coupling::PreconditionerKind preconditionerOf(const io::Case& c) {
-  return c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
-                                                : coupling::PreconditionerKind::BlockIlu0;
-}
 
 // VTK snapshots every output.snapshot_every steps into dir, listed in dir/flow.pvd.
 SnapshotHook snapshotHook(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
@@ -141,9 +124,9 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
             po.width = c.real("motion.pulse_width");
             po.duration = c.real("time.pulse_duration");
             po.dt = c.real("time.pulse_dt");
-            po.integrator = integratorOf(c);
-          po.preconditioner = preconditionerOf(c);
-          po.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
+            po.integrator = integratorOptionsFromCase(c);
+          po.preconditioner = preconditionerFromCase(c);
+          po.exact_jacobian_products = exactJacobianProductsFromCase(c);
           po.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
             pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
@@ -178,9 +161,9 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
           ho.steps_per_cycle = static_cast<int>(c.integer("time.steps_per_cycle"));
           ho.max_cycles = static_cast<int>(c.integer("time.max_cycles"));
           ho.tolerance = c.real("time.cycle_tolerance");
-          ho.integrator = integratorOf(c);
-          ho.preconditioner = preconditionerOf(c);
-          ho.exact_jacobian_products = c.text("time.jacobian_product") == "complex-step";
+          ho.integrator = integratorOptionsFromCase(c);
+          ho.preconditioner = preconditionerFromCase(c);
+          ho.exact_jacobian_products = exactJacobianProductsFromCase(c);
           ho.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs);
           const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
           lift = r.lift;

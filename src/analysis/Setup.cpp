@@ -145,4 +145,25 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   return o;
 }
 
+time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
+  time::IntegratorOptions o;
+  const std::string& kind = c.text("time.integrator");
+  o.kind = kind == "cvode-bdf"    ? time::IntegratorKind::CvodeBdf
+           : kind == "arkode-erk" ? time::IntegratorKind::ArkodeErk
+                                  : time::IntegratorKind::ArkodeDirk;
+  o.table = c.text("time.table");
+  o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
+  o.rtol = c.real("time.rtol");
+  o.atol = c.real("time.atol");
+  o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
+  return o;
+}
+
+coupling::PreconditionerKind preconditionerFromCase(const io::Case& c) {
+  return c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
+                                                : coupling::PreconditionerKind::BlockIlu0;
+}
+
+bool exactJacobianProductsFromCase(const io::Case& c) { return c.text("time.jacobian_product") == "complex-step"; }
+
 }  // namespace aeromol::analysis

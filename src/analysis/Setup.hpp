@@ -2,8 +2,10 @@
 // Translation of a case (io::Case) into the solver's objects: the mesh (built-in C-mesh
 // generator or a Plot3D file), its boundary layout, the free stream and the spatial scheme.
 #include "analysis/SteadySolver.hpp"
+#include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "io/Case.hpp"
+#include "time/Integrator.hpp"
 #include "mesh/MeshQuality.hpp"
 
 #include <nlohmann/json.hpp>
@@ -32,5 +34,9 @@ MeshSetup buildMesh(const io::Case& c);
 flow::FreeStream freeStreamFromCase(const io::Case& c);
 flow::SpatialScheme schemeFromCase(const io::Case& c);
 SteadyOptions steadyOptionsFromCase(const io::Case& c);
+// [time]: the SUNDIALS integrator, the stage solves' preconditioner and Jacobian products.
+time::IntegratorOptions integratorOptionsFromCase(const io::Case& c);
+coupling::PreconditionerKind preconditionerFromCase(const io::Case& c);
+bool exactJacobianProductsFromCase(const io::Case& c);
 
 }  // namespace aeromol::analysis

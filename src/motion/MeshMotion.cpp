@@ -1,6 +1,8 @@
 #include "motion/MeshMotion.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace aeromol::motion {
@@ -63,6 +65,25 @@ void PiecewiseLinearMotion::evaluate(double t, std::vector<Vec3>& x, std::vector
       x[n][q] = x0_[n][q] + s * d;
       xdot[n][q] = rate * d;
     }
+}
+
+NodalHarmonicMotion randomInteriorMotion(const mesh::StructuredBlock& block, double fraction, unsigned seed,
+                                         double omega) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), ph(0.0, 2.0 * M_PI);
+  std::vector<Vec3> amp(block.nodeCount(), {0, 0, 0});
+  std::vector<double> phase(block.nodeCount(), 0.0);
+  for (int j = 1; j < block.nj() - 1; ++j)
+    for (int i = 1; i < block.ni() - 1; ++i) {
+      double h = 1e300;
+      for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
+        h = std::min(h, std::hypot(block.at(i + di, j + dj)[0] - block.at(i, j)[0],
+                                   block.at(i + di, j + dj)[1] - block.at(i, j)[1]));
+      const double ax = fraction * h * u(rng), ay = fraction * h * u(rng);
+      amp[block.index(i, j)] = {ax, ay, 0.0};
+      phase[block.index(i, j)] = ph(rng);
+    }
+  return NodalHarmonicMotion(block, amp, phase, omega);
 }
 
 }  // namespace aeromol::motion

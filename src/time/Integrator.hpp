@@ -34,6 +34,21 @@ struct IntegratorStatistics {
   long steps = 0, rhs_explicit = 0, rhs_implicit = 0, nonlinear_iterations = 0, nonlinear_failures = 0;
   long linear_iterations = 0, linear_failures = 0, preconditioner_setups = 0, preconditioner_solves = 0;
   long jacobian_times = 0, error_test_failures = 0;
+  // Counts of consecutive integrator objects (e.g. before and after a restart) add up.
+  IntegratorStatistics& operator+=(const IntegratorStatistics& o) {
+    steps += o.steps;
+    rhs_explicit += o.rhs_explicit;
+    rhs_implicit += o.rhs_implicit;
+    nonlinear_iterations += o.nonlinear_iterations;
+    nonlinear_failures += o.nonlinear_failures;
+    linear_iterations += o.linear_iterations;
+    linear_failures += o.linear_failures;
+    preconditioner_setups += o.preconditioner_setups;
+    preconditioner_solves += o.preconditioner_solves;
+    jacobian_times += o.jacobian_times;
+    error_test_failures += o.error_test_failures;
+    return *this;
+  }
 };
 
 class Integrator {

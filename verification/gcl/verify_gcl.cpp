@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 
 using namespace aeromol;
 
@@ -34,20 +33,7 @@ int main(int argc, char** argv) {
   auto layout = flow::detectCMesh(block, "gcl verification");
   for (auto& seg : layout.segments)
     if (seg.kind == flow::BoundaryKind::Wall) seg.kind = flow::BoundaryKind::FarField;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), ph(0.0, 2.0 * M_PI);
-  std::vector<mesh::Vec3> amp(block.nodeCount(), {0, 0, 0});
-  std::vector<double> phase(block.nodeCount(), 0.0);
-  for (int j = 1; j < block.nj() - 1; ++j)
-    for (int i = 1; i < block.ni() - 1; ++i) {
-      double h = 1e300;
-      for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
-        h = std::min(h, std::hypot(block.at(i + di, j + dj)[0] - block.at(i, j)[0],
-                                   block.at(i + di, j + dj)[1] - block.at(i, j)[1]));
-      amp[block.index(i, j)] = {0.15 * h * u(rng), 0.15 * h * u(rng), 0.0};
-      phase[block.index(i, j)] = ph(rng);
-    }
-  const motion::NodalHarmonicMotion motion(block, amp, phase, 2.0 * M_PI);
+  const auto motion = motion::randomInteriorMotion(block, 0.15, 11, 2.0 * M_PI);
   flow::FreeStream fs;
   fs.mach = 0.8;
   fs.alpha_deg = 3.0;
