@@ -70,6 +70,9 @@ void writeHistory(const std::string& path, const std::vector<AeroelasticSample>&
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir, bool verbose,
                                   const AeroelasticRunControl& control) {
   const auto t_start = std::chrono::steady_clock::now();
+  // A missing checkpoint is refused before the steady start, not after it.
+  if (!control.restart_dir.empty() && !std::filesystem::exists(control.restart_dir + "/checkpoint.bin"))
+    throw std::runtime_error(control.restart_dir + "/checkpoint.bin: cannot open checkpoint");
   io::ensureDirectory(out_dir);
   const MeshSetup m = buildMesh(c);
   const flow::FreeStream fs = freeStreamFromCase(c);
