@@ -44,7 +44,8 @@ target_link_libraries(aeromol_lib PUBLIC
   SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
   ${KLU_LIBRARY} Eigen3::Eigen PkgConfig::TOMLPP PkgConfig::FFTW fmt::fmt nlohmann_json::nlohmann_json)
 
-add_executable(aeromol src/app/main.cpp src/app/Sweep.cpp)
+file(GLOB AEROMOL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(aeromol ${AEROMOL_APP_SOURCES})
 target_link_libraries(aeromol PRIVATE aeromol_lib CLI11::CLI11)
 set_target_properties(aeromol PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -12,7 +12,27 @@
 
 namespace aeromol::analysis {
 
-const char* toString(CouplingScheme s) { return s == CouplingScheme::Stm ? "stm" : "staggered"; }
+const char* toString(CouplingScheme s) {
+  switch (s) {
+  case CouplingScheme::Staggered: return "staggered";
+  case CouplingScheme::Stm: return "stm";
+  case CouplingScheme::Subiterated: return "subiterated";
+  case CouplingScheme::MonolithicImex: return "monolithic-imex";
+  case CouplingScheme::MonolithicImplicit: return "monolithic-implicit";
+  }
+  return "?";
+}
+
+CouplingScheme couplingSchemeFromString(const std::string& s) {
+  for (auto k : {CouplingScheme::Staggered, CouplingScheme::Stm, CouplingScheme::Subiterated,
+                 CouplingScheme::MonolithicImex, CouplingScheme::MonolithicImplicit})
+    if (s == toString(k)) return k;
+  throw std::invalid_argument("unknown coupling scheme '" + s + "'");
+}
+
+bool isMonolithic(CouplingScheme s) {
+  return s == CouplingScheme::MonolithicImex || s == CouplingScheme::MonolithicImplicit;
+}
 
 namespace {
 
@@ -101,10 +121,6 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
   for (std::size_t i = 0; i < m; ++i)
     for (const auto& p : surface0) face_shape_[i].push_back(sectionDisplacement(p.x, modes_[i], x_ea));
 
-  system_ = std::make_unique<coupling::AleFlowSystem<2>>(residual, first_order, motion_, o.preconditioner);
-  system_->setExactJacobianProducts(o.exact_jacobian_products);
-  motion_.set(0.0, block.nodes(), o.dt, block.nodes());
-  y_ = system_->initialState(0.0, steady_state);
   d_n_ = d_nm1_ = motion::Displacements(block.nodeCount(), {0.0, 0.0, 0.0});
   x_n_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * m));
   for (std::size_t i = 0; i < m; ++i) {
@@ -114,6 +130,35 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
   if (x_n_.head(static_cast<Eigen::Index>(m)).norm() != 0.0)
     throw std::invalid_argument("aeroelastic: nonzero initial displacements need a matching start mesh (not supported; "
                                 "start from q = 0 with an initial velocity)");
+  if (isMonolithic(o.scheme)) {
+    coupling::MonolithicOptions mo;
+    mo.split = o.scheme == CouplingScheme::MonolithicImex ? coupling::MonolithicSplit::StructureExplicit
+                                                          : coupling::MonolithicSplit::FullyImplicit;
+    mo.mesh_relaxation = o.mesh_relaxation;
+    mo.preconditioner = o.preconditioner;
+    mono_ = std::make_unique<coupling::MonolithicAeroelasticSystem<2>>(residual, first_order, springs_, wall_shape_,
+                                                                        face_shape_, ss_, loadScale(), mo);
+    y_ = mono_->initialState(steady_state, x_n_);
+  } else {
+    if (o.scheme == CouplingScheme::Subiterated && o.integrator.kind == time::IntegratorKind::CvodeBdf)
+      throw std::invalid_argument("coupling.scheme = subiterated repeats each flow step and needs a one-step "
+                                  "(ARKODE) integrator, not cvode-bdf");
+    system_ = std::make_unique<coupling::AleFlowSystem<2>>(residual, first_order, motion_, o.preconditioner);
+    system_->setExactJacobianProducts(o.exact_jacobian_products);
+    motion_.set(0.0, block.nodes(), o.dt, block.nodes());
+    y_ = system_->initialState(0.0, steady_state);
+  }
+  if (system_) {
+    // The load at t = 0 is that of the flow on the wall moving with q'(0): the face pressure
+    // depends on the grid velocity, which jumps from 0 to S q'(0) at t = 0+. Evaluated on the
+    // steady mesh at rest, u^0 missed this piston term, an O(1) load error over the first step
+    // that made the partitioned schemes first-order accurate (docs/aeroelastic.md).
+    Eigen::VectorXd x_start = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * m));
+    x_start.head(static_cast<Eigen::Index>(m)) = o.dt * x_n_.tail(static_cast<Eigen::Index>(m));
+    double ratio = 1.0;
+    motion_.set(0.0, block.nodes(), o.dt, springs_.displaced(meshFor(x_start, o.dt, ratio)).nodes());
+    system_->motionChanged();
+  }
   AeroelasticSample s;
   u_n_ = Eigen::Map<const Eigen::VectorXd>(loads(0.0, y_, s).data(), static_cast<Eigen::Index>(m));
   u_nm1_ = u_n_;
@@ -129,9 +174,11 @@ AeroelasticMarch::~AeroelasticMarch() = default;
 void AeroelasticMarch::makeIntegrator() {
   time::IntegratorOptions io = o_.integrator;
   io.dt = o_.dt;
+  if (o_.scheme == CouplingScheme::MonolithicImex) io.kind = time::IntegratorKind::ArkodeImex;
   if (!io.fixed_step && io.max_step == 0.0) io.max_step = o_.dt;
   if (integrator_) stats_before_ += integrator_->statistics();
-  integrator_ = time::makeIntegrator(*system_, time(), y_.data(), io);
+  time::OdeSystem& sys = mono_ ? static_cast<time::OdeSystem&>(*mono_) : *system_;
+  integrator_ = time::makeIntegrator(sys, time(), y_.data(), io);
 }
 
 time::IntegratorStatistics AeroelasticMarch::statistics() const {
@@ -140,58 +187,150 @@ time::IntegratorStatistics AeroelasticMarch::statistics() const {
   return s;
 }
 
+double AeroelasticMarch::loadScale() const { return w_alpha_ * w_alpha_ * 2.0 * o_.qbar / M_PI; }
+
 std::vector<double> AeroelasticMarch::loads(double t, const std::vector<double>& y, AeroelasticSample& s) {
+  if (mono_) {
+    const auto l = mono_->loads(y.data());
+    s.cl = l.cl;
+    s.cm = l.cm;
+    s.load = l.cq;
+    std::vector<double> u(modes_.size());
+    for (std::size_t i = 0; i < modes_.size(); ++i) u[i] = loadScale() * l.cq[i];
+    return u;
+  }
   const auto& g = system_->geometry(t);
   const auto U = system_->conserved(y.data());
   const auto surface = flow::surfacePressure<2>(residual_, g, U.data());
   const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0);
   s.cl = f.cl;
   s.cm = f.cm;
-  const double scale = w_alpha_ * w_alpha_ * 2.0 * o_.qbar / M_PI;
+  const double scale = loadScale();
+  s.load = flow::modalForceCoefficients(surface, face_shape_);
   std::vector<double> u(modes_.size(), 0.0);
-  s.load.assign(modes_.size(), 0.0);
-  for (std::size_t i = 0; i < modes_.size(); ++i) {
-    double cq = 0.0;
-    for (std::size_t k = 0; k < surface.size(); ++k) {
-      const auto& p = surface[k];
-      const auto& d = face_shape_[i][k];
-      cq -= p.cp * (p.normal[0] * d[0] + p.normal[1] * d[1] + p.normal[2] * d[2]) * p.area;
-    }
-    s.load[i] = cq;
-    u[i] = scale * cq;
-  }
+  for (std::size_t i = 0; i < modes_.size(); ++i) u[i] = scale * s.load[i];
   return u;
 }
 
-void AeroelasticMarch::step() {
+motion::Displacements AeroelasticMarch::meshFor(const Eigen::VectorXd& x_hat, double t1, double& min_ratio) {
   const std::size_t m = modes_.size();
-  const double t0 = time(), t1 = (n_ + 1) * o_.dt;
-  const Eigen::VectorXd x_hat =
-      o_.scheme == CouplingScheme::Stm ? stm_->predict(x_n_, u_n_, u_nm1_) : stm_->step(x_n_, u_n_);
   motion::Displacements wall(reference_.nodeCount(), {0.0, 0.0, 0.0});
   for (std::size_t i = 0; i < m; ++i)
     for (std::size_t n = 0; n < wall.size(); ++n)
       for (int q = 0; q < 3; ++q) wall[n][q] += x_hat(static_cast<Eigen::Index>(i)) * wall_shape_[i][n][q];
-  const motion::Displacements d_np1 = springs_.advance(d_n_, d_nm1_, wall);
-  const mesh::StructuredBlock next = springs_.displaced(d_np1);
-  const auto g1 = mesh::computeMetrics(next);
+  motion::Displacements d_np1 = springs_.advance(d_n_, d_nm1_, wall);
+  const auto g1 = mesh::computeMetrics(springs_.displaced(d_np1));
   std::string qs;
   for (std::size_t i = 0; i < m; ++i) qs += fmt::format("{}q{} = {:.4g}", i ? ", " : "", i + 1, x_hat(static_cast<Eigen::Index>(i)));
   mesh::requirePositiveVolumes(g1, fmt::format("spring mesh at step {} (t = {:.6g}; {})", n_ + 1, t1, qs));
-  double min_ratio = 1e300;
+  min_ratio = 1e300;
   for (std::size_t c = 0; c < g1.volume.size(); ++c) min_ratio = std::min(min_ratio, g1.volume[c] / reference_volume_[c]);
+  return d_np1;
+}
 
+std::vector<double> AeroelasticMarch::flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse) {
   motion_.set(t0, springs_.displaced(d_n_).nodes(), t1, next.nodes());
   system_->motionChanged();
-  if (o_.jacobian_refresh_steps <= 0 || n_ % o_.jacobian_refresh_steps != 0) system_->permitJacobianReuse();
+  if (permit_reuse) system_->permitJacobianReuse();
   integrator_->rightHandSideChanged(t0, y_.data());
   std::vector<double> y = y_;
   integrator_->advance(t1, y.data());
+  return y;
+}
 
+void AeroelasticMarch::record(AeroelasticSample& s, double min_ratio) {
+  const std::size_t m = modes_.size();
+  ++n_;
+  s.t = n_ * o_.dt;
+  s.q.assign(x_n_.data(), x_n_.data() + m);
+  s.qdot.assign(x_n_.data() + m, x_n_.data() + 2 * m);
+  s.min_volume_ratio = min_ratio;
+  history_.push_back(s);
+}
+
+void AeroelasticMarch::stepMonolithic() {
+  const std::size_t m = modes_.size();
+  const double t0 = time(), t1 = (n_ + 1) * o_.dt;
+  if (o_.jacobian_refresh_steps <= 0 || n_ % o_.jacobian_refresh_steps != 0) mono_->permitJacobianReuse();
+  // A fresh start at every step boundary (a no-op for CVODE, which keeps its history) makes a
+  // restart from a checkpoint reproduce the uninterrupted run bit for bit.
+  integrator_->rightHandSideChanged(t0, y_.data());
+  std::vector<double> y = y_;
+  integrator_->advance(t1, y.data());
+  const auto g1 = mono_->geometry(y.data());
+  mesh::requirePositiveVolumes(g1, fmt::format("monolithic mesh at step {} (t = {:.6g})", n_ + 1, t1));
+  double min_ratio = 1e300;
+  for (std::size_t c = 0; c < g1.volume.size(); ++c) min_ratio = std::min(min_ratio, g1.volume[c] / reference_volume_[c]);
   AeroelasticSample s;
   const auto u = loads(t1, y, s);
-  const Eigen::VectorXd u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(m));
-  const Eigen::VectorXd x_np1 = o_.scheme == CouplingScheme::Stm ? stm_->correct(x_n_, u_np1, u_n_) : x_hat;
+  y_ = std::move(y);
+  u_nm1_ = u_n_;
+  u_n_ = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(m));
+  x_n_ = Eigen::Map<const Eigen::VectorXd>(y_.data() + mono_->structureOffset(), static_cast<Eigen::Index>(2 * m));
+  record(s, min_ratio);
+}
+
+void AeroelasticMarch::step() {
+  if (mono_) {
+    stepMonolithic();
+    return;
+  }
+  const std::size_t m = modes_.size();
+  const auto mi = static_cast<Eigen::Index>(m);
+  const double t0 = time(), t1 = (n_ + 1) * o_.dt;
+  const bool refresh = o_.jacobian_refresh_steps > 0 && n_ % o_.jacobian_refresh_steps == 0;
+  Eigen::VectorXd x_hat = o_.scheme == CouplingScheme::Staggered ? stm_->step(x_n_, u_n_) : stm_->predict(x_n_, u_n_, u_nm1_);
+  double min_ratio = 1.0;
+  motion::Displacements d_np1 = meshFor(x_hat, t1, min_ratio);
+  std::vector<double> y = flowStep(t0, t1, springs_.displaced(d_np1), !refresh);
+  AeroelasticSample s;
+  auto u = loads(t1, y, s);
+  Eigen::VectorXd u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
+  Eigen::VectorXd x_np1 = o_.scheme == CouplingScheme::Staggered ? x_hat : stm_->correct(x_n_, u_np1, u_n_);
+  ++subiterations_;
+  if (o_.scheme == CouplingScheme::Subiterated) {
+    // Fixed point on the interface displacement q^{n+1}: H(q) = corrector q after a flow step on
+    // the mesh of q. Residual r = H(q) - q.
+    std::vector<Eigen::VectorXd> dr, dh;  // IQN-ILS: differences of residuals and of H against the latest
+    Eigen::VectorXd q = x_hat.head(mi), r_prev, h_prev;
+    double omega = 1.0;  // first relaxation (Aitken's start; IQN-ILS's first step): the map contracts strongly
+    for (int k = 1;; ++k) {
+      const Eigen::VectorXd h = x_np1.head(mi), r = h - q;
+      if (r.norm() <= o_.coupling_tolerance * h.norm()) break;
+      if (k >= o_.max_subiterations)
+        throw std::runtime_error(fmt::format("subiterated coupling did not converge in {} subiterations at step {} "
+                                             "(t = {:.6g}): |r| = {:.3e}", k, n_ + 1, t1, r.norm()));
+      Eigen::VectorXd q_next;
+      if (o_.acceleration == InterfaceAcceleration::IqnIls && k > 1) {
+        dr.insert(dr.begin(), r - r_prev);
+        dh.insert(dh.begin(), h - h_prev);
+        const auto cols = static_cast<Eigen::Index>(std::min<std::size_t>(dr.size(), m));  // keep it well posed
+        Eigen::MatrixXd V(mi, cols), W(mi, cols);
+        for (Eigen::Index c = 0; c < cols; ++c) {
+          V.col(c) = dr[static_cast<std::size_t>(c)];
+          W.col(c) = dh[static_cast<std::size_t>(c)];
+        }
+        const Eigen::VectorXd alpha = V.colPivHouseholderQr().solve(-r);
+        q_next = h + W * alpha;
+      } else if (o_.acceleration == InterfaceAcceleration::Aitken && k > 1) {
+        const Eigen::VectorXd d = r - r_prev;
+        if (d.squaredNorm() > 0) omega = -omega * r_prev.dot(d) / d.squaredNorm();
+        q_next = q + omega * r;
+      } else {
+        q_next = q + (o_.acceleration == InterfaceAcceleration::None ? 1.0 : omega) * r;
+      }
+      r_prev = r;
+      h_prev = h;
+      q = q_next;
+      x_hat.head(mi) = q;
+      d_np1 = meshFor(x_hat, t1, min_ratio);
+      y = flowStep(t0, t1, springs_.displaced(d_np1), true);
+      u = loads(t1, y, s);
+      u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
+      x_np1 = stm_->correct(x_n_, u_np1, u_n_);
+      ++subiterations_;
+    }
+  }
   // Commit step n+1.
   y_ = std::move(y);
   d_nm1_ = std::move(d_n_);
@@ -199,17 +338,16 @@ void AeroelasticMarch::step() {
   u_nm1_ = u_n_;
   u_n_ = u_np1;
   x_n_ = x_np1;
-  ++n_;
-  s.t = t1;
-  s.q.assign(x_n_.data(), x_n_.data() + m);
-  s.qdot.assign(x_n_.data() + m, x_n_.data() + 2 * m);
-  s.min_volume_ratio = min_ratio;
-  history_.push_back(s);
+  record(s, min_ratio);
 }
 
-std::vector<double> AeroelasticMarch::conserved() const { return system_->conserved(y_.data()); }
+std::vector<double> AeroelasticMarch::conserved() const {
+  return mono_ ? mono_->conserved(y_.data()) : system_->conserved(y_.data());
+}
 
-mesh::StructuredBlock AeroelasticMarch::currentMesh() const { return springs_.displaced(d_n_); }
+mesh::StructuredBlock AeroelasticMarch::currentMesh() const {
+  return mono_ ? mono_->mesh(y_.data()) : springs_.displaced(d_n_);
+}
 
 void AeroelasticMarch::writeCheckpoint(const std::string& path) const {
   const std::string tmp = path + ".tmp";
@@ -225,7 +363,7 @@ void AeroelasticMarch::writeCheckpoint(const std::string& path) const {
     putEigen(f, x_n_);
     putEigen(f, u_n_);
     putEigen(f, u_nm1_);
-    const auto ps = system_->preconditionerState();
+    const auto ps = mono_ ? mono_->preconditionerState() : system_->preconditionerState();
     put<std::uint8_t>(f, ps.have_jacobian ? 1 : 0);
     putVector(f, ps.jacobian_values);
     putVector(f, ps.volume);
@@ -277,7 +415,10 @@ void AeroelasticMarch::readCheckpoint(const std::string& path) {
     s.load = r.vec(m, "history load");
     hist.push_back(std::move(s));
   }
-  system_->restorePreconditionerState(ps);
+  if (mono_)
+    mono_->restorePreconditionerState(ps);
+  else
+    system_->restorePreconditionerState(ps);
   n_ = n;
   y_ = std::move(y);
   d_n_ = std::move(dn);
@@ -286,7 +427,7 @@ void AeroelasticMarch::readCheckpoint(const std::string& path) {
   u_n_ = un;
   u_nm1_ = unm1;
   history_ = std::move(hist);
-  system_->motionChanged();
+  if (system_) system_->motionChanged();
   makeIntegrator();
 }
 

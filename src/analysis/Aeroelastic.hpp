@@ -10,6 +10,7 @@
 //   C_Qi = -∮ Cp n . d_i ds  (d_i: surface displacement of mode i per unit q_i, in chords).
 // Derivation, units and the inferred meaning of the paper's initial conditions: docs/aeroelastic.md.
 #include "coupling/AleFlowSystem.hpp"
+#include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "motion/MeshMotion.hpp"
 #include "motion/SpringMesh.hpp"
@@ -24,9 +25,18 @@
 namespace aeromol::analysis {
 
 // Partitioned schemes. Staggered: x^{n+1} = Phi x^n + Theta B u^n (load held over the step), no
-// corrector (conventional serial staggered). Stm: the paper's predictor-corrector.
-enum class CouplingScheme { Staggered, Stm };
+// corrector (conventional serial staggered). Stm: the paper's predictor-corrector. Subiterated:
+// strongly coupled; the STM predictor starts a fixed-point iteration q^{n+1} -> mesh -> flow step
+// -> loads -> corrector q~^{n+1}, accelerated by Aitken relaxation or IQN-ILS, until
+// |q~ - q| <= tolerance |q~|.
+// Monolithic: fluid, mesh and structure as one ODE system (coupling/MonolithicAeroelasticSystem),
+// integrated by ARKODE IMEX (structure explicit) or fully implicitly (time.integrator).
+enum class CouplingScheme { Staggered, Stm, Subiterated, MonolithicImex, MonolithicImplicit };
 const char* toString(CouplingScheme s);
+CouplingScheme couplingSchemeFromString(const std::string& s);
+bool isMonolithic(CouplingScheme s);
+
+enum class InterfaceAcceleration { None, Aitken, IqnIls };
 
 struct AeroelasticOptions {
   structure::TypicalSection section;
@@ -41,6 +51,10 @@ struct AeroelasticOptions {
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
   int jacobian_refresh_steps = 10;  // the flow Jacobian (preconditioner) is rebuilt every this many steps
+  double mesh_relaxation = 1.0;     // monolithic: lambda of the mesh equilibrium's velocity form
+  InterfaceAcceleration acceleration = InterfaceAcceleration::IqnIls;  // subiterated
+  double coupling_tolerance = 1e-6;                                     // subiterated
+  int max_subiterations = 20;                                           // subiterated
 };
 
 struct AeroelasticSample {
@@ -70,15 +84,27 @@ public:
   std::vector<double> conserved() const;                // U of the current step
   mesh::StructuredBlock currentMesh() const;
   time::IntegratorStatistics statistics() const;
-  long jacobianEvaluations() const { return system_->jacobianEvaluations(); }
+  long jacobianEvaluations() const { return mono_ ? mono_->jacobianEvaluations() : system_->jacobianEvaluations(); }
+  // The monolithic schemes' ODE system and its state (null for the partitioned schemes).
+  const coupling::MonolithicAeroelasticSystem<2>* monolithicSystem() const { return mono_.get(); }
+  const std::vector<double>& state() const { return y_; }
+  long subiterations() const { return subiterations_; }  // flow steps taken by the subiterated scheme
 
   // Everything the next step depends on, in one binary file (written atomically).
   void writeCheckpoint(const std::string& path) const;
   void readCheckpoint(const std::string& path);
 
 private:
+  double loadScale() const;  // u = loadScale * C_Q
   std::vector<double> loads(double t, const std::vector<double>& y, AeroelasticSample& s);
   void makeIntegrator();
+  void stepMonolithic();
+  // Commits step n+1: the step counter and the history sample (q, q' from x_n_).
+  void record(AeroelasticSample& s, double min_ratio);
+  // One flow step from y_ over [t0, t1] on the mesh moving from level n to `next`.
+  std::vector<double> flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse);
+  // Spring mesh of level n+1 for the structural prediction x_hat (checked for folded cells).
+  motion::Displacements meshFor(const Eigen::VectorXd& x_hat, double t1, double& min_ratio);
 
   const flow::EulerResidual<2>& residual_;
   AeroelasticOptions o_;
@@ -93,6 +119,8 @@ private:
   std::unique_ptr<structure::StateTransitionIntegrator> stm_;
   motion::PiecewiseLinearMotion motion_;
   std::unique_ptr<coupling::AleFlowSystem<2>> system_;
+  std::unique_ptr<coupling::MonolithicAeroelasticSystem<2>> mono_;
+  long subiterations_ = 0;
   std::unique_ptr<time::Integrator> integrator_;
   time::IntegratorStatistics stats_before_;  // statistics of integrators replaced on restart
   // State of step n

@@ -17,15 +17,9 @@ namespace aeromol::analysis {
 
 ModalFit identifyInOmegaAlphaUnits(const std::vector<double>& t, const std::vector<double>& q, double omega_alpha_flow,
                                    double fit_start, int modes) {
-  std::vector<double> tau, v;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    if (omega_alpha_flow * t[k] >= fit_start - 1e-12) {
-      tau.push_back(omega_alpha_flow * t[k]);
-      v.push_back(q[k]);
-    }
-  IdentificationOptions o;
-  o.modes = modes;
-  return identifyModes(tau, v, o);
+  std::vector<double> tau;
+  for (double tk : t) tau.push_back(omega_alpha_flow * tk);
+  return identifyModesFrom(tau, q, fit_start, modes);
 }
 
 nlohmann::json toJson(const ModalFit& f) {
@@ -92,7 +86,13 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   o.qbar = c.real("aeroelastic.qbar");
   o.initial_velocity = c.reals("aeroelastic.initial_velocity");
   o.dt = c.real("aeroelastic.dt");
-  o.scheme = c.text("coupling.scheme") == "staggered" ? CouplingScheme::Staggered : CouplingScheme::Stm;
+  o.scheme = couplingSchemeFromString(c.text("coupling.scheme"));
+  o.mesh_relaxation = c.real("coupling.mesh_relaxation");
+  const std::string& acc = c.text("coupling.acceleration");
+  o.acceleration = acc == "none" ? InterfaceAcceleration::None
+                   : acc == "aitken" ? InterfaceAcceleration::Aitken : InterfaceAcceleration::IqnIls;
+  o.coupling_tolerance = c.real("coupling.tolerance");
+  o.max_subiterations = static_cast<int>(c.integer("coupling.max_subiterations"));
   o.springs.stiffness_power = c.real("motion.spring_power");
   o.springs.jacobi_sweeps = static_cast<int>(c.integer("aeroelastic.jacobi_sweeps"));
   o.integrator = integratorOptionsFromCase(c);
@@ -213,7 +213,10 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
                      {"jacobian_evaluations", march.jacobianEvaluations()},
                      {"jacobian_times", st.jacobian_times},
                      {"error_test_failures", st.error_test_failures},
-                     {"rhs_evaluations", st.rhs_explicit + st.rhs_implicit}};
+                     {"rhs_evaluations", st.rhs_explicit + st.rhs_implicit},
+                     {"rhs_explicit", st.rhs_explicit},
+                     {"rhs_implicit", st.rhs_implicit},
+                     {"flow_steps", march.subiterations()}};
   s["wall_seconds"] = wall;
   s["march_wall_seconds"] = loop_wall;
   s["steady"] = {{"iterations", steady.history.back().iteration}, {"residual_drop_orders", steady.drop_orders}};

@@ -200,4 +200,16 @@ ModalFit identifyModes(const std::vector<double>& t, const std::vector<double>& 
   return out;
 }
 
+ModalFit identifyModesFrom(const std::vector<double>& t, const std::vector<double>& q, double from, int modes) {
+  std::vector<double> tw, qw;
+  for (std::size_t k = 0; k < t.size() && k < q.size(); ++k)
+    if (t[k] >= from - 1e-12) {
+      tw.push_back(t[k]);
+      qw.push_back(q[k]);
+    }
+  IdentificationOptions o;
+  o.modes = modes;
+  return identifyModes(tw, qw, o);
+}
+
 }  // namespace aeromol::analysis

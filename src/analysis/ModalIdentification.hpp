@@ -32,6 +32,8 @@ struct IdentificationOptions {
 // t must be uniformly spaced (checked); throws std::invalid_argument otherwise or if there are too
 // few samples for the number of modes.
 ModalFit identifyModes(const std::vector<double>& t, const std::vector<double>& q, const IdentificationOptions& o);
+// The same on the samples with t >= from only, with `modes` damped sinusoids.
+ModalFit identifyModesFrom(const std::vector<double>& t, const std::vector<double>& q, double from, int modes);
 
 // Matrix-pencil poles alone (used as the starting guess; exposed for tests).
 ModalFit matrixPencil(const std::vector<double>& t, const std::vector<double>& q, int modes);

@@ -1,5 +1,6 @@
 #include "app/Sweep.hpp"
 
+#include "app/ChildRuns.hpp"
 #include "analysis/Flutter.hpp"
 #include "analysis/ModalIdentification.hpp"
 #include "io/Output.hpp"
@@ -7,10 +8,6 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -19,13 +16,10 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
-
-extern char** environ;
 
 namespace aeromol::app {
 
-std::vector<double> parseQbarList(const std::string& text) {
+std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
   auto number = [&](const std::string& s) {
     std::size_t used = 0;
     double v = 0.0;
@@ -35,7 +29,7 @@ std::vector<double> parseQbarList(const std::string& text) {
       used = 0;
     }
     if (used != s.size() || !(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument("--qbar '" + text + "': '" + s + "' is not a positive number");
+      throw std::invalid_argument(option + " '" + text + "': '" + s + "' is not a positive number");
     return v;
   };
   std::vector<double> out;
@@ -43,17 +37,19 @@ std::vector<double> parseQbarList(const std::string& text) {
     std::vector<std::string> parts;
     std::stringstream ss(text);
     for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
-    if (parts.size() != 3) throw std::invalid_argument("--qbar '" + text + "': a range is FIRST:LAST:STEP");
+    if (parts.size() != 3) throw std::invalid_argument(option + " '" + text + "': a range is FIRST:LAST:STEP");
     const double a = number(parts[0]), b = number(parts[1]), st = number(parts[2]);
-    if (b < a) throw std::invalid_argument("--qbar '" + text + "': LAST must not be below FIRST");
+    if (b < a) throw std::invalid_argument(option + " '" + text + "': LAST must not be below FIRST");
     for (int k = 0; a + k * st <= b + 1e-9 * st; ++k) out.push_back(std::round((a + k * st) * 1e9) / 1e9);
   } else {
     std::stringstream ss(text);
     for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p));
   }
-  if (out.empty()) throw std::invalid_argument("--qbar '" + text + "': no values");
+  if (out.empty()) throw std::invalid_argument(option + " '" + text + "': no values");
   return out;
 }
+
+std::vector<double> parseQbarList(const std::string& text) { return parseNumberList(text, "--qbar"); }
 
 namespace {
 
@@ -67,24 +63,10 @@ struct PointResult {
 
 std::string pointDir(const SweepRequest& r, double q) { return fmt::format("{}/qbar_{:.4f}", r.out_dir, q); }
 
-pid_t launch(const SweepRequest& r, double q) {
-  std::vector<std::string> args{r.executable, "run", r.case_path, "--out", pointDir(r, q), "-q"};
-  for (const auto& o : r.overrides) args.insert(args.end(), {"--set", o});
-  args.insert(args.end(), {"--set", fmt::format("aeroelastic.qbar={:.10g}", q)});
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  io::ensureDirectory(pointDir(r, q));
-  const std::string log = pointDir(r, q) + "/log.txt";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, r.executable.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", r.executable, std::strerror(rc)));
-  return pid;
+ChildRun pointRun(const SweepRequest& r, double q) {
+  ChildRun c{pointDir(r, q), r.overrides};
+  c.overrides.push_back(fmt::format("aeroelastic.qbar={:.10g}", q));
+  return c;
 }
 
 PointResult collect(const SweepRequest& r, double q, int exit_code) {
@@ -104,15 +86,7 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
     // Identified here from history.csv with the sweep's window, so that every point uses the same
     // one and --collect can re-identify without rerunning.
     const auto h = io::readCsvColumns(pointDir(r, q) + "/history.csv", {"tau", r.signal});
-    std::vector<double> tau, v;
-    for (std::size_t k = 0; k < h[0].size(); ++k)
-      if (h[0][k] >= r.fit_start - 1e-12) {
-        tau.push_back(h[0][k]);
-        v.push_back(h[1][k]);
-      }
-    analysis::IdentificationOptions io;
-    io.modes = r.fit_modes;
-    const auto fit = analysis::identifyModes(tau, v, io);
+    const auto fit = analysis::identifyModesFrom(h[0], h[1], r.fit_start, r.fit_modes);
     for (const auto& m : fit.modes) {
       p.sigma.push_back(m.sigma);
       p.omega.push_back(m.omega);
@@ -126,34 +100,25 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
 
 // Runs the given points, at most `jobs` at a time.
 void runPoints(const SweepRequest& r, const std::vector<double>& qs, int jobs, std::map<double, PointResult>& results) {
-  std::map<pid_t, double> running;
-  std::size_t next = 0;
-  while (next < qs.size() || !running.empty()) {
-    while (next < qs.size() && static_cast<int>(running.size()) < jobs) {
-      fmt::print("sweep: Qbar = {} started\n", qs[next]);
-      std::fflush(stdout);
-      running[launch(r, qs[next])] = qs[next];
-      ++next;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("sweep: waitpid failed");
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    PointResult p = collect(r, it->second, code);
-    fmt::print("sweep: Qbar = {} done (exit {}){}\n", it->second, code,
+  std::vector<ChildRun> runs;
+  for (double q : qs) {
+    fmt::print("sweep: Qbar = {} queued\n", q);
+    runs.push_back(pointRun(r, q));
+  }
+  std::fflush(stdout);
+  runChildren(r.executable, r.case_path, runs, jobs, [&](std::size_t i, int code) {
+    PointResult p = collect(r, qs[i], code);
+    fmt::print("sweep: Qbar = {} done (exit {}){}\n", qs[i], code,
                p.sigma.empty() ? "" : fmt::format(": sigma/w_a = {:+.4f}, w/w_a = {:.4f}", p.sigma[0], p.omega[0]));
     std::fflush(stdout);
-    results[it->second] = std::move(p);
-    running.erase(it);
-  }
+    results[qs[i]] = std::move(p);
+  });
 }
 
 }  // namespace
 
 int runSweep(const SweepRequest& r) {
-  const int jobs = r.jobs > 0 ? r.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = r.jobs > 0 ? r.jobs : coreCount();
   io::ensureDirectory(r.out_dir);
   std::map<double, PointResult> results;
   if (r.collect_only) {

@@ -3,6 +3,7 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/ForcedAnalysis.hpp"
 #include "analysis/SteadyAnalysis.hpp"
+#include "app/Study.hpp"
 #include "app/Sweep.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <sstream>
 
 namespace {
 
@@ -89,6 +91,41 @@ int main(int argc, char** argv) {
   identify->add_option("--from", fit_from, "Start of the window, in tau = omega_alpha t");
   identify->add_option("--to", fit_to, "End of the window, in tau (0: the end)");
 
+  // Convergence and coupling studies share one engine (app/Study.hpp).
+  app::StudyRequest study;
+  std::string study_dt, study_methods;
+  auto addStudy = [&](const char* name, const char* help, const char* default_methods) {
+    auto* cmd = app.add_subcommand(name, help);
+    cmd->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
+    cmd->add_option("--dt", study_dt, "Time steps, e.g. 0.2,0.1,0.05 (default: the case's aeroelastic.dt)");
+    cmd->add_option("--methods", study_methods, std::string("Comma-separated methods (default ") + default_methods + "): " +
+                                                    [] {
+                                                      std::string k;
+                                                      for (const auto& m : app::knownMethods()) k += (k.empty() ? "" : ", ") + m;
+                                                      return k;
+                                                    }());
+    cmd->add_option("--reference-dt", study.reference_dt, "Step of the reference run (default: smallest --dt / 4)");
+    cmd->add_option("--reference-rtol", study.reference_rtol, "Stage tolerance of the reference run (default 1e-10)");
+    cmd->add_option("--out", out_dir, std::string("Output directory (default results/<case name>_") + name + ")");
+    cmd->add_option("--set", overrides, "Override a case key for every run (repeatable)")->type_name("KEY=VALUE");
+    cmd->add_option("--jobs", study.jobs, "Parallel runs (default: the number of cores)");
+    cmd->add_flag("--reuse", study.reuse, "Keep runs in the output directory that finished without failure");
+    cmd->add_option("--signal", study.signal, "Generalized displacement whose fit gives sigma and omega (q1 or q2)")
+        ->check(CLI::IsMember({"q1", "q2"}));
+    study.methods.clear();
+    return cmd;
+  };
+  auto* convergence = addStudy("convergence",
+                               "Time-step convergence study: every method at every --dt against a tight-tolerance "
+                               "reference run; errors of q(t), sigma and omega, observed orders, Richardson estimates "
+                               "(convergence.csv, summary.json, convergence.svg).",
+                               "stm,monolithic-imex,monolithic-implicit");
+  auto* couplingcmd = addStudy("coupling",
+                               "Coupling-strategy comparison: the same aeroelastic case with every coupling scheme; "
+                               "sigma, omega, error vs a reference run, wall time, error-vs-cost plot "
+                               "(coupling.csv, summary.json, coupling.svg).",
+                               "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit");
+
   auto* keys = app.add_subcommand("keys", "Print every case key with its type, default, allowed values and meaning "
                                           "(Markdown).");
 
@@ -127,6 +164,26 @@ int main(int argc, char** argv) {
       sweep_request.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       sweep_request.executable = std::filesystem::read_symlink("/proc/self/exe").string();
       return app::runSweep(sweep_request);
+    }
+    if (convergence->parsed() || couplingcmd->parsed()) {
+      if (c.text("analysis.type") != "aeroelastic")
+        throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a study");
+      study.kind = convergence->parsed() ? "convergence" : "coupling";
+      const std::string methods = !study_methods.empty() ? study_methods
+                                  : convergence->parsed()
+                                      ? "stm,monolithic-imex,monolithic-implicit"
+                                      : "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit";
+      std::stringstream ms(methods);
+      for (std::string m; std::getline(ms, m, ',');) study.methods.push_back(m);
+      if (!study_dt.empty()) study.dt = app::parseNumberList(study_dt, "--dt");
+      study.case_dt = c.real("aeroelastic.dt");
+      study.case_path = case_path;
+      study.overrides = overrides;
+      study.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_" + study.kind : out_dir;
+      study.fit_start = c.real("aeroelastic.fit_start");
+      study.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
+      study.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+      return app::runStudy(study);
     }
     if (meshcmd->parsed()) {
       const auto m = analysis::buildMesh(c);

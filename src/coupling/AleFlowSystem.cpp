@@ -1,6 +1,6 @@
 #include "coupling/AleFlowSystem.hpp"
 
-#include <sunlinsol/sunlinsol_klu.h>
+#include "time/FiniteDifference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,18 +16,7 @@ template <int Dim>
 AleFlowSystem<Dim>::AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                                   const motion::MeshMotion& motion, PreconditionerKind preconditioner)
     : residual_(residual), first_order_(first_order), motion_(motion), ncells_(residual.cellCount()),
-      block_(motion.reference()),
-      assembler_(preconditioner == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
-      preconditioner_(preconditioner) {}
-
-const char* toString(PreconditionerKind k) {
-  switch (k) {
-  case PreconditionerKind::Klu: return "klu";
-  case PreconditionerKind::BlockIlu0: return "ilu0";
-  case PreconditionerKind::BlockIlu0Muscl: return "ilu0-muscl";
-  }
-  return "?";
-}
+      block_(motion.reference()), preconditioner_(residual, first_order, preconditioner) {}
 
 template <int Dim> AleFlowSystem<Dim>::~AleFlowSystem() = default;
 
@@ -73,17 +62,7 @@ template <int Dim> void AleFlowSystem<Dim>::rhs(double t, const double* y, doubl
   const std::vector<double> U = conserved(y);
   residual_.evaluate(g, U.data(), ydot);
   for (std::size_t i = 0; i < ncells_ * Nv; ++i) ydot[i] = -ydot[i];
-  // Swept-volume rate of every cell: its outward face grid fluxes.
-  for (std::size_t c = 0; c < ncells_; ++c) {
-    const auto ijk = g.cellIjk(c);
-    double rate = 0.0;
-    for (int d = 0; d < Dim; ++d) {
-      std::array<int, 3> lo{ijk.i, ijk.j, ijk.k}, hi = lo;
-      hi[d] += 1;
-      rate += g.face_grid_flux[d][g.face(d, hi[0], hi[1], hi[2])] - g.face_grid_flux[d][g.face(d, lo[0], lo[1], lo[2])];
-    }
-    ydot[ncells_ * Nv + c] = rate;
-  }
+  mesh::cellVolumeRates(g, ydot + ncells_ * Nv);
   ++rhs_count_;
 }
 
@@ -91,22 +70,7 @@ template <int Dim>
 void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) {
   const std::size_t n = size();
   if (!exact_products_ && fy) {
-    // sigma = sqrt(eps) (1 + rms y) / rms v: the perturbation sits ~8 digits below the state.
-    double yy = 0.0, vv = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      yy += y[i] * y[i];
-      vv += v[i] * v[i];
-    }
-    if (vv == 0.0) {
-      std::fill(Jv, Jv + n, 0.0);
-      return;
-    }
-    const double sigma = 1.4901161193847656e-8 * (1.0 + std::sqrt(yy / n)) / std::sqrt(vv / n);
-    yp_.resize(n);
-    fp_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) yp_[i] = y[i] + sigma * v[i];
-    rhs(t, yp_.data(), fp_.data());
-    for (std::size_t i = 0; i < n; ++i) Jv[i] = (fp_[i] - fy[i]) / sigma;
+    time::finiteDifferenceProduct(n, y, fy, v, Jv, [&](const double* yy, double* ff) { rhs(t, yy, ff); }, yp_, fp_);
     for (std::size_t c = 0; c < ncells_; ++c) Jv[ncells_ * Nv + c] = 0.0;  // exactly: dV/dt does not depend on y
     return;
   }
@@ -124,93 +88,17 @@ void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* 
 
 template <int Dim>
 bool AleFlowSystem<Dim>::preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) {
-  const std::size_t n = ncells_ * Nv;
-  if (!pre_) {
-    if (!jac_) jac_ = assembler_.createMatrix(ctx_);
-    pre_ = assembler_.createMatrix(ctx_);
-    rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
-    zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
-    if (preconditioner_ == PreconditionerKind::Klu) {
-      klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
-      if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
-      time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
-      time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
-    } else {
-      ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
-    }
-  }
-  const bool recompute = !have_jacobian_ || (!jacobian_ok && !reuse_permitted_);
+  const bool reassemble = !jacobian_ok && !reuse_permitted_;
   reuse_permitted_ = false;
-  if (recompute) {
-    const auto& g = geometry(t);
-    const std::vector<double> U = conserved(y);
-    assembler_.assemble(g, U.data(), nullptr, *jac_);
-    col_volume_.assign(y + n, y + n + ncells_);
-    col_state_ = U;
-    have_jacobian_ = true;
-    ++jacobian_count_;
-  }
-  // P = I + gamma J1 diag(1/V): rows of J1 are scaled column by column.
-  const sunindextype* rp = jac_->rowPointers();
-  const sunindextype* ci = jac_->columnIndices();
-  const double* jv = jac_->values();
-  double* pv = pre_->values();
-  for (std::size_t r = 0; r < n; ++r)
-    for (sunindextype k = rp[r]; k < rp[r + 1]; ++k) {
-      const std::size_t col = static_cast<std::size_t>(ci[k]);
-      pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
-    }
-  if (ilu_)
-    ilu_->factorize(*pre_);
-  else
-    time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
-  gamma_ = gamma;
-  return recompute;
+  const std::vector<double> U = conserved(y);
+  return preconditioner_.setup(geometry(t), U.data(), y + ncells_ * Nv, gamma, reassemble);
 }
 
 template <int Dim> void AleFlowSystem<Dim>::preconditionerSolve(const double* r, double* z) {
+  // z_V = r_V exactly (dV/dt does not depend on y), then the W block.
   const std::size_t n = ncells_ * Nv;
-  // z_V = r_V. Writing z_W = U z_V + w turns the W block into P_WW w = r_W - U z_V (the
-  // gamma J1 diag(1/V) U z_V terms cancel), so a uniform-flow-consistent r (r_W = U r_V) gives
-  // w = 0 exactly whatever the accuracy of the P_WW solve (KLU or ILU(0)).
-  double* rv = rvec_->data();
-  for (std::size_t c = 0; c < ncells_; ++c)
-    for (int a = 0; a < Nv; ++a) rv[c * Nv + a] = r[c * Nv + a] - col_state_[c * Nv + a] * r[n + c];
-  if (ilu_) {
-    ilu_->solve(rv, z);
-  } else {
-    time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
-                            "SUNLinSolSolve(KLU preconditioner)");
-    std::copy(zvec_->data(), zvec_->data() + n, z);
-  }
-  for (std::size_t c = 0; c < ncells_; ++c)
-    for (int a = 0; a < Nv; ++a) z[c * Nv + a] += col_state_[c * Nv + a] * r[n + c];
   std::copy(r + n, r + n + ncells_, z + n);
-}
-
-template <int Dim>
-typename AleFlowSystem<Dim>::PreconditionerState AleFlowSystem<Dim>::preconditionerState() const {
-  PreconditionerState s;
-  s.have_jacobian = have_jacobian_;
-  if (have_jacobian_) {
-    s.jacobian_values.assign(jac_->values(), jac_->values() + jac_->nnz());
-    s.volume = col_volume_;
-    s.state = col_state_;
-  }
-  return s;
-}
-
-template <int Dim> void AleFlowSystem<Dim>::restorePreconditionerState(const PreconditionerState& s) {
-  have_jacobian_ = false;
-  if (!s.have_jacobian) return;
-  if (!jac_) jac_ = assembler_.createMatrix(ctx_);
-  if (s.jacobian_values.size() != static_cast<std::size_t>(jac_->nnz()) || s.volume.size() != ncells_ ||
-      s.state.size() != ncells_ * Nv)
-    throw std::invalid_argument("preconditioner state does not fit this mesh");
-  std::copy(s.jacobian_values.begin(), s.jacobian_values.end(), jac_->values());
-  col_volume_ = s.volume;
-  col_state_ = s.state;
-  have_jacobian_ = true;
+  preconditioner_.solve(r, r + n, z);
 }
 
 template class AleFlowSystem<2>;

@@ -20,22 +20,15 @@
 // The W block is factored either exactly by KLU or incompletely by block ILU(0) (4x4 / 5x5 blocks
 // of a cell); ILU(0) is ~15x cheaper per solve and, at unsteady time steps, needs few more GMRES
 // iterations (docs/performance.md).
+#include "coupling/FlowPreconditioner.hpp"
 #include "flow/EulerResidual.hpp"
-#include "flow/Jacobian.hpp"
 #include "motion/MeshMotion.hpp"
-#include "time/BlockIlu.hpp"
 #include "time/OdeSystem.hpp"
-#include "time/Sundials.hpp"
 
 #include <memory>
 #include <vector>
 
 namespace aeromol::coupling {
-
-// klu: exact LU of the first-order Jacobian system; ilu0: block ILU(0) of the same; ilu0-muscl:
-// block ILU(0) of the full (MUSCL) Jacobian system, closer to the true Jacobian, costlier to assemble.
-enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
-const char* toString(PreconditionerKind k);
 
 template <int Dim> class AleFlowSystem final : public time::OdeSystem {
 public:
@@ -65,7 +58,7 @@ public:
   mesh::StructuredBlock meshAt(double t) const;
 
   long rhsEvaluations() const { return rhs_count_; }
-  long jacobianEvaluations() const { return jacobian_count_; }
+  long jacobianEvaluations() const { return preconditioner_.jacobianEvaluations(); }
 
   // The mesh motion changed (a new segment of a piecewise motion): drop the cached geometry.
   void motionChanged() { cached_ = false; }
@@ -76,12 +69,9 @@ public:
   void permitJacobianReuse() { reuse_permitted_ = true; }
 
   // Everything the preconditioner depends on, for bitwise-reproducible restarts.
-  struct PreconditionerState {
-    bool have_jacobian = false;
-    std::vector<double> jacobian_values, volume, state;
-  };
-  PreconditionerState preconditionerState() const;
-  void restorePreconditionerState(const PreconditionerState& s);
+  using PreconditionerState = typename FlowPreconditioner<Dim>::State;
+  PreconditionerState preconditionerState() const { return preconditioner_.state(); }
+  void restorePreconditionerState(const PreconditionerState& s) { preconditioner_.restore(s); }
 
 private:
   const flow::EulerResidual<Dim>& residual_;
@@ -94,21 +84,10 @@ private:
   mesh::BlockMetrics geom_;
   mesh::StructuredBlock block_;
   std::vector<mesh::Vec3> x_, xdot_;
-  // Preconditioner
-  time::Context ctx_;
-  flow::JacobianAssembler<Dim> assembler_;
-  std::unique_ptr<time::SparseMatrix> jac_, pre_;
-  std::unique_ptr<time::Vector> rvec_, zvec_;
-  time::LinearSolver klu_;
-  PreconditionerKind preconditioner_;
-  std::unique_ptr<time::BlockIlu0<Nv>> ilu_;
-  std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
-  double gamma_ = 0.0;
-  bool have_jacobian_ = false;
+  FlowPreconditioner<Dim> preconditioner_;
   long rhs_count_ = 0;
   bool exact_products_ = false;
   bool reuse_permitted_ = false;
-  long jacobian_count_ = 0;
   std::vector<double> yp_, fp_;
 };
 

@@ -1,6 +1,7 @@
 #include "flow/Surface.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace aeromol::flow {
 
@@ -70,5 +71,20 @@ ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, cons
 
 template std::vector<SurfacePoint> surfacePressure<2>(const EulerResidual<2>&, const mesh::BlockMetrics&, const double*);
 template std::vector<SurfacePoint> surfacePressure<3>(const EulerResidual<3>&, const mesh::BlockMetrics&, const double*);
+
+std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surface,
+                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes) {
+  std::vector<double> cq(face_shapes.size(), 0.0);
+  for (std::size_t i = 0; i < face_shapes.size(); ++i) {
+    if (face_shapes[i].size() != surface.size())
+      throw std::invalid_argument("modalForceCoefficients: a mode shape does not match the wall faces");
+    for (std::size_t k = 0; k < surface.size(); ++k) {
+      const auto& p = surface[k];
+      const auto& d = face_shapes[i][k];
+      cq[i] -= p.cp * (p.normal[0] * d[0] + p.normal[1] * d[1] + p.normal[2] * d[2]) * p.area;
+    }
+  }
+  return cq;
+}
 
 }  // namespace aeromol::flow

@@ -36,4 +36,9 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
 ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs,
                                   double x_ref = 0.25, double y_ref = 0.0);
 
+// Generalized force coefficients of structural modes, C_Qi = -Σ_faces Cp (n . d_i) area, with d_i
+// the displacement of mode i per unit q_i at each wall face (surfacePressure's face order).
+std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surface,
+                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes);
+
 }  // namespace aeromol::flow

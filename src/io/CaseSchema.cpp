@@ -281,9 +281,29 @@ std::vector<KeyDef> buildSchema() {
   // [coupling]
   add(Def("coupling.scheme", kText, std::string("stm"),
           "Fluid-structure coupling: stm (the paper's state-transition-matrix predictor-corrector, "
-          "eqs. 8a-b) or staggered (conventional serial staggered: the structure advanced with the "
-          "load of the previous step, no corrector).")
-          .oneOf({"stm", "staggered"}));
+          "eqs. 8a-b); staggered (conventional serial staggered: the structure advanced with the "
+          "load of the previous step, no corrector); subiterated (strongly coupled: the flow step and "
+          "the structural corrector repeated until the interface displacement converges, see "
+          "coupling.acceleration); monolithic-imex (fluid, mesh and structure in one state vector, "
+          "ARKODE additive Runge-Kutta with the structure explicit); monolithic-implicit (the same "
+          "state, fully implicit with time.integrator: arkode-dirk, cvode-bdf or arkode-erk).")
+          .oneOf({"stm", "staggered", "subiterated", "monolithic-imex", "monolithic-implicit"}));
+  add(Def("coupling.mesh_relaxation", kReal, 1.0,
+          "Monolithic schemes: rate lambda (per c/a_inf) at which the mesh returns to its spring "
+          "equilibrium (d' = S q' - lambda (d - S q)).")
+          .atLeast(0));
+  add(Def("coupling.acceleration", kText, std::string("iqn-ils"),
+          "Subiterated scheme: acceleration of the fixed-point iteration on the modal displacements: "
+          "none (plain fixed point), aitken (dynamic Aitken relaxation) or iqn-ils (interface "
+          "quasi-Newton with inverse least-squares Jacobian).")
+          .oneOf({"none", "aitken", "iqn-ils"}));
+  add(Def("coupling.tolerance", kReal, 1e-6,
+          "Subiterated scheme: convergence tolerance of the interface residual, relative to the "
+          "size of the structural state.")
+          .above(0));
+  add(Def("coupling.max_subiterations", kInt, I{20},
+          "Subiterated scheme: maximum subiterations per step (a step that does not converge is an error).")
+          .atLeast(1).atMost(1000));
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));

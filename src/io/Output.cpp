@@ -62,6 +62,13 @@ void CsvWriter::row(const std::vector<double>& values) {
   std::fflush(file_);  // histories of long runs can be watched while they grow
 }
 
+void CsvWriter::row(const std::vector<std::string>& cells) {
+  if (cells.size() != columns_)
+    throw std::logic_error(fmt::format("{}: row has {} cells, header {}", path_, cells.size(), columns_));
+  for (std::size_t i = 0; i < cells.size(); ++i) fmt::print(file_, "{}{}", cells[i], i + 1 < cells.size() ? "," : "\n");
+  std::fflush(file_);
+}
+
 void CsvWriter::close() {
   if (file_ && std::fclose(file_) != 0) {
     file_ = nullptr;

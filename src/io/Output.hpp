@@ -31,6 +31,7 @@ class CsvWriter {
 public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
   void row(const std::vector<double>& values);
+  void row(const std::vector<std::string>& cells);  // already formatted (text columns)
   void close();
   ~CsvWriter();
 

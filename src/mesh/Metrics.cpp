@@ -149,4 +149,17 @@ void requirePositiveVolumes(const BlockMetrics& m, const std::string& what) {
   }
 }
 
+void cellVolumeRates(const BlockMetrics& g, double* rate) {
+  for (std::size_t c = 0; c < g.cellCount(); ++c) {
+    const auto ijk = g.cellIjk(c);
+    double r = 0.0;
+    for (int d = 0; d < g.dim; ++d) {
+      std::array<int, 3> lo{ijk.i, ijk.j, ijk.k}, hi = lo;
+      hi[d] += 1;
+      r += g.face_grid_flux[d][g.face(d, hi[0], hi[1], hi[2])] - g.face_grid_flux[d][g.face(d, lo[0], lo[1], lo[2])];
+    }
+    rate[c] = r;
+  }
+}
+
 }  // namespace aeromol::mesh

@@ -55,6 +55,10 @@ public:
 // grid fluxes as the face-averaged node velocity dotted with the face area vector.
 BlockMetrics computeMetrics(const StructuredBlock& block, const std::vector<Vec3>* node_velocity = nullptr);
 
+// Swept-volume rate dV/dt of every cell: the sum of its outward face grid fluxes (the same fluxes
+// that enter the ALE residual, so that the discrete GCL holds).
+void cellVolumeRates(const BlockMetrics& metrics, double* rate);
+
 // Throws std::runtime_error naming the first cell (i, j, k, 0-based) whose volume is not positive.
 void requirePositiveVolumes(const BlockMetrics& metrics, const std::string& what);
 

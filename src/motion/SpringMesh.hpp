@@ -44,6 +44,7 @@ public:
 
   const mesh::StructuredBlock& reference() const { return reference_; }
   const std::vector<NodeRole>& roles() const { return role_; }
+  const std::vector<std::size_t>& representatives() const { return rep_; }
   const std::vector<Spring>& springs() const { return springs_; }
   const SpringOptions& options() const { return options_; }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <stdexcept>
 #include <fmt/format.h>
 
 namespace aeromol::time {
@@ -24,6 +25,34 @@ int rhsFn(double t, N_Vector y, N_Vector ydot, void* data) {
     return -1;  // unrecoverable: SUNDIALS reports it, and the exception text is lost only here
   }
   return 0;
+}
+
+int explicitFn(double t, N_Vector y, N_Vector ydot, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  try {
+    b->system->explicitPart(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  } catch (...) {
+    return -1;
+  }
+  return 0;
+}
+
+int implicitFn(double t, N_Vector y, N_Vector ydot, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  try {
+    b->system->implicitPart(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  } catch (...) {
+    return -1;
+  }
+  return 0;
+}
+
+// The ERK partner of an ARK pair's DIRK table: ARKODE_ARK324L2SA_DIRK_4_2_3 -> ARKODE_ARK324L2SA_ERK_4_2_3.
+std::string erkPartner(const std::string& dirk) {
+  const auto p = dirk.find("_DIRK_");
+  if (dirk.rfind("ARKODE_ARK", 0) != 0 || p == std::string::npos)
+    throw std::invalid_argument("IMEX needs the DIRK table of an ARK pair (ARKODE_ARK..._DIRK_...), not " + dirk);
+  return dirk.substr(0, p) + "_ERK_" + dirk.substr(p + 6);
 }
 
 int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* data, N_Vector) {
@@ -69,15 +98,25 @@ public:
       : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_) {
     bridge_.system = &system;
     std::copy(y0, y0 + system.size(), y_.data());
-    const bool implicit = o.kind == IntegratorKind::ArkodeDirk;
-    mem_ = ARKStepCreate(implicit ? nullptr : rhsFn, implicit ? rhsFn : nullptr, t0, y_.get(), ctx_.get());
+    const bool imex = o.kind == IntegratorKind::ArkodeImex;
+    const bool implicit = o.kind == IntegratorKind::ArkodeDirk || imex;
+    if (imex)
+      mem_ = ARKStepCreate(explicitFn, implicitFn, t0, y_.get(), ctx_.get());
+    else
+      mem_ = ARKStepCreate(implicit ? nullptr : rhsFn, implicit ? rhsFn : nullptr, t0, y_.get(), ctx_.get());
     if (!mem_) throw SundialsError("ARKStepCreate failed");
     t_ = t0;
     check(ARKStepSetUserData(mem_, &bridge_), "ARKStepSetUserData");
-    table_ = o.table.empty() ? (implicit ? "ARKODE_ESDIRK324L2SA_4_2_3" : "ARKODE_BOGACKI_SHAMPINE_4_2_3") : o.table;
-    check(implicit ? ARKStepSetTableName(mem_, table_.c_str(), "ARKODE_ERK_NONE")
-                   : ARKStepSetTableName(mem_, "ARKODE_DIRK_NONE", table_.c_str()),
-          ("ARKStepSetTableName(" + table_ + ")").c_str());
+    if (imex) {
+      table_ = o.table.empty() ? "ARKODE_ARK324L2SA_DIRK_4_2_3" : o.table;
+      const std::string erk = erkPartner(table_);
+      check(ARKStepSetTableName(mem_, table_.c_str(), erk.c_str()), ("ARKStepSetTableName(" + table_ + ", " + erk + ")").c_str());
+    } else {
+      table_ = o.table.empty() ? (implicit ? "ARKODE_ESDIRK324L2SA_4_2_3" : "ARKODE_BOGACKI_SHAMPINE_4_2_3") : o.table;
+      check(implicit ? ARKStepSetTableName(mem_, table_.c_str(), "ARKODE_ERK_NONE")
+                     : ARKStepSetTableName(mem_, "ARKODE_DIRK_NONE", table_.c_str()),
+            ("ARKStepSetTableName(" + table_ + ")").c_str());
+    }
     check(ARKStepSStolerances(mem_, o.rtol, o.atol), "ARKStepSStolerances");
     check(ARKStepSetMaxNumSteps(mem_, o.max_steps), "ARKStepSetMaxNumSteps");
     if (o.fixed_step) check(ARKStepSetFixedStep(mem_, o.dt), "ARKStepSetFixedStep");
@@ -122,7 +161,7 @@ public:
     ARKStepGetNumSteps(mem_, &s.steps);
     ARKStepGetNumRhsEvals(mem_, &s.rhs_explicit, &s.rhs_implicit);
     ARKStepGetNumErrTestFails(mem_, &s.error_test_failures);
-    if (opt_.kind == IntegratorKind::ArkodeDirk) {
+    if (opt_.kind == IntegratorKind::ArkodeDirk || opt_.kind == IntegratorKind::ArkodeImex) {
       ARKStepGetNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
       ARKStepGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
       ARKStepGetNumLinIters(mem_, &s.linear_iterations);
@@ -231,6 +270,7 @@ const char* toString(IntegratorKind k) {
   switch (k) {
     case IntegratorKind::ArkodeDirk: return "arkode-dirk";
     case IntegratorKind::ArkodeErk: return "arkode-erk";
+    case IntegratorKind::ArkodeImex: return "arkode-imex";
     case IntegratorKind::CvodeBdf: return "cvode-bdf";
   }
   return "?";

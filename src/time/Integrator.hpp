@@ -12,11 +12,13 @@
 
 namespace aeromol::time {
 
-enum class IntegratorKind { ArkodeDirk, ArkodeErk, CvodeBdf };
+// ArkodeImex: additive Runge-Kutta (ARK) pair on the system's explicitPart/implicitPart split.
+enum class IntegratorKind { ArkodeDirk, ArkodeErk, ArkodeImex, CvodeBdf };
 
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::ArkodeDirk;
-  std::string table;             // ARKODE Butcher table name; empty = a default per kind
+  std::string table;             // ARKODE Butcher table name; empty = a default per kind. IMEX: the
+                                 // DIRK table of an ARK pair (its ERK partner is found by name)
   bool fixed_step = true;        // ARKODE only (CVODE is always adaptive)
   double dt = 0.01;              // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
   double rtol = 1e-6, atol = 1e-9;

@@ -4,6 +4,7 @@
 // step size or retry is valid; the Jacobian enters only through products J v and through a
 // preconditioner for I - gamma J that the system builds itself (e.g. a KLU-factored approximate
 // Jacobian). Integrators never see what the state means.
+#include <algorithm>
 #include <cstddef>
 
 namespace aeromol::time {
@@ -21,6 +22,12 @@ public:
   virtual bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) = 0;
   // z ~= (I - gamma df/dy)^{-1} r
   virtual void preconditionerSolve(const double* r, double* z) = 0;
+
+  // Additive split f = f_E + f_I for IMEX methods (explicitPart + implicitPart = rhs). A system
+  // that is integrated by an IMEX method gives jacobianTimes and the preconditioner for its
+  // implicit part f_I. Default: everything implicit.
+  virtual void explicitPart(double, const double*, double* ydot) { std::fill(ydot, ydot + size(), 0.0); }
+  virtual void implicitPart(double t, const double* y, double* ydot) { rhs(t, y, ydot); }
 };
 
 }  // namespace aeromol::time

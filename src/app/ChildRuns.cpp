@@ -1,0 +1,62 @@
+#include "app/ChildRuns.hpp"
+
+#include "io/Output.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace aeromol::app {
+
+pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run) {
+  std::vector<std::string> args{executable, "run", case_path, "--out", run.out_dir, "-q"};
+  for (const auto& o : run.overrides) args.insert(args.end(), {"--set", o});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  io::ensureDirectory(run.out_dir);
+  const std::string log = run.out_dir + "/log.txt";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, executable.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", executable, std::strerror(rc)));
+  return pid;
+}
+
+void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs, int jobs,
+                 const std::function<void(std::size_t, int)>& on_done) {
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  while (next < runs.size() || !running.empty()) {
+    while (next < runs.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
+      running[launchRun(executable, case_path, runs[next])] = next;
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("waitpid failed while waiting for child runs");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const std::size_t index = it->second;
+    running.erase(it);
+    on_done(index, code);
+  }
+}
+
+int coreCount() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+}  // namespace aeromol::app

@@ -1,0 +1,27 @@
+#pragma once
+// Child processes of this executable: `aeromol run CASE --out DIR -q --set ...`, each isolated
+// (its own process, output directory, log and checkpoint), at most `jobs` at a time. Used by the
+// sweep and by the convergence and coupling studies.
+#include <functional>
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace aeromol::app {
+
+struct ChildRun {
+  std::string out_dir;
+  std::vector<std::string> overrides;  // KEY=VALUE, in order (later ones win)
+};
+
+// Starts one run (stdout and stderr to out_dir/log.txt); throws if it cannot be started.
+pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run);
+
+// Runs them all, at most `jobs` at a time; on_done(index, exit_code) as each finishes.
+void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs, int jobs,
+                 const std::function<void(std::size_t, int)>& on_done);
+
+// The number of cores (at least 1).
+int coreCount();
+
+}  // namespace aeromol::app

@@ -1,0 +1,337 @@
+#include "app/Study.hpp"
+
+#include "analysis/ModalIdentification.hpp"
+#include "app/ChildRuns.hpp"
+#include "io/Output.hpp"
+#include "io/SvgPlot.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace aeromol::app {
+
+std::vector<std::string> knownMethods() {
+  return {"staggered",       "stm",          "subiterated-aitken", "subiterated-iqn-ils", "monolithic-imex",
+          "monolithic-implicit", "monolithic-sdirk2", "monolithic-bdf", "monolithic-erk"};
+}
+
+std::vector<std::string> methodOverrides(const std::string& m) {
+  if (m == "staggered" || m == "stm") return {"coupling.scheme=" + m};
+  if (m == "subiterated-aitken") return {"coupling.scheme=subiterated", "coupling.acceleration=aitken"};
+  if (m == "subiterated-iqn-ils") return {"coupling.scheme=subiterated", "coupling.acceleration=iqn-ils"};
+  if (m == "monolithic-imex") return {"coupling.scheme=monolithic-imex"};
+  if (m == "monolithic-implicit")
+    return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3"};
+  if (m == "monolithic-sdirk2")
+    return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"};
+  if (m == "monolithic-bdf") return {"coupling.scheme=monolithic-implicit", "time.integrator=cvode-bdf"};
+  if (m == "monolithic-erk") return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-erk", "time.table="};
+  std::string known;
+  for (const auto& k : knownMethods()) known += (known.empty() ? "" : ", ") + k;
+  throw std::invalid_argument("unknown method '" + m + "' (known: " + known + ")");
+}
+
+int designOrder(const std::string& m) {
+  if (m == "staggered") return 1;
+  if (m == "stm" || m == "subiterated-aitken" || m == "subiterated-iqn-ils" || m == "monolithic-sdirk2") return 2;
+  if (m == "monolithic-imex" || m == "monolithic-implicit" || m == "monolithic-erk") return 3;
+  return 0;
+}
+
+namespace {
+
+struct RunResult {
+  std::string method, dir;
+  double dt = 0.0;
+  int exit_code = -1;
+  std::string failure;
+  double wall = NAN;
+  nlohmann::json statistics;
+  std::vector<double> t;
+  std::vector<std::vector<double>> q;  // per mode
+  std::vector<double> sigma, omega;    // identified, ascending omega
+  std::string fit_failure;             // the run is fine but its history could not be identified
+  // Errors against the reference
+  double err_q = NAN;
+  std::vector<double> err_qi, err_sigma, err_omega;
+};
+
+void load(RunResult& r, const StudyRequest& req) {
+  std::ifstream f(r.dir + "/summary.json");
+  if (!f) {
+    r.failure = "no summary.json (see " + r.dir + "/log.txt)";
+    return;
+  }
+  try {
+    const auto s = nlohmann::json::parse(f);
+    if (s.contains("failure")) r.failure = s["failure"].get<std::string>();
+    r.wall = s.value("march_wall_seconds", NAN);
+    if (s.contains("statistics")) r.statistics = s["statistics"];
+    const auto h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
+    r.t = h[0];
+    r.q = {h[2], h[3]};
+  } catch (const std::exception& e) {
+    if (r.failure.empty()) r.failure = r.dir + ": " + e.what();
+    return;
+  }
+  try {
+    const auto h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
+    const auto fit = analysis::identifyModesFrom(h[1], req.signal == "q1" ? h[2] : h[3], req.fit_start, req.fit_modes);
+    for (const auto& m : fit.modes) {
+      r.sigma.push_back(m.sigma);
+      r.omega.push_back(m.omega);
+    }
+  } catch (const std::exception& e) {
+    r.fit_failure = e.what();
+  }
+}
+
+void compare(RunResult& r, const RunResult& ref) {
+  if (r.t.empty() || ref.t.empty()) return;
+  const double dt_ref = ref.t.size() > 1 ? ref.t[1] - ref.t[0] : 1.0;
+  r.err_qi.assign(r.q.size(), 0.0);
+  std::size_t matched = 0;
+  for (std::size_t i = 0; i < r.q.size(); ++i) {
+    double peak = 0.0, worst = 0.0;
+    for (double v : ref.q[i]) peak = std::max(peak, std::fabs(v));
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+      const auto kr = static_cast<std::size_t>(std::llround(r.t[k] / dt_ref));
+      if (kr >= ref.t.size() || std::fabs(ref.t[kr] - r.t[k]) > 1e-9 * (1.0 + r.t[k])) continue;
+      worst = std::max(worst, std::fabs(r.q[i][k] - ref.q[i][kr]));
+      if (i == 0) ++matched;
+    }
+    r.err_qi[i] = peak > 0 ? worst / peak : NAN;
+  }
+  r.err_q = matched >= 2 ? *std::max_element(r.err_qi.begin(), r.err_qi.end()) : NAN;
+  for (std::size_t j = 0; j < std::min(r.sigma.size(), ref.sigma.size()); ++j) {
+    r.err_sigma.push_back(std::fabs(r.sigma[j] - ref.sigma[j]));
+    r.err_omega.push_back(std::fabs(r.omega[j] - ref.omega[j]) / ref.omega[j]);
+  }
+}
+
+double at(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; }
+double order(double e_coarse, double e_fine, double h_coarse, double h_fine) {
+  if (!(e_coarse > 0) || !(e_fine > 0)) return NAN;
+  return std::log(e_coarse / e_fine) / std::log(h_coarse / h_fine);
+}
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json nums(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(num(x));
+  return a;
+}
+
+}  // namespace
+
+int runStudy(const StudyRequest& req) {
+  const std::vector<double> dts = req.dt.empty() ? std::vector<double>{req.case_dt} : req.dt;
+  for (double d : dts)
+    if (!(d > 0)) throw std::invalid_argument("--dt: steps must be positive");
+  for (const auto& m : req.methods) methodOverrides(m);  // unknown names fail before anything runs
+  const double dt_ref = req.reference_dt > 0 ? req.reference_dt : *std::min_element(dts.begin(), dts.end()) / 4.0;
+  for (double d : dts) {
+    const double ratio = d / dt_ref;
+    if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
+      throw std::invalid_argument(fmt::format("--reference-dt {} must divide every step (not {})", dt_ref, d));
+  }
+  io::ensureDirectory(req.out_dir);
+
+  std::vector<RunResult> runs;
+  std::vector<ChildRun> children;
+  auto add = [&](const std::string& method, double dt, std::vector<std::string> extra, const std::string& dir) {
+    RunResult r;
+    r.method = method;
+    r.dt = dt;
+    r.dir = dir;
+    runs.push_back(r);
+    ChildRun c{dir, req.overrides};
+    c.overrides.insert(c.overrides.end(), extra.begin(), extra.end());
+    c.overrides.push_back(fmt::format("aeroelastic.dt={:.12g}", dt));
+    children.push_back(c);
+  };
+  add("reference", dt_ref, {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk",
+                            "time.table=ARKODE_ESDIRK324L2SA_4_2_3", fmt::format("time.rtol={:.3g}", req.reference_rtol),
+                            fmt::format("time.atol={:.3g}", req.reference_rtol)},
+      req.out_dir + "/reference");
+  for (const auto& m : req.methods)
+    for (double d : dts) add(m, d, methodOverrides(m), fmt::format("{}/{}_dt{:.6g}", req.out_dir, m, d));
+
+  std::vector<ChildRun> todo;
+  std::vector<std::size_t> todo_index;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    bool done = false;
+    if (req.reuse) {
+      std::ifstream f(runs[k].dir + "/summary.json");
+      if (f) done = !nlohmann::json::parse(f, nullptr, false).contains("failure");
+      if (done) runs[k].exit_code = 0;
+    }
+    if (!done) {
+      todo.push_back(children[k]);
+      todo_index.push_back(k);
+    }
+  }
+  fmt::print("{}: {} runs ({} to do), reference dt = {}\n", req.kind, runs.size(), todo.size(), dt_ref);
+  std::fflush(stdout);
+  runChildren(req.executable, req.case_path, todo, req.jobs > 0 ? req.jobs : coreCount(), [&](std::size_t i, int code) {
+    auto& r = runs[todo_index[i]];
+    r.exit_code = code;
+    fmt::print("{}: {} dt = {} done (exit {})\n", req.kind, r.method, r.dt, code);
+    std::fflush(stdout);
+  });
+  for (auto& r : runs) load(r, req);
+  const RunResult& ref = runs.front();
+  if (!ref.failure.empty() || ref.exit_code != 0)
+    throw std::runtime_error(fmt::format("{}: the reference run failed (exit {}): {}", req.kind, ref.exit_code, ref.failure));
+  for (std::size_t k = 1; k < runs.size(); ++k) compare(runs[k], ref);
+
+  // Per method: observed orders between successive steps, Richardson estimates from the two finest.
+  nlohmann::json methods = nlohmann::json::object(), schemes = nlohmann::json::object();
+  std::map<std::pair<std::string, double>, double> order_q, order_s1;
+  for (const auto& m : req.methods) {
+    std::vector<const RunResult*> mr;
+    for (const auto& r : runs)
+      if (r.method == m) mr.push_back(&r);
+    std::sort(mr.begin(), mr.end(), [](auto* a, auto* b) { return a->dt > b->dt; });
+    nlohmann::json mj{{"design_order", designOrder(m)}, {"overrides", methodOverrides(m)}};
+    std::vector<double> oq, os1, ds;
+    for (std::size_t k = 0; k < mr.size(); ++k) ds.push_back(mr[k]->dt);
+    for (std::size_t k = 1; k < mr.size(); ++k) {
+      oq.push_back(order(mr[k - 1]->err_q, mr[k]->err_q, mr[k - 1]->dt, mr[k]->dt));
+      os1.push_back(order(at(mr[k - 1]->err_sigma, 0), at(mr[k]->err_sigma, 0), mr[k - 1]->dt, mr[k]->dt));
+      order_q[{m, mr[k]->dt}] = oq.back();
+      order_s1[{m, mr[k]->dt}] = os1.back();
+    }
+    mj["dt"] = ds;
+    mj["observed_order_q"] = nums(oq);
+    mj["observed_order_sigma1"] = nums(os1);
+    if (mr.size() >= 2) {
+      const auto* c = mr[mr.size() - 2];
+      const auto* f = mr.back();
+      const double p = designOrder(m) > 0 ? designOrder(m) : (oq.empty() ? NAN : oq.back());
+      const double factor = std::pow(c->dt / f->dt, p) - 1.0;
+      nlohmann::json rich{{"order_used", num(p)}};
+      std::vector<double> rs, ro;
+      for (std::size_t j = 0; j < std::min(c->sigma.size(), f->sigma.size()); ++j) {
+        rs.push_back(f->sigma[j] + (f->sigma[j] - c->sigma[j]) / factor);
+        ro.push_back(f->omega[j] + (f->omega[j] - c->omega[j]) / factor);
+      }
+      rich["sigma_over_omega_alpha"] = nums(rs);
+      rich["omega_over_omega_alpha"] = nums(ro);
+      rich["estimated_error_sigma"] = nlohmann::json::array();
+      for (std::size_t j = 0; j < rs.size(); ++j) rich["estimated_error_sigma"].push_back(num(std::fabs(f->sigma[j] - rs[j])));
+      mj["richardson"] = rich;
+    }
+    methods[m] = mj;
+    if (!mr.empty()) {
+      // The scheme's entry: its run at the first requested step.
+      const RunResult* r0 = mr.front();
+      for (const auto* r : mr)
+        if (r->dt == dts.front()) r0 = r;
+      schemes[m] = {{"dt", r0->dt},
+                    {"sigma_over_omega_alpha", nums(r0->sigma)},
+                    {"omega_over_omega_alpha", nums(r0->omega)},
+                    {"error_vs_reference", {{"q", num(r0->err_q)}, {"q_per_mode", nums(r0->err_qi)},
+                                            {"sigma_over_omega_alpha", nums(r0->err_sigma)},
+                                            {"omega_relative", nums(r0->err_omega)}}},
+                    {"wall_seconds", num(r0->wall)},
+                    {"exit_code", r0->exit_code}};
+      if (!r0->failure.empty()) schemes[m]["failure"] = r0->failure;
+    }
+  }
+
+  io::CsvWriter csv(req.out_dir + "/" + req.kind + ".csv",
+                    {"method", "dt", "exit_code", "wall_seconds", "newton_iterations", "linear_iterations", "flow_steps",
+                     "error_q", "error_q1", "error_q2", "sigma1", "omega1", "sigma2", "omega2", "error_sigma1",
+                     "error_omega1", "error_sigma2", "error_omega2", "order_q", "order_sigma1"});
+  nlohmann::json rj = nlohmann::json::array();
+  for (const auto& r : runs) {
+    auto stat = [&](const char* k) { return r.statistics.contains(k) ? r.statistics[k].get<double>() : NAN; };
+    const auto oq = order_q.count({r.method, r.dt}) ? order_q[{r.method, r.dt}] : NAN;
+    const auto os = order_s1.count({r.method, r.dt}) ? order_s1[{r.method, r.dt}] : NAN;
+    csv.row({r.method, fmt::format("{:.6g}", r.dt), std::to_string(r.exit_code), fmt::format("{:.4g}", r.wall),
+             fmt::format("{:.0f}", stat("nonlinear_iterations")), fmt::format("{:.0f}", stat("linear_iterations")),
+             fmt::format("{:.0f}", stat("flow_steps")), fmt::format("{:.6e}", r.err_q), fmt::format("{:.6e}", at(r.err_qi, 0)),
+             fmt::format("{:.6e}", at(r.err_qi, 1)), fmt::format("{:.8f}", at(r.sigma, 0)), fmt::format("{:.8f}", at(r.omega, 0)),
+             fmt::format("{:.8f}", at(r.sigma, 1)), fmt::format("{:.8f}", at(r.omega, 1)),
+             fmt::format("{:.6e}", at(r.err_sigma, 0)), fmt::format("{:.6e}", at(r.err_omega, 0)),
+             fmt::format("{:.6e}", at(r.err_sigma, 1)), fmt::format("{:.6e}", at(r.err_omega, 1)), fmt::format("{:.3f}", oq),
+             fmt::format("{:.3f}", os)});
+    nlohmann::json j{{"method", r.method}, {"dt", r.dt}, {"directory", r.dir}, {"exit_code", r.exit_code},
+                     {"wall_seconds", num(r.wall)}, {"statistics", r.statistics},
+                     {"sigma_over_omega_alpha", nums(r.sigma)}, {"omega_over_omega_alpha", nums(r.omega)},
+                     {"error_q", num(r.err_q)}, {"error_q_per_mode", nums(r.err_qi)},
+                     {"error_sigma", nums(r.err_sigma)}, {"error_omega_relative", nums(r.err_omega)}};
+    if (!r.failure.empty()) j["failure"] = r.failure;
+    if (!r.fit_failure.empty()) j["identification_failure"] = r.fit_failure;
+    rj.push_back(j);
+  }
+  csv.close();
+  nlohmann::json out{{"kind", req.kind},
+                     {"case", req.case_path},
+                     {"overrides", req.overrides},
+                     {"signal", req.signal},
+                     {"fit_start_tau", req.fit_start},
+                     {"reference", {{"dt", dt_ref}, {"rtol", req.reference_rtol}, {"method", "monolithic-implicit"},
+                                    {"sigma_over_omega_alpha", nums(ref.sigma)}, {"omega_over_omega_alpha", nums(ref.omega)},
+                                    {"wall_seconds", num(ref.wall)}}},
+                     {"methods", methods},
+                     {"schemes", schemes},
+                     {"runs", rj}};
+  io::writeJson(req.out_dir + "/summary.json", out);
+
+  // Plots (log10 axes).
+  const std::vector<std::string> colors{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#17becf"};
+  io::SvgPanel pq{"Displacement error vs step", "log10 dt", "log10 max |q - q_ref| / max |q_ref|", {}, false};
+  io::SvgPanel ps{"Damping error vs step", "log10 dt", "log10 |sigma1 - sigma1_ref| / omega_alpha", {}, false};
+  io::SvgPanel pw{"Displacement error vs cost", "log10 wall seconds", "log10 displacement error", {}, false};
+  for (std::size_t k = 0; k < req.methods.size(); ++k) {
+    io::SvgSeries a{req.methods[k], {}, {}, colors[k % colors.size()]}, b = a, c = a;
+    std::vector<const RunResult*> mr;
+    for (const auto& r : runs)
+      if (r.method == req.methods[k]) mr.push_back(&r);
+    std::sort(mr.begin(), mr.end(), [](auto* x, auto* y) { return x->dt > y->dt; });
+    for (const auto* r : mr) {
+      if (r->err_q > 0) {
+        a.x.push_back(std::log10(r->dt));
+        a.y.push_back(std::log10(r->err_q));
+        if (r->wall > 0) {
+          c.x.push_back(std::log10(r->wall));
+          c.y.push_back(std::log10(r->err_q));
+        }
+      }
+      if (at(r->err_sigma, 0) > 0) {
+        b.x.push_back(std::log10(r->dt));
+        b.y.push_back(std::log10(r->err_sigma[0]));
+      }
+    }
+    pq.series.push_back(a);
+    ps.series.push_back(b);
+    pw.series.push_back(c);
+  }
+  io::writeSvgPlot(req.out_dir + "/" + req.kind + ".svg", {pq, ps, pw});
+
+  bool ok = true;
+  fmt::print("{:<22} {:>8} {:>10} {:>11} {:>7} {:>10} {:>9} {:>10}\n", "method", "dt", "wall [s]", "error q", "order",
+             "sigma1", "omega1", "err sigma1");
+  fmt::print("{:<22} {:>8.4g} {:>10.1f} {:>11} {:>7} {:>+10.5f} {:>9.5f}\n", "reference", dt_ref, ref.wall, "-", "-",
+             at(ref.sigma, 0), at(ref.omega, 0));
+  for (const auto& r : runs) {
+    if (r.method == "reference") continue;
+    ok = ok && r.exit_code == 0;
+    const auto oq = order_q.count({r.method, r.dt}) ? order_q[{r.method, r.dt}] : NAN;
+    fmt::print("{:<22} {:>8.4g} {:>10.1f} {:>11.3e} {:>7.2f} {:>+10.5f} {:>9.5f} {:>10.2e}{}\n", r.method, r.dt, r.wall,
+               r.err_q, oq, at(r.sigma, 0), at(r.omega, 0), at(r.err_sigma, 0),
+               !r.failure.empty() ? "  FAILED: " + r.failure : !r.fit_failure.empty() ? "  (no fit: " + r.fit_failure + ")" : "");
+  }
+  fmt::print("{}: results in {}\n", req.kind, req.out_dir);
+  return ok ? 0 : 2;
+}
+
+}  // namespace aeromol::app

@@ -1,0 +1,113 @@
+#include "coupling/FlowPreconditioner.hpp"
+
+#include <sunlinsol/sunlinsol_klu.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace aeromol::coupling {
+
+const char* toString(PreconditionerKind k) {
+  switch (k) {
+  case PreconditionerKind::Klu: return "klu";
+  case PreconditionerKind::BlockIlu0: return "ilu0";
+  case PreconditionerKind::BlockIlu0Muscl: return "ilu0-muscl";
+  }
+  return "?";
+}
+
+template <int Dim>
+FlowPreconditioner<Dim>::FlowPreconditioner(const flow::EulerResidual<Dim>& residual,
+                                            const flow::EulerResidual<Dim>& first_order, PreconditionerKind kind)
+    : ncells_(residual.cellCount()), assembler_(kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
+      kind_(kind) {}
+
+template <int Dim> FlowPreconditioner<Dim>::~FlowPreconditioner() = default;
+
+template <int Dim>
+bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const double* U, const double* V, double gamma,
+                                    bool reassemble) {
+  const std::size_t n = ncells_ * Nv;
+  if (!pre_) {
+    if (!jac_) jac_ = assembler_.createMatrix(ctx_);
+    pre_ = assembler_.createMatrix(ctx_);
+    rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
+    zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
+    if (kind_ == PreconditionerKind::Klu) {
+      klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
+      if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
+      time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
+      time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
+    } else {
+      ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
+    }
+  }
+  const bool recompute = reassemble || !have_jacobian_;
+  if (recompute) {
+    assembler_.assemble(geometry, U, nullptr, *jac_);
+    col_volume_.assign(V, V + ncells_);
+    col_state_.assign(U, U + n);
+    have_jacobian_ = true;
+    ++jacobian_count_;
+  }
+  // P_WW = I + gamma J1 diag(1/V): rows of J1 are scaled column by column.
+  const sunindextype* rp = jac_->rowPointers();
+  const sunindextype* ci = jac_->columnIndices();
+  const double* jv = jac_->values();
+  double* pv = pre_->values();
+  for (std::size_t r = 0; r < n; ++r)
+    for (sunindextype k = rp[r]; k < rp[r + 1]; ++k) {
+      const std::size_t col = static_cast<std::size_t>(ci[k]);
+      pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
+    }
+  if (ilu_)
+    ilu_->factorize(*pre_);
+  else
+    time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
+  return recompute;
+}
+
+template <int Dim> void FlowPreconditioner<Dim>::solve(const double* r_W, const double* z_V, double* z_W) {
+  const std::size_t n = ncells_ * Nv;
+  double* rv = rvec_->data();
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) rv[c * Nv + a] = r_W[c * Nv + a] - col_state_[c * Nv + a] * z_V[c];
+  if (ilu_) {
+    ilu_->solve(rv, z_W);
+  } else {
+    time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
+                            "SUNLinSolSolve(KLU preconditioner)");
+    std::copy(zvec_->data(), zvec_->data() + n, z_W);
+  }
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) z_W[c * Nv + a] += col_state_[c * Nv + a] * z_V[c];
+}
+
+template <int Dim> typename FlowPreconditioner<Dim>::State FlowPreconditioner<Dim>::state() const {
+  State s;
+  s.have_jacobian = have_jacobian_;
+  if (have_jacobian_) {
+    s.jacobian_values.assign(jac_->values(), jac_->values() + jac_->nnz());
+    s.volume = col_volume_;
+    s.state = col_state_;
+  }
+  return s;
+}
+
+template <int Dim> void FlowPreconditioner<Dim>::restore(const State& s) {
+  have_jacobian_ = false;
+  if (!s.have_jacobian) return;
+  if (!jac_) jac_ = assembler_.createMatrix(ctx_);
+  if (s.jacobian_values.size() != static_cast<std::size_t>(jac_->nnz()) || s.volume.size() != ncells_ ||
+      s.state.size() != ncells_ * Nv)
+    throw std::invalid_argument("preconditioner state does not fit this mesh");
+  std::copy(s.jacobian_values.begin(), s.jacobian_values.end(), jac_->values());
+  col_volume_ = s.volume;
+  col_state_ = s.state;
+  have_jacobian_ = true;
+}
+
+template class FlowPreconditioner<2>;
+template class FlowPreconditioner<3>;
+
+}  // namespace aeromol::coupling

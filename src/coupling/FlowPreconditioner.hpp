@@ -1,0 +1,67 @@
+#pragma once
+// The flow block of the implicit-stage preconditioner, shared by the prescribed-motion ALE system
+// and the monolithic aeroelastic system. The unknowns are W = V U (conserved variables times cell
+// volume) and the cell volumes V; the approximation of I - gamma df/dy uses the first-order
+// residual Jacobian J1 (or the full MUSCL one), including the dependence of dW/dt on V through
+// U = W/V:
+//   P_WW = I + gamma J1 diag(1/V),   P_WV = -gamma J1 diag(U/V).
+// Given z_V, the W block is solved in the form z_W = U z_V + w with P_WW w = r_W - U z_V (the
+// P_WV z_V terms cancel), so a uniform-flow-consistent r (r_W = U r_V) gives w = 0 exactly whatever
+// the accuracy of the P_WW solve: inexact stage solves keep the discrete GCL invariant.
+// P_WW is factored exactly by KLU or incompletely by block ILU(0) on the cells' Nv x Nv blocks.
+#include "flow/EulerResidual.hpp"
+#include "flow/Jacobian.hpp"
+#include "time/BlockIlu.hpp"
+#include "time/Sundials.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace aeromol::coupling {
+
+// klu: exact LU of the first-order Jacobian system; ilu0: block ILU(0) of the same; ilu0-muscl:
+// block ILU(0) of the full (MUSCL) Jacobian system, closer to the true Jacobian, costlier to assemble.
+enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
+const char* toString(PreconditionerKind k);
+
+template <int Dim> class FlowPreconditioner {
+public:
+  static constexpr int Nv = Dim + 2;
+
+  // residual: the full scheme; first_order: its first-order counterpart (used unless kind is ilu0-muscl).
+  FlowPreconditioner(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                     PreconditionerKind kind);
+  ~FlowPreconditioner();
+
+  // Forms and factors P_WW for gamma; the Jacobian is reassembled at (geometry, U, V) if
+  // `reassemble` or if there is none yet. Returns whether it was reassembled.
+  bool setup(const mesh::BlockMetrics& geometry, const double* U, const double* V, double gamma, bool reassemble);
+  // z_W from r_W and the already-solved z_V (see the header comment).
+  void solve(const double* r_W, const double* z_V, double* z_W);
+
+  bool haveJacobian() const { return have_jacobian_; }
+  long jacobianEvaluations() const { return jacobian_count_; }
+
+  // Everything the preconditioner depends on, for bitwise-reproducible restarts.
+  struct State {
+    bool have_jacobian = false;
+    std::vector<double> jacobian_values, volume, state;
+  };
+  State state() const;
+  void restore(const State& s);
+
+private:
+  std::size_t ncells_;
+  time::Context ctx_;
+  flow::JacobianAssembler<Dim> assembler_;
+  std::unique_ptr<time::SparseMatrix> jac_, pre_;
+  std::unique_ptr<time::Vector> rvec_, zvec_;
+  time::LinearSolver klu_;
+  PreconditionerKind kind_;
+  std::unique_ptr<time::BlockIlu0<Nv>> ilu_;
+  std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
+  bool have_jacobian_ = false;
+  long jacobian_count_ = 0;
+};
+
+}  // namespace aeromol::coupling

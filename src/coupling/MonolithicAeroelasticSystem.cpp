@@ -1,0 +1,258 @@
+#include "coupling/MonolithicAeroelasticSystem.hpp"
+
+#include "time/FiniteDifference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace aeromol::coupling {
+
+template <int Dim>
+MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
+    const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+    const motion::SpringMesh& springs, const std::vector<motion::Displacements>& wall_shapes,
+    std::vector<std::vector<mesh::Vec3>> face_shapes, const structure::StateSpace& structure, double load_scale,
+    MonolithicOptions options)
+    : residual_(residual), reference_(springs.reference()), ncells_(residual.cellCount()), modes_(wall_shapes.size()),
+      face_shapes_(std::move(face_shapes)), A_(structure.A), B_(structure.B), load_scale_(load_scale),
+      options_(options), structure_offset_(0), flow_preconditioner_(residual, first_order, options.preconditioner) {
+  if (A_.rows() != static_cast<Eigen::Index>(2 * modes_) || B_.cols() != static_cast<Eigen::Index>(modes_) ||
+      face_shapes_.size() != modes_)
+    throw std::invalid_argument("monolithic system: structure, wall shapes and face shapes disagree on the mode count");
+  if (!(options_.mesh_relaxation >= 0)) throw std::invalid_argument("monolithic system: mesh relaxation must be >= 0");
+  const auto& role = springs.roles();
+  const auto& rep = springs.representatives();
+  const std::size_t nn = reference_.nodeCount();
+  free_slot_.assign(nn, -1);
+  for (std::size_t n = 0; n < nn; ++n)
+    if (rep[n] == n && role[n] == motion::NodeRole::Free) {
+      free_slot_[n] = static_cast<long>(free_nodes_.size());
+      free_nodes_.push_back(n);
+    }
+  for (std::size_t n = 0; n < nn; ++n)
+    if (free_slot_[n] < 0 && role[rep[n]] == motion::NodeRole::Free) free_slot_[n] = free_slot_[rep[n]];
+  // Static spring response of each mode with the reference stiffness (zero displacement).
+  const motion::Displacements zero(nn, {0.0, 0.0, 0.0});
+  for (const auto& w : wall_shapes) {
+    if (w.size() != nn) throw std::invalid_argument("monolithic system: a wall shape does not match the mesh");
+    motion::Displacements d = zero;
+    for (std::size_t n = 0; n < nn; ++n)
+      if (role[n] == motion::NodeRole::Prescribed) d[n] = w[n];
+    shapes_.push_back(springs.solveEquilibrium(d, zero));
+  }
+  structure_offset_ = meshOffset() + Dim * free_nodes_.size();
+}
+
+template <int Dim> MonolithicAeroelasticSystem<Dim>::~MonolithicAeroelasticSystem() = default;
+
+template <int Dim>
+void MonolithicAeroelasticSystem<Dim>::nodes(const double* y, std::vector<mesh::Vec3>& x,
+                                             std::vector<mesh::Vec3>& xdot) const {
+  const double* d = y + meshOffset();
+  const double* q = y + structure_offset_;
+  const double* qd = q + modes_;
+  const double lambda = options_.mesh_relaxation;
+  const auto& x0 = reference_.nodes();
+  x = x0;
+  xdot.assign(x0.size(), {0.0, 0.0, 0.0});
+  for (std::size_t n = 0; n < x0.size(); ++n) {
+    mesh::Vec3 sq{0, 0, 0}, sqd{0, 0, 0};
+    for (std::size_t j = 0; j < modes_; ++j)
+      for (int a = 0; a < 3; ++a) {
+        sq[a] += shapes_[j][n][a] * q[j];
+        sqd[a] += shapes_[j][n][a] * qd[j];
+      }
+    const long slot = free_slot_[n];
+    if (slot < 0) {
+      for (int a = 0; a < 3; ++a) {
+        x[n][a] += sq[a];
+        xdot[n][a] = sqd[a];
+      }
+    } else {
+      for (int a = 0; a < Dim; ++a) {
+        const double da = d[slot * Dim + a];
+        x[n][a] += da;
+        xdot[n][a] = sqd[a] - lambda * (da - sq[a]);
+      }
+    }
+  }
+}
+
+template <int Dim> mesh::StructuredBlock MonolithicAeroelasticSystem<Dim>::mesh(const double* y) const {
+  std::vector<mesh::Vec3> x, xd;
+  nodes(y, x, xd);
+  mesh::StructuredBlock b = reference_;
+  b.nodes() = x;
+  return b;
+}
+
+template <int Dim> mesh::BlockMetrics MonolithicAeroelasticSystem<Dim>::geometry(const double* y) const {
+  std::vector<mesh::Vec3> x, xd;
+  nodes(y, x, xd);
+  mesh::StructuredBlock b = reference_;
+  b.nodes() = x;
+  return mesh::computeMetrics(b, &xd);
+}
+
+template <int Dim> std::vector<double> MonolithicAeroelasticSystem<Dim>::conserved(const double* y) const {
+  std::vector<double> U(ncells_ * Nv);
+  const double* V = y + volumeOffset();
+  for (std::size_t c = 0; c < ncells_; ++c)
+    for (int a = 0; a < Nv; ++a) U[c * Nv + a] = y[c * Nv + a] / V[c];
+  return U;
+}
+
+template <int Dim>
+std::vector<double> MonolithicAeroelasticSystem<Dim>::initialState(const std::vector<double>& U, const Eigen::VectorXd& x) {
+  if (U.size() != ncells_ * Nv || x.size() != static_cast<Eigen::Index>(2 * modes_))
+    throw std::invalid_argument("monolithic system: initial state has the wrong size");
+  std::vector<double> y(size(), 0.0);
+  std::copy(x.data(), x.data() + x.size(), y.begin() + static_cast<std::ptrdiff_t>(structure_offset_));
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
+    for (int a = 0; a < Dim; ++a) {
+      double v = 0.0;
+      for (std::size_t j = 0; j < modes_; ++j) v += shapes_[j][free_nodes_[k]][a] * x(static_cast<Eigen::Index>(j));
+      y[meshOffset() + k * Dim + a] = v;
+    }
+  const auto g = geometry(y.data());
+  for (std::size_t c = 0; c < ncells_; ++c) {
+    for (int a = 0; a < Nv; ++a) y[c * Nv + a] = g.volume[c] * U[c * Nv + a];
+    y[volumeOffset() + c] = g.volume[c];
+  }
+  return y;
+}
+
+template <int Dim> double MonolithicAeroelasticSystem<Dim>::meshEquilibriumDefect(const double* y) const {
+  const double* q = y + structure_offset_;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
+    for (int a = 0; a < Dim; ++a) {
+      double sq = 0.0;
+      for (std::size_t j = 0; j < modes_; ++j) sq += shapes_[j][free_nodes_[k]][a] * q[j];
+      worst = std::max(worst, std::abs(y[meshOffset() + k * Dim + a] - sq));
+    }
+  return worst;
+}
+
+template <int Dim>
+void MonolithicAeroelasticSystem<Dim>::flowAndMeshRates(const double* y, double* ydot, mesh::BlockMetrics& g) const {
+  g = geometry(y);
+  const std::vector<double> U = conserved(y);
+  residual_.evaluate(g, U.data(), ydot);
+  for (std::size_t i = 0; i < ncells_ * Nv; ++i) ydot[i] = -ydot[i];
+  mesh::cellVolumeRates(g, ydot + volumeOffset());
+  const double* d = y + meshOffset();
+  const double* q = y + structure_offset_;
+  const double* qd = q + modes_;
+  const double lambda = options_.mesh_relaxation;
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
+    for (int a = 0; a < Dim; ++a) {
+      double sq = 0.0, sqd = 0.0;
+      for (std::size_t j = 0; j < modes_; ++j) {
+        sq += shapes_[j][free_nodes_[k]][a] * q[j];
+        sqd += shapes_[j][free_nodes_[k]][a] * qd[j];
+      }
+      ydot[meshOffset() + k * Dim + a] = sqd - lambda * (d[k * Dim + a] - sq);
+    }
+  ++rhs_count_;
+}
+
+template <int Dim>
+void MonolithicAeroelasticSystem<Dim>::structureRates(const double* y, const mesh::BlockMetrics& g, double* ydot) const {
+  const std::vector<double> U = conserved(y);
+  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_);
+  const Eigen::Map<const Eigen::VectorXd> x(y + structure_offset_, static_cast<Eigen::Index>(2 * modes_));
+  Eigen::VectorXd u(static_cast<Eigen::Index>(modes_));
+  for (std::size_t j = 0; j < modes_; ++j) u(static_cast<Eigen::Index>(j)) = load_scale_ * cq[j];
+  Eigen::Map<Eigen::VectorXd>(ydot + structure_offset_, static_cast<Eigen::Index>(2 * modes_)) = A_ * x + B_ * u;
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::rhs(double, const double* y, double* ydot) {
+  mesh::BlockMetrics g;
+  flowAndMeshRates(y, ydot, g);
+  structureRates(y, g, ydot);
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::explicitPart(double t, const double* y, double* ydot) {
+  if (options_.split == MonolithicSplit::FullyImplicit) {
+    std::fill(ydot, ydot + size(), 0.0);
+    return;
+  }
+  std::fill(ydot, ydot + structure_offset_, 0.0);
+  (void)t;
+  structureRates(y, geometry(y), ydot);
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::implicitPart(double t, const double* y, double* ydot) {
+  if (options_.split == MonolithicSplit::FullyImplicit) {
+    rhs(t, y, ydot);
+    return;
+  }
+  mesh::BlockMetrics g;
+  flowAndMeshRates(y, ydot, g);
+  std::fill(ydot + structure_offset_, ydot + size(), 0.0);
+}
+
+template <int Dim>
+void MonolithicAeroelasticSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v,
+                                                     double* Jv) {
+  time::finiteDifferenceProduct(
+      size(), y, fy, v, Jv, [&](const double* yy, double* ff) { implicitPart(t, yy, ff); }, yp_, fp_);
+}
+
+template <int Dim>
+bool MonolithicAeroelasticSystem<Dim>::preconditionerSetup(double, const double* y, double gamma, bool jacobian_ok) {
+  const bool reassemble = !jacobian_ok && !reuse_permitted_;
+  reuse_permitted_ = false;
+  const auto g = geometry(y);
+  const std::vector<double> U = conserved(y);
+  const bool recomputed = flow_preconditioner_.setup(g, U.data(), y + volumeOffset(), gamma, reassemble);
+  if (options_.split == MonolithicSplit::FullyImplicit) {
+    const auto m2 = static_cast<Eigen::Index>(2 * modes_);
+    structure_lu_.compute(Eigen::MatrixXd::Identity(m2, m2) - gamma * A_);
+  }
+  gamma_ = gamma;
+  return recomputed;
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::preconditionerSolve(const double* r, double* z) {
+  // Block Gauss-Seidel: structure, mesh, volumes, flow.
+  const auto m2 = static_cast<Eigen::Index>(2 * modes_);
+  const Eigen::Map<const Eigen::VectorXd> rs(r + structure_offset_, m2);
+  Eigen::Map<Eigen::VectorXd> zs(z + structure_offset_, m2);
+  if (options_.split == MonolithicSplit::FullyImplicit)
+    zs = structure_lu_.solve(rs);
+  else
+    zs = rs;
+  const double lambda = options_.mesh_relaxation;
+  const double* zq = z + structure_offset_;
+  const double* zqd = zq + modes_;
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
+    for (int a = 0; a < Dim; ++a) {
+      double s = 0.0;
+      for (std::size_t j = 0; j < modes_; ++j) s += shapes_[j][free_nodes_[k]][a] * (lambda * zq[j] + zqd[j]);
+      const std::size_t i = meshOffset() + k * Dim + a;
+      z[i] = (r[i] + gamma_ * s) / (1.0 + gamma_ * lambda);
+    }
+  std::copy(r + volumeOffset(), r + volumeOffset() + ncells_, z + volumeOffset());
+  flow_preconditioner_.solve(r, z + volumeOffset(), z);
+}
+
+template <int Dim>
+typename MonolithicAeroelasticSystem<Dim>::Loads MonolithicAeroelasticSystem<Dim>::loads(const double* y) const {
+  const auto g = geometry(y);
+  const std::vector<double> U = conserved(y);
+  const auto surface = flow::surfacePressure<Dim>(residual_, g, U.data());
+  Loads l;
+  l.cq = flow::modalForceCoefficients(surface, face_shapes_);
+  const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0);
+  l.cl = f.cl;
+  l.cm = f.cm;
+  return l;
+}
+
+template class MonolithicAeroelasticSystem<2>;
+template class MonolithicAeroelasticSystem<3>;
+
+}  // namespace aeromol::coupling

@@ -1,0 +1,167 @@
+#define BOOST_TEST_MODULE monolithic
+#include <boost/test/unit_test.hpp>
+
+// The monolithic aeroelastic system on the coarse case: its split adds up to the full right-hand
+// side; the finite-difference Jacobian product agrees with central differences of the right-hand
+// side; the mesh stays on its spring equilibrium X = X0 + Σ S_j q_j; restarts are bitwise; it agrees
+// with the partitioned STM scheme at a small step; the strongly coupled (subiterated) scheme
+// converges to the same interface state whatever the acceleration.
+#include "CoarseCase.hpp"
+#include "analysis/Aeroelastic.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+using namespace aeromol;
+using aeromol::testing::CoarseCase;
+
+namespace {
+analysis::AeroelasticOptions options(analysis::CouplingScheme scheme) {
+  analysis::AeroelasticOptions o;  // Isogai Case A
+  o.qbar = 0.5;
+  o.dt = 0.2;
+  o.jacobian_refresh_steps = 3;
+  o.scheme = scheme;
+  return o;
+}
+double maxAbs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+}  // namespace
+
+BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
+  for (auto scheme : {analysis::CouplingScheme::MonolithicImex, analysis::CouplingScheme::MonolithicImplicit}) {
+    analysis::AeroelasticMarch march(*r2_, *r1_, block, layout, steady.state, options(scheme));
+    for (int n = 0; n < 3; ++n) march.step();  // a moving, deformed state
+    auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
+    const std::vector<double> y = march.state();
+    const std::size_t n = sys.size();
+    std::vector<double> f(n), fe(n), fi(n);
+    sys.rhs(0.0, y.data(), f.data());
+    sys.explicitPart(0.0, y.data(), fe.data());
+    sys.implicitPart(0.0, y.data(), fi.data());
+    double split_error = 0.0;
+    for (std::size_t i = 0; i < n; ++i) split_error = std::max(split_error, std::fabs(fe[i] + fi[i] - f[i]));
+    BOOST_TEST(split_error <= 1e-13 * maxAbs(f));
+    // A direction that moves every block of the state: flow, volumes, mesh, structure.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) * 1e-2 : 1e-3);
+    std::vector<double> Jv(n), yp(n), ym(n), fp(n), fm(n);
+    sys.jacobianTimes(0.0, y.data(), fi.data(), v.data(), Jv.data());
+    // Central differences at several steps (the limiter makes f only piecewise smooth); the best
+    // agreement is the product's error.
+    double best = 1e300, ref = 0.0;
+    for (double h : {1e-3, 1e-4, 1e-5, 1e-6}) {
+      for (std::size_t i = 0; i < n; ++i) {
+        yp[i] = y[i] + h * v[i];
+        ym[i] = y[i] - h * v[i];
+      }
+      sys.implicitPart(0.0, yp.data(), fp.data());
+      sys.implicitPart(0.0, ym.data(), fm.data());
+      double err = 0.0;
+      ref = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double c = (fp[i] - fm[i]) / (2 * h);
+        err = std::max(err, std::fabs(Jv[i] - c));
+        ref = std::max(ref, std::fabs(c));
+      }
+      BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": h " << h << ": |Jv - central| / |Jv| = " << err / ref);
+      best = std::min(best, err / ref);
+    }
+    BOOST_TEST(ref > 0.0);
+    // The one-sided product perturbs node coordinates of size ~10 chords by ~1e-10, so their
+    // round-off (eps |X|) limits its accuracy to ~1e-5; a wrong or missing coupling block would be O(1).
+    BOOST_TEST(best <= 2e-5);
+  }
+}
+
+BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
+  analysis::AeroelasticMarch implicit(*r2_, *r1_, block, layout, steady.state,
+                                      options(analysis::CouplingScheme::MonolithicImplicit));
+  analysis::AeroelasticMarch imex(*r2_, *r1_, block, layout, steady.state, options(analysis::CouplingScheme::MonolithicImex));
+  for (int n = 0; n < 8; ++n) {
+    implicit.step();
+    imex.step();
+  }
+  const auto* a = implicit.monolithicSystem();
+  const auto* b = imex.monolithicSystem();
+  // Scale: the largest interior displacement S q.
+  double scale = 0.0;
+  const auto& q = implicit.history().back().q;
+  for (std::size_t k = 0; k < block.nodeCount(); ++k)
+    for (int c = 0; c < 2; ++c)
+      scale = std::max(scale, std::fabs(a->staticShape(0)[k][c] * q[0] + a->staticShape(1)[k][c] * q[1]));
+  BOOST_TEST(scale > 1e-5);
+  BOOST_TEST_MESSAGE("mesh defect: implicit " << a->meshEquilibriumDefect(implicit.state().data()) / scale
+                                              << ", imex " << b->meshEquilibriumDefect(imex.state().data()) / scale);
+  // Fully implicit: d and q advance with the same Runge-Kutta weights, so d - S q = 0 is kept exactly.
+  BOOST_TEST(a->meshEquilibriumDefect(implicit.state().data()) <= 1e-12 * scale);
+  // IMEX: the mesh rows (implicit) and q (explicit) use different stage weights; the defect is
+  // of the order of the stage error and decays with rate lambda.
+  BOOST_TEST(b->meshEquilibriumDefect(imex.state().data()) <= 1e-3 * scale);
+  // The wall follows the modes: trailing edge down for the initial dq1/dt > 0, as the STM scheme.
+  const auto X = implicit.currentMesh();
+  BOOST_TEST(X.at(layout.te_lower_node, 0, 0)[1] - block.at(layout.te_lower_node, 0, 0)[1] < 0.0);
+}
+
+BOOST_FIXTURE_TEST_CASE(monolithic_restart_is_bitwise_identical, CoarseCase) {
+  const auto o = options(analysis::CouplingScheme::MonolithicImex);
+  const int N = 5;
+  analysis::AeroelasticMarch whole(*r2_, *r1_, block, layout, steady.state, o);
+  for (int n = 0; n < 2 * N; ++n) whole.step();
+  const std::string path = (std::filesystem::temp_directory_path() / "aeromol_test_mono_checkpoint.bin").string();
+  {
+    analysis::AeroelasticMarch first(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < N; ++n) first.step();
+    first.writeCheckpoint(path);
+  }
+  analysis::AeroelasticMarch second(*r2_, *r1_, block, layout, steady.state, o);
+  second.readCheckpoint(path);
+  for (int n = 0; n < N; ++n) second.step();
+  std::remove(path.c_str());
+  BOOST_TEST((whole.state() == second.state()));
+}
+
+BOOST_FIXTURE_TEST_CASE(monolithic_and_partitioned_agree_at_small_steps, CoarseCase) {
+  // dt 0.05 over t = 2: the schemes differ by their splitting errors and by the mesh (exact
+  // equilibrium with frozen stiffness vs the paper's Jacobi sweeps), all small.
+  std::vector<double> q1;
+  for (auto scheme : {analysis::CouplingScheme::Stm, analysis::CouplingScheme::Subiterated,
+                      analysis::CouplingScheme::MonolithicImex, analysis::CouplingScheme::MonolithicImplicit}) {
+    auto o = options(scheme);
+    o.dt = 0.05;
+    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 40; ++n) m.step();
+    q1.push_back(m.history().back().q[0]);
+    BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": q1(2) = " << q1.back() << ", flow steps " << m.subiterations());
+  }
+  BOOST_TEST(std::fabs(q1[0]) > 1e-3);
+  for (std::size_t k = 1; k < q1.size(); ++k) BOOST_TEST(std::fabs(q1[k] - q1[0]) <= 2e-3 * std::fabs(q1[0]));
+  BOOST_TEST(std::fabs(q1[3] - q1[2]) <= 1e-4 * std::fabs(q1[0]));  // IMEX vs fully implicit
+}
+
+BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, CoarseCase) {
+  std::vector<double> q1;
+  std::vector<long> flow_steps;
+  for (auto acc : {analysis::InterfaceAcceleration::None, analysis::InterfaceAcceleration::Aitken,
+                   analysis::InterfaceAcceleration::IqnIls}) {
+    auto o = options(analysis::CouplingScheme::Subiterated);
+    o.acceleration = acc;
+    o.coupling_tolerance = 1e-8;
+    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 10; ++n) m.step();
+    q1.push_back(m.history().back().q[0]);
+    flow_steps.push_back(m.subiterations());
+  }
+  BOOST_TEST_MESSAGE("flow steps for 10 time steps: none " << flow_steps[0] << ", aitken " << flow_steps[1]
+                                                          << ", iqn-ils " << flow_steps[2]);
+  for (long f : flow_steps) BOOST_TEST(f > 10);  // the tolerance asks for more than one pass
+  BOOST_TEST(std::fabs(q1[1] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
+  BOOST_TEST(std::fabs(q1[2] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
+}
