@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Demo: installs the dependencies, builds aeromol (Release) and runs the steady NACA 0012 case
-# (M 0.8, alpha 0, 159x49), writing results/naca0012_steady/ and its Cp plot cp.png.
+# Demo: installs the dependencies, builds aeromol (Release) and runs the Isogai Case A flutter
+# sweep (NACA 0012, M 0.8, the paper's STM predictor-corrector) at Qbar = 0.3 ... 0.6 on the
+# coarser 81x25 C-mesh (4 transients of 100 c/a_inf, both cores, ~4 min; the 159x49 mesh of the
+# paper takes ~10 min per transient, see docs/performance.md). Writes results/isogai_sweep_81x25/:
+# sweep.csv, sweep.json (damping and frequency per Qbar, flutter Qbar) and the plot sweep.svg.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-./build/aeromol run models/naca0012_steady.toml --out results/naca0012_steady
-/usr/bin/python3 verification/steady_naca0012/plot_cp.py results/naca0012_steady
+./build/aeromol sweep models/isogai_case_a.toml --qbar 0.3:0.6:0.1 --set mesh.ni=81 --set mesh.nj=25 \
+  --out results/isogai_sweep_81x25

@@ -371,3 +371,41 @@ BOOST_AUTO_TEST_CASE(sweep_input_errors) {
   BOOST_TEST(r.code == 1);
   BOOST_TEST(r.err.find("aeroelastic") != std::string::npos);
 }
+
+// aeromol convergence / coupling: bad input is a one-line error before anything runs; a tiny
+// coupling study writes the documented summary.json (per scheme: sigma, omega, error vs reference,
+// wall time) and the monolithic scheme is closer to the reference than the staggered one.
+BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const auto unknown = run(dir, {"coupling", isogai, "--methods", "stm,magic", "--out", (dir.path / "u").string()});
+  BOOST_TEST(unknown.code == 1);
+  BOOST_TEST(unknown.err.find("magic") != std::string::npos);
+  BOOST_TEST(lineCount(unknown.err) == 1u);
+  const auto bad_dt = run(dir, {"convergence", isogai, "--dt", "0.1,x", "--out", (dir.path / "u").string()});
+  BOOST_TEST(bad_dt.code == 1);
+  BOOST_TEST(bad_dt.err.find("--dt") != std::string::npos);
+  const auto bad_ref = run(dir, {"convergence", isogai, "--dt", "0.1", "--reference-dt", "0.03", "--out", (dir.path / "u").string()});
+  BOOST_TEST(bad_ref.code == 1);
+  BOOST_TEST(bad_ref.err.find("--reference-dt") != std::string::npos);
+
+  const auto out = (dir.path / "study").string();
+  const auto r = run(dir, withSets({"coupling", isogai, "--dt", "0.2", "--reference-dt", "0.05", "--methods",
+                                    "staggered,monolithic-imex", "--out", out, "--jobs", "2"},
+                                   {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25", "aeroelastic.duration=4",
+                                    "aeroelastic.fit_start=0"}));
+  BOOST_TEST_MESSAGE(r.out);
+  BOOST_REQUIRE(r.code == 0);
+  const auto s = readJson(fs::path(out) / "summary.json");
+  for (const char* m : {"staggered", "monolithic-imex"}) {
+    const auto& e = s["schemes"][m];
+    BOOST_TEST(e["sigma_over_omega_alpha"].size() == 2u);
+    BOOST_TEST(e["omega_over_omega_alpha"].size() == 2u);
+    BOOST_TEST(e["wall_seconds"].get<double>() > 0.0);
+    BOOST_TEST(e["error_vs_reference"]["q"].get<double>() > 0.0);
+  }
+  BOOST_TEST(s["schemes"]["monolithic-imex"]["error_vs_reference"]["q"].get<double>() <
+             s["schemes"]["staggered"]["error_vs_reference"]["q"].get<double>());
+  BOOST_TEST(fs::exists(fs::path(out) / "coupling.csv"));
+  BOOST_TEST(fs::exists(fs::path(out) / "coupling.svg"));
+}

@@ -35,3 +35,9 @@ target_compile_definitions(aeromol_verify_gcl PRIVATE AEROMOL_DEFAULT_DATA_DIR="
 add_test(NAME verification_gcl
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gcl/plot.py $<TARGET_FILE:aeromol_verify_gcl> ${VOUT}/gcl)
 set_tests_properties(verification_gcl PROPERTIES LABELS verification TIMEOUT 3600)
+
+# Time-step convergence of the coupled problem: partitioned vs monolithic (docs/monolithic.md).
+add_test(NAME verification_coupled_convergence
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupled/run.py $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR}
+          ${VOUT}/coupled_convergence)
+set_tests_properties(verification_coupled_convergence PROPERTIES LABELS verification TIMEOUT 7200)

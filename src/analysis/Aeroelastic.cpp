@@ -160,7 +160,7 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
     system_->motionChanged();
   }
   AeroelasticSample s;
-  u_n_ = Eigen::Map<const Eigen::VectorXd>(loads(0.0, y_, s).data(), static_cast<Eigen::Index>(m));
+  u_n_ = Eigen::Map<const Eigen::VectorXd>(loads(0.0, y_, s, &x_n_).data(), static_cast<Eigen::Index>(m));
   u_nm1_ = u_n_;
   s.t = 0.0;
   s.q.assign(x_n_.data(), x_n_.data() + m);
@@ -189,7 +189,8 @@ time::IntegratorStatistics AeroelasticMarch::statistics() const {
 
 double AeroelasticMarch::loadScale() const { return w_alpha_ * w_alpha_ * 2.0 * o_.qbar / M_PI; }
 
-std::vector<double> AeroelasticMarch::loads(double t, const std::vector<double>& y, AeroelasticSample& s) {
+std::vector<double> AeroelasticMarch::loads(double t, const std::vector<double>& y, AeroelasticSample& s,
+                                            const Eigen::VectorXd* x_struct) {
   if (mono_) {
     const auto l = mono_->loads(y.data());
     s.cl = l.cl;
@@ -199,8 +200,19 @@ std::vector<double> AeroelasticMarch::loads(double t, const std::vector<double>&
     for (std::size_t i = 0; i < modes_.size(); ++i) u[i] = loadScale() * l.cq[i];
     return u;
   }
-  const auto& g = system_->geometry(t);
   const auto U = system_->conserved(y.data());
+  mesh::BlockMetrics g_struct;
+  if (o_.wall_velocity_from_structure && x_struct) {
+    // The wall moves with the structure's own q'(t) at t, not with the step's mean grid speed.
+    const std::size_t m = modes_.size();
+    mesh::StructuredBlock b = system_->meshAt(t);
+    std::vector<mesh::Vec3> xdot(b.nodeCount(), {0.0, 0.0, 0.0});
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t n = 0; n < xdot.size(); ++n)
+        for (int q = 0; q < 3; ++q) xdot[n][q] += (*x_struct)(static_cast<Eigen::Index>(m + i)) * wall_shape_[i][n][q];
+    g_struct = mesh::computeMetrics(b, &xdot);
+  }
+  const auto& g = o_.wall_velocity_from_structure && x_struct ? g_struct : system_->geometry(t);
   const auto surface = flow::surfacePressure<2>(residual_, g, U.data());
   const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0);
   s.cl = f.cl;
@@ -218,7 +230,21 @@ motion::Displacements AeroelasticMarch::meshFor(const Eigen::VectorXd& x_hat, do
   for (std::size_t i = 0; i < m; ++i)
     for (std::size_t n = 0; n < wall.size(); ++n)
       for (int q = 0; q < 3; ++q) wall[n][q] += x_hat(static_cast<Eigen::Index>(i)) * wall_shape_[i][n][q];
-  motion::Displacements d_np1 = springs_.advance(d_n_, d_nm1_, wall);
+  motion::Displacements d_np1;
+  if (o_.static_mode_mesh) {
+    // d = Σ S_j q_j with S_j the static spring response to mode j (reference stiffness), the mesh
+    // of the monolithic system.
+    if (static_shape_.empty()) {
+      const motion::Displacements zero(reference_.nodeCount(), {0.0, 0.0, 0.0});
+      for (std::size_t i = 0; i < m; ++i) static_shape_.push_back(springs_.solveEquilibrium(wall_shape_[i], zero));
+    }
+    d_np1.assign(reference_.nodeCount(), {0.0, 0.0, 0.0});
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t n = 0; n < d_np1.size(); ++n)
+        for (int q = 0; q < 3; ++q) d_np1[n][q] += x_hat(static_cast<Eigen::Index>(i)) * static_shape_[i][n][q];
+  } else {
+    d_np1 = springs_.advance(d_n_, d_nm1_, wall);
+  }
   const auto g1 = mesh::computeMetrics(springs_.displaced(d_np1));
   std::string qs;
   for (std::size_t i = 0; i < m; ++i) qs += fmt::format("{}q{} = {:.4g}", i ? ", " : "", i + 1, x_hat(static_cast<Eigen::Index>(i)));
@@ -284,7 +310,7 @@ void AeroelasticMarch::step() {
   motion::Displacements d_np1 = meshFor(x_hat, t1, min_ratio);
   std::vector<double> y = flowStep(t0, t1, springs_.displaced(d_np1), !refresh);
   AeroelasticSample s;
-  auto u = loads(t1, y, s);
+  auto u = loads(t1, y, s, &x_hat);
   Eigen::VectorXd u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
   Eigen::VectorXd x_np1 = o_.scheme == CouplingScheme::Staggered ? x_hat : stm_->correct(x_n_, u_np1, u_n_);
   ++subiterations_;
@@ -325,7 +351,7 @@ void AeroelasticMarch::step() {
       x_hat.head(mi) = q;
       d_np1 = meshFor(x_hat, t1, min_ratio);
       y = flowStep(t0, t1, springs_.displaced(d_np1), true);
-      u = loads(t1, y, s);
+      u = loads(t1, y, s, &x_hat);
       u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
       x_np1 = stm_->correct(x_n_, u_np1, u_n_);
       ++subiterations_;

@@ -51,6 +51,13 @@ struct AeroelasticOptions {
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
   int jacobian_refresh_steps = 10;  // the flow Jacobian (preconditioner) is rebuilt every this many steps
+  // Partitioned schemes: the wall pressure of u^{n+1} with the wall moving at the structure's
+  // predicted q'^{n+1} instead of the step's mean grid speed (X^{n+1} - X^n)/dt (the paper's).
+  bool wall_velocity_from_structure = false;
+  // Partitioned schemes: interior mesh d = Σ S_j q_j (static spring response to each mode with
+  // the reference stiffness, the monolithic system's mesh) instead of the paper's predictor and
+  // Jacobi sweeps.
+  bool static_mode_mesh = false;
   double mesh_relaxation = 1.0;     // monolithic: lambda of the mesh equilibrium's velocity form
   InterfaceAcceleration acceleration = InterfaceAcceleration::IqnIls;  // subiterated
   double coupling_tolerance = 1e-6;                                     // subiterated
@@ -96,7 +103,10 @@ public:
 
 private:
   double loadScale() const;  // u = loadScale * C_Q
-  std::vector<double> loads(double t, const std::vector<double>& y, AeroelasticSample& s);
+  // Loads of the flow state y at t; x_struct: the structural state at t (for
+  // wall_velocity_from_structure).
+  std::vector<double> loads(double t, const std::vector<double>& y, AeroelasticSample& s,
+                            const Eigen::VectorXd* x_struct = nullptr);
   void makeIntegrator();
   void stepMonolithic();
   // Commits step n+1: the step counter and the history sample (q, q' from x_n_).
@@ -113,6 +123,7 @@ private:
   double w_alpha_ = 0.0;
   motion::SpringMesh springs_;
   std::vector<std::vector<mesh::Vec3>> wall_shape_;   // per mode: node displacement per unit q (wall nodes)
+  std::vector<motion::Displacements> static_shape_;    // per mode: static spring response (static_mode_mesh)
   std::vector<std::vector<mesh::Vec3>> face_shape_;   // per mode: displacement at the wall faces' reference centres
   std::vector<double> reference_volume_;
   structure::StateSpace ss_;

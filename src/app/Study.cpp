@@ -169,7 +169,10 @@ int runStudy(const StudyRequest& req) {
     bool done = false;
     if (req.reuse) {
       std::ifstream f(runs[k].dir + "/summary.json");
-      if (f) done = !nlohmann::json::parse(f, nullptr, false).contains("failure");
+      if (f) {
+        const auto j = nlohmann::json::parse(f, nullptr, false);
+        done = j.is_object() && !j.contains("failure") && !j.contains("stopped");
+      }
       if (done) runs[k].exit_code = 0;
     }
     if (!done) {

@@ -228,6 +228,10 @@ std::vector<KeyDef> buildSchema() {
           "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
           "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
           .oneOf({"finite-difference", "complex-step"}));
+  add(Def("time.max_newton_iterations", kInt, I{8},
+          "Newton iterations allowed per implicit stage before the stage counts as a convergence failure "
+          "(tight tolerances such as 1e-10 may need more).")
+          .atLeast(1).atMost(100));
   add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.")
           .above(0).below(1));
   add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")
@@ -288,6 +292,17 @@ std::vector<KeyDef> buildSchema() {
           "ARKODE additive Runge-Kutta with the structure explicit); monolithic-implicit (the same "
           "state, fully implicit with time.integrator: arkode-dirk, cvode-bdf or arkode-erk).")
           .oneOf({"stm", "staggered", "subiterated", "monolithic-imex", "monolithic-implicit"}));
+  add(Def("aeroelastic.mesh_motion", kText, std::string("spring-jacobi"),
+          "Partitioned schemes: interior mesh motion: spring-jacobi (the paper: predictor 2d^n - d^{n-1} "
+          "and aeroelastic.jacobi_sweeps Jacobi sweeps with current stiffness) or static-modes "
+          "(d = sum S_j q_j, the static spring response to each mode with the reference stiffness, as "
+          "the monolithic schemes).")
+          .oneOf({"spring-jacobi", "static-modes"}));
+  add(Def("coupling.load_wall_velocity", kText, std::string("grid"),
+          "Partitioned schemes: wall velocity in the wall pressure of the end-of-step load u^{n+1}: grid "
+          "(the step's mean grid speed (X^{n+1} - X^n)/dt, as the paper; lags by half a step) or "
+          "structure (the structure's predicted dq/dt at t^{n+1}).")
+          .oneOf({"grid", "structure"}));
   add(Def("coupling.mesh_relaxation", kReal, 1.0,
           "Monolithic schemes: rate lambda (per c/a_inf) at which the mesh returns to its spring "
           "equilibrium (d' = S q' - lambda (d - S q)).")
