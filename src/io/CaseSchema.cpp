@@ -282,6 +282,13 @@ std::vector<KeyDef> buildSchema() {
           "Jacobi sweeps of the spring-mesh corrector per step (eqs. 4; the paper: 2-4).")
           .atLeast(0).atMost(100));
 
+  add(Def("aeroelastic.mesh_motion", kText, std::string("spring-jacobi"),
+          "Partitioned schemes: interior mesh motion: spring-jacobi (the paper: predictor 2d^n - d^{n-1} "
+          "and aeroelastic.jacobi_sweeps Jacobi sweeps with current stiffness) or static-modes "
+          "(d = sum S_j q_j, the static spring response to each mode with the reference stiffness, as "
+          "the monolithic schemes).")
+          .oneOf({"spring-jacobi", "static-modes"}));
+
   // [coupling]
   add(Def("coupling.scheme", kText, std::string("stm"),
           "Fluid-structure coupling: stm (the paper's state-transition-matrix predictor-corrector, "
@@ -292,12 +299,6 @@ std::vector<KeyDef> buildSchema() {
           "ARKODE additive Runge-Kutta with the structure explicit); monolithic-implicit (the same "
           "state, fully implicit with time.integrator: arkode-dirk, cvode-bdf or arkode-erk).")
           .oneOf({"stm", "staggered", "subiterated", "monolithic-imex", "monolithic-implicit"}));
-  add(Def("aeroelastic.mesh_motion", kText, std::string("spring-jacobi"),
-          "Partitioned schemes: interior mesh motion: spring-jacobi (the paper: predictor 2d^n - d^{n-1} "
-          "and aeroelastic.jacobi_sweeps Jacobi sweeps with current stiffness) or static-modes "
-          "(d = sum S_j q_j, the static spring response to each mode with the reference stiffness, as "
-          "the monolithic schemes).")
-          .oneOf({"spring-jacobi", "static-modes"}));
   add(Def("coupling.load_wall_velocity", kText, std::string("grid"),
           "Partitioned schemes: wall velocity in the wall pressure of the end-of-step load u^{n+1}: grid "
           "(the step's mean grid speed (X^{n+1} - X^n)/dt, as the paper; lags by half a step) or "
