@@ -165,3 +165,38 @@ BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, Coarse
   BOOST_TEST(std::fabs(q1[1] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
   BOOST_TEST(std::fabs(q1[2] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
 }
+
+// Observed orders on a smooth start (q'(0) = 0, a smooth external force pulse): the monolithic
+// ESDIRK/ARK schemes are third order, the STM scheme with the cubic Hermite mesh path second
+// order, the paper's linear path (constant grid speed over a step) only first order.
+BOOST_FIXTURE_TEST_CASE(observed_orders_on_a_smooth_start, CoarseCase) {
+  auto base = options(analysis::CouplingScheme::MonolithicImplicit);
+  base.initial_velocity = {0.0, 0.0};
+  base.excitation_amplitude = {0.002, 0.0002};
+  base.integrator.rtol = base.integrator.atol = 1e-10;
+  base.integrator.max_nonlinear_iterations = 20;
+  const double T = 6.0;
+  auto q1At = [&](analysis::AeroelasticOptions o, double dt) {
+    o.dt = dt;
+    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
+    const long n = std::lround(T / dt);
+    for (long k = 0; k < n; ++k) m.step();
+    return m.history().back().q[0];
+  };
+  const double ref = q1At(base, 0.0125);
+  auto order = [&](analysis::AeroelasticOptions o, double dt) {
+    const double e1 = std::fabs(q1At(o, 2 * dt) - ref), e2 = std::fabs(q1At(o, dt) - ref);
+    return std::log2(e1 / e2);
+  };
+  auto imex = base;
+  imex.scheme = analysis::CouplingScheme::MonolithicImex;
+  auto stm = base;
+  stm.scheme = analysis::CouplingScheme::Stm;
+  auto hermite = stm;
+  hermite.hermite_mesh_motion = true;
+  const double p_imex = order(imex, 0.1), p_stm = order(stm, 0.05), p_hermite = order(hermite, 0.05);
+  BOOST_TEST_MESSAGE("observed orders: monolithic-imex " << p_imex << ", stm " << p_stm << ", stm-hermite " << p_hermite);
+  BOOST_TEST(std::fabs(p_imex - 3.0) < 0.3);  // the criterion: design order +- 0.3
+  BOOST_TEST(std::fabs(p_hermite - 2.0) < 0.3);
+  BOOST_TEST(p_stm < 1.6);
+}

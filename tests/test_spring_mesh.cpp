@@ -4,6 +4,7 @@
 #include "analysis/Setup.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
+#include "motion/MeshMotion.hpp"
 #include "motion/SpringMesh.hpp"
 
 #include <cmath>
@@ -155,4 +156,51 @@ BOOST_AUTO_TEST_CASE(rigid_motion_leaves_cell_volumes_unchanged) {
   double worst = 0.0;
   for (std::size_t c = 0; c < v0.size(); ++c) worst = std::max(worst, std::fabs(v1[c] - v0[c]) / v0[c]);
   BOOST_TEST(worst < 1e-11);
+}
+
+// The cubic Hermite step path of the partitioned schemes: it interpolates positions and node
+// velocities at both ends, its velocity is the derivative of its position, and with end
+// velocities equal to the mean speed it is the linear path.
+BOOST_AUTO_TEST_CASE(hermite_segment_interpolates_positions_and_velocities) {
+  const auto b = cartesian(3, 3);
+  motion::PiecewiseLinearMotion linear(b), hermite(b);
+  std::vector<mesh::Vec3> x0 = b.nodes(), x1 = b.nodes(), v0(b.nodeCount()), v1(b.nodeCount());
+  for (std::size_t n = 0; n < x1.size(); ++n) {
+    x1[n] = {x0[n][0] + 0.1 * n, x0[n][1] - 0.05, 0.0};
+    v0[n] = {0.3, -0.2 * n, 0.0};
+    v1[n] = {-0.1 * n, 0.4, 0.0};
+  }
+  const double t0 = 2.0, t1 = 2.5;
+  hermite.setHermite(t0, x0, v0, t1, x1, v1);
+  std::vector<mesh::Vec3> x, xd, xp, xdp, xm, xdm;
+  hermite.evaluate(t0, x, xd);
+  for (std::size_t n = 0; n < x.size(); ++n)
+    for (int q = 0; q < 2; ++q) {
+      BOOST_TEST(std::fabs(x[n][q] - x0[n][q]) < 1e-14);
+      BOOST_TEST(std::fabs(xd[n][q] - v0[n][q]) < 1e-13);
+    }
+  hermite.evaluate(t1, x, xd);
+  for (std::size_t n = 0; n < x.size(); ++n)
+    for (int q = 0; q < 2; ++q) {
+      BOOST_TEST(std::fabs(x[n][q] - x1[n][q]) < 1e-14);
+      BOOST_TEST(std::fabs(xd[n][q] - v1[n][q]) < 1e-13);
+    }
+  const double t = 2.17, h = 1e-6;
+  hermite.evaluate(t, x, xd);
+  hermite.evaluate(t + h, xp, xdp);
+  hermite.evaluate(t - h, xm, xdm);
+  for (std::size_t n = 0; n < x.size(); ++n)
+    for (int q = 0; q < 2; ++q) BOOST_TEST(std::fabs((xp[n][q] - xm[n][q]) / (2 * h) - xd[n][q]) < 1e-8);
+  // Mean-speed end velocities: the linear path.
+  for (std::size_t n = 0; n < x.size(); ++n)
+    for (int q = 0; q < 3; ++q) v0[n][q] = v1[n][q] = (x1[n][q] - x0[n][q]) / (t1 - t0);
+  hermite.setHermite(t0, x0, v0, t1, x1, v1);
+  linear.set(t0, x0, t1, x1);
+  hermite.evaluate(t, x, xd);
+  linear.evaluate(t, xp, xdp);
+  for (std::size_t n = 0; n < x.size(); ++n)
+    for (int q = 0; q < 2; ++q) {
+      BOOST_TEST(std::fabs(x[n][q] - xp[n][q]) < 1e-14);
+      BOOST_TEST(std::fabs(xd[n][q] - xdp[n][q]) < 1e-13);
+    }
 }

@@ -136,6 +136,8 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
                                                           : coupling::MonolithicSplit::FullyImplicit;
     mo.mesh_relaxation = o.mesh_relaxation;
     mo.preconditioner = o.preconditioner;
+    mo.excitation_amplitude = o.excitation_amplitude;
+    mo.excitation_width = o.excitation_width;
     mono_ = std::make_unique<coupling::MonolithicAeroelasticSystem<2>>(residual, first_order, springs_, wall_shape_,
                                                                         face_shape_, ss_, loadScale(), mo);
     y_ = mono_->initialState(steady_state, x_n_);
@@ -220,7 +222,11 @@ std::vector<double> AeroelasticMarch::loads(double t, const std::vector<double>&
   const double scale = loadScale();
   s.load = flow::modalForceCoefficients(surface, face_shape_);
   std::vector<double> u(modes_.size(), 0.0);
-  for (std::size_t i = 0; i < modes_.size(); ++i) u[i] = scale * s.load[i];
+  for (std::size_t i = 0; i < modes_.size(); ++i) {
+    u[i] = scale * s.load[i];
+    if (i < o_.excitation_amplitude.size())
+      u[i] += coupling::excitationPulse(o_.excitation_amplitude[i], o_.excitation_width, t);
+  }
   return u;
 }
 
@@ -254,8 +260,32 @@ motion::Displacements AeroelasticMarch::meshFor(const Eigen::VectorXd& x_hat, do
   return d_np1;
 }
 
-std::vector<double> AeroelasticMarch::flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse) {
-  motion_.set(t0, springs_.displaced(d_n_).nodes(), t1, next.nodes());
+std::vector<double> AeroelasticMarch::flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse,
+                                               const Eigen::VectorXd& x_hat) {
+  if (o_.hermite_mesh_motion) {
+    // Wall nodes move with the structure's velocities at both ends (q'^n corrected, q'^{n+1}
+    // predicted); the other nodes with the step's mean speed.
+    const std::size_t m = modes_.size();
+    std::vector<mesh::Vec3> x0 = springs_.displaced(d_n_).nodes(), x1 = next.nodes(), v0(x0.size()), v1(x0.size());
+    const auto& roles = springs_.roles();
+    for (std::size_t n = 0; n < x0.size(); ++n)
+      for (int q = 0; q < 3; ++q) {
+        if (roles[n] == motion::NodeRole::Prescribed) {
+          double a = 0.0, b = 0.0;
+          for (std::size_t i = 0; i < m; ++i) {
+            a += x_n_(static_cast<Eigen::Index>(m + i)) * wall_shape_[i][n][q];
+            b += x_hat(static_cast<Eigen::Index>(m + i)) * wall_shape_[i][n][q];
+          }
+          v0[n][q] = a;
+          v1[n][q] = b;
+        } else {
+          v0[n][q] = v1[n][q] = (x1[n][q] - x0[n][q]) / (t1 - t0);
+        }
+      }
+    motion_.setHermite(t0, std::move(x0), std::move(v0), t1, std::move(x1), std::move(v1));
+  } else {
+    motion_.set(t0, springs_.displaced(d_n_).nodes(), t1, next.nodes());
+  }
   system_->motionChanged();
   if (permit_reuse) system_->permitJacobianReuse();
   integrator_->rightHandSideChanged(t0, y_.data());
@@ -308,7 +338,7 @@ void AeroelasticMarch::step() {
   Eigen::VectorXd x_hat = o_.scheme == CouplingScheme::Staggered ? stm_->step(x_n_, u_n_) : stm_->predict(x_n_, u_n_, u_nm1_);
   double min_ratio = 1.0;
   motion::Displacements d_np1 = meshFor(x_hat, t1, min_ratio);
-  std::vector<double> y = flowStep(t0, t1, springs_.displaced(d_np1), !refresh);
+  std::vector<double> y = flowStep(t0, t1, springs_.displaced(d_np1), !refresh, x_hat);
   AeroelasticSample s;
   auto u = loads(t1, y, s, &x_hat);
   Eigen::VectorXd u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
@@ -350,7 +380,7 @@ void AeroelasticMarch::step() {
       q = q_next;
       x_hat.head(mi) = q;
       d_np1 = meshFor(x_hat, t1, min_ratio);
-      y = flowStep(t0, t1, springs_.displaced(d_np1), true);
+      y = flowStep(t0, t1, springs_.displaced(d_np1), true, x_hat);
       u = loads(t1, y, s, &x_hat);
       u_np1 = Eigen::Map<const Eigen::VectorXd>(u.data(), mi);
       x_np1 = stm_->correct(x_n_, u_np1, u_n_);

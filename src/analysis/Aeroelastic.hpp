@@ -58,6 +58,14 @@ struct AeroelasticOptions {
   // the reference stiffness, the monolithic system's mesh) instead of the paper's predictor and
   // Jacobi sweeps.
   bool static_mode_mesh = false;
+  // Partitioned schemes: the mesh moves over a step on a cubic Hermite path whose wall velocity
+  // at both ends is the structure's, instead of linearly (the paper's constant grid speed).
+  bool hermite_mesh_motion = false;
+  // External generalized force per mode (flow units, added to the aerodynamic u), a smooth pulse
+  // amplitude_i exp(-((t - 4 width)/width)^2): a start without the impulsive initial velocity,
+  // for clean time-step convergence studies (docs/monolithic.md).
+  std::vector<double> excitation_amplitude;
+  double excitation_width = 1.0;
   double mesh_relaxation = 1.0;     // monolithic: lambda of the mesh equilibrium's velocity form
   InterfaceAcceleration acceleration = InterfaceAcceleration::IqnIls;  // subiterated
   double coupling_tolerance = 1e-6;                                     // subiterated
@@ -112,7 +120,8 @@ private:
   // Commits step n+1: the step counter and the history sample (q, q' from x_n_).
   void record(AeroelasticSample& s, double min_ratio);
   // One flow step from y_ over [t0, t1] on the mesh moving from level n to `next`.
-  std::vector<double> flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse);
+  std::vector<double> flowStep(double t0, double t1, const mesh::StructuredBlock& next, bool permit_reuse,
+                               const Eigen::VectorXd& x_hat);
   // Spring mesh of level n+1 for the structural prediction x_hat (checked for folded cells).
   motion::Displacements meshFor(const Eigen::VectorXd& x_hat, double t1, double& min_ratio);
 

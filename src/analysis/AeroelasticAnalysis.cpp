@@ -88,6 +88,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   o.dt = c.real("aeroelastic.dt");
   o.scheme = couplingSchemeFromString(c.text("coupling.scheme"));
   o.mesh_relaxation = c.real("coupling.mesh_relaxation");
+  o.excitation_amplitude = c.reals("aeroelastic.excitation_amplitude");
+  o.excitation_width = c.real("aeroelastic.excitation_width");
+  o.hermite_mesh_motion = c.text("coupling.mesh_trajectory") == "hermite";
   o.static_mode_mesh = c.text("aeroelastic.mesh_motion") == "static-modes";
   o.wall_velocity_from_structure = c.text("coupling.load_wall_velocity") == "structure";
   const std::string& acc = c.text("coupling.acceleration");

@@ -18,12 +18,13 @@
 namespace aeromol::app {
 
 std::vector<std::string> knownMethods() {
-  return {"staggered",       "stm",          "subiterated-aitken", "subiterated-iqn-ils", "monolithic-imex",
-          "monolithic-implicit", "monolithic-sdirk2", "monolithic-bdf", "monolithic-erk"};
+  return {"staggered",           "stm",               "stm-hermite",    "subiterated-aitken", "subiterated-iqn-ils",
+          "monolithic-imex",     "monolithic-implicit", "monolithic-sdirk2", "monolithic-bdf", "monolithic-erk"};
 }
 
 std::vector<std::string> methodOverrides(const std::string& m) {
-  if (m == "staggered" || m == "stm") return {"coupling.scheme=" + m};
+  if (m == "staggered" || m == "stm") return {"coupling.scheme=" + m, "coupling.mesh_trajectory=linear"};
+  if (m == "stm-hermite") return {"coupling.scheme=stm", "coupling.mesh_trajectory=hermite"};
   if (m == "subiterated-aitken") return {"coupling.scheme=subiterated", "coupling.acceleration=aitken"};
   if (m == "subiterated-iqn-ils") return {"coupling.scheme=subiterated", "coupling.acceleration=iqn-ils"};
   if (m == "monolithic-imex") return {"coupling.scheme=monolithic-imex"};
@@ -40,7 +41,7 @@ std::vector<std::string> methodOverrides(const std::string& m) {
 
 int designOrder(const std::string& m) {
   if (m == "staggered") return 1;
-  if (m == "stm" || m == "subiterated-aitken" || m == "subiterated-iqn-ils" || m == "monolithic-sdirk2") return 2;
+  if (m == "stm" || m == "stm-hermite" || m == "subiterated-aitken" || m == "subiterated-iqn-ils" || m == "monolithic-sdirk2") return 2;
   if (m == "monolithic-imex" || m == "monolithic-implicit" || m == "monolithic-erk") return 3;
   return 0;
 }

@@ -30,7 +30,8 @@ struct StudyRequest {
   double fit_start = 5.0;
 };
 
-// Known methods and the case keys that select them: staggered, stm, subiterated-aitken,
+// Known methods and the case keys that select them: staggered, stm, stm-hermite (the STM scheme
+// with the cubic Hermite mesh path, coupling.mesh_trajectory), subiterated-aitken,
 // subiterated-iqn-ils, monolithic-imex, monolithic-implicit (ESDIRK3), monolithic-sdirk2,
 // monolithic-bdf (CVODE, adaptive), monolithic-erk (explicit, small steps only).
 std::vector<std::string> methodOverrides(const std::string& method);

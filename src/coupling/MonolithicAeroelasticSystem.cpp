@@ -8,6 +8,12 @@
 
 namespace aeromol::coupling {
 
+double excitationPulse(double amplitude, double width, double t) {
+  if (amplitude == 0.0) return 0.0;
+  const double s = (t - 4.0 * width) / width;
+  return amplitude * std::exp(-s * s);
+}
+
 template <int Dim>
 MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
@@ -159,19 +165,24 @@ void MonolithicAeroelasticSystem<Dim>::flowAndMeshRates(const double* y, double*
 }
 
 template <int Dim>
-void MonolithicAeroelasticSystem<Dim>::structureRates(const double* y, const mesh::BlockMetrics& g, double* ydot) const {
+void MonolithicAeroelasticSystem<Dim>::structureRates(double t, const double* y, const mesh::BlockMetrics& g,
+                                                      double* ydot) const {
   const std::vector<double> U = conserved(y);
   const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_);
   const Eigen::Map<const Eigen::VectorXd> x(y + structure_offset_, static_cast<Eigen::Index>(2 * modes_));
   Eigen::VectorXd u(static_cast<Eigen::Index>(modes_));
-  for (std::size_t j = 0; j < modes_; ++j) u(static_cast<Eigen::Index>(j)) = load_scale_ * cq[j];
+  for (std::size_t j = 0; j < modes_; ++j) {
+    u(static_cast<Eigen::Index>(j)) = load_scale_ * cq[j];
+    if (j < options_.excitation_amplitude.size())
+      u(static_cast<Eigen::Index>(j)) += excitationPulse(options_.excitation_amplitude[j], options_.excitation_width, t);
+  }
   Eigen::Map<Eigen::VectorXd>(ydot + structure_offset_, static_cast<Eigen::Index>(2 * modes_)) = A_ * x + B_ * u;
 }
 
-template <int Dim> void MonolithicAeroelasticSystem<Dim>::rhs(double, const double* y, double* ydot) {
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::rhs(double t, const double* y, double* ydot) {
   mesh::BlockMetrics g;
   flowAndMeshRates(y, ydot, g);
-  structureRates(y, g, ydot);
+  structureRates(t, y, g, ydot);
 }
 
 template <int Dim> void MonolithicAeroelasticSystem<Dim>::explicitPart(double t, const double* y, double* ydot) {
@@ -180,8 +191,7 @@ template <int Dim> void MonolithicAeroelasticSystem<Dim>::explicitPart(double t,
     return;
   }
   std::fill(ydot, ydot + structure_offset_, 0.0);
-  (void)t;
-  structureRates(y, geometry(y), ydot);
+  structureRates(t, y, geometry(y), ydot);
 }
 
 template <int Dim> void MonolithicAeroelasticSystem<Dim>::implicitPart(double t, const double* y, double* ydot) {

@@ -52,7 +52,14 @@ struct MonolithicOptions {
   MonolithicSplit split = MonolithicSplit::FullyImplicit;
   double mesh_relaxation = 1.0;  // lambda (per c/a_inf)
   PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;
+  // External generalized force added to u (a smooth pulse, for verification with a smooth start):
+  // u_i += amplitude_i exp(-((t - 4 width) / width)^2).
+  std::vector<double> excitation_amplitude;
+  double excitation_width = 1.0;
 };
+
+// The smooth external pulse of MonolithicOptions / AeroelasticOptions at t (per mode).
+double excitationPulse(double amplitude, double width, double t);
 
 template <int Dim> class MonolithicAeroelasticSystem final : public time::OdeSystem {
 public:
@@ -113,7 +120,7 @@ private:
   void nodes(const double* y, std::vector<mesh::Vec3>& x, std::vector<mesh::Vec3>& xdot) const;
   // Writes the fluid, volume and mesh rows (and returns the geometry used).
   void flowAndMeshRates(const double* y, double* ydot, mesh::BlockMetrics& g) const;
-  void structureRates(const double* y, const mesh::BlockMetrics& g, double* ydot) const;
+  void structureRates(double t, const double* y, const mesh::BlockMetrics& g, double* ydot) const;
 
   const flow::EulerResidual<Dim>& residual_;
   mesh::StructuredBlock reference_;

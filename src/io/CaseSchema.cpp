@@ -282,6 +282,13 @@ std::vector<KeyDef> buildSchema() {
           "Jacobi sweeps of the spring-mesh corrector per step (eqs. 4; the paper: 2-4).")
           .atLeast(0).atMost(100));
 
+  add(Def("aeroelastic.excitation_amplitude", kList, List{0.0, 0.0},
+          "External generalized force per mode, a smooth pulse A_i exp(-((t - 4w)/w)^2) added to the "
+          "aerodynamic one (A_i in flow units, d2q/dt2 per (c/a_inf)^2). With initial_velocity = [0, 0] it "
+          "starts the transient without the impulsive initial velocity, whose stiff aerodynamic "
+          "initial layer limits every fixed-step method to first order (docs/monolithic.md).")
+          .sizeBetween(2, 2));
+  add(Def("aeroelastic.excitation_width", kReal, 1.0, "Width w of the excitation pulse (c/a_inf).").above(0));
   add(Def("aeroelastic.mesh_motion", kText, std::string("spring-jacobi"),
           "Partitioned schemes: interior mesh motion: spring-jacobi (the paper: predictor 2d^n - d^{n-1} "
           "and aeroelastic.jacobi_sweeps Jacobi sweeps with current stiffness) or static-modes "
@@ -299,6 +306,10 @@ std::vector<KeyDef> buildSchema() {
           "ARKODE additive Runge-Kutta with the structure explicit); monolithic-implicit (the same "
           "state, fully implicit with time.integrator: arkode-dirk, cvode-bdf or arkode-erk).")
           .oneOf({"stm", "staggered", "subiterated", "monolithic-imex", "monolithic-implicit"}));
+  add(Def("coupling.mesh_trajectory", kText, std::string("linear"),
+          "Partitioned schemes: mesh path within a step: linear (constant grid speed (X^{n+1} - X^n)/dt, "
+          "as the paper) or hermite (cubic, the wall moving with the structure's velocity at both ends).")
+          .oneOf({"linear", "hermite"}));
   add(Def("coupling.load_wall_velocity", kText, std::string("grid"),
           "Partitioned schemes: wall velocity in the wall pressure of the end-of-step load u^{n+1}: grid "
           "(the step's mean grid speed (X^{n+1} - X^n)/dt, as the paper; lags by half a step) or "

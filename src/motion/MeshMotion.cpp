@@ -53,12 +53,34 @@ void PiecewiseLinearMotion::set(double t0, std::vector<Vec3> x0, double t1, std:
   t1_ = t1;
   x0_ = std::move(x0);
   x1_ = std::move(x1);
+  v0_.clear();
+  v1_.clear();
+}
+
+void PiecewiseLinearMotion::setHermite(double t0, std::vector<Vec3> x0, std::vector<Vec3> v0, double t1,
+                                       std::vector<Vec3> x1, std::vector<Vec3> v1) {
+  if (v0.size() != reference_.nodeCount() || v1.size() != reference_.nodeCount())
+    throw std::invalid_argument("PiecewiseLinearMotion: node velocity count differs from the mesh");
+  set(t0, std::move(x0), t1, std::move(x1));
+  v0_ = std::move(v0);
+  v1_ = std::move(v1);
 }
 
 void PiecewiseLinearMotion::evaluate(double t, std::vector<Vec3>& x, std::vector<Vec3>& xdot) const {
-  const double s = (t - t0_) / (t1_ - t0_), rate = 1.0 / (t1_ - t0_);
+  const double h = t1_ - t0_, s = (t - t0_) / h, rate = 1.0 / h;
   x.resize(x0_.size());
   xdot.resize(x0_.size());
+  if (!v0_.empty()) {
+    // Cubic Hermite basis on s in [0, 1] and its derivatives.
+    const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s, h01 = (3 - 2 * s) * s * s, h11 = (s - 1) * s * s;
+    const double d00 = 6 * s * (s - 1), d10 = (3 * s - 4) * s + 1, d01 = 6 * s * (1 - s), d11 = (3 * s - 2) * s;
+    for (std::size_t n = 0; n < x0_.size(); ++n)
+      for (int q = 0; q < 3; ++q) {
+        x[n][q] = h00 * x0_[n][q] + h * h10 * v0_[n][q] + h01 * x1_[n][q] + h * h11 * v1_[n][q];
+        xdot[n][q] = rate * (d00 * x0_[n][q] + d01 * x1_[n][q]) + d10 * v0_[n][q] + d11 * v1_[n][q];
+      }
+    return;
+  }
   for (std::size_t n = 0; n < x0_.size(); ++n)
     for (int q = 0; q < 3; ++q) {
       const double d = x1_[n][q] - x0_[n][q];

@@ -44,13 +44,17 @@ class PiecewiseLinearMotion final : public MeshMotion {
 public:
   explicit PiecewiseLinearMotion(mesh::StructuredBlock reference);
   void set(double t0, std::vector<Vec3> x0, double t1, std::vector<Vec3> x1);
+  // Cubic Hermite segment instead: positions and node velocities at both ends, so that the grid
+  // speed at t1 is v1 (the structure's) rather than the step's mean (X1 - X0)/(t1 - t0).
+  void setHermite(double t0, std::vector<Vec3> x0, std::vector<Vec3> v0, double t1, std::vector<Vec3> x1,
+                  std::vector<Vec3> v1);
   void evaluate(double t, std::vector<Vec3>& x, std::vector<Vec3>& xdot) const override;
   const mesh::StructuredBlock& reference() const override { return reference_; }
 
 private:
   mesh::StructuredBlock reference_;
   double t0_ = 0.0, t1_ = 1.0;
-  std::vector<Vec3> x0_, x1_;
+  std::vector<Vec3> x0_, x1_, v0_, v1_;  // v: empty for a linear segment
 };
 
 // Every node oscillates on its own: X = X0 + A_n sin(omega t + phi_n) (GCL tests).

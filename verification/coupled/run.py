@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
 """Time-step convergence of the coupled aeroelastic problem (Isogai Case A, Q = 0.5), docs/monolithic.md.
 
-Runs `aeromol convergence` on the 81x25 mesh over 20 time units (c/a_inf) for the partitioned
-schemes (staggered, STM) and the monolithic ones (ARK IMEX 3, ESDIRK 3, SDIRK 2) at
-dt = 0.2 ... 0.025 against a fully implicit reference at dt = 0.00625 with stage tolerances 1e-10.
+Runs `aeromol convergence` on the 81x25 mesh (M 0.8) for the partitioned schemes (staggered,
+STM with the paper's linear mesh path, STM with the cubic Hermite path) and the monolithic ones
+(ARK IMEX 3, ESDIRK 3, SDIRK 2) at dt = 0.2 ... 0.025 against a fully implicit reference at
+dt = 0.00625 with stage tolerances 1e-10. The transient starts smoothly: q'(0) = 0 and a smooth
+external force pulse on both modes (aeroelastic.excitation_amplitude). The paper's impulsive
+q'(0) starts a stiff aerodynamic initial layer that limits every fixed-step method with an
+explicit first stage to first order (docs/monolithic.md); a convergence study of that start is
+the `impulsive` mode of this script.
 It plots error vs dt and error vs wall time, and checks every method's observed order against its
 design order (+-0.3) on the two finest steps.
 
-usage: run.py AEROMOL SOURCE_DIR OUT_DIR      (resumes: finished runs in OUT_DIR are kept)
+usage: run.py AEROMOL SOURCE_DIR OUT_DIR [smooth|impulsive]   (resumes: finished runs in OUT_DIR are kept)
 """
 import json
 import math
@@ -20,18 +25,23 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-METHODS = ["staggered", "stm", "monolithic-imex", "monolithic-implicit", "monolithic-sdirk2"]
+METHODS = ["staggered", "stm", "stm-hermite", "monolithic-imex", "monolithic-implicit", "monolithic-sdirk2"]
 DTS = "0.2,0.1,0.05,0.025"
-SETS = ["mesh.ni=81", "mesh.nj=25", "aeroelastic.duration=20", "time.atol=1e-10", "time.rtol=1e-10",
-        "time.max_newton_iterations=20"]
+COMMON = ["mesh.ni=81", "mesh.nj=25", "time.atol=1e-10", "time.rtol=1e-10", "time.max_newton_iterations=20",
+          "aeroelastic.fit_start=0"]
+SMOOTH = COMMON + ["aeroelastic.duration=8", "aeroelastic.initial_velocity=[0,0]",
+                   "aeroelastic.excitation_amplitude=[0.002,0.0002]"]
+IMPULSIVE = COMMON + ["aeroelastic.duration=20"]
 
 
 def main():
     aeromol, source, out = sys.argv[1:4]
+    mode = sys.argv[4] if len(sys.argv) > 4 else "smooth"
+    sets = SMOOTH if mode == "smooth" else IMPULSIVE
     os.makedirs(out, exist_ok=True)
     cmd = [aeromol, "convergence", os.path.join(source, "models", "isogai_case_a.toml"), "--dt", DTS,
            "--methods", ",".join(METHODS), "--reference-dt", "0.00625", "--out", out, "--reuse"]
-    for s in SETS:
+    for s in sets:
         cmd += ["--set", s]
     print(" ".join(cmd), flush=True)
     rc = subprocess.call(cmd)
@@ -61,11 +71,11 @@ def main():
                      + ("" if good else " **outside +-0.3**"))
     for d0, p in ((0.2, 1), (0.2, 2), (0.2, 3)):
         xs = [0.025, 0.2]
-        ax[0].loglog(xs, [3e-2 * (x / d0) ** p for x in xs], ":", color="gray", lw=0.8)
-        ax[0].text(0.03, 3e-2 * (0.03 / d0) ** p, f"O(dt^{p})", fontsize=7, color="gray")
+        ax[0].loglog(xs, [1e-2 * (x / d0) ** p for x in xs], ":", color="gray", lw=0.8)
+        ax[0].text(0.026, 1e-2 * (0.026 / d0) ** p, f"O(dt^{p})", fontsize=7, color="gray")
     ax[0].set_xlabel("dt  [c/a_inf]")
     ax[0].set_ylabel("max_t,i |q_i - q_i,ref| / max |q_i,ref|")
-    ax[0].set_title("Isogai A, Q=0.5, 81x25, t <= 20: error vs step")
+    ax[0].set_title(f"Isogai A, Q=0.5, M 0.8, 81x25, {mode} start: error vs step")
     ax[1].set_xlabel("wall time of the run [s]")
     ax[1].set_title("error vs cost")
     for a in ax:
