@@ -26,6 +26,7 @@ struct IntegratorOptions {
   int krylov_dimension = 30;
   int krylov_restarts = 2;       // GMRES restarts before a linear solve counts as failed
   int max_nonlinear_iterations = 8;
+  double linear_tolerance_factor = 0.05;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac)
   double max_step = 0.0;         // adaptive: largest step (0: unlimited)
   int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
   int stage_predictor = 0;       // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
