@@ -12,7 +12,8 @@ the `impulsive` mode of this script.
 It plots error vs dt and error vs wall time, and checks every method's observed order against its
 design order (+-0.3) on the two finest steps.
 
-usage: run.py AEROMOL SOURCE_DIR OUT_DIR [smooth|impulsive]   (resumes: finished runs in OUT_DIR are kept)
+usage: run.py AEROMOL SOURCE_DIR OUT_DIR [smooth|impulsive|plot]   (resumes: finished runs in OUT_DIR
+are kept; plot: only plot and tabulate an existing study directory)
 """
 import json
 import math
@@ -43,8 +44,10 @@ def main():
            "--methods", ",".join(METHODS), "--reference-dt", "0.00625", "--out", out, "--reuse"]
     for s in sets:
         cmd += ["--set", s]
-    print(" ".join(cmd), flush=True)
-    rc = subprocess.call(cmd)
+    rc = 0
+    if mode != "plot":
+        print(" ".join(cmd), flush=True)
+        rc = subprocess.call(cmd)
     summary = json.load(open(os.path.join(out, "summary.json")))
     runs = summary["runs"]
 
@@ -52,7 +55,8 @@ def main():
     ok = True
     lines = ["| method | design order | observed order (q), successive steps | q error at the finest step |",
              "|---|---|---|---|"]
-    for k, m in enumerate(METHODS):
+    methods = [m for m in METHODS if m in summary["methods"]]
+    for k, m in enumerate(methods):
         rs = sorted([r for r in runs if r["method"] == m and r.get("error_q")], key=lambda r: -r["dt"])
         if not rs:
             ok = False
@@ -75,7 +79,8 @@ def main():
         ax[0].text(0.026, 1e-2 * (0.026 / d0) ** p, f"O(dt^{p})", fontsize=7, color="gray")
     ax[0].set_xlabel("dt  [c/a_inf]")
     ax[0].set_ylabel("max_t,i |q_i - q_i,ref| / max |q_i,ref|")
-    ax[0].set_title(f"Isogai A, Q=0.5, M 0.8, 81x25, {mode} start: error vs step")
+    label = summary.get("label", mode)
+    ax[0].set_title(f"Isogai A, Q=0.5, M 0.8, 81x25, {label} start: error vs step", fontsize=9)
     ax[1].set_xlabel("wall time of the run [s]")
     ax[1].set_title("error vs cost")
     for a in ax:
