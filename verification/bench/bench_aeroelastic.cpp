@@ -1,0 +1,73 @@
+// Benchmark (not a test): cost per time step of every aeroelastic coupling scheme on the 159 x 49
+// NACA 0012 C-mesh, Isogai Case A at Qbar 0.5 (M 0.8), from the converged steady solution, the
+// paper's initial velocities. Prints wall seconds per step and Newton and GMRES iterations per step.
+// usage: aeromol_bench_aeroelastic [steps=20] [dt=0.1]
+#include "analysis/Aeroelastic.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "mesh/CMeshGenerator.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <fmt/format.h>
+
+#ifndef AEROMOL_DEFAULT_DATA_DIR
+#define AEROMOL_DEFAULT_DATA_DIR "models/airfoils"
+#endif
+
+using namespace aeromol;
+using Clock = std::chrono::steady_clock;
+
+int main(int argc, char** argv) {
+  const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
+  const double dt = argc > 2 ? std::atof(argv[2]) : 0.1;
+  const char* env = std::getenv("AEROMOL_DATA_DIR");
+  mesh::CMeshSpec spec;
+  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", env ? env : AEROMOL_DEFAULT_DATA_DIR), spec);
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "bench");
+  flow::FreeStream fs;
+  fs.mach = 0.8;
+  flow::SpatialScheme scheme, first;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
+  if (!steady.converged) {
+    fmt::print(stderr, "steady start did not converge\n");
+    return 2;
+  }
+  struct Variant {
+    const char* name;
+    analysis::CouplingScheme scheme;
+    time::IntegratorKind kind;
+    bool hermite;
+  };
+  const Variant variants[] = {
+      {"staggered", analysis::CouplingScheme::Staggered, time::IntegratorKind::ArkodeDirk, false},
+      {"stm", analysis::CouplingScheme::Stm, time::IntegratorKind::ArkodeDirk, false},
+      {"stm-hermite", analysis::CouplingScheme::Stm, time::IntegratorKind::ArkodeDirk, true},
+      {"subiterated-iqn-ils", analysis::CouplingScheme::Subiterated, time::IntegratorKind::ArkodeDirk, false},
+      {"monolithic-imex", analysis::CouplingScheme::MonolithicImex, time::IntegratorKind::ArkodeImex, false},
+      {"monolithic-implicit", analysis::CouplingScheme::MonolithicImplicit, time::IntegratorKind::ArkodeDirk, false},
+      {"monolithic-bdf", analysis::CouplingScheme::MonolithicImplicit, time::IntegratorKind::CvodeBdf, false},
+  };
+  fmt::print("159x49, Isogai A, Qbar 0.5, dt {} c/a_inf, {} steps per scheme (ESDIRK3 / ARK3 / BDF rtol 1e-6)\n", dt, steps);
+  fmt::print("{:<22} {:>10} {:>10} {:>10} {:>11}\n", "scheme", "s/step", "Newton/st", "GMRES/st", "flow steps");
+  for (const auto& v : variants) {
+    analysis::AeroelasticOptions o;
+    o.qbar = 0.5;
+    o.dt = dt;
+    o.scheme = v.scheme;
+    o.integrator.kind = v.kind;
+    o.integrator.fixed_step = v.kind != time::IntegratorKind::CvodeBdf;
+    o.integrator.max_order = 2;
+    o.hermite_mesh_motion = v.hermite;
+    analysis::AeroelasticMarch march(r2, r1, block, layout, steady.state, o);
+    const auto t0 = Clock::now();
+    for (int n = 0; n < steps; ++n) march.step();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto st = march.statistics();
+    fmt::print("{:<22} {:>10.3f} {:>10.2f} {:>10.1f} {:>11}\n", v.name, wall / steps, double(st.nonlinear_iterations) / steps,
+               double(st.linear_iterations) / steps, march.subiterations());
+  }
+  return 0;
+}
