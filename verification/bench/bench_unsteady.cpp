@@ -14,9 +14,7 @@
 #include <cstdlib>
 #include <fmt/format.h>
 
-#ifndef AEROMOL_DEFAULT_DATA_DIR
-#define AEROMOL_DEFAULT_DATA_DIR "models/airfoils"
-#endif
+#include "BenchCase.hpp"
 
 using namespace aeromol;
 using Clock = std::chrono::steady_clock;
@@ -25,16 +23,14 @@ static double since(Clock::time_point t0) { return std::chrono::duration<double>
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 8;
   const double rtol = argc > 2 ? std::atof(argv[2]) : 1e-6;
-  const char* env = std::getenv("AEROMOL_DATA_DIR");
-  mesh::CMeshSpec spec;
-  const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", env ? env : AEROMOL_DEFAULT_DATA_DIR), spec);
-  const auto geom = mesh::computeMetrics(block);
-  const auto layout = flow::detectCMesh(block, "bench");
-  flow::FreeStream fs;
-  fs.mach = 0.8;
-  flow::SpatialScheme scheme, first;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const bench::BenchCase bc;
+  const auto& block = bc.block;
+  const auto& geom = bc.geom;
+  const auto& layout = bc.layout;
+  const auto& spec = bc.spec;
+  const auto& r2 = *bc.r2;
+  const auto& r1 = *bc.r1;
+  const auto& fs = bc.fs;
 
   // Mesh update vs residual.
   motion::SpringOptions so;
