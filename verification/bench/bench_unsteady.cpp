@@ -26,7 +26,6 @@ int main(int argc, char** argv) {
   const bench::BenchCase bc;
   const auto& block = bc.block;
   const auto& geom = bc.geom;
-  const auto& layout = bc.layout;
   const auto& spec = bc.spec;
   const auto& r2 = *bc.r2;
   const auto& r1 = *bc.r1;
