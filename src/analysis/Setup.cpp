@@ -157,7 +157,7 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.atol = c.real("time.atol");
   o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
-  o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");
+  o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");  // 0: per integrator (Integrator.hpp)
   return o;
 }
 

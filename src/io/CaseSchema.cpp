@@ -232,10 +232,12 @@ std::vector<KeyDef> buildSchema() {
           "Newton iterations allowed per implicit stage before the stage counts as a convergence failure "
           "(tight tolerances such as 1e-10 may need more).")
           .atLeast(1).atMost(100));
-  add(Def("time.linear_tolerance_factor", kReal, 0.05,
+  add(Def("time.linear_tolerance_factor", kReal, 0.0,
           "GMRES tolerance of each Newton iteration as a fraction of the Newton tolerance (SUNDIALS' "
-          "eplifac, default 0.05). Larger values trade GMRES iterations for Newton iterations.")
-          .above(0).atMost(1));
+          "eplifac). 0 chooses per integrator: 0.5 for ARKODE (30 % less wall time than SUNDIALS' 0.05 "
+          "at unchanged Newton counts, docs/performance.md), 0.05 for CVODE BDF (0.5 made it take "
+          "more steps).")
+          .atLeast(0).atMost(1));
   add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.")
           .above(0).below(1));
   add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")

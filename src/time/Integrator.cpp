@@ -132,7 +132,7 @@ public:
       check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
       check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
       check(ARKStepSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "ARKStepSetMaxNonlinIters");
-      check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor), "ARKStepSetEpsLin");
+      check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.5), "ARKStepSetEpsLin");
       check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
     }
   }
@@ -214,7 +214,7 @@ public:
     check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
     check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
     check(CVodeSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
-    check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor), "CVodeSetEpsLin");
+    check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.05), "CVodeSetEpsLin");
     if (o.max_order > 0) check(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
   }
   ~CvodeIntegrator() override { CVodeFree(&mem_); }

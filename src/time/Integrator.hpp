@@ -26,7 +26,8 @@ struct IntegratorOptions {
   int krylov_dimension = 30;
   int krylov_restarts = 2;       // GMRES restarts before a linear solve counts as failed
   int max_nonlinear_iterations = 8;
-  double linear_tolerance_factor = 0.05;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac)
+  double linear_tolerance_factor = 0.0;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac);
+                                         // 0: 0.5 for ARKODE, 0.05 (SUNDIALS' default) for CVODE
   double max_step = 0.0;         // adaptive: largest step (0: unlimited)
   int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
   int stage_predictor = 0;       // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):

@@ -1,7 +1,7 @@
 // Benchmark (not a test): cost per time step of every aeroelastic coupling scheme on the 159 x 49
 // NACA 0012 C-mesh, Isogai Case A at Qbar 0.5 (M 0.8), from the converged steady solution, the
 // paper's initial velocities. Prints wall seconds per step and Newton and GMRES iterations per step.
-// usage: aeromol_bench_aeroelastic [steps=20] [dt=0.1]
+// usage: aeromol_bench_aeroelastic [steps=20] [dt=0.1] [linear_tolerance_factor=0 (per integrator)]
 #include "analysis/Aeroelastic.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "mesh/CMeshGenerator.hpp"
@@ -18,6 +18,7 @@ using Clock = std::chrono::steady_clock;
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
   const double dt = argc > 2 ? std::atof(argv[2]) : 0.1;
+  const double eplifac = argc > 3 ? std::atof(argv[3]) : 0.0;
   const bench::BenchCase bc;
   const auto& block = bc.block;
   const auto& geom = bc.geom;
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
       {"monolithic-implicit", analysis::CouplingScheme::MonolithicImplicit, time::IntegratorKind::ArkodeDirk, false},
       {"monolithic-bdf", analysis::CouplingScheme::MonolithicImplicit, time::IntegratorKind::CvodeBdf, false},
   };
-  fmt::print("159x49, Isogai A, Qbar 0.5, dt {} c/a_inf, {} steps per scheme (ESDIRK3 / ARK3 / BDF rtol 1e-6)\n", dt, steps);
+  fmt::print("159x49, Isogai A, Qbar 0.5, dt {} c/a_inf, {} steps per scheme (ESDIRK3 / ARK3 / BDF rtol 1e-6), "
+             "linear tolerance factor {}\n", dt, steps, eplifac);
   fmt::print("{:<22} {:>10} {:>10} {:>10} {:>11}\n", "scheme", "s/step", "Newton/st", "GMRES/st", "flow steps");
   for (const auto& v : variants) {
     analysis::AeroelasticOptions o;
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
     o.integrator.kind = v.kind;
     o.integrator.fixed_step = v.kind != time::IntegratorKind::CvodeBdf;
     o.integrator.max_order = 2;
+    o.integrator.linear_tolerance_factor = eplifac;
     o.hermite_mesh_motion = v.hermite;
     analysis::AeroelasticMarch march(r2, r1, block, layout, steady.state, o);
     const auto t0 = Clock::now();
