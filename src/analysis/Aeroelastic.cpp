@@ -114,6 +114,8 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
   for (std::size_t i = 0; i < m; ++i)
     for (std::size_t n = 0; n < block.nodeCount(); ++n)
       if (roles[n] == motion::NodeRole::Prescribed) wall_shape_[i][n] = sectionDisplacement(block.nodes()[n], modes_[i], x_ea);
+  if (o.static_mode_mesh)
+    for (std::size_t i = 0; i < m; ++i) static_shape_.push_back(springs_.staticResponse(wall_shape_[i]));
   const auto g0 = mesh::computeMetrics(block);
   reference_volume_ = g0.volume;
   const auto surface0 = flow::surfacePressure<2>(residual, g0, steady_state.data());
@@ -240,10 +242,6 @@ motion::Displacements AeroelasticMarch::meshFor(const Eigen::VectorXd& x_hat, do
   if (o_.static_mode_mesh) {
     // d = Σ S_j q_j with S_j the static spring response to mode j (reference stiffness), the mesh
     // of the monolithic system.
-    if (static_shape_.empty()) {
-      const motion::Displacements zero(reference_.nodeCount(), {0.0, 0.0, 0.0});
-      for (std::size_t i = 0; i < m; ++i) static_shape_.push_back(springs_.solveEquilibrium(wall_shape_[i], zero));
-    }
     d_np1.assign(reference_.nodeCount(), {0.0, 0.0, 0.0});
     for (std::size_t i = 0; i < m; ++i)
       for (std::size_t n = 0; n < d_np1.size(); ++n)

@@ -70,12 +70,13 @@ void load(RunResult& r, const StudyRequest& req) {
     r.failure = "no summary.json (see " + r.dir + "/log.txt)";
     return;
   }
+  std::vector<std::vector<double>> h;  // t, tau, q1, q2
   try {
     const auto s = nlohmann::json::parse(f);
     if (s.contains("failure")) r.failure = s["failure"].get<std::string>();
     r.wall = s.value("march_wall_seconds", NAN);
     if (s.contains("statistics")) r.statistics = s["statistics"];
-    const auto h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
+    h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
     r.t = h[0];
     r.q = {h[2], h[3]};
   } catch (const std::exception& e) {
@@ -83,7 +84,6 @@ void load(RunResult& r, const StudyRequest& req) {
     return;
   }
   try {
-    const auto h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
     const auto fit = analysis::identifyModesFrom(h[1], req.signal == "q1" ? h[2] : h[3], req.fit_start, req.fit_modes);
     for (const auto& m : fit.modes) {
       r.sigma.push_back(m.sigma);

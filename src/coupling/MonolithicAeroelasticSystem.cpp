@@ -38,14 +38,10 @@ MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     }
   for (std::size_t n = 0; n < nn; ++n)
     if (free_slot_[n] < 0 && role[rep[n]] == motion::NodeRole::Free) free_slot_[n] = free_slot_[rep[n]];
-  // Static spring response of each mode with the reference stiffness (zero displacement).
-  const motion::Displacements zero(nn, {0.0, 0.0, 0.0});
+  // Static spring response of each mode with the reference stiffness.
   for (const auto& w : wall_shapes) {
     if (w.size() != nn) throw std::invalid_argument("monolithic system: a wall shape does not match the mesh");
-    motion::Displacements d = zero;
-    for (std::size_t n = 0; n < nn; ++n)
-      if (role[n] == motion::NodeRole::Prescribed) d[n] = w[n];
-    shapes_.push_back(springs.solveEquilibrium(d, zero));
+    shapes_.push_back(springs.staticResponse(w));
   }
   structure_offset_ = meshOffset() + Dim * free_nodes_.size();
 }

@@ -142,6 +142,14 @@ double SpringMesh::equilibriumDefect(const Displacements& d, const std::vector<d
   return worst;
 }
 
+Displacements SpringMesh::staticResponse(const Displacements& prescribed) const {
+  const Displacements zero(reference_.nodeCount(), {0.0, 0.0, 0.0});
+  Displacements d = zero;
+  for (std::size_t n = 0; n < d.size() && n < prescribed.size(); ++n)
+    if (role_[n] == NodeRole::Prescribed) d[n] = prescribed[n];
+  return solveEquilibrium(d, zero);
+}
+
 Displacements SpringMesh::solveEquilibrium(const Displacements& d, const Displacements& stiffness_mesh) const {
   const auto k = stiffness(stiffness_mesh);
   std::vector<long> unknown(d.size(), -1);

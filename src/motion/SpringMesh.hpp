@@ -63,6 +63,10 @@ public:
   // from `stiffness_mesh` displacements.
   Displacements solveEquilibrium(const Displacements& d, const Displacements& stiffness_mesh) const;
 
+  // Static response to a wall displacement with the reference stiffness: prescribed nodes from
+  // `prescribed` (other entries ignored), fixed nodes zero, free nodes in exact equilibrium.
+  Displacements staticResponse(const Displacements& prescribed) const;
+
   // Largest force imbalance |Σ k_ij (d_j - d_i)| / Σ k_ij over the free nodes (a length).
   double equilibriumDefect(const Displacements& d, const std::vector<double>& k) const;
 

@@ -17,35 +17,20 @@ struct Bridge {
   long preconditioner_solves = 0;
 };
 
-int rhsFn(double t, N_Vector y, N_Vector ydot, void* data) {
+// Right-hand-side callbacks: f, or the explicit or implicit part of an IMEX split.
+template <void (OdeSystem::*Part)(double, const double*, double*)>
+int partFn(double t, N_Vector y, N_Vector ydot, void* data) {
   auto* b = static_cast<Bridge*>(data);
   try {
-    b->system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    (b->system->*Part)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   } catch (...) {
     return -1;  // unrecoverable: SUNDIALS reports it, and the exception text is lost only here
   }
   return 0;
 }
-
-int explicitFn(double t, N_Vector y, N_Vector ydot, void* data) {
-  auto* b = static_cast<Bridge*>(data);
-  try {
-    b->system->explicitPart(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  } catch (...) {
-    return -1;
-  }
-  return 0;
-}
-
-int implicitFn(double t, N_Vector y, N_Vector ydot, void* data) {
-  auto* b = static_cast<Bridge*>(data);
-  try {
-    b->system->implicitPart(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  } catch (...) {
-    return -1;
-  }
-  return 0;
-}
+constexpr auto rhsFn = partFn<&OdeSystem::rhs>;
+constexpr auto explicitFn = partFn<&OdeSystem::explicitPart>;
+constexpr auto implicitFn = partFn<&OdeSystem::implicitPart>;
 
 // The ERK partner of an ARK pair's DIRK table: ARKODE_ARK324L2SA_DIRK_4_2_3 -> ARKODE_ARK324L2SA_ERK_4_2_3.
 std::string erkPartner(const std::string& dirk) {
