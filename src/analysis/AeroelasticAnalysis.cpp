@@ -108,6 +108,15 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   const long steps = std::lround(t_end / o.dt);
   const long checkpoint_every = c.integer("aeroelastic.checkpoint_every");
 
+  // Scheme/integrator combinations that cannot work are refused before the steady start.
+  if (o.scheme == CouplingScheme::Subiterated && o.integrator.kind == time::IntegratorKind::CvodeBdf)
+    throw std::invalid_argument(c.source() + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
+                                "ARKODE time.integrator, not \"cvode-bdf\"");
+  if (o.scheme == CouplingScheme::MonolithicImex && !o.integrator.table.empty() &&
+      (o.integrator.table.rfind("ARKODE_ARK", 0) != 0 || o.integrator.table.find("_DIRK_") == std::string::npos))
+    throw std::invalid_argument(c.source() + ": time.table = \"" + o.integrator.table +
+                                "\": coupling.scheme = \"monolithic-imex\" needs the DIRK table of an ARK pair "
+                                "(e.g. ARKODE_ARK324L2SA_DIRK_4_2_3) or an empty time.table");
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
   const auto steady = solveSteady<2>(r2, r1, m.metrics, r2.freeStreamState(), steadyOptionsFromCase(c));
   if (!steady.converged) return {2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
