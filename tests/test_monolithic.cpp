@@ -104,7 +104,7 @@ BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
   BOOST_TEST(a->meshEquilibriumDefect(implicit.state().data()) <= 1e-12 * scale);
   // IMEX: the mesh rows (implicit) and q (explicit) use different stage weights; the defect is
   // of the order of the stage error and decays with rate lambda.
-  BOOST_TEST(b->meshEquilibriumDefect(imex.state().data()) <= 1e-3 * scale);
+  BOOST_TEST(b->meshEquilibriumDefect(imex.state().data()) <= 1e-4 * scale);  // measured 1.7e-5
   // The wall follows the modes: trailing edge down for the initial dq1/dt > 0, as the STM scheme.
   const auto X = implicit.currentMesh();
   BOOST_TEST(X.at(layout.te_lower_node, 0, 0)[1] - block.at(layout.te_lower_node, 0, 0)[1] < 0.0);
@@ -142,8 +142,9 @@ BOOST_FIXTURE_TEST_CASE(monolithic_and_partitioned_agree_at_small_steps, CoarseC
     BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": q1(2) = " << q1.back() << ", flow steps " << m.subiterations());
   }
   BOOST_TEST(std::fabs(q1[0]) > 1e-3);
-  for (std::size_t k = 1; k < q1.size(); ++k) BOOST_TEST(std::fabs(q1[k] - q1[0]) <= 2e-3 * std::fabs(q1[0]));
-  BOOST_TEST(std::fabs(q1[3] - q1[2]) <= 1e-4 * std::fabs(q1[0]));  // IMEX vs fully implicit
+  // Measured: 2.6e-5 (monolithic vs STM), 1.4e-6 (IMEX vs fully implicit).
+  for (std::size_t k = 1; k < q1.size(); ++k) BOOST_TEST(std::fabs(q1[k] - q1[0]) <= 2e-4 * std::fabs(q1[0]));
+  BOOST_TEST(std::fabs(q1[3] - q1[2]) <= 1e-5 * std::fabs(q1[0]));  // IMEX vs fully implicit
 }
 
 BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, CoarseCase) {
