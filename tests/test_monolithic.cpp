@@ -81,6 +81,102 @@ BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
   }
 }
 
+BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCase) {
+  // Every block column of the assembled df_I/dy (flow, volumes, mesh, q, q') against central
+  // differences of the full implicit right-hand side, Richardson-extrapolated, on a moving state.
+  for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
+    analysis::AeroelasticMarch march(*r2_, *r1_, block, layout, steady.state, options(scheme));
+    for (int n = 0; n < 3; ++n) march.step();
+    auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
+    const std::vector<double> y = march.state();
+    const std::size_t n = sys.size();
+    const time::CsrPattern& p = *sys.jacobianPattern();
+    BOOST_TEST(p.rows() == n);
+    for (std::size_t i = 0; i < n; ++i)  // every diagonal entry present (SUNDIALS forms I - gamma J in place)
+      BOOST_TEST(std::binary_search(p.column.begin() + p.row_start[i], p.column.begin() + p.row_start[i + 1],
+                                    static_cast<std::int64_t>(i)));
+    std::vector<double> J(p.nonzeros());
+    sys.jacobianMatrix(0.0, y.data(), J.data());
+    const std::size_t so = sys.structureOffset(), m = sys.modeCount();
+    const std::vector<std::pair<std::size_t, std::size_t>> blocks{
+        {0, sys.volumeOffset()}, {sys.volumeOffset(), sys.meshOffset()}, {sys.meshOffset(), so}, {so, so + m}, {so + m, n}};
+    const char* names[] = {"W", "V", "d", "q", "q'"};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      std::vector<double> v(n, 0.0), Jv(n, 0.0), fp(n), fm(n), yp(n), ym(n);
+      for (std::size_t i = blocks[b].first; i < blocks[b].second; ++i)
+        v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) : 1.0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) Jv[i] += J[k] * v[p.column[k]];
+      auto central = [&](double h) {
+        for (std::size_t i = 0; i < n; ++i) {
+          yp[i] = y[i] + h * v[i];
+          ym[i] = y[i] - h * v[i];
+        }
+        sys.implicitPart(0.0, yp.data(), fp.data());
+        sys.implicitPart(0.0, ym.data(), fm.data());
+        std::vector<double> d(n);
+        for (std::size_t i = 0; i < n; ++i) d[i] = (fp[i] - fm[i]) / (2 * h);
+        return d;
+      };
+      // Error per row block relative to that row block's own magnitude, so that a small block
+      // (the loads' rows) is checked as strictly as the flow rows; the best step wins per block
+      // (the limiter makes f only piecewise smooth at the largest steps).
+      std::vector<double> best(blocks.size(), 1e300);
+      double scale = 0.0;
+      for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
+        const auto d1 = central(h), d2 = central(h / 2);
+        for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
+          double err = 0.0, ref = 0.0;
+          for (std::size_t i = blocks[rb].first; i < blocks[rb].second; ++i) {
+            const double r = (4.0 * d2[i] - d1[i]) / 3.0;
+            err = std::max(err, std::fabs(Jv[i] - r));
+            ref = std::max(ref, std::fabs(r));
+          }
+          scale = std::max(scale, ref);
+          best[rb] = std::min(best[rb], ref > 0 ? err / ref : err);
+        }
+      }
+      BOOST_TEST_REQUIRE(scale > 0.0);
+      for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
+        BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": rows " << names[rb] << ", columns " << names[b]
+                                                      << ": |J v - FD| / |FD| = " << best[rb]);
+        BOOST_TEST(best[rb] <= 1e-6, analysis::toString(scheme) << ", rows " << names[rb] << ", columns " << names[b]
+                                                                << ": " << best[rb]);
+      }
+    }
+  }
+}
+
+BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, CoarseCase) {
+  // Newton with KLU on the assembled Jacobian, and GMRES preconditioned by the KLU-factored coupled
+  // Jacobian, solve the same stage equations as the default block Gauss-Seidel GMRES: the states
+  // agree to the Newton tolerance.
+  for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
+    std::vector<std::vector<double>> q;
+    for (int variant = 0; variant < 3; ++variant) {
+      auto o = options(scheme);
+      o.integrator.rtol = o.integrator.atol = 1e-8;
+      if (variant == 1) o.integrator.linear_solver = time::LinearSolverKind::KluDirect;
+      if (variant == 2) o.coupled_preconditioner = true;
+      analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
+      for (int k = 0; k < 5; ++k) m.step();
+      q.push_back(m.history().back().q);
+      const auto st = m.statistics();
+      BOOST_TEST_MESSAGE(analysis::toString(scheme) << " variant " << variant << ": Newton " << st.nonlinear_iterations
+                                                    << ", linear " << st.linear_iterations << ", Jacobians "
+                                                    << st.jacobian_evaluations << " / " << m.jacobianEvaluations());
+      if (variant == 1) BOOST_TEST(st.jacobian_evaluations >= 1);
+    }
+    for (int variant = 1; variant < 3; ++variant)
+      for (std::size_t j = 0; j < q[0].size(); ++j) {
+        BOOST_TEST_MESSAGE("  q" << j + 1 << ": " << q[0][j] << " vs " << q[variant][j]);
+        BOOST_TEST(std::fabs(q[variant][j] - q[0][j]) <= 1e-6 * maxAbs(q[0]));
+      }
+  }
+}
+
 BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
   analysis::AeroelasticMarch implicit(*r2_, *r1_, block, layout, steady.state,
                                       options(analysis::CouplingScheme::MonolithicImplicit));

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -138,12 +139,16 @@ AeroelasticMarch::AeroelasticMarch(const flow::EulerResidual<2>& residual, const
                                                           : coupling::MonolithicSplit::FullyImplicit;
     mo.mesh_relaxation = o.mesh_relaxation;
     mo.preconditioner = o.preconditioner;
+    mo.coupled_preconditioner = o.coupled_preconditioner;
     mo.excitation_amplitude = o.excitation_amplitude;
     mo.excitation_width = o.excitation_width;
     mono_ = std::make_unique<coupling::MonolithicAeroelasticSystem<2>>(residual, first_order, springs_, wall_shape_,
                                                                         face_shape_, ss_, loadScale(), mo);
     y_ = mono_->initialState(steady_state, x_n_);
   } else {
+    if (o.coupled_preconditioner || o.integrator.linear_solver == time::LinearSolverKind::KluDirect)
+      throw std::invalid_argument("the coupled KLU preconditioner and the KLU direct solver need a monolithic "
+                                  "coupling scheme (the partitioned flow system assembles no coupled Jacobian)");
     if (o.scheme == CouplingScheme::Subiterated && o.integrator.kind == time::IntegratorKind::CvodeBdf)
       throw std::invalid_argument("coupling.scheme = subiterated repeats each flow step and needs a one-step "
                                   "(ARKODE) integrator, not cvode-bdf");
@@ -180,6 +185,14 @@ void AeroelasticMarch::makeIntegrator() {
   io.dt = o_.dt;
   if (o_.scheme == CouplingScheme::MonolithicImex) io.kind = time::IntegratorKind::ArkodeImex;
   if (!io.fixed_step && io.max_step == 0.0) io.max_step = o_.dt;
+  if (io.linear_solver == time::LinearSolverKind::KluDirect) {
+    if (io.jacobian_eval_frequency == 0) io.jacobian_eval_frequency = o_.jacobian_refresh_steps;
+    // The reused exact Jacobian makes Newton a modified Newton method: linear convergence, at a
+    // rate of ~0.3 per iteration measured on the coarse test case (the smooth limiter's slope
+    // ratio varies fast with the state), so it needs more, but cheap, iterations than
+    // Newton-Krylov (tests/test_monolithic).
+    io.max_nonlinear_iterations = std::max(io.max_nonlinear_iterations, 30);
+  }
   if (integrator_) stats_before_ += integrator_->statistics();
   time::OdeSystem& sys = mono_ ? static_cast<time::OdeSystem&>(*mono_) : *system_;
   integrator_ = time::makeIntegrator(sys, time(), y_.data(), io);

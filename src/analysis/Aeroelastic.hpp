@@ -49,8 +49,11 @@ struct AeroelasticOptions {
   motion::SpringOptions springs;
   time::IntegratorOptions integrator;
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  // Monolithic schemes: precondition with the KLU-factored coupled Jacobian (all blocks, first-order
+  // flow block) instead of block Gauss-Seidel.
+  bool coupled_preconditioner = false;
   bool exact_jacobian_products = false;
-  int jacobian_refresh_steps = 10;  // the flow Jacobian (preconditioner) is rebuilt every this many steps
+  int jacobian_refresh_steps = 10;  // the Jacobian (preconditioner, or KLU-direct matrix) is rebuilt every this many steps
   // Partitioned schemes: the wall pressure of u^{n+1} with the wall moving at the structure's
   // predicted q'^{n+1} instead of the step's mean grid speed (X^{n+1} - X^n)/dt (the paper's).
   bool wall_velocity_from_structure = false;

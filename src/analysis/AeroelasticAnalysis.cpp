@@ -102,6 +102,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   o.springs.jacobi_sweeps = static_cast<int>(c.integer("aeroelastic.jacobi_sweeps"));
   o.integrator = integratorOptionsFromCase(c);
   o.preconditioner = preconditionerFromCase(c);
+  o.coupled_preconditioner = c.text("time.preconditioner") == "coupled-klu";
   o.exact_jacobian_products = exactJacobianProductsFromCase(c);
   o.jacobian_refresh_steps = static_cast<int>(c.integer("aeroelastic.jacobian_refresh_steps"));
   const double t_end = c.real("aeroelastic.duration");
@@ -109,6 +110,11 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir,
   const long checkpoint_every = c.integer("aeroelastic.checkpoint_every");
 
   // Scheme/integrator combinations that cannot work are refused before the steady start.
+  if (!isMonolithic(o.scheme) && (o.coupled_preconditioner || o.integrator.linear_solver == time::LinearSolverKind::KluDirect))
+    throw std::invalid_argument(c.source() + ": " +
+                                (o.coupled_preconditioner ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
+                                " needs a monolithic coupling.scheme (monolithic-imex or monolithic-implicit), not \"" +
+                                c.text("coupling.scheme") + "\"");
   if (o.scheme == CouplingScheme::Subiterated && o.integrator.kind == time::IntegratorKind::CvodeBdf)
     throw std::invalid_argument(c.source() + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
                                 "ARKODE time.integrator, not \"cvode-bdf\"");

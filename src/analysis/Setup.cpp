@@ -158,6 +158,7 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
   o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");  // 0: per integrator (Integrator.hpp)
+  o.linear_solver = c.text("time.linear_solver") == "klu" ? time::LinearSolverKind::KluDirect : time::LinearSolverKind::Gmres;
   return o;
 }
 

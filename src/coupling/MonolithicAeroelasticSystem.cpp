@@ -2,11 +2,55 @@
 
 #include "time/FiniteDifference.hpp"
 
+#include <sunlinsol/sunlinsol_klu.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace aeromol::coupling {
+
+// KLU factorization of I - gamma J~ with J~ the assembled coupled Jacobian (first-order flow block).
+template <int Dim> struct MonolithicAeroelasticSystem<Dim>::CoupledPreconditioner {
+  CoupledJacobian<Dim> jacobian;
+  time::Context ctx;
+  std::vector<double> values;         // J~ at the last assembly
+  std::vector<std::size_t> diagonal;  // position of each row's diagonal entry
+  time::SparseMatrix matrix;          // I - gamma J~
+  time::Vector r, z;
+  time::LinearSolver klu;
+  bool have = false;
+
+  CoupledPreconditioner(const MonolithicAeroelasticSystem& system, const flow::EulerResidual<Dim>& first_order)
+      : jacobian(system, first_order), values(jacobian.pattern().nonzeros(), 0.0),
+        matrix(static_cast<sunindextype>(system.size()), static_cast<sunindextype>(system.size()),
+               static_cast<sunindextype>(jacobian.pattern().nonzeros()), ctx),
+        r(static_cast<sunindextype>(system.size()), ctx), z(static_cast<sunindextype>(system.size()), ctx) {
+    const auto& p = jacobian.pattern();
+    std::copy(p.row_start.begin(), p.row_start.end(), matrix.rowPointers());
+    std::copy(p.column.begin(), p.column.end(), matrix.columnIndices());
+    diagonal.resize(p.rows());
+    for (std::size_t i = 0; i < p.rows(); ++i) {
+      const auto b = p.column.begin() + p.row_start[i], e = p.column.begin() + p.row_start[i + 1];
+      diagonal[i] = static_cast<std::size_t>(std::lower_bound(b, e, static_cast<std::int64_t>(i)) - p.column.begin());
+    }
+    klu = time::LinearSolver(SUNLinSol_KLU(r.get(), matrix.get(), ctx.get()));
+    if (!klu.get()) throw time::SundialsError("SUNLinSol_KLU failed");
+    time::checkLinearSolver(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize(coupled KLU)");
+  }
+  void factor(double gamma) {
+    double* a = matrix.values();
+    for (std::size_t k = 0; k < values.size(); ++k) a[k] = -gamma * values[k];
+    for (std::size_t d : diagonal) a[d] += 1.0;
+    time::checkLinearSolver(SUNLinSolSetup(klu.get(), matrix.get()), "SUNLinSolSetup(coupled KLU preconditioner)");
+  }
+  void solve(const double* rhs, double* out) {
+    std::copy(rhs, rhs + r.size(), r.data());
+    time::checkLinearSolver(SUNLinSolSolve(klu.get(), matrix.get(), z.get(), r.get(), 0.0),
+                            "SUNLinSolSolve(coupled KLU preconditioner)");
+    std::copy(z.data(), z.data() + z.size(), out);
+  }
+};
 
 double excitationPulse(double amplitude, double width, double t) {
   if (amplitude == 0.0) return 0.0;
@@ -22,7 +66,8 @@ MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     MonolithicOptions options)
     : residual_(residual), reference_(springs.reference()), ncells_(residual.cellCount()), modes_(wall_shapes.size()),
       face_shapes_(std::move(face_shapes)), A_(structure.A), B_(structure.B), load_scale_(load_scale),
-      options_(options), structure_offset_(0), flow_preconditioner_(residual, first_order, options.preconditioner) {
+      options_(options), structure_offset_(0), first_order_(first_order),
+      flow_preconditioner_(residual, first_order, options.preconditioner) {
   if (A_.rows() != static_cast<Eigen::Index>(2 * modes_) || B_.cols() != static_cast<Eigen::Index>(modes_) ||
       face_shapes_.size() != modes_)
     throw std::invalid_argument("monolithic system: structure, wall shapes and face shapes disagree on the mode count");
@@ -208,9 +253,21 @@ void MonolithicAeroelasticSystem<Dim>::jacobianTimes(double t, const double* y, 
 }
 
 template <int Dim>
-bool MonolithicAeroelasticSystem<Dim>::preconditionerSetup(double, const double* y, double gamma, bool jacobian_ok) {
+bool MonolithicAeroelasticSystem<Dim>::preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) {
   const bool reassemble = !jacobian_ok && !reuse_permitted_;
   reuse_permitted_ = false;
+  gamma_ = gamma;
+  if (options_.coupled_preconditioner) {
+    if (!coupled_) coupled_ = std::make_unique<CoupledPreconditioner>(*this, first_order_);
+    const bool recompute = reassemble || !coupled_->have;
+    if (recompute) {
+      coupled_->jacobian.assemble(t, y, coupled_->values.data());
+      coupled_->have = true;
+      ++coupled_evaluations_;
+    }
+    coupled_->factor(gamma);
+    return recompute;
+  }
   const auto g = geometry(y);
   const std::vector<double> U = conserved(y);
   const bool recomputed = flow_preconditioner_.setup(g, U.data(), y + volumeOffset(), gamma, reassemble);
@@ -223,6 +280,10 @@ bool MonolithicAeroelasticSystem<Dim>::preconditionerSetup(double, const double*
 }
 
 template <int Dim> void MonolithicAeroelasticSystem<Dim>::preconditionerSolve(const double* r, double* z) {
+  if (options_.coupled_preconditioner) {
+    coupled_->solve(r, z);
+    return;
+  }
   // Block Gauss-Seidel: structure, mesh, volumes, flow.
   const auto m2 = static_cast<Eigen::Index>(2 * modes_);
   const Eigen::Map<const Eigen::VectorXd> rs(r + structure_offset_, m2);
@@ -243,6 +304,45 @@ template <int Dim> void MonolithicAeroelasticSystem<Dim>::preconditionerSolve(co
     }
   std::copy(r + volumeOffset(), r + volumeOffset() + ncells_, z + volumeOffset());
   flow_preconditioner_.solve(r, z + volumeOffset(), z);
+}
+
+template <int Dim> const CoupledJacobian<Dim>& MonolithicAeroelasticSystem<Dim>::exactJacobian() {
+  if (!exact_jacobian_) exact_jacobian_ = std::make_unique<CoupledJacobian<Dim>>(*this, residual_);
+  return *exact_jacobian_;
+}
+
+template <int Dim> const time::CsrPattern* MonolithicAeroelasticSystem<Dim>::jacobianPattern() {
+  return &exactJacobian().pattern();
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::jacobianMatrix(double t, const double* y, double* values) {
+  exactJacobian().assemble(t, y, values);
+  ++coupled_evaluations_;
+}
+
+template <int Dim>
+typename MonolithicAeroelasticSystem<Dim>::PreconditionerState MonolithicAeroelasticSystem<Dim>::preconditionerState() const {
+  if (!options_.coupled_preconditioner) return flow_preconditioner_.state();
+  PreconditionerState s;
+  if (coupled_ && coupled_->have) {
+    s.have_jacobian = true;
+    s.jacobian_values = coupled_->values;
+  }
+  return s;
+}
+
+template <int Dim> void MonolithicAeroelasticSystem<Dim>::restorePreconditionerState(const PreconditionerState& s) {
+  if (!options_.coupled_preconditioner) {
+    flow_preconditioner_.restore(s);
+    return;
+  }
+  if (!coupled_) coupled_ = std::make_unique<CoupledPreconditioner>(*this, first_order_);
+  coupled_->have = false;
+  if (!s.have_jacobian) return;
+  if (s.jacobian_values.size() != coupled_->values.size() || !s.volume.empty())
+    throw std::invalid_argument("preconditioner state does not fit this coupled Jacobian");
+  coupled_->values = s.jacobian_values;
+  coupled_->have = true;
 }
 
 template <int Dim>

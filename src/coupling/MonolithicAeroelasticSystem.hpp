@@ -27,11 +27,16 @@
 // stays implicit).
 //
 // Linear algebra. Jv is a one-sided difference of f_I (one right-hand-side evaluation including the
-// geometry). The preconditioner is block Gauss-Seidel in the order structure -> mesh -> cell
-// volumes -> flow: the modal block (I - gamma A) exactly (fully implicit) or identity (IMEX); the
-// mesh block exactly given the structural correction; z_V = r_V; the flow block by
-// FlowPreconditioner (first-order Jacobian, KLU or block ILU(0)). Neglected: the loads' dependence
-// on the flow and the flow's dependence on the mesh; GMRES supplies them.
+// geometry). Two preconditioners:
+//  - block Gauss-Seidel (default) in the order structure -> mesh -> cell volumes -> flow: the modal
+//    block (I - gamma A) exactly (fully implicit) or identity (IMEX); the mesh block exactly given
+//    the structural correction; z_V = r_V; the flow block by FlowPreconditioner (first-order
+//    Jacobian, KLU or block ILU(0)). Neglected: the loads' dependence on the flow and the flow's
+//    dependence on the mesh; GMRES supplies them;
+//  - coupled KLU: I - gamma J~ factored by KLU, J~ the assembled Jacobian of every block
+//    (CoupledJacobian) with the first-order flow block.
+// For Newton with a direct solver the system also assembles the exact df_I/dy (jacobianMatrix).
+#include "coupling/CoupledJacobian.hpp"
 #include "coupling/FlowPreconditioner.hpp"
 #include "flow/EulerResidual.hpp"
 #include "flow/Surface.hpp"
@@ -42,6 +47,7 @@
 
 #include <Eigen/Dense>
 
+#include <memory>
 #include <vector>
 
 namespace aeromol::coupling {
@@ -51,7 +57,8 @@ enum class MonolithicSplit { FullyImplicit, StructureExplicit };
 struct MonolithicOptions {
   MonolithicSplit split = MonolithicSplit::FullyImplicit;
   double mesh_relaxation = 1.0;  // lambda (per c/a_inf)
-  PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;
+  PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;  // flow block of block Gauss-Seidel
+  bool coupled_preconditioner = false;  // KLU of I - gamma J~ over all blocks instead of block Gauss-Seidel
   // External generalized force added to u (a smooth pulse, for verification with a smooth start):
   // u_i += amplitude_i exp(-((t - 4 width) / width)^2).
   std::vector<double> excitation_amplitude;
@@ -82,6 +89,10 @@ public:
   void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override;
   bool preconditionerSetup(double t, const double* y, double gamma, bool jacobian_ok) override;
   void preconditionerSolve(const double* r, double* z) override;
+  // The exact df_I/dy, assembled (CoupledJacobian with the full flow scheme); built on first use.
+  const time::CsrPattern* jacobianPattern() override;
+  void jacobianMatrix(double t, const double* y, double* values) override;
+  const CoupledJacobian<Dim>& exactJacobian();
 
   // Layout: offsets of the blocks in y.
   std::size_t cellCount() const { return ncells_; }
@@ -109,13 +120,16 @@ public:
   Loads loads(const double* y) const;
 
   long rhsEvaluations() const { return rhs_count_; }
-  long jacobianEvaluations() const { return flow_preconditioner_.jacobianEvaluations(); }
+  long jacobianEvaluations() const { return flow_preconditioner_.jacobianEvaluations() + coupled_evaluations_; }
   void permitJacobianReuse() { reuse_permitted_ = true; }
   using PreconditionerState = typename FlowPreconditioner<Dim>::State;
-  PreconditionerState preconditionerState() const { return flow_preconditioner_.state(); }
-  void restorePreconditionerState(const PreconditionerState& s) { flow_preconditioner_.restore(s); }
+  PreconditionerState preconditionerState() const;
+  void restorePreconditionerState(const PreconditionerState& s);
 
 private:
+  template <int> friend class CoupledJacobian;
+  struct CoupledPreconditioner;
+
   // Node positions and velocities from y (velocities need dd/dt, i.e. q' and the defect).
   void nodes(const double* y, std::vector<mesh::Vec3>& x, std::vector<mesh::Vec3>& xdot) const;
   // Writes the fluid, volume and mesh rows (and returns the geometry used).
@@ -133,7 +147,11 @@ private:
   double load_scale_;
   MonolithicOptions options_;
   std::size_t structure_offset_;
+  const flow::EulerResidual<Dim>& first_order_;
   FlowPreconditioner<Dim> flow_preconditioner_;
+  std::unique_ptr<CoupledJacobian<Dim>> exact_jacobian_;
+  std::unique_ptr<CoupledPreconditioner> coupled_;
+  long coupled_evaluations_ = 0;
   Eigen::PartialPivLU<Eigen::MatrixXd> structure_lu_;
   double gamma_ = 0.0;
   bool reuse_permitted_ = false;

@@ -244,16 +244,17 @@ void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* 
 }
 
 template <int Dim>
-void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const double* U, std::vector<double>& flux) const {
-  ResidualWorkspace<double> ws;
-  const double* W = paddedPrimitive(geom, U, ws);
-  flux.assign(wall_faces_.size() * Nv, 0.0);
+template <class T>
+void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const T* U, std::vector<T>& flux) const {
+  ResidualWorkspace<T> ws;
+  const T* W = paddedPrimitive(geom, U, ws);
+  flux.assign(wall_faces_.size() * Nv, T(0.0));
   for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
     const WallFace& wf = wall_faces_[w];
     const auto ijk = geom.cellIjk(wf.cell);
     std::array<int, 3> left{ijk.i, ijk.j, ijk.k};
     if (wf.side == 0) left[wf.dir] -= 1;
-    double F[Nv];
+    T F[Nv];
     faceFlux(geom, W, wf.dir, wf.face, padded(left[0], left[1], left[2]), F);
     const double outward = wf.side == 0 ? -1.0 : 1.0;
     for (int v = 0; v < Nv; ++v) flux[w * Nv + v] = outward * F[v];
@@ -362,5 +363,9 @@ template void EulerResidual<3>::evaluate<double>(const mesh::BlockMetrics&, cons
                                                  ResidualWorkspace<double>&) const;
 template void EulerResidual<3>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
                                                   ResidualWorkspace<Complex>&) const;
+template void EulerResidual<2>::wallFluxes<double>(const mesh::BlockMetrics&, const double*, std::vector<double>&) const;
+template void EulerResidual<2>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*, std::vector<Complex>&) const;
+template void EulerResidual<3>::wallFluxes<double>(const mesh::BlockMetrics&, const double*, std::vector<double>&) const;
+template void EulerResidual<3>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*, std::vector<Complex>&) const;
 
 }  // namespace aeromol::flow

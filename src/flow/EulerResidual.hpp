@@ -56,7 +56,8 @@ public:
   void evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const;
 
   // Net flux through each wall face (integrated, Nv values per wall face): the discrete surface force.
-  void wallFluxes(const mesh::BlockMetrics& geom, const double* U, std::vector<double>& flux) const;
+  // T = Complex gives the loads' exact derivatives by complex step (coupling::CoupledJacobian).
+  template <class T> void wallFluxes(const mesh::BlockMetrics& geom, const T* U, std::vector<T>& flux) const;
 
   // Cells whose state the residual of each cell depends on (including itself), for a stencil of the
   // given radius (2: MUSCL, 1: first order); boundary ghosts are resolved to their donor cells.

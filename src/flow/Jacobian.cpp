@@ -1,5 +1,7 @@
 #include "flow/Jacobian.hpp"
 
+#include "time/Colouring.hpp"
+
 #include <algorithm>
 
 namespace aeromol::flow {
@@ -19,24 +21,12 @@ JacobianAssembler<Dim>::JacobianAssembler(const EulerResidual<Dim>& residual) : 
     for (std::size_t p = 0; p < rows_[r].size(); ++p) col_rows_[rows_[r][p]].push_back({r, p});
   }
   nnz_ = row_start_[n] * Nv * Nv;
-  // Greedy distance-2 colouring: a column may not share a colour with any column that appears in
-  // one of the rows it appears in.
-  color_.assign(n, -1);
-  std::vector<std::size_t> mark;
-  for (std::size_t c = 0; c < n; ++c) {
-    mark.clear();
-    for (const auto& rp : col_rows_[c])
-      for (std::size_t other : rows_[rp.first])
-        if (color_[other] >= 0) mark.push_back(static_cast<std::size_t>(color_[other]));
-    std::sort(mark.begin(), mark.end());
-    std::size_t k = 0;
-    for (std::size_t m : mark) {
-      if (m == k) ++k;
-      else if (m > k) break;
-    }
-    color_[c] = static_cast<int>(k);
-    ncolors_ = std::max(ncolors_, k + 1);
-  }
+  // Distance-2 colouring: a column may not share a colour with any column that appears in one of
+  // the rows it appears in.
+  std::vector<std::vector<std::size_t>> column_rows(n);
+  for (std::size_t c = 0; c < n; ++c)
+    for (const auto& rp : col_rows_[c]) column_rows[c].push_back(rp.first);
+  color_ = time::greedyColouring(column_rows, n, ncolors_);
   members_.assign(ncolors_, {});
   for (std::size_t c = 0; c < n; ++c) members_[color_[c]].push_back(c);
 }

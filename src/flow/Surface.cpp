@@ -87,4 +87,20 @@ std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surf
   return cq;
 }
 
+std::vector<std::vector<double>> modalForcePressureWeights(const std::vector<SurfacePoint>& surface,
+                                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes,
+                                                           const FreeStream& fs) {
+  std::vector<std::vector<double>> w(face_shapes.size(), std::vector<double>(surface.size(), 0.0));
+  for (std::size_t i = 0; i < face_shapes.size(); ++i) {
+    if (face_shapes[i].size() != surface.size())
+      throw std::invalid_argument("modalForcePressureWeights: a mode shape does not match the wall faces");
+    for (std::size_t k = 0; k < surface.size(); ++k) {
+      const auto& p = surface[k];
+      const auto& d = face_shapes[i][k];
+      w[i][k] = -(p.normal[0] * d[0] + p.normal[1] * d[1] + p.normal[2] * d[2]) * p.area / fs.dynamicPressure();
+    }
+  }
+  return w;
+}
+
 }  // namespace aeromol::flow

@@ -41,4 +41,10 @@ ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, cons
 std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surface,
                                            const std::vector<std::vector<mesh::Vec3>>& face_shapes);
 
+// dC_Qi / dp_k, the weight of wall-face k's pressure in mode i's generalized force (C_Q is linear
+// in the face pressures): -(n_k . d_ik) area_k / q_inf. Indexed [i][k].
+std::vector<std::vector<double>> modalForcePressureWeights(const std::vector<SurfacePoint>& surface,
+                                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes,
+                                                           const FreeStream& fs);
+
 }  // namespace aeromol::flow

@@ -222,8 +222,18 @@ std::vector<KeyDef> buildSchema() {
           .above(0).below(1));
   add(Def("time.preconditioner", kText, std::string("ilu0"),
           "Preconditioner of the Newton-Krylov stage solves, built on the first-order Jacobian: ilu0 "
-          "(block incomplete LU without fill, cheap per solve) or klu (exact sparse LU, SuiteSparse KLU).")
-          .oneOf({"ilu0", "klu"}));
+          "(block incomplete LU without fill, cheap per solve) or klu (exact sparse LU, SuiteSparse KLU) "
+          "of the flow block (inside block Gauss-Seidel for the monolithic schemes), or coupled-klu "
+          "(monolithic schemes only: KLU of the assembled Jacobian of every block, flow, mesh and "
+          "structure, with the first-order flow block; docs/monolithic.md).")
+          .oneOf({"ilu0", "klu", "coupled-klu"}));
+  add(Def("time.linear_solver", kText, std::string("gmres"),
+          "Linear solver of the Newton iterations: gmres (matrix-free Jacobian products with "
+          "time.preconditioner) or klu (monolithic schemes only: the exact assembled sparse Jacobian of "
+          "the whole coupled system, factored by KLU and reused for aeroelastic.jacobian_refresh_steps "
+          "steps; a modified Newton method, given at least 30 iterations per stage; for small meshes, "
+          "docs/monolithic.md).")
+          .oneOf({"gmres", "klu"}));
   add(Def("time.jacobian_product", kText, std::string("finite-difference"),
           "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
           "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
@@ -278,7 +288,8 @@ std::vector<KeyDef> buildSchema() {
           "cannot represent (docs/aeroelastic.md).")
           .atLeast(0));
   add(Def("aeroelastic.jacobian_refresh_steps", kInt, I{10},
-          "Rebuild the flow preconditioner's Jacobian every this many steps (it is reused in between).")
+          "Rebuild the preconditioner's Jacobian (or, with time.linear_solver = klu, the assembled "
+          "Jacobian) every this many steps (it is reused in between).")
           .atLeast(1));
   add(Def("aeroelastic.checkpoint_every", kInt, I{100},
           "Write DIR/checkpoint.bin every this many steps (also on failure, SIGINT and SIGTERM); "

@@ -2,6 +2,7 @@
 
 #include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
@@ -46,6 +47,50 @@ int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* d
                            N_VGetArrayPointer(Jv));
   return 0;
 }
+
+static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "CsrPattern assumes 64-bit SUNDIALS indices");
+
+// Sparse Jacobian callback (ARKODE and CVODE share the signature): pattern and values of df_I/dy.
+int jacFn(double t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
+  auto* b = static_cast<Bridge*>(data);
+  try {
+    const CsrPattern& p = *b->system->jacobianPattern();
+    if (SM_NNZ_S(J) < static_cast<sunindextype>(p.nonzeros())) return -1;
+    std::copy(p.row_start.begin(), p.row_start.end(), SM_INDEXPTRS_S(J));
+    std::copy(p.column.begin(), p.column.end(), SM_INDEXVALS_S(J));
+    b->system->jacobianMatrix(t, N_VGetArrayPointer(y), SM_DATA_S(J));
+  } catch (...) {
+    return -1;
+  }
+  return 0;
+}
+
+// Linear solver of the implicit stages: GMRES with the system's preconditioner, or KLU on the
+// system's assembled Jacobian. Owns the SUNDIALS objects.
+struct StageLinearSolver {
+  LinearSolver ls;
+  std::unique_ptr<SparseMatrix> matrix;
+  bool direct = false;
+
+  StageLinearSolver(OdeSystem& system, const Vector& y, const IntegratorOptions& o, const Context& ctx) {
+    if (o.linear_solver == LinearSolverKind::KluDirect) {
+      const CsrPattern* p = system.jacobianPattern();
+      if (!p) throw std::invalid_argument("linear solver klu: this system does not assemble its Jacobian");
+      const auto n = static_cast<sunindextype>(system.size());
+      matrix = std::make_unique<SparseMatrix>(n, n, static_cast<sunindextype>(p->nonzeros()), ctx);
+      std::copy(p->row_start.begin(), p->row_start.end(), matrix->rowPointers());
+      std::copy(p->column.begin(), p->column.end(), matrix->columnIndices());
+      ls = LinearSolver(SUNLinSol_KLU(y.get(), matrix->get(), ctx.get()));
+      if (!ls.get()) throw SundialsError("SUNLinSol_KLU failed");
+      direct = true;
+    } else {
+      ls = LinearSolver(SUNLinSol_SPGMR(y.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx.get()));
+      if (!ls.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+      if (SUNLinSol_SPGMRSetMaxRestarts(ls.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
+    }
+  }
+  SUNMatrix a() const { return matrix ? matrix->get() : nullptr; }
+};
 
 int psetupFn(double t, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur, double gamma, void* data) {
   auto* b = static_cast<Bridge*>(data);
@@ -110,14 +155,18 @@ public:
       if (o.max_step > 0) check(ARKStepSetMaxStep(mem_, o.max_step), "ARKStepSetMaxStep");
     }
     if (implicit) {
-      ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
-      if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
-      if (SUNLinSol_SPGMRSetMaxRestarts(ls_.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
-      check(ARKStepSetLinearSolver(mem_, ls_.get(), nullptr), "ARKStepSetLinearSolver");
-      check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
-      check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
+      ls_ = std::make_unique<StageLinearSolver>(system, y_, o, ctx_);
+      check(ARKStepSetLinearSolver(mem_, ls_->ls.get(), ls_->a()), "ARKStepSetLinearSolver");
+      if (ls_->direct) {
+        check(ARKStepSetJacFn(mem_, jacFn), "ARKStepSetJacFn");
+        if (o.jacobian_eval_frequency > 0)
+          check(ARKStepSetJacEvalFrequency(mem_, o.jacobian_eval_frequency), "ARKStepSetJacEvalFrequency");
+      } else {
+        check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
+        check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
+        check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.5), "ARKStepSetEpsLin");
+      }
       check(ARKStepSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "ARKStepSetMaxNonlinIters");
-      check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.5), "ARKStepSetEpsLin");
       check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
     }
   }
@@ -154,13 +203,15 @@ public:
       ARKStepGetNumLinConvFails(mem_, &s.linear_failures);
       ARKStepGetNumPrecEvals(mem_, &s.preconditioner_setups);
       ARKStepGetNumJtimesEvals(mem_, &s.jacobian_times);
+      ARKStepGetNumJacEvals(mem_, &s.jacobian_evaluations);
     }
     s.preconditioner_solves = bridge_.preconditioner_solves;
     return s;
   }
   std::string description() const override {
-    return fmt::format("ARKODE ARKStep {} ({}{})", table_, opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ",
-                       opt_.fixed_step ? opt_.dt : opt_.rtol);
+    return fmt::format("ARKODE ARKStep {} ({}{}{})", table_, opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ",
+                       opt_.fixed_step ? opt_.dt : opt_.rtol,
+                       ls_ && ls_->direct ? ", Newton with KLU on the assembled Jacobian" : "");
   }
 
 private:
@@ -170,7 +221,7 @@ private:
   IntegratorOptions opt_;
   Context ctx_;
   Vector y_;
-  LinearSolver ls_;
+  std::unique_ptr<StageLinearSolver> ls_;
   Bridge bridge_;
   void* mem_ = nullptr;
   double t_ = 0.0;
@@ -192,14 +243,18 @@ public:
     check(CVodeSetMaxNumSteps(mem_, o.max_steps), "CVodeSetMaxNumSteps");
     if (o.dt > 0) check(CVodeSetInitStep(mem_, o.dt), "CVodeSetInitStep");
     if (o.max_step > 0) check(CVodeSetMaxStep(mem_, o.max_step), "CVodeSetMaxStep");
-    ls_ = LinearSolver(SUNLinSol_SPGMR(y_.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx_.get()));
-    if (!ls_.get()) throw SundialsError("SUNLinSol_SPGMR failed");
-    if (SUNLinSol_SPGMRSetMaxRestarts(ls_.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
-    check(CVodeSetLinearSolver(mem_, ls_.get(), nullptr), "CVodeSetLinearSolver");
-    check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
-    check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
+    ls_ = std::make_unique<StageLinearSolver>(system, y_, o, ctx_);
+    check(CVodeSetLinearSolver(mem_, ls_->ls.get(), ls_->a()), "CVodeSetLinearSolver");
+    if (ls_->direct) {
+      check(CVodeSetJacFn(mem_, jacFn), "CVodeSetJacFn");
+      if (o.jacobian_eval_frequency > 0)
+        check(CVodeSetJacEvalFrequency(mem_, o.jacobian_eval_frequency), "CVodeSetJacEvalFrequency");
+    } else {
+      check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
+      check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
+      check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.05), "CVodeSetEpsLin");
+    }
     check(CVodeSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
-    check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.05), "CVodeSetEpsLin");
     if (o.max_order > 0) check(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
   }
   ~CvodeIntegrator() override { CVodeFree(&mem_); }
@@ -231,11 +286,13 @@ public:
     CVodeGetNumLinConvFails(mem_, &s.linear_failures);
     CVodeGetNumPrecEvals(mem_, &s.preconditioner_setups);
     CVodeGetNumJtimesEvals(mem_, &s.jacobian_times);
+    CVodeGetNumJacEvals(mem_, &s.jacobian_evaluations);
     s.preconditioner_solves = bridge_.preconditioner_solves;
     return s;
   }
   std::string description() const override {
-    return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {})", opt_.rtol, opt_.max_order > 0 ? opt_.max_order : 5);
+    return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {}{})", opt_.rtol, opt_.max_order > 0 ? opt_.max_order : 5,
+                       ls_->direct ? ", Newton with KLU on the assembled Jacobian" : "");
   }
 
 private:
@@ -245,7 +302,7 @@ private:
   IntegratorOptions opt_;
   Context ctx_;
   Vector y_;
-  LinearSolver ls_;
+  std::unique_ptr<StageLinearSolver> ls_;
   Bridge bridge_;
   void* mem_ = nullptr;
   double t_ = 0.0;
@@ -262,6 +319,8 @@ const char* toString(IntegratorKind k) {
   }
   return "?";
 }
+
+const char* toString(LinearSolverKind k) { return k == LinearSolverKind::KluDirect ? "klu" : "gmres"; }
 
 std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const double* y0,
                                            const IntegratorOptions& options) {

@@ -2,7 +2,8 @@
 // Time integrators from SUNDIALS behind one interface: ARKODE ARKStep with a diagonally implicit
 // (DIRK/ESDIRK/SDIRK) or an explicit (ERK) Butcher table, fixed step or adaptive; CVODE BDF
 // (adaptive, variable order). Implicit methods use Newton's method with SUNDIALS' GMRES on the
-// system's exact Jacobian-vector product, preconditioned by the system's own preconditioner.
+// system's exact Jacobian-vector product, preconditioned by the system's own preconditioner, or
+// (KluDirect) with the system's assembled sparse Jacobian, I - gamma J factored by KLU.
 // Every SUNDIALS failure becomes an exception naming the flag, the time and the step.
 #include "time/OdeSystem.hpp"
 #include "time/Sundials.hpp"
@@ -14,6 +15,7 @@ namespace aeromol::time {
 
 // ArkodeImex: additive Runge-Kutta (ARK) pair on the system's explicitPart/implicitPart split.
 enum class IntegratorKind { ArkodeDirk, ArkodeErk, ArkodeImex, CvodeBdf };
+enum class LinearSolverKind { Gmres, KluDirect };
 
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::ArkodeDirk;
@@ -30,6 +32,9 @@ struct IntegratorOptions {
                                          // 0: 0.5 for ARKODE, 0.05 (SUNDIALS' default) for CVODE
   double max_step = 0.0;         // adaptive: largest step (0: unlimited)
   int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
+  LinearSolverKind linear_solver = LinearSolverKind::Gmres;
+  int jacobian_eval_frequency = 0;  // KluDirect: steps between Jacobian evaluations (0: SUNDIALS' 51);
+                                    // Newton convergence failures force one earlier
   int stage_predictor = 0;       // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
                                  // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
 };
@@ -37,7 +42,7 @@ struct IntegratorOptions {
 struct IntegratorStatistics {
   long steps = 0, rhs_explicit = 0, rhs_implicit = 0, nonlinear_iterations = 0, nonlinear_failures = 0;
   long linear_iterations = 0, linear_failures = 0, preconditioner_setups = 0, preconditioner_solves = 0;
-  long jacobian_times = 0, error_test_failures = 0;
+  long jacobian_times = 0, jacobian_evaluations = 0, error_test_failures = 0;
   // Counts of consecutive integrator objects (e.g. before and after a restart) add up.
   IntegratorStatistics& operator+=(const IntegratorStatistics& o) {
     steps += o.steps;
@@ -50,6 +55,7 @@ struct IntegratorStatistics {
     preconditioner_setups += o.preconditioner_setups;
     preconditioner_solves += o.preconditioner_solves;
     jacobian_times += o.jacobian_times;
+    jacobian_evaluations += o.jacobian_evaluations;
     error_test_failures += o.error_test_failures;
     return *this;
   }
@@ -73,5 +79,6 @@ std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const d
                                            const IntegratorOptions& options);
 
 const char* toString(IntegratorKind k);
+const char* toString(LinearSolverKind k);
 
 }  // namespace aeromol::time

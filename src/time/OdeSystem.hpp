@@ -6,8 +6,18 @@
 // Jacobian). Integrators never see what the state means.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace aeromol::time {
+
+// Compressed-sparse-row pattern of a Jacobian (row_start has rows + 1 entries; columns sorted
+// within each row). 64-bit indices, as SUNDIALS' sunindextype in this build.
+struct CsrPattern {
+  std::vector<std::int64_t> row_start, column;
+  std::size_t rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
+  std::size_t nonzeros() const { return column.size(); }
+};
 
 class OdeSystem {
 public:
@@ -28,6 +38,13 @@ public:
   // implicit part f_I. Default: everything implicit.
   virtual void explicitPart(double, const double*, double* ydot) { std::fill(ydot, ydot + size(), 0.0); }
   virtual void implicitPart(double t, const double* y, double* ydot) { rhs(t, y, ydot); }
+
+  // The assembled Jacobian df_I/dy of the implicit part as a sparse matrix, for Newton's method
+  // with a direct sparse solver (KLU). Systems that can assemble it return a pattern with every
+  // diagonal entry present (SUNDIALS forms I - gamma J in place); jacobianMatrix writes the values
+  // in the pattern's order.
+  virtual const CsrPattern* jacobianPattern() { return nullptr; }
+  virtual void jacobianMatrix(double /*t*/, const double* /*y*/, double* /*values*/) {}
 };
 
 }  // namespace aeromol::time
