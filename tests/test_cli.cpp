@@ -372,6 +372,20 @@ BOOST_AUTO_TEST_CASE(sweep_input_errors) {
   BOOST_TEST(r.err.find("aeroelastic") != std::string::npos);
 }
 
+// The assembled-Jacobian solvers exist only for the monolithic system: asking for them with a
+// partitioned scheme is a one-line error naming the key, before the steady start.
+BOOST_AUTO_TEST_CASE(coupled_jacobian_solvers_need_a_monolithic_scheme) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  for (const char* set : {"time.linear_solver=klu", "time.preconditioner=coupled-klu"}) {
+    const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "o").string()}, {set, "coupling.scheme=stm"}));
+    checkOneLineError(r);
+    BOOST_TEST(r.err.find(std::string(set).substr(0, std::string(set).find('='))) != std::string::npos, r.err);
+    BOOST_TEST(r.err.find("monolithic") != std::string::npos, r.err);
+    BOOST_TEST(r.err.find("steady") == std::string::npos, r.err);
+  }
+}
+
 // aeromol convergence / coupling: bad input is a one-line error before anything runs; a tiny
 // coupling study writes the documented summary.json (per scheme: sigma, omega, error vs reference,
 // wall time) and the monolithic scheme is closer to the reference than the staggered one.

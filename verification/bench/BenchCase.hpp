@@ -1,5 +1,5 @@
 #pragma once
-// The benchmarks' case: NACA 0012 on the default 159 x 49 C-mesh at M 0.8, alpha 0, with the
+// The benchmarks' case: NACA 0012 on a C-mesh (default 159 x 49) at M 0.8, alpha 0, with the
 // default (MUSCL) scheme and its first-order counterpart (preconditioners).
 #include "flow/EulerResidual.hpp"
 #include "mesh/Airfoil.hpp"
@@ -22,7 +22,10 @@ struct BenchCase {
   flow::FreeStream fs;
   std::unique_ptr<flow::EulerResidual<2>> r2, r1;
 
-  BenchCase() {
+  explicit BenchCase(int ni = 159, int nj = 49) {
+    spec.ni = ni;
+    spec.nj = nj;
+    spec.airfoil_points = 2 * static_cast<int>(0.35 * ni) + 1;  // as the case files' default
     const char* env = std::getenv("AEROMOL_DATA_DIR");
     block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", env ? env : AEROMOL_DEFAULT_DATA_DIR), spec);
     geom = mesh::computeMetrics(block);
