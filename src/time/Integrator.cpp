@@ -179,8 +179,14 @@ public:
     if (flag < 0) {
       long steps = 0;
       ARKStepGetNumSteps(mem_, &steps);
-      throw SundialsError(fmt::format("ARKStepEvolve ({}) failed: {} at t = {:.9g} after step {}", table_,
-                                      arkFlag(flag), tret, steps));
+      // A fixed step cannot be cut, and the direct solver's Newton keeps the Jacobian of the step
+      // start (modified Newton), which a fast transient such as an impulsive start can defeat.
+      const bool hint = flag == ARK_CONV_FAILURE && opt_.fixed_step && ls_ && ls_->direct;
+      throw SundialsError(fmt::format("ARKStepEvolve ({}) failed: {} at t = {:.9g} after step {}{}", table_,
+                                      arkFlag(flag), tret, steps,
+                                      hint ? " (KLU direct reuses the Jacobian of the step start; try time.adaptive "
+                                             "= true, a smaller step or time.linear_solver = gmres)"
+                                           : ""));
     }
     t_ = tret;
     std::copy(y_.data(), y_.data() + y_.size(), y);
