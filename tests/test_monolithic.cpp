@@ -207,21 +207,24 @@ BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
 }
 
 BOOST_FIXTURE_TEST_CASE(monolithic_restart_is_bitwise_identical, CoarseCase) {
-  const auto o = options(analysis::CouplingScheme::MonolithicImex);
-  const int N = 5;
-  analysis::AeroelasticMarch whole(*r2_, *r1_, block, layout, steady.state, o);
-  for (int n = 0; n < 2 * N; ++n) whole.step();
-  const std::string path = (std::filesystem::temp_directory_path() / "aeromol_test_mono_checkpoint.bin").string();
-  {
-    analysis::AeroelasticMarch first(*r2_, *r1_, block, layout, steady.state, o);
-    for (int n = 0; n < N; ++n) first.step();
-    first.writeCheckpoint(path);
+  for (bool coupled : {false, true}) {  // block Gauss-Seidel, coupled-KLU preconditioner
+    auto o = options(analysis::CouplingScheme::MonolithicImex);
+    o.coupled_preconditioner = coupled;
+    const int N = 5;
+    analysis::AeroelasticMarch whole(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 2 * N; ++n) whole.step();
+    const std::string path = (std::filesystem::temp_directory_path() / "aeromol_test_mono_checkpoint.bin").string();
+    {
+      analysis::AeroelasticMarch first(*r2_, *r1_, block, layout, steady.state, o);
+      for (int n = 0; n < N; ++n) first.step();
+      first.writeCheckpoint(path);
+    }
+    analysis::AeroelasticMarch second(*r2_, *r1_, block, layout, steady.state, o);
+    second.readCheckpoint(path);
+    for (int n = 0; n < N; ++n) second.step();
+    std::remove(path.c_str());
+    BOOST_TEST((whole.state() == second.state()), "coupled preconditioner: " << coupled);
   }
-  analysis::AeroelasticMarch second(*r2_, *r1_, block, layout, steady.state, o);
-  second.readCheckpoint(path);
-  for (int n = 0; n < N; ++n) second.step();
-  std::remove(path.c_str());
-  BOOST_TEST((whole.state() == second.state()));
 }
 
 BOOST_FIXTURE_TEST_CASE(monolithic_and_partitioned_agree_at_small_steps, CoarseCase) {
