@@ -8,11 +8,15 @@
 // converges to the same interface state whatever the acceleration.
 #include "CoarseCase.hpp"
 #include "analysis/Aeroelastic.hpp"
+#include "coupling/MonolithicAeroelasticSystem.hpp"
+#include "flow/Surface.hpp"
+#include "motion/SpringMesh.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <string>
 
 using namespace aeromol;
 using aeromol::testing::CoarseCase;
@@ -81,72 +85,131 @@ BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
   }
 }
 
+// Every block column of the assembled df_I/dy (flow, volumes, mesh, q, q') against central
+// differences of the full implicit right-hand side, Richardson-extrapolated, at the state y.
+template <int Dim>
+void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, const std::vector<double>& y,
+                            const std::string& label) {
+  const std::size_t n = sys.size();
+  const time::CsrPattern& p = *sys.jacobianPattern();
+  BOOST_TEST(p.rows() == n);
+  for (std::size_t i = 0; i < n; ++i)  // every diagonal entry present (SUNDIALS forms I - gamma J in place)
+    BOOST_TEST(std::binary_search(p.column.begin() + p.row_start[i], p.column.begin() + p.row_start[i + 1],
+                                  static_cast<std::int64_t>(i)));
+  std::vector<double> J(p.nonzeros());
+  sys.jacobianMatrix(0.0, y.data(), J.data());
+  const std::size_t so = sys.structureOffset(), m = sys.modeCount();
+  const std::vector<std::pair<std::size_t, std::size_t>> blocks{
+      {0, sys.volumeOffset()}, {sys.volumeOffset(), sys.meshOffset()}, {sys.meshOffset(), so}, {so, so + m}, {so + m, n}};
+  const char* names[] = {"W", "V", "d", "q", "q'"};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    std::vector<double> v(n, 0.0), Jv(n, 0.0), fp(n), fm(n), yp(n), ym(n);
+    for (std::size_t i = blocks[b].first; i < blocks[b].second; ++i)
+      v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) : 1.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) Jv[i] += J[k] * v[p.column[k]];
+    auto central = [&](double h) {
+      for (std::size_t i = 0; i < n; ++i) {
+        yp[i] = y[i] + h * v[i];
+        ym[i] = y[i] - h * v[i];
+      }
+      sys.implicitPart(0.0, yp.data(), fp.data());
+      sys.implicitPart(0.0, ym.data(), fm.data());
+      std::vector<double> d(n);
+      for (std::size_t i = 0; i < n; ++i) d[i] = (fp[i] - fm[i]) / (2 * h);
+      return d;
+    };
+    // Error per row block relative to that row block's own magnitude, so that a small block (the
+    // loads' rows) is checked as strictly as the flow rows; the best step wins per block (the
+    // limiter makes f only piecewise smooth at the largest steps).
+    std::vector<double> best(blocks.size(), 1e300);
+    double scale = 0.0;
+    for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
+      const auto d1 = central(h), d2 = central(h / 2);
+      for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
+        double err = 0.0, ref = 0.0;
+        for (std::size_t i = blocks[rb].first; i < blocks[rb].second; ++i) {
+          const double r = (4.0 * d2[i] - d1[i]) / 3.0;
+          err = std::max(err, std::fabs(Jv[i] - r));
+          ref = std::max(ref, std::fabs(r));
+        }
+        scale = std::max(scale, ref);
+        best[rb] = std::min(best[rb], ref > 0 ? err / ref : err);
+      }
+    }
+    BOOST_TEST_REQUIRE(scale > 0.0);
+    for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
+      BOOST_TEST_MESSAGE(label << ": rows " << names[rb] << ", columns " << names[b] << ": |J v - FD| / |FD| = " << best[rb]);
+      BOOST_TEST(best[rb] <= 1e-6, label << ", rows " << names[rb] << ", columns " << names[b] << ": " << best[rb]);
+    }
+  }
+}
+
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCase) {
-  // Every block column of the assembled df_I/dy (flow, volumes, mesh, q, q') against central
-  // differences of the full implicit right-hand side, Richardson-extrapolated, on a moving state.
+  // On a moving state of the coarse case, both splits.
   for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
     analysis::AeroelasticMarch march(*r2_, *r1_, block, layout, steady.state, options(scheme));
     for (int n = 0; n < 3; ++n) march.step();
     auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
-    const std::vector<double> y = march.state();
-    const std::size_t n = sys.size();
-    const time::CsrPattern& p = *sys.jacobianPattern();
-    BOOST_TEST(p.rows() == n);
-    for (std::size_t i = 0; i < n; ++i)  // every diagonal entry present (SUNDIALS forms I - gamma J in place)
-      BOOST_TEST(std::binary_search(p.column.begin() + p.row_start[i], p.column.begin() + p.row_start[i + 1],
-                                    static_cast<std::int64_t>(i)));
-    std::vector<double> J(p.nonzeros());
-    sys.jacobianMatrix(0.0, y.data(), J.data());
-    const std::size_t so = sys.structureOffset(), m = sys.modeCount();
-    const std::vector<std::pair<std::size_t, std::size_t>> blocks{
-        {0, sys.volumeOffset()}, {sys.volumeOffset(), sys.meshOffset()}, {sys.meshOffset(), so}, {so, so + m}, {so + m, n}};
-    const char* names[] = {"W", "V", "d", "q", "q'"};
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      std::vector<double> v(n, 0.0), Jv(n, 0.0), fp(n), fm(n), yp(n), ym(n);
-      for (std::size_t i = blocks[b].first; i < blocks[b].second; ++i)
-        v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) : 1.0);
-      for (std::size_t i = 0; i < n; ++i)
-        for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) Jv[i] += J[k] * v[p.column[k]];
-      auto central = [&](double h) {
-        for (std::size_t i = 0; i < n; ++i) {
-          yp[i] = y[i] + h * v[i];
-          ym[i] = y[i] - h * v[i];
-        }
-        sys.implicitPart(0.0, yp.data(), fp.data());
-        sys.implicitPart(0.0, ym.data(), fm.data());
-        std::vector<double> d(n);
-        for (std::size_t i = 0; i < n; ++i) d[i] = (fp[i] - fm[i]) / (2 * h);
-        return d;
-      };
-      // Error per row block relative to that row block's own magnitude, so that a small block
-      // (the loads' rows) is checked as strictly as the flow rows; the best step wins per block
-      // (the limiter makes f only piecewise smooth at the largest steps).
-      std::vector<double> best(blocks.size(), 1e300);
-      double scale = 0.0;
-      for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
-        const auto d1 = central(h), d2 = central(h / 2);
-        for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
-          double err = 0.0, ref = 0.0;
-          for (std::size_t i = blocks[rb].first; i < blocks[rb].second; ++i) {
-            const double r = (4.0 * d2[i] - d1[i]) / 3.0;
-            err = std::max(err, std::fabs(Jv[i] - r));
-            ref = std::max(ref, std::fabs(r));
-          }
-          scale = std::max(scale, ref);
-          best[rb] = std::min(best[rb], ref > 0 ? err / ref : err);
-        }
-      }
-      BOOST_TEST_REQUIRE(scale > 0.0);
-      for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
-        BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": rows " << names[rb] << ", columns " << names[b]
-                                                      << ": |J v - FD| / |FD| = " << best[rb]);
-        BOOST_TEST(best[rb] <= 1e-6, analysis::toString(scheme) << ", rows " << names[rb] << ", columns " << names[b]
-                                                                << ": " << best[rb]);
-      }
-    }
+    checkAssembledJacobian(sys, march.state(), analysis::toString(scheme));
   }
+}
+
+BOOST_FIXTURE_TEST_CASE(assembled_jacobian_3d_extruded, CoarseCase) {
+  // The same check in 3-D: the coarse C-mesh extruded to four k-planes with symmetry planes at both
+  // ends, whose free nodes move the mirror ghosts' normals. Two made-up modes (plunge, and pitch
+  // about the quarter chord varying along the span), a non-uniform flow state and a mesh off its
+  // equilibrium, so that every block is exercised.
+  const std::vector<double> z{0.0, 0.3, 0.6, 0.9};
+  mesh::StructuredBlock b3(block.ni(), block.nj(), static_cast<int>(z.size()));
+  for (int k = 0; k < b3.nk(); ++k)
+    for (int j = 0; j < b3.nj(); ++j)
+      for (int i = 0; i < b3.ni(); ++i) b3.at(i, j, k) = {block.at(i, j)[0], block.at(i, j)[1], z[k]};
+  const auto g3 = mesh::computeMetrics(b3);
+  const auto l3 = flow::detectCMesh(b3, "extruded coarse case");
+  flow::SpatialScheme scheme, first;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<3> r3(g3, l3, fs, scheme), r3first(g3, l3, fs, first);
+  const auto springs = motion::SpringMesh::forCMesh(b3, l3.te_lower_node, motion::SpringOptions{});
+  auto shape = [](const mesh::Vec3& x, int mode) -> mesh::Vec3 {
+    if (mode == 0) return {0.0, 0.1, 0.0};
+    const double theta = 0.1 * (1.0 + x[2]);
+    return {theta * x[1], -theta * (x[0] - 0.25), 0.0};
+  };
+  std::vector<motion::Displacements> wall(2, motion::Displacements(b3.nodeCount(), {0.0, 0.0, 0.0}));
+  for (std::size_t nd = 0; nd < b3.nodeCount(); ++nd)
+    if (springs.roles()[nd] == motion::NodeRole::Prescribed)
+      for (int mode = 0; mode < 2; ++mode) wall[mode][nd] = shape(b3.nodes()[nd], mode);
+  std::vector<double> U = r3.freeStreamState();
+  for (std::size_t c = 0; c < r3.cellCount(); ++c) {
+    const auto& x = g3.cell_center[c];
+    U[c * 5 + 0] *= 1.0 + 0.02 * std::sin(3.0 * x[0] + x[1]);
+    U[c * 5 + 2] += 0.01 * std::cos(2.0 * x[1]);
+    U[c * 5 + 3] += 0.01 * std::sin(2.0 * x[2] + x[0]);
+    U[c * 5 + 4] *= 1.0 + 0.01 * std::cos(x[0] - x[1]);
+  }
+  const auto surface = flow::surfacePressure<3>(r3, g3, U.data());
+  std::vector<std::vector<mesh::Vec3>> faces(2);
+  for (const auto& sp : surface)
+    for (int mode = 0; mode < 2; ++mode) faces[mode].push_back(shape(sp.x, mode));
+  structure::StateSpace ss;
+  ss.A = Eigen::MatrixXd::Zero(4, 4);
+  ss.A.topRightCorner(2, 2).setIdentity();
+  ss.A(2, 0) = -1.0;
+  ss.A(3, 1) = -4.0;
+  ss.A(2, 2) = ss.A(3, 3) = -0.1;
+  ss.B = Eigen::MatrixXd::Zero(4, 2);
+  ss.B.bottomRows(2).setIdentity();
+  coupling::MonolithicOptions mo;
+  mo.split = coupling::MonolithicSplit::FullyImplicit;
+  coupling::MonolithicAeroelasticSystem<3> sys(r3, r3first, springs, wall, faces, ss, 0.1, mo);
+  Eigen::VectorXd x(4);
+  x << 0.01, -0.02, 0.03, 0.01;
+  std::vector<double> y = sys.initialState(U, x);
+  for (std::size_t i = sys.meshOffset(); i < sys.structureOffset(); ++i) y[i] *= 1.1;  // off the equilibrium
+  checkAssembledJacobian(sys, y, "3-D extruded, fully implicit");
 }
 
 BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, CoarseCase) {
@@ -155,6 +218,7 @@ BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, C
   // agree to the Newton tolerance.
   for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
     std::vector<std::vector<double>> q;
+    std::vector<long> linear;
     for (int variant = 0; variant < 3; ++variant) {
       auto o = options(scheme);
       o.integrator.rtol = o.integrator.atol = 1e-8;
@@ -168,7 +232,10 @@ BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, C
                                                     << ", linear " << st.linear_iterations << ", Jacobians "
                                                     << st.jacobian_evaluations << " / " << m.jacobianEvaluations());
       if (variant == 1) BOOST_TEST(st.jacobian_evaluations >= 1);
+      linear.push_back(st.linear_iterations);
     }
+    // The coupled preconditioner is in use and is the better one (measured 387 vs 412 GMRES iterations).
+    BOOST_TEST(linear[2] < linear[0]);
     for (int variant = 1; variant < 3; ++variant)
       for (std::size_t j = 0; j < q[0].size(); ++j) {
         BOOST_TEST_MESSAGE("  q" << j + 1 << ": " << q[0][j] << " vs " << q[variant][j]);

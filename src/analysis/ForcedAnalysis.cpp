@@ -7,6 +7,7 @@
 #include "io/Output.hpp"
 
 #include <chrono>
+#include <stdexcept>
 #include <cmath>
 #include <fmt/format.h>
 #include <algorithm>
@@ -60,6 +61,12 @@ Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape,
 }  // namespace
 
 RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
+  // The assembled coupled Jacobian belongs to the monolithic aeroelastic system only.
+  if (c.text("time.linear_solver") != "gmres" || c.text("time.preconditioner") == "coupled-klu")
+    throw std::invalid_argument(c.source() + ": " +
+                                (c.text("time.linear_solver") != "gmres" ? "time.linear_solver = \"klu\""
+                                                                         : "time.preconditioner = \"coupled-klu\"") +
+                                " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
   const auto t0 = std::chrono::steady_clock::now();
   io::ensureDirectory(out_dir);
   const MeshSetup m = buildMesh(c);

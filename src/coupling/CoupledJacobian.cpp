@@ -36,6 +36,7 @@ CoupledJacobian<Dim>::CoupledJacobian(const MonolithicAeroelasticSystem<Dim>& sy
            (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
   };
 
+  const int radius = s.residual_.scheme().reconstruction.stencilRadius();
   // Free-node slots: the cells around each of their nodes, and the shortest adjacent edge.
   slot_cells_.assign(nslots, {});
   slot_step_.assign(nslots, 1e300);
@@ -62,11 +63,25 @@ CoupledJacobian<Dim>::CoupledJacobian(const MonolithicAeroelasticSystem<Dim>& sy
         const long slot = s.free_slot_[node];
         if (slot < 0) continue;
         auto& sc = slot_cells_[static_cast<std::size_t>(slot)];
+        const std::array<int, 3> at{i, j, k};
         for (int ck = (Dim == 3 ? k - 1 : 0); ck <= (Dim == 3 ? k : 0); ++ck)
           for (int cj = j - 1; cj <= j; ++cj)
-            for (int ci = i - 1; ci <= i; ++ci)
-              if (ci >= 0 && ci < cells[0] && cj >= 0 && cj < cells[1] && ck >= 0 && ck < cells[2])
-                sc.push_back(cellIndex(ci, cj, ck));
+            for (int ci = i - 1; ci <= i; ++ci) {
+              if (ci < 0 || ci >= cells[0] || cj < 0 || cj >= cells[1] || ck < 0 || ck >= cells[2]) continue;
+              sc.push_back(cellIndex(ci, cj, ck));
+              // A free node on a boundary plane (a symmetry plane in 3-D, the wake cut in 2-D) also
+              // moves that boundary's face normal, which mirror ghosts use: the cells that read
+              // those ghosts, up to the stencil radius inwards, depend on it too.
+              for (int d = 0; d < Dim; ++d) {
+                if (at[d] != 0 && at[d] != nd[d] - 1) continue;
+                const int inward = at[d] == 0 ? 1 : -1;
+                for (int o = 1; o < radius; ++o) {
+                  std::array<int, 3> c{ci, cj, ck};
+                  c[d] += inward * o;
+                  if (c[d] >= 0 && c[d] < cells[d]) sc.push_back(cellIndex(c[0], c[1], c[2]));
+                }
+              }
+            }
         slot_step_[static_cast<std::size_t>(slot)] = std::min(slot_step_[static_cast<std::size_t>(slot)], edge);
       }
   std::vector<std::vector<std::size_t>> cell_slots(ncells);

@@ -13,7 +13,8 @@
 //     (flow::JacobianAssembler), with the chain rule through U = W/V;
 //   - fluid/volume-mesh: central differences of the right-hand side in the free-node
 //     coordinates, one pair of evaluations per colour of nodes whose adjacent cells are disjoint
-//     (a node moves only the metrics and grid fluxes of the cells around it);
+//     (a node moves only the metrics and grid fluxes of the cells around it and, on a boundary
+//     plane, the mirror ghosts read by the next cells inwards);
 //   - everything-modal: central differences in q_j and q'_j (dense columns: the modes move the wall
 //     and, through the mesh velocity S q' - lambda (d - S q), every grid flux);
 //   - structure-fluid: the generalized forces' dependence on the wall-face pressures, exactly by

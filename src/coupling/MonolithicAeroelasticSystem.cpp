@@ -89,6 +89,9 @@ MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     shapes_.push_back(springs.staticResponse(w));
   }
   structure_offset_ = meshOffset() + Dim * free_nodes_.size();
+  // Built here, not at the first stage solve, so that its errors reach the caller (a failing
+  // preconditioner setup counts as recoverable for SUNDIALS and would only cut the step).
+  if (options_.coupled_preconditioner) coupled_ = std::make_unique<CoupledPreconditioner>(*this, first_order_);
 }
 
 template <int Dim> MonolithicAeroelasticSystem<Dim>::~MonolithicAeroelasticSystem() = default;
