@@ -76,8 +76,7 @@ def main():
     ref = mono[0]
     bdf = [r for r in rows if r["scheme"] == "monolithic-bdf"]
     for r in rows:
-        r["sigma1_vs_finest_monolithic_percent"] = 100.0 * (r["sigma1"] - ref["sigma1"]) / abs(ref["sigma1"])
-        for k in ("omega1", "sigma2", "omega2"):
+        for k in ("sigma1", "omega1", "sigma2", "omega2"):
             r[k + "_vs_finest_monolithic_percent"] = 100.0 * (r[k] - ref[k]) / abs(ref[k])
     with open(os.path.join(out, "stm_vs_monolithic.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -101,13 +100,14 @@ def main():
     ax[0].set_ylabel("sigma_1 / omega_alpha")
     ax[0].set_title("Isogai A, Qbar 0.5, 159x49: mode-1 damping")
     ax[0].legend(fontsize=8)
-    ax[1].loglog([r["dt"] for r in stm], [abs(r["sigma1"] - ref["sigma1"]) for r in stm], "o-",
-                 label="|sigma_1(STM) - sigma_1(monolithic)|")
-    ax[1].loglog([r["dt"] for r in stm], [abs(r["omega1"] - ref["omega1"]) for r in stm], "s-",
-                 label="|omega_1(STM) - omega_1(monolithic)|")
-    ax[1].axhline(0.01 * abs(ref["sigma1"]), color="0.5", ls=":", label="1 % of sigma_1")
+    for key, style, label in (("sigma1", "o-", "sigma_1"), ("sigma2", "s-", "sigma_2"), ("omega1", "^--", "omega_1"),
+                              ("omega2", "v--", "omega_2")):
+        ax[1].loglog([r["dt"] for r in stm], [abs(r[key + "_vs_finest_monolithic_percent"]) for r in stm], style,
+                     label=label)
+    ax[1].axhline(1.0, color="0.5", ls=":", label="1 %")
     ax[1].set_xlabel("dt (c/a_inf)")
-    ax[1].set_ylabel("difference / omega_alpha")
+    ax[1].set_ylabel("|STM - monolithic (IMEX, dt 0.05)|, %")
+    ax[1].set_title("STM against the monolithic reference, both modes")
     ax[1].legend(fontsize=8)
     fig.tight_layout()
     for ext in ("png", "svg"):
