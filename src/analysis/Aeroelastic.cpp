@@ -185,14 +185,8 @@ void AeroelasticMarch::makeIntegrator() {
   io.dt = o_.dt;
   if (o_.scheme == CouplingScheme::MonolithicImex) io.kind = time::IntegratorKind::ArkodeImex;
   if (!io.fixed_step && io.max_step == 0.0) io.max_step = o_.dt;
-  if (io.linear_solver == time::LinearSolverKind::KluDirect) {
-    if (io.jacobian_eval_frequency == 0) io.jacobian_eval_frequency = o_.jacobian_refresh_steps;
-    // The reused exact Jacobian makes Newton a modified Newton method: linear convergence, at a
-    // rate of ~0.3 per iteration measured on the coarse test case (the smooth limiter's slope
-    // ratio varies fast with the state), so it needs more, but cheap, iterations than
-    // Newton-Krylov (tests/test_monolithic).
-    io.max_nonlinear_iterations = std::max(io.max_nonlinear_iterations, 30);
-  }
+  if (io.linear_solver == time::LinearSolverKind::KluDirect && io.jacobian_eval_frequency == 0)
+    io.jacobian_eval_frequency = o_.jacobian_refresh_steps;
   if (integrator_) stats_before_ += integrator_->statistics();
   time::OdeSystem& sys = mono_ ? static_cast<time::OdeSystem&>(*mono_) : *system_;
   integrator_ = time::makeIntegrator(sys, time(), y_.data(), io);

@@ -127,11 +127,11 @@ CoupledJacobian<Dim>::CoupledJacobian(const MonolithicAeroelasticSystem<Dim>& sy
     for (std::size_t c = 0; c < ncells; ++c)
       if (used[c]) wall_cells_.push_back(c);
     // Colour the wall cells so that no face depends on two cells of one colour.
-    std::vector<long> local(ncells, -1);
-    for (std::size_t i = 0; i < wall_cells_.size(); ++i) local[wall_cells_[i]] = static_cast<long>(i);
+    wall_index_.assign(ncells, -1);
+    for (std::size_t i = 0; i < wall_cells_.size(); ++i) wall_index_[wall_cells_[i]] = static_cast<long>(i);
     std::vector<std::vector<std::size_t>> cell_faces(wall_cells_.size());
     for (std::size_t w = 0; w < face_cells_.size(); ++w)
-      for (std::size_t c : face_cells_[w]) cell_faces[static_cast<std::size_t>(local[c])].push_back(w);
+      for (std::size_t c : face_cells_[w]) cell_faces[static_cast<std::size_t>(wall_index_[c])].push_back(w);
     const std::vector<int> colour = time::greedyColouring(cell_faces, face_cells_.size(), wall_colors_);
     wall_color_.assign(ncells, -1);
     for (std::size_t i = 0; i < wall_cells_.size(); ++i) wall_color_[wall_cells_[i]] = colour[i];
@@ -211,7 +211,7 @@ template <int Dim> std::size_t CoupledJacobian<Dim>::position(std::size_t row, s
 
 template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y, double* values) const {
   const auto& s = system_;
-  const std::size_t ncells = s.ncells_, m = s.modes_, n = s.size();
+  const std::size_t m = s.modes_, n = s.size();
   const std::size_t vo = s.volumeOffset(), mo = s.meshOffset(), so = s.structureOffset();
   const bool implicit_structure = s.options_.split == MonolithicSplit::FullyImplicit;
   std::fill(values, values + pattern_.nonzeros(), 0.0);
@@ -280,9 +280,7 @@ template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y
   if (!load_rows_.empty()) {
     const auto surface = flow::surfacePressure<Dim>(s.residual_, g, U.data());
     const auto weights = flow::modalForcePressureWeights(surface, s.face_shapes_, s.residual_.freeStream());
-    std::vector<double> G(wall_cells_.size() * m * Nv, 0.0);  // [local cell][mode][variable]
-    std::vector<long> local(ncells, -1);
-    for (std::size_t i = 0; i < wall_cells_.size(); ++i) local[wall_cells_[i]] = static_cast<long>(i);
+    std::vector<double> G(wall_cells_.size() * m * Nv, 0.0);  // [wall_index_][mode][variable]
     std::vector<flow::Complex> Uc(U.size()), flux;
     for (std::size_t colour = 0; colour < wall_colors_; ++colour)
       for (int v = 0; v < Nv; ++v) {
@@ -297,7 +295,7 @@ template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y
           for (std::size_t c : face_cells_[w])
             if (wall_color_[c] == static_cast<int>(colour))
               for (std::size_t i = 0; i < m; ++i)
-                G[(static_cast<std::size_t>(local[c]) * m + i) * Nv + v] += weights[i][w] * dp;
+                G[(static_cast<std::size_t>(wall_index_[c]) * m + i) * Nv + v] += weights[i][w] * dp;
         }
       }
     for (std::size_t r : load_rows_) {

@@ -75,7 +75,8 @@ private:
   // Wall: cells each wall face's pressure depends on; colouring of those cells.
   std::vector<std::vector<std::size_t>> face_cells_;
   std::vector<std::size_t> wall_cells_;
-  std::vector<int> wall_color_;  // per cell, -1 if not a wall-stencil cell
+  std::vector<int> wall_color_;   // per cell, -1 if not a wall-stencil cell
+  std::vector<long> wall_index_;  // per cell, its index in wall_cells_, -1 if none
   std::size_t wall_colors_ = 0;
   std::vector<std::size_t> load_rows_;  // structure rows through which the loads enter (B row nonzero)
 };

@@ -16,24 +16,15 @@ template <int Dim> struct MonolithicAeroelasticSystem<Dim>::CoupledPreconditione
   time::Context ctx;
   std::vector<double> values;         // J~ at the last assembly
   std::vector<std::size_t> diagonal;  // position of each row's diagonal entry
-  time::SparseMatrix matrix;          // I - gamma J~
+  time::SparseMatrix matrix;          // I - gamma J~ (pattern of J~)
   time::Vector r, z;
   time::LinearSolver klu;
   bool have = false;
 
   CoupledPreconditioner(const MonolithicAeroelasticSystem& system, const flow::EulerResidual<Dim>& first_order)
       : jacobian(system, first_order), values(jacobian.pattern().nonzeros(), 0.0),
-        matrix(static_cast<sunindextype>(system.size()), static_cast<sunindextype>(system.size()),
-               static_cast<sunindextype>(jacobian.pattern().nonzeros()), ctx),
+        diagonal(jacobian.pattern().diagonalPositions()), matrix(jacobian.pattern(), ctx),
         r(static_cast<sunindextype>(system.size()), ctx), z(static_cast<sunindextype>(system.size()), ctx) {
-    const auto& p = jacobian.pattern();
-    std::copy(p.row_start.begin(), p.row_start.end(), matrix.rowPointers());
-    std::copy(p.column.begin(), p.column.end(), matrix.columnIndices());
-    diagonal.resize(p.rows());
-    for (std::size_t i = 0; i < p.rows(); ++i) {
-      const auto b = p.column.begin() + p.row_start[i], e = p.column.begin() + p.row_start[i + 1];
-      diagonal[i] = static_cast<std::size_t>(std::lower_bound(b, e, static_cast<std::int64_t>(i)) - p.column.begin());
-    }
     klu = time::LinearSolver(SUNLinSol_KLU(r.get(), matrix.get(), ctx.get()));
     if (!klu.get()) throw time::SundialsError("SUNLinSol_KLU failed");
     time::checkLinearSolver(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize(coupled KLU)");

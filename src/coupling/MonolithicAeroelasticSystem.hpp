@@ -92,7 +92,6 @@ public:
   // The exact df_I/dy, assembled (CoupledJacobian with the full flow scheme); built on first use.
   const time::CsrPattern* jacobianPattern() override;
   void jacobianMatrix(double t, const double* y, double* values) override;
-  const CoupledJacobian<Dim>& exactJacobian();
 
   // Layout: offsets of the blocks in y.
   std::size_t cellCount() const { return ncells_; }
@@ -129,6 +128,7 @@ public:
 private:
   template <int> friend class CoupledJacobian;
   struct CoupledPreconditioner;
+  const CoupledJacobian<Dim>& exactJacobian();
 
   // Node positions and velocities from y (velocities need dd/dt, i.e. q' and the defect).
   void nodes(const double* y, std::vector<mesh::Vec3>& x, std::vector<mesh::Vec3>& xdot) const;

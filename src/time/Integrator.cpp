@@ -48,16 +48,11 @@ int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* d
   return 0;
 }
 
-static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "CsrPattern assumes 64-bit SUNDIALS indices");
-
 // Sparse Jacobian callback (ARKODE and CVODE share the signature): pattern and values of df_I/dy.
 int jacFn(double t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
   auto* b = static_cast<Bridge*>(data);
   try {
-    const CsrPattern& p = *b->system->jacobianPattern();
-    if (SM_NNZ_S(J) < static_cast<sunindextype>(p.nonzeros())) return -1;
-    std::copy(p.row_start.begin(), p.row_start.end(), SM_INDEXPTRS_S(J));
-    std::copy(p.column.begin(), p.column.end(), SM_INDEXVALS_S(J));
+    SparseMatrix::setPattern(J, *b->system->jacobianPattern());
     b->system->jacobianMatrix(t, N_VGetArrayPointer(y), SM_DATA_S(J));
   } catch (...) {
     return -1;
@@ -76,10 +71,7 @@ struct StageLinearSolver {
     if (o.linear_solver == LinearSolverKind::KluDirect) {
       const CsrPattern* p = system.jacobianPattern();
       if (!p) throw std::invalid_argument("linear solver klu: this system does not assemble its Jacobian");
-      const auto n = static_cast<sunindextype>(system.size());
-      matrix = std::make_unique<SparseMatrix>(n, n, static_cast<sunindextype>(p->nonzeros()), ctx);
-      std::copy(p->row_start.begin(), p->row_start.end(), matrix->rowPointers());
-      std::copy(p->column.begin(), p->column.end(), matrix->columnIndices());
+      matrix = std::make_unique<SparseMatrix>(*p, ctx);
       ls = LinearSolver(SUNLinSol_KLU(y.get(), matrix->get(), ctx.get()));
       if (!ls.get()) throw SundialsError("SUNLinSol_KLU failed");
       direct = true;
@@ -90,6 +82,13 @@ struct StageLinearSolver {
     }
   }
   SUNMatrix a() const { return matrix ? matrix->get() : nullptr; }
+  // The direct solver reuses the Jacobian of the step start, so Newton is a modified Newton method
+  // with linear convergence (~0.3 per iteration measured on the coarse aeroelastic test case,
+  // where the smooth limiter's slope ratio varies fast with the state): it gets at least 30
+  // (cheap) iterations per stage.
+  int newtonIterations(const IntegratorOptions& o) const {
+    return direct ? std::max(o.max_nonlinear_iterations, 30) : o.max_nonlinear_iterations;
+  }
 };
 
 int psetupFn(double t, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur, double gamma, void* data) {
@@ -166,7 +165,7 @@ public:
         check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
         check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.5), "ARKStepSetEpsLin");
       }
-      check(ARKStepSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "ARKStepSetMaxNonlinIters");
+      check(ARKStepSetMaxNonlinIters(mem_, ls_->newtonIterations(o)), "ARKStepSetMaxNonlinIters");
       check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
     }
   }
@@ -260,7 +259,7 @@ public:
       check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
       check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.05), "CVodeSetEpsLin");
     }
-    check(CVodeSetMaxNonlinIters(mem_, o.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
+    check(CVodeSetMaxNonlinIters(mem_, ls_->newtonIterations(o)), "CVodeSetMaxNonlinIters");
     if (o.max_order > 0) check(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
   }
   ~CvodeIntegrator() override { CVodeFree(&mem_); }

@@ -27,7 +27,7 @@ struct IntegratorOptions {
   long max_steps = 100000;       // per advance() call
   int krylov_dimension = 30;
   int krylov_restarts = 2;       // GMRES restarts before a linear solve counts as failed
-  int max_nonlinear_iterations = 8;
+  int max_nonlinear_iterations = 8;  // KluDirect: at least 30 (modified Newton, see Integrator.cpp)
   double linear_tolerance_factor = 0.0;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac);
                                          // 0: 0.5 for ARKODE, 0.05 (SUNDIALS' default) for CVODE
   double max_step = 0.0;         // adaptive: largest step (0: unlimited)

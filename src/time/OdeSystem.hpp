@@ -4,20 +4,12 @@
 // step size or retry is valid; the Jacobian enters only through products J v and through a
 // preconditioner for I - gamma J that the system builds itself (e.g. a KLU-factored approximate
 // Jacobian). Integrators never see what the state means.
+#include "time/CsrPattern.hpp"
+
 #include <algorithm>
 #include <cstddef>
-#include <cstdint>
-#include <vector>
 
 namespace aeromol::time {
-
-// Compressed-sparse-row pattern of a Jacobian (row_start has rows + 1 entries; columns sorted
-// within each row). 64-bit indices, as SUNDIALS' sunindextype in this build.
-struct CsrPattern {
-  std::vector<std::int64_t> row_start, column;
-  std::size_t rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
-  std::size_t nonzeros() const { return column.size(); }
-};
 
 class OdeSystem {
 public:

@@ -1,5 +1,7 @@
 #include "time/Sundials.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace aeromol::time {
@@ -52,6 +54,22 @@ Vector::~Vector() {
 SparseMatrix::SparseMatrix(sunindextype rows, sunindextype cols, sunindextype nnz, const Context& ctx)
     : A_(SUNSparseMatrix(rows, cols, nnz, CSR_MAT, ctx.get())) {
   if (!A_) throw SundialsError(fmt::format("SUNSparseMatrix({}x{}, nnz {}) failed", rows, cols, nnz));
+}
+SparseMatrix::SparseMatrix(const CsrPattern& pattern, const Context& ctx)
+    : SparseMatrix(static_cast<sunindextype>(pattern.rows()), static_cast<sunindextype>(pattern.rows()),
+                   static_cast<sunindextype>(pattern.nonzeros()), ctx) {
+  setPattern(pattern);
+  std::fill(values(), values() + nnz(), 0.0);
+}
+void SparseMatrix::setPattern(const CsrPattern& pattern) { setPattern(A_, pattern); }
+void SparseMatrix::setPattern(SUNMatrix A, const CsrPattern& pattern) {
+  static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "CsrPattern assumes 64-bit SUNDIALS indices");
+  if (SM_ROWS_S(A) != static_cast<sunindextype>(pattern.rows()) ||
+      SM_NNZ_S(A) < static_cast<sunindextype>(pattern.nonzeros()))
+    throw SundialsError(fmt::format("sparse matrix {}x{} with room for {} entries cannot hold a pattern of {} rows and {} entries",
+                                    SM_ROWS_S(A), SM_COLUMNS_S(A), SM_NNZ_S(A), pattern.rows(), pattern.nonzeros()));
+  std::copy(pattern.row_start.begin(), pattern.row_start.end(), SM_INDEXPTRS_S(A));
+  std::copy(pattern.column.begin(), pattern.column.end(), SM_INDEXVALS_S(A));
 }
 SparseMatrix::~SparseMatrix() {
   if (A_) SUNMatDestroy(A_);

@@ -2,6 +2,8 @@
 // RAII owners of the SUNDIALS objects aeromol uses (context, serial vectors, sparse matrices,
 // linear solvers), and one place that turns SUNDIALS return codes into exceptions that name the
 // call and the flag, so no failure is ignored.
+#include "time/CsrPattern.hpp"
+
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
@@ -56,6 +58,8 @@ private:
 class SparseMatrix {
 public:
   SparseMatrix(sunindextype rows, sunindextype cols, sunindextype nnz, const Context& ctx);
+  // A square matrix with the pattern's structure (values zero).
+  SparseMatrix(const CsrPattern& pattern, const Context& ctx);
   ~SparseMatrix();
   SparseMatrix(const SparseMatrix&) = delete;
   SparseMatrix& operator=(const SparseMatrix&) = delete;
@@ -70,6 +74,9 @@ public:
   const sunindextype* columnIndices() const { return SM_INDEXVALS_S(A_); }
   // y = A x
   void multiply(const double* x, double* y) const;
+  // Writes the pattern's row pointers and column indices (which must fit the allocation).
+  void setPattern(const CsrPattern& pattern);
+  static void setPattern(SUNMatrix A, const CsrPattern& pattern);
 
 private:
   SUNMatrix A_ = nullptr;

@@ -32,13 +32,9 @@ struct KluCost {
 KluCost kluTimes(const time::CsrPattern& p, const std::vector<double>& J, double gamma) {
   time::Context ctx;
   const auto n = static_cast<sunindextype>(p.rows());
-  time::SparseMatrix A(n, n, static_cast<sunindextype>(p.nonzeros()), ctx);
-  std::copy(p.row_start.begin(), p.row_start.end(), A.rowPointers());
-  std::copy(p.column.begin(), p.column.end(), A.columnIndices());
+  time::SparseMatrix A(p, ctx);
   for (std::size_t k = 0; k < J.size(); ++k) A.values()[k] = -gamma * J[k];
-  for (std::size_t i = 0; i < p.rows(); ++i)
-    for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k)
-      if (p.column[static_cast<std::size_t>(k)] == static_cast<std::int64_t>(i)) A.values()[k] += 1.0;
+  for (std::size_t d : p.diagonalPositions()) A.values()[d] += 1.0;
   time::Vector b(n, ctx);
   time::LinearSolver ls(SUNLinSol_KLU(b.get(), A.get(), ctx.get()));
   time::checkLinearSolver(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
