@@ -20,3 +20,8 @@ add_test(NAME docs_case_reference
   COMMAND ${CMAKE_COMMAND} -DAEROMOL=$<TARGET_FILE:aeromol> -DDOC=${PROJECT_SOURCE_DIR}/docs/case-reference.md
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/case-reference.md -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_keys.cmake)
 set_tests_properties(docs_case_reference PROPERTIES LABELS fast)
+
+# Bit-for-bit guard of refactors (tests/bitwise/README.md): reference outputs of every analysis.
+add_test(NAME bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bitwise/check.sh $<TARGET_FILE:aeromol>
+         ${CMAKE_CURRENT_BINARY_DIR}/bitwise_out)
+set_tests_properties(bitwise PROPERTIES LABELS fast TIMEOUT 900)

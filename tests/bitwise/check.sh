@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The refactor guard: runs the reference cases with AEROMOL into OUT and compares them with
+# tests/bitwise/reference bit for bit (tests/bitwise/README.md).
+#   bash tests/bitwise/check.sh AEROMOL OUT
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$2"
+bash "$here/run_cases.sh" "$1" "$2" 2
+python3 "$here/compare.py" "$here/reference" "$2"
