@@ -7,7 +7,8 @@
 // with the partitioned STM scheme at a small step; the strongly coupled (subiterated) scheme
 // converges to the same interface state whatever the acceleration.
 #include "CoarseCase.hpp"
-#include "analysis/Aeroelastic.hpp"
+#include "analysis/SectionAeroelastic.hpp"
+#include "coupling/MonolithicScheme.hpp"
 #include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "flow/Surface.hpp"
 #include "motion/SpringMesh.hpp"
@@ -22,11 +23,11 @@ using namespace aeromol;
 using aeromol::testing::CoarseCase;
 
 namespace {
-analysis::AeroelasticOptions options(analysis::CouplingScheme scheme) {
-  analysis::AeroelasticOptions o;  // Isogai Case A
+analysis::SectionAeroelasticOptions options(coupling::CouplingSchemeKind scheme) {
+  analysis::SectionAeroelasticOptions o;  // Isogai Case A
   o.qbar = 0.5;
-  o.dt = 0.2;
-  o.jacobian_refresh_steps = 3;
+  o.march.dt = 0.2;
+  o.march.jacobian_refresh_steps = 3;
   o.scheme = scheme;
   return o;
 }
@@ -38,11 +39,11 @@ double maxAbs(const std::vector<double>& v) {
 }  // namespace
 
 BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
-  for (auto scheme : {analysis::CouplingScheme::MonolithicImex, analysis::CouplingScheme::MonolithicImplicit}) {
-    analysis::AeroelasticMarch march(*r2_, *r1_, block, layout, steady.state, options(scheme));
-    for (int n = 0; n < 3; ++n) march.step();  // a moving, deformed state
-    auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
-    const std::vector<double> y = march.state();
+  for (auto scheme : {coupling::CouplingSchemeKind::MonolithicImex, coupling::CouplingSchemeKind::MonolithicImplicit}) {
+    auto march = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, options(scheme));
+    for (int n = 0; n < 3; ++n) march->step();  // a moving, deformed state
+    auto& sys = (*coupling::monolithicSystemOf(*march));
+    const std::vector<double> y = march->state();
     const std::size_t n = sys.size();
     std::vector<double> f(n), fe(n), fi(n);
     sys.rhs(0.0, y.data(), f.data());
@@ -75,7 +76,7 @@ BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
         err = std::max(err, std::fabs(Jv[i] - c));
         ref = std::max(ref, std::fabs(c));
       }
-      BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": h " << h << ": |Jv - central| / |Jv| = " << err / ref);
+      BOOST_TEST_MESSAGE(coupling::toString(scheme) << ": h " << h << ": |Jv - central| / |Jv| = " << err / ref);
       best = std::min(best, err / ref);
     }
     BOOST_TEST(ref > 0.0);
@@ -149,11 +150,11 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
 
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCase) {
   // On a moving state of the coarse case, both splits.
-  for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
-    analysis::AeroelasticMarch march(*r2_, *r1_, block, layout, steady.state, options(scheme));
-    for (int n = 0; n < 3; ++n) march.step();
-    auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
-    checkAssembledJacobian(sys, march.state(), analysis::toString(scheme));
+  for (auto scheme : {coupling::CouplingSchemeKind::MonolithicImplicit, coupling::CouplingSchemeKind::MonolithicImex}) {
+    auto march = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, options(scheme));
+    for (int n = 0; n < 3; ++n) march->step();
+    auto& sys = (*coupling::monolithicSystemOf(*march));
+    checkAssembledJacobian(sys, march->state(), coupling::toString(scheme));
   }
 }
 
@@ -204,7 +205,7 @@ BOOST_FIXTURE_TEST_CASE(assembled_jacobian_3d_extruded, CoarseCase) {
   ss.B.bottomRows(2).setIdentity();
   coupling::MonolithicOptions mo;
   mo.split = coupling::MonolithicSplit::FullyImplicit;
-  coupling::MonolithicAeroelasticSystem<3> sys(r3, r3first, springs, wall, faces, ss, 0.1, mo);
+  coupling::MonolithicAeroelasticSystem<3> sys(r3, r3first, springs, structure::ModeShapes(wall), structure::ModeShapes(faces), ss, 0.1, mo);
   Eigen::VectorXd x(4);
   x << 0.01, -0.02, 0.03, 0.01;
   std::vector<double> y = sys.initialState(U, x);
@@ -216,21 +217,21 @@ BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, C
   // Newton with KLU on the assembled Jacobian, and GMRES preconditioned by the KLU-factored coupled
   // Jacobian, solve the same stage equations as the default block Gauss-Seidel GMRES: the states
   // agree to the Newton tolerance.
-  for (auto scheme : {analysis::CouplingScheme::MonolithicImplicit, analysis::CouplingScheme::MonolithicImex}) {
+  for (auto scheme : {coupling::CouplingSchemeKind::MonolithicImplicit, coupling::CouplingSchemeKind::MonolithicImex}) {
     std::vector<std::vector<double>> q;
     std::vector<long> linear;
     for (int variant = 0; variant < 3; ++variant) {
       auto o = options(scheme);
-      o.integrator.rtol = o.integrator.atol = 1e-8;
-      if (variant == 1) o.integrator.linear_solver = time::LinearSolverKind::KluDirect;
-      if (variant == 2) o.coupled_preconditioner = true;
-      analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
-      for (int k = 0; k < 5; ++k) m.step();
-      q.push_back(m.history().back().q);
-      const auto st = m.statistics();
-      BOOST_TEST_MESSAGE(analysis::toString(scheme) << " variant " << variant << ": Newton " << st.nonlinear_iterations
+      o.march.integrator.rtol = o.march.integrator.atol = 1e-8;
+      if (variant == 1) o.march.integrator.linear_solver = time::LinearSolverKind::KluDirect;
+      if (variant == 2) o.monolithic.coupled_preconditioner = true;
+      auto m = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+      for (int k = 0; k < 5; ++k) m->step();
+      q.push_back(m->history().back().q);
+      const auto st = m->statistics();
+      BOOST_TEST_MESSAGE(coupling::toString(scheme) << " variant " << variant << ": Newton " << st.nonlinear_iterations
                                                     << ", linear " << st.linear_iterations << ", Jacobians "
-                                                    << st.jacobian_evaluations << " / " << m.jacobianEvaluations());
+                                                    << st.jacobian_evaluations << " / " << m->jacobianEvaluations());
       if (variant == 1) BOOST_TEST(st.jacobian_evaluations >= 1);
       linear.push_back(st.linear_iterations);
     }
@@ -245,52 +246,52 @@ BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, C
 }
 
 BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
-  analysis::AeroelasticMarch implicit(*r2_, *r1_, block, layout, steady.state,
-                                      options(analysis::CouplingScheme::MonolithicImplicit));
-  analysis::AeroelasticMarch imex(*r2_, *r1_, block, layout, steady.state, options(analysis::CouplingScheme::MonolithicImex));
+  auto implicit = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state,
+                                      options(coupling::CouplingSchemeKind::MonolithicImplicit));
+  auto imex = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, options(coupling::CouplingSchemeKind::MonolithicImex));
   for (int n = 0; n < 8; ++n) {
-    implicit.step();
-    imex.step();
+    implicit->step();
+    imex->step();
   }
-  const auto* a = implicit.monolithicSystem();
-  const auto* b = imex.monolithicSystem();
+  const auto* a = coupling::monolithicSystemOf(*implicit);
+  const auto* b = coupling::monolithicSystemOf(*imex);
   // Scale: the largest interior displacement S q.
   double scale = 0.0;
-  const auto& q = implicit.history().back().q;
+  const auto& q = implicit->history().back().q;
   for (std::size_t k = 0; k < block.nodeCount(); ++k)
     for (int c = 0; c < 2; ++c)
       scale = std::max(scale, std::fabs(a->staticShape(0)[k][c] * q[0] + a->staticShape(1)[k][c] * q[1]));
   BOOST_TEST(scale > 1e-5);
-  BOOST_TEST_MESSAGE("mesh defect: implicit " << a->meshEquilibriumDefect(implicit.state().data()) / scale
-                                              << ", imex " << b->meshEquilibriumDefect(imex.state().data()) / scale);
+  BOOST_TEST_MESSAGE("mesh defect: implicit " << a->meshEquilibriumDefect(implicit->state().data()) / scale
+                                              << ", imex " << b->meshEquilibriumDefect(imex->state().data()) / scale);
   // Fully implicit: d and q advance with the same Runge-Kutta weights, so d - S q = 0 is kept exactly.
-  BOOST_TEST(a->meshEquilibriumDefect(implicit.state().data()) <= 1e-12 * scale);
+  BOOST_TEST(a->meshEquilibriumDefect(implicit->state().data()) <= 1e-12 * scale);
   // IMEX: the mesh rows (implicit) and q (explicit) use different stage weights; the defect is
   // of the order of the stage error and decays with rate lambda.
-  BOOST_TEST(b->meshEquilibriumDefect(imex.state().data()) <= 1e-4 * scale);  // measured 1.7e-5
+  BOOST_TEST(b->meshEquilibriumDefect(imex->state().data()) <= 1e-4 * scale);  // measured 1.7e-5
   // The wall follows the modes: trailing edge down for the initial dq1/dt > 0, as the STM scheme.
-  const auto X = implicit.currentMesh();
+  const auto X = implicit->currentMesh();
   BOOST_TEST(X.at(layout.te_lower_node, 0, 0)[1] - block.at(layout.te_lower_node, 0, 0)[1] < 0.0);
 }
 
 BOOST_FIXTURE_TEST_CASE(monolithic_restart_is_bitwise_identical, CoarseCase) {
   for (bool coupled : {false, true}) {  // block Gauss-Seidel, coupled-KLU preconditioner
-    auto o = options(analysis::CouplingScheme::MonolithicImex);
-    o.coupled_preconditioner = coupled;
+    auto o = options(coupling::CouplingSchemeKind::MonolithicImex);
+    o.monolithic.coupled_preconditioner = coupled;
     const int N = 5;
-    analysis::AeroelasticMarch whole(*r2_, *r1_, block, layout, steady.state, o);
-    for (int n = 0; n < 2 * N; ++n) whole.step();
+    auto whole = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 2 * N; ++n) whole->step();
     const std::string path = (std::filesystem::temp_directory_path() / "aeromol_test_mono_checkpoint.bin").string();
     {
-      analysis::AeroelasticMarch first(*r2_, *r1_, block, layout, steady.state, o);
-      for (int n = 0; n < N; ++n) first.step();
-      first.writeCheckpoint(path);
+      auto first = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+      for (int n = 0; n < N; ++n) first->step();
+      first->writeCheckpoint(path);
     }
-    analysis::AeroelasticMarch second(*r2_, *r1_, block, layout, steady.state, o);
-    second.readCheckpoint(path);
-    for (int n = 0; n < N; ++n) second.step();
+    auto second = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+    second->readCheckpoint(path);
+    for (int n = 0; n < N; ++n) second->step();
     std::remove(path.c_str());
-    BOOST_TEST((whole.state() == second.state()), "coupled preconditioner: " << coupled);
+    BOOST_TEST((whole->state() == second->state()), "coupled preconditioner: " << coupled);
   }
 }
 
@@ -298,14 +299,14 @@ BOOST_FIXTURE_TEST_CASE(monolithic_and_partitioned_agree_at_small_steps, CoarseC
   // dt 0.05 over t = 2: the schemes differ by their splitting errors and by the mesh (exact
   // equilibrium with frozen stiffness vs the paper's Jacobi sweeps), all small.
   std::vector<double> q1;
-  for (auto scheme : {analysis::CouplingScheme::Stm, analysis::CouplingScheme::Subiterated,
-                      analysis::CouplingScheme::MonolithicImex, analysis::CouplingScheme::MonolithicImplicit}) {
+  for (auto scheme : {coupling::CouplingSchemeKind::Stm, coupling::CouplingSchemeKind::Subiterated,
+                      coupling::CouplingSchemeKind::MonolithicImex, coupling::CouplingSchemeKind::MonolithicImplicit}) {
     auto o = options(scheme);
-    o.dt = 0.05;
-    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
-    for (int n = 0; n < 40; ++n) m.step();
-    q1.push_back(m.history().back().q[0]);
-    BOOST_TEST_MESSAGE(analysis::toString(scheme) << ": q1(2) = " << q1.back() << ", flow steps " << m.subiterations());
+    o.march.dt = 0.05;
+    auto m = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 40; ++n) m->step();
+    q1.push_back(m->history().back().q[0]);
+    BOOST_TEST_MESSAGE(coupling::toString(scheme) << ": q1(2) = " << q1.back() << ", flow steps " << m->flowSteps());
   }
   BOOST_TEST(std::fabs(q1[0]) > 1e-3);
   // Measured: 2.6e-5 (monolithic vs STM), 1.4e-6 (IMEX vs fully implicit).
@@ -316,15 +317,15 @@ BOOST_FIXTURE_TEST_CASE(monolithic_and_partitioned_agree_at_small_steps, CoarseC
 BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, CoarseCase) {
   std::vector<double> q1;
   std::vector<long> flow_steps;
-  for (auto acc : {analysis::InterfaceAcceleration::None, analysis::InterfaceAcceleration::Aitken,
-                   analysis::InterfaceAcceleration::IqnIls}) {
-    auto o = options(analysis::CouplingScheme::Subiterated);
-    o.acceleration = acc;
-    o.coupling_tolerance = 1e-8;
-    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
-    for (int n = 0; n < 10; ++n) m.step();
-    q1.push_back(m.history().back().q[0]);
-    flow_steps.push_back(m.subiterations());
+  for (auto acc : {coupling::InterfaceAccelerationKind::None, coupling::InterfaceAccelerationKind::Aitken,
+                   coupling::InterfaceAccelerationKind::IqnIls}) {
+    auto o = options(coupling::CouplingSchemeKind::Subiterated);
+    o.subiteration.acceleration = acc;
+    o.subiteration.tolerance = 1e-8;
+    auto m = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 10; ++n) m->step();
+    q1.push_back(m->history().back().q[0]);
+    flow_steps.push_back(m->flowSteps());
   }
   BOOST_TEST_MESSAGE("flow steps for 10 time steps: none " << flow_steps[0] << ", aitken " << flow_steps[1]
                                                           << ", iqn-ils " << flow_steps[2]);
@@ -337,30 +338,30 @@ BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, Coarse
 // ESDIRK/ARK schemes are third order, the STM scheme with the cubic Hermite mesh path second
 // order, the paper's linear path (constant grid speed over a step) only first order.
 BOOST_FIXTURE_TEST_CASE(observed_orders_on_a_smooth_start, CoarseCase) {
-  auto base = options(analysis::CouplingScheme::MonolithicImplicit);
+  auto base = options(coupling::CouplingSchemeKind::MonolithicImplicit);
   base.initial_velocity = {0.0, 0.0};
   base.excitation_amplitude = {0.002, 0.0002};
-  base.integrator.rtol = base.integrator.atol = 1e-10;
-  base.integrator.max_nonlinear_iterations = 20;
+  base.march.integrator.rtol = base.march.integrator.atol = 1e-10;
+  base.march.integrator.max_nonlinear_iterations = 20;
   const double T = 6.0;
-  auto q1At = [&](analysis::AeroelasticOptions o, double dt) {
-    o.dt = dt;
-    analysis::AeroelasticMarch m(*r2_, *r1_, block, layout, steady.state, o);
+  auto q1At = [&](analysis::SectionAeroelasticOptions o, double dt) {
+    o.march.dt = dt;
+    auto m = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
     const long n = std::lround(T / dt);
-    for (long k = 0; k < n; ++k) m.step();
-    return m.history().back().q[0];
+    for (long k = 0; k < n; ++k) m->step();
+    return m->history().back().q[0];
   };
   const double ref = q1At(base, 0.0125);
-  auto order = [&](analysis::AeroelasticOptions o, double dt) {
+  auto order = [&](analysis::SectionAeroelasticOptions o, double dt) {
     const double e1 = std::fabs(q1At(o, 2 * dt) - ref), e2 = std::fabs(q1At(o, dt) - ref);
     return std::log2(e1 / e2);
   };
   auto imex = base;
-  imex.scheme = analysis::CouplingScheme::MonolithicImex;
+  imex.scheme = coupling::CouplingSchemeKind::MonolithicImex;
   auto stm = base;
-  stm.scheme = analysis::CouplingScheme::Stm;
+  stm.scheme = coupling::CouplingSchemeKind::Stm;
   auto hermite = stm;
-  hermite.hermite_mesh_motion = true;
+  hermite.partitioned.hermite_mesh_motion = true;
   const double p_imex = order(imex, 0.1), p_stm = order(stm, 0.05), p_hermite = order(hermite, 0.05);
   BOOST_TEST_MESSAGE("observed orders: monolithic-imex " << p_imex << ", stm " << p_stm << ", stm-hermite " << p_hermite);
   BOOST_TEST(std::fabs(p_imex - 3.0) < 0.3);  // the criterion: design order +- 0.3

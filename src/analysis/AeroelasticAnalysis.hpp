@@ -1,8 +1,10 @@
 #pragma once
-// Analysis type "aeroelastic": steady start, partitioned time marching of the typical section
-// (analysis/Aeroelastic.hpp), modal identification of the generalized displacements (eq. 9), and
-// the outputs: history.csv, summary.json (modes, identified damping and frequency per signal,
-// SUNDIALS statistics), checkpoint.bin (every N steps, on failure and on SIGINT/SIGTERM).
+// Analysis type "aeroelastic": steady start, time marching of the coupled problem by the case's
+// coupling scheme (coupling/AeroelasticScheme.hpp; the typical section of analysis/SectionAeroelastic.hpp),
+// modal identification of the generalized displacements (eq. 9), and the outputs: history.csv,
+// summary.json (modes, identified damping and frequency per signal, SUNDIALS statistics),
+// checkpoint.bin (every N steps, on failure and on SIGINT/SIGTERM).
+#include "analysis/Discretization.hpp"
 #include "analysis/ModalIdentification.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "io/Case.hpp"
@@ -20,8 +22,9 @@ struct AeroelasticRunControl {
   bool progress = false;                     // progress bar with ETA on stderr
 };
 
-RunOutcome runAeroelasticAnalysis(const io::Case& c, const std::string& out_dir, bool verbose,
-                                  const AeroelasticRunControl& control);
+template <int Dim>
+RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                                  bool verbose, const AeroelasticRunControl& control);
 
 // Identification of q(t) sampled at t (flow time) with time measured in 1/omega_alpha
 // (tau = omega_alpha_flow t), so that sigma and omega come out as sigma/omega_alpha and

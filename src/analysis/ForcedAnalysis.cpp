@@ -1,7 +1,8 @@
 #include "analysis/ForcedAnalysis.hpp"
 
 #include "analysis/ForcedMotion.hpp"
-#include "analysis/Setup.hpp"
+#include "analysis/Discretization.hpp"
+#include "analysis/StepCallbacks.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "flow/Surface.hpp"
 #include "io/Output.hpp"
@@ -21,18 +22,13 @@ namespace {
 
 
 // VTK snapshots every output.snapshot_every steps into dir, listed in dir/flow.pvd.
-SnapshotHook snapshotHook(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
-  SnapshotHook h;
-  h.every = static_cast<int>(c.integer("output.snapshot_every"));
-  auto entries = std::make_shared<std::vector<std::pair<double, std::string>>>();
-  h.write = [dir, fs, entries](long step, double t, const mesh::StructuredBlock& mesh, const std::vector<double>& U) {
-    io::ensureDirectory(dir);
-    const std::string name = fmt::format("flow_{:06d}.vts", step);
-    io::writeVtkStructuredGrid(dir + "/" + name, mesh, flowFields(U, fs, U.size() / 4));
-    entries->emplace_back(t, name);
-    io::writePvdCollection(dir + "/flow.pvd", *entries);
-  };
-  return h;
+template <int Dim> std::unique_ptr<StepCallbacks> snapshots(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
+  auto callbacks = std::make_unique<StepCallbacks>();
+  callbacks->add(std::make_unique<SnapshotCallback>(dir, c.integer("output.snapshot_every"), 0.0,
+                                                    [fs](const std::vector<double>& U) {
+                                                      return flowFields<Dim>(U, fs, U.size() / (Dim + 2));
+                                                    }));
+  return callbacks;
 }
 
 struct Forces {
@@ -40,6 +36,7 @@ struct Forces {
 };
 
 // Steady forces on the mesh displaced statically by a * shape (k = 0 limit of the harmonic GAFs).
+template <int Dim>
 Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape, double a, RigidMode mode,
                        const flow::FreeStream& fs, const flow::SpatialScheme& scheme, const SteadyOptions& opt,
                        const std::vector<double>& start) {
@@ -48,36 +45,29 @@ Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape,
     for (int q = 0; q < 3; ++q) b.nodes()[n][q] += a * shape[n][q];
   const auto g = mesh::computeMetrics(b);
   mesh::requirePositiveVolumes(g, fmt::format("statically displaced mesh ({} {:.4g})", toString(mode), a));
-  flow::SpatialScheme first = scheme;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> r2(g, m.layout, fs, scheme), r1(g, m.layout, fs, first);
-  const auto res = solveSteady<2>(r2, r1, g, start, opt);
+  flow::EulerResidual<Dim> r2(g, m.layout, fs, scheme), r1(g, m.layout, fs, FlowDiscretization<Dim>::firstOrder(scheme));
+  const auto res = solveSteady<Dim>(r2, r1, g, start, opt);
   if (!res.converged) throw std::runtime_error("steady solution on the displaced mesh: " + res.failure);
-  const auto f = flow::integrateForces(flow::surfacePressure<2>(r2, g, res.state.data()), fs, 0.25,
-                                       mode == RigidMode::Plunge ? a : 0.0);
+  const auto f = flow::integrateForces(flow::surfacePressure<Dim>(r2, g, res.state.data()), fs, 0.25,
+                                       mode == RigidMode::Plunge ? a : 0.0, forceReferenceArea(m.block));
   return {f.cl, f.cm};
 }
 
 }  // namespace
 
-RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
-  // The assembled coupled Jacobian belongs to the monolithic aeroelastic system only.
-  if (c.text("time.linear_solver") != "gmres" || c.text("time.preconditioner") == "coupled-klu")
-    throw std::invalid_argument(c.source() + ": " +
-                                (c.text("time.linear_solver") != "gmres" ? "time.linear_solver = \"klu\""
-                                                                         : "time.preconditioner = \"coupled-klu\"") +
-                                " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
+template <int Dim>
+RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                             bool verbose) {
   const auto t0 = std::chrono::steady_clock::now();
   io::ensureDirectory(out_dir);
-  const MeshSetup m = buildMesh(c);
-  const flow::FreeStream fs = freeStreamFromCase(c);
-  const flow::SpatialScheme scheme = schemeFromCase(c);
-  flow::SpatialScheme first = scheme;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> r2(m.metrics, m.layout, fs, scheme), r1(m.metrics, m.layout, fs, first);
+  const MeshSetup& m = disc.mesh;
+  const flow::FreeStream& fs = disc.free_stream;
+  const flow::SpatialScheme& scheme = disc.scheme;
+  const auto& r2 = disc.residual;
+  const auto& r1 = disc.first_order;
   const SteadyOptions sopt = steadyOptionsFromCase(c);
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
-  const auto steady = solveSteady<2>(r2, r1, m.metrics, r2.freeStreamState(), sopt);
+  const auto steady = solveSteady<Dim>(r2, r1, m.metrics, r2.freeStreamState(), sopt);
   if (!steady.converged) {
     RunOutcome o;
     o.exit_code = 2;
@@ -134,8 +124,10 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
             po.integrator = integratorOptionsFromCase(c);
           po.preconditioner = preconditionerFromCase(c);
           po.exact_jacobian_products = exactJacobianProductsFromCase(c);
-          po.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
-            pulse = runPulse(r2, r1, m.block, shape, mode, steady.state, po);
+          po.force_reference_area = forceReferenceArea(m.block);
+          const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
+          po.callbacks = callbacks.get();
+            pulse = runPulse<Dim>(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
                             {"t", "displacement", "cl", "cd", "cm"});
             for (const auto& smp : pulse.history) h.row({smp.t, smp.a, smp.cl, smp.cd, smp.cm});
@@ -155,8 +147,8 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
                      pulse.final_force_ratio < 0.01 ? 1.0 : 0.0});
           all_converged = all_converged && pulse.final_force_ratio < 0.01;
         } else if (k == 0.0) {
-          const auto plus = displacedSteady(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
-          const auto minus = displacedSteady(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
+          const auto plus = displacedSteady<Dim>(m, shape, amplitude, mode, fs, scheme, restart, steady.state);
+          const auto minus = displacedSteady<Dim>(m, shape, -amplitude, mode, fs, scheme, restart, steady.state);
           lift = (plus.cl - minus.cl) / (2.0 * amplitude);
           moment = (plus.cm - minus.cm) / (2.0 * amplitude);
           run["method"] = "steady central difference";
@@ -171,8 +163,10 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
           ho.integrator = integratorOptionsFromCase(c);
           ho.preconditioner = preconditionerFromCase(c);
           ho.exact_jacobian_products = exactJacobianProductsFromCase(c);
-          ho.snapshots = snapshotHook(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs);
-          const auto r = runHarmonic(r2, r1, m.block, shape, mode, steady.state, ho);
+          ho.force_reference_area = forceReferenceArea(m.block);
+          const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs);
+          ho.callbacks = callbacks.get();
+          const auto r = runHarmonic<Dim>(r2, r1, m.block, shape, mode, steady.state, ho);
           lift = r.lift;
           moment = r.moment;
           all_converged = all_converged && r.converged;
@@ -239,5 +233,8 @@ RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool
                                              "time.max_cycles (see summary.json)");
   return o;
 }
+
+template RunOutcome runForcedAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool);
+template RunOutcome runForcedAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool);
 
 }  // namespace aeromol::analysis

@@ -7,6 +7,8 @@
 
 namespace aeromol::analysis {
 
-RunOutcome runForcedAnalysis(const io::Case& c, const std::string& out_dir, bool verbose);
+template <int Dim>
+RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                             bool verbose);
 
 }  // namespace aeromol::analysis

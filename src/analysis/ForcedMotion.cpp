@@ -39,7 +39,22 @@ std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow
   return sm.solveEquilibrium(d, std::vector<mesh::Vec3>(d.size(), {0, 0, 0}));
 }
 
-HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+namespace {
+// The step callbacks' view of a forced run at step n, time t.
+template <int Dim>
+StepView forcedView(long n, long last, double t, const coupling::AleFlowSystem<Dim>& system, const std::vector<double>& y) {
+  StepView v;
+  v.step = n;
+  v.last_step = last;
+  v.t = t;
+  v.mesh = [&system, t] { return system.meshAt(t); };
+  v.conserved = [&system, &y] { return system.conserved(y.data()); };
+  return v;
+}
+}  // namespace
+
+template <int Dim>
+HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                            const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
                            const std::vector<double>& steady_state, const HarmonicOptions& o) {
   if (o.reduced_frequency <= 0.0) throw std::invalid_argument("runHarmonic: reduced frequency must be > 0");
@@ -51,7 +66,7 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
   motion::ShapeMotion motion(block, shape, [A, omega](double t) {
     return std::pair{A * std::sin(omega * t), A * omega * std::cos(omega * t)};
   });
-  coupling::AleFlowSystem<2> system(residual, first_order, motion, o.preconditioner);
+  coupling::AleFlowSystem<Dim> system(residual, first_order, motion, o.preconditioner);
   system.setExactJacobianProducts(o.exact_jacobian_products);
   auto y = system.initialState(0.0, steady_state);
   time::IntegratorOptions io = o.integrator;
@@ -64,21 +79,21 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
   auto sample = [&](double t) {
     const auto& g = system.geometry(t);
     const auto U = system.conserved(y.data());
-    const auto surface = flow::surfacePressure<2>(residual, g, U.data());
+    const auto surface = flow::surfacePressure<Dim>(residual, g, U.data());
     const double a = A * std::sin(omega * t);
-    const auto f = mode == RigidMode::Plunge ? flow::integrateForces(surface, fs, kPivotX, a)
-                                             : flow::integrateForces(surface, fs, kPivotX, 0.0);
+    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
-  o.snapshots(0, 0.0, system, y.data());
+  const long last = static_cast<long>(o.max_cycles) * o.steps_per_cycle;
+  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, last, 0.0, system, y));
   const std::complex<double> a_hat(0.0, -A);  // first harmonic of A sin(omega t)
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     for (int n = 1; n <= o.steps_per_cycle; ++n) {
       const double t = ((cycle - 1) * o.steps_per_cycle + n) * dt;
       integrator->advance(t, y.data());
       sample(t);
-      o.snapshots((cycle - 1) * o.steps_per_cycle + n, t, system, y.data());
+      if (o.callbacks) o.callbacks->afterStep(forcedView<Dim>((cycle - 1) * o.steps_per_cycle + n, last, t, system, y));
     }
     std::vector<double> cl(o.steps_per_cycle + 1), cm(o.steps_per_cycle + 1);
     const std::size_t first = r.history.size() - o.steps_per_cycle - 1;
@@ -102,20 +117,21 @@ HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::E
       break;
     }
   }
+  if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(long(r.history.size()) - 1, last, r.history.back().t, system, y));
   r.statistics = integrator->statistics();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
 }
 
-
-PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+template <int Dim>
+PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                      const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
                      const std::vector<double>& steady_state, const PulseOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const flow::FreeStream& fs = residual.freeStream();
   const GaussianPulse pulse{o.amplitude, 4.0 * o.width, o.width};
   motion::ShapeMotion motion(block, shape, [pulse](double t) { return std::pair{pulse.value(t), pulse.rate(t)}; });
-  coupling::AleFlowSystem<2> system(residual, first_order, motion, o.preconditioner);
+  coupling::AleFlowSystem<Dim> system(residual, first_order, motion, o.preconditioner);
   system.setExactJacobianProducts(o.exact_jacobian_products);
   auto y = system.initialState(0.0, steady_state);
   time::IntegratorOptions io = o.integrator;
@@ -126,19 +142,20 @@ PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerRe
   auto sample = [&](double t) {
     const auto& g = system.geometry(t);
     const auto U = system.conserved(y.data());
-    const auto surface = flow::surfacePressure<2>(residual, g, U.data());
+    const auto surface = flow::surfacePressure<Dim>(residual, g, U.data());
     const double a = pulse.value(t);
-    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0);
+    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
-  o.snapshots(0, 0.0, system, y.data());
   const int steps = static_cast<int>(std::ceil(o.duration / o.dt - 1e-9));
+  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, steps, 0.0, system, y));
   for (int n = 1; n <= steps; ++n) {
     integrator->advance(n * o.dt, y.data());
     sample(n * o.dt);
-    o.snapshots(n, n * o.dt, system, y.data());
+    if (o.callbacks) o.callbacks->afterStep(forcedView<Dim>(n, steps, n * o.dt, system, y));
   }
+  if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(steps, steps, steps * o.dt, system, y));
   std::vector<double> a(r.history.size()), cl(a.size()), cm(a.size());
   double peak = 0.0;
   for (std::size_t n = 0; n < a.size(); ++n) {
@@ -159,6 +176,17 @@ PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerRe
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
 }
+
+#define AEROMOL_INSTANTIATE(D)                                                                                         \
+  template HarmonicResult runHarmonic<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,                  \
+                                         const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode,       \
+                                         const std::vector<double>&, const HarmonicOptions&);                          \
+  template PulseResult runPulse<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,                        \
+                                   const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode,             \
+                                   const std::vector<double>&, const PulseOptions&);
+AEROMOL_INSTANTIATE(2)
+AEROMOL_INSTANTIATE(3)
+#undef AEROMOL_INSTANTIATE
 
 std::pair<std::complex<double>, std::complex<double>> PulseResult::at(double k, double mach) const {
   const double omega = 2.0 * k * mach;

@@ -8,6 +8,7 @@
 // response to the unit wall displacement of mode j (reference stiffness; "deforming") or the unit
 // displacement applied to every node ("rigid"). Pitch uses the linearized rotation, exact to
 // O(a^2) = 3e-6 relative for the paper's 0.1 degree.
+#include "analysis/StepCallbacks.hpp"
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "motion/SpringMesh.hpp"
@@ -30,15 +31,6 @@ const char* toString(MeshMovement m);
 std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
                                   MeshMovement movement, const motion::SpringOptions& springs);
 
-// Called every `every` steps (and at t = 0) with the mesh and the conserved state, e.g. to write
-// VTK snapshots; empty: never.
-struct SnapshotHook {
-  int every = 0;
-  std::function<void(long step, double t, const mesh::StructuredBlock& mesh, const std::vector<double>& U)> write;
-  void operator()(long step, double t, const coupling::AleFlowSystem<2>& system, const double* y) const {
-    if (every > 0 && write && step % every == 0) write(step, t, system.meshAt(t), system.conserved(y));
-  }
-};
 
 struct HarmonicOptions {
   double amplitude = 0.01;       // chords (plunge) or radians (pitch)
@@ -49,7 +41,8 @@ struct HarmonicOptions {
   time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
-  SnapshotHook snapshots;
+  double force_reference_area = 1.0;  // forces per unit dynamic pressure and this area
+  StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step
 };
 
 struct HarmonicSample {
@@ -69,7 +62,8 @@ struct HarmonicResult {
 };
 
 // Starts from steady_state (conserved variables on the mesh at rest).
-HarmonicResult runHarmonic(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+template <int Dim>
+HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                            const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
                            const std::vector<double>& steady_state, const HarmonicOptions& options);
 
@@ -81,7 +75,8 @@ struct PulseOptions {
   time::IntegratorOptions integrator;
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
-  SnapshotHook snapshots;
+  double force_reference_area = 1.0;  // forces per unit dynamic pressure and this area
+  StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step
 };
 
 struct PulseResult {
@@ -97,7 +92,8 @@ struct PulseResult {
 };
 
 // Pulse transfer-function analysis (paper): one flow run per mode, A_ij(k) = F[Q_i - Q_i(0)] / F[a_j].
-PulseResult runPulse(const flow::EulerResidual<2>& residual, const flow::EulerResidual<2>& first_order,
+template <int Dim>
+PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                      const mesh::StructuredBlock& block, const std::vector<mesh::Vec3>& shape, RigidMode mode,
                      const std::vector<double>& steady_state, const PulseOptions& options);
 

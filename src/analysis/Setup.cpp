@@ -3,6 +3,7 @@
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Plot3D.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -55,6 +56,53 @@ mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::
   return r;
 }
 
+mesh::StructuredBlock extrude(const mesh::StructuredBlock& b, int planes, double span) {
+  mesh::StructuredBlock r(b.ni(), b.nj(), planes);
+  for (int k = 0; k < planes; ++k)
+    for (int j = 0; j < b.nj(); ++j)
+      for (int i = 0; i < b.ni(); ++i) r.at(i, j, k) = {b.at(i, j)[0], b.at(i, j)[1], span * k / (planes - 1)};
+  return r;
+}
+
+double forceReferenceArea(const mesh::StructuredBlock& b) {
+  if (b.dimension() == 2) return 1.0;
+  double zmin = 1e300, zmax = -1e300;
+  for (const auto& x : b.nodes()) {
+    zmin = std::min(zmin, x[2]);
+    zmax = std::max(zmax, x[2]);
+  }
+  return zmax - zmin;
+}
+
+void checkCaseRules(const io::Case& c, bool restart) {
+  const std::string type = c.text("analysis.type");
+  const std::string scheme = c.text("coupling.scheme");
+  const bool monolithic = scheme == "monolithic-imex" || scheme == "monolithic-implicit";
+  const bool klu_direct = c.text("time.linear_solver") == "klu", coupled = c.text("time.preconditioner") == "coupled-klu";
+  if (restart && type != "aeroelastic")
+    throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
+                                type + "\"");
+  if ((type == "forced" || type == "pulse") && (klu_direct || coupled))
+    throw std::invalid_argument(c.source() + ": " +
+                                (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
+                                " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
+  if (type != "aeroelastic") return;
+  if (!monolithic && (coupled || klu_direct))
+    throw std::invalid_argument(c.source() + ": " +
+                                (coupled ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
+                                " needs a monolithic coupling.scheme (monolithic-imex or monolithic-implicit), not \"" +
+                                scheme + "\"");
+  if (scheme == "subiterated" && c.text("time.integrator") == "cvode-bdf")
+    throw std::invalid_argument(c.source() + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
+                                "ARKODE time.integrator, not \"cvode-bdf\"");
+  const std::string& table = c.text("time.table");
+  if (scheme == "monolithic-imex" && !table.empty() &&
+      (table.rfind("ARKODE_ARK", 0) != 0 || table.find("_DIRK_") == std::string::npos))
+    throw std::invalid_argument(c.source() + ": time.table = \"" + table +
+                                "\": coupling.scheme = \"monolithic-imex\" needs the DIRK table of an ARK pair "
+                                "(e.g. ARKODE_ARK324L2SA_DIRK_4_2_3) or an empty time.table");
+}
+
 MeshSetup buildMesh(const io::Case& c) {
   MeshSetup m;
   const std::string file = c.resolvePath("mesh.file");
@@ -84,6 +132,14 @@ MeshSetup buildMesh(const io::Case& c) {
   if (coarsening > 1) {
     m.block = coarsen(m.block, coarsening, file.empty() ? c.source() : file);
     m.origin += fmt::format(" coarsened by {} to {}x{}", coarsening, m.block.ni(), m.block.nj());
+  }
+  const int planes = static_cast<int>(c.integer("mesh.span_planes"));
+  if (planes > 1) {
+    if (m.block.dimension() != 2)
+      throw std::runtime_error(fmt::format("{}: mesh.span_planes = {} extrudes a 2-D mesh, but the mesh is 3-D",
+                                           c.source(), planes));
+    m.block = extrude(m.block, planes, c.real("mesh.span"));
+    m.origin += fmt::format(" extruded to {} planes over {} chords", planes, c.real("mesh.span"));
   }
   const std::string what = file.empty() ? m.origin : file;
   m.metrics = mesh::computeMetrics(m.block);

@@ -28,8 +28,19 @@ std::string airfoilDataDirectory();
 // Every n-th node in each direction (throws naming `what` unless (points-1) is divisible by n).
 mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::string& what);
 
-// Builds and checks the mesh (non-positive volumes are refused naming the cell).
+// The 2-D block b extruded along z to `planes` planes over `span` (a 3-D block).
+mesh::StructuredBlock extrude(const mesh::StructuredBlock& b, int planes, double span);
+
+// Builds and checks the mesh (non-positive volumes are refused naming the cell); mesh.span_planes > 1
+// extrudes it to 3-D.
 MeshSetup buildMesh(const io::Case& c);
+
+// The area that force coefficients are per: 1 in 2-D (unit span), the spanwise extent of a 3-D block.
+double forceReferenceArea(const mesh::StructuredBlock& b);
+
+// The rules between keys (scheme and solver combinations, --restart), checked in one place before
+// any mesh is built; each violation is one line naming the case file and the keys.
+void checkCaseRules(const io::Case& c, bool restart);
 
 flow::FreeStream freeStreamFromCase(const io::Case& c);
 flow::SpatialScheme schemeFromCase(const io::Case& c);

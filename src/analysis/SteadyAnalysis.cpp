@@ -1,6 +1,6 @@
 #include "analysis/SteadyAnalysis.hpp"
 
-#include "analysis/Setup.hpp"
+#include "analysis/Discretization.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "flow/Surface.hpp"
 #include "io/Output.hpp"
@@ -24,35 +24,39 @@ void writeState(const std::string& path, const std::vector<double>& U, std::size
 
 }  // namespace
 
+template <int Dim>
 std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells) {
+  constexpr int Nv = Dim + 2;
   io::CellField rho{"density", 1, {}}, vel{"velocity", 3, {}}, p{"pressure", 1, {}}, mach{"mach", 1, {}},
       cp{"cp", 1, {}};
   for (std::size_t c = 0; c < cells; ++c) {
-    double W[4];
-    flow::consToPrim<2>(&U[c * 4], fs.gamma, W);
+    double W[Nv];
+    flow::consToPrim<Dim>(&U[c * Nv], fs.gamma, W);
     rho.values.push_back(W[0]);
-    vel.values.insert(vel.values.end(), {W[1], W[2], 0.0});
-    p.values.push_back(W[3]);
-    mach.values.push_back(std::hypot(W[1], W[2]) / std::sqrt(fs.gamma * W[3] / W[0]));
-    cp.values.push_back((W[3] - fs.pressure()) / fs.dynamicPressure());
+    const double w = Dim == 3 ? W[3] : 0.0;
+    vel.values.insert(vel.values.end(), {W[1], W[2], w});
+    p.values.push_back(W[Nv - 1]);
+    const double speed = Dim == 3 ? std::sqrt(W[1] * W[1] + W[2] * W[2] + w * w) : std::hypot(W[1], W[2]);
+    mach.values.push_back(speed / std::sqrt(fs.gamma * W[Nv - 1] / W[0]));
+    cp.values.push_back((W[Nv - 1] - fs.pressure()) / fs.dynamicPressure());
   }
   return {rho, vel, p, mach, cp};
 }
+template std::vector<io::CellField> flowFields<2>(const std::vector<double>&, const flow::FreeStream&, std::size_t);
+template std::vector<io::CellField> flowFields<3>(const std::vector<double>&, const flow::FreeStream&, std::size_t);
 
-RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool verbose) {
+template <int Dim>
+RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                             bool verbose) {
   const auto t0 = std::chrono::steady_clock::now();
   io::ensureDirectory(out_dir);
-  MeshSetup m = buildMesh(c);
+  const MeshSetup& m = disc.mesh;
   if (verbose) {
     fmt::print("mesh: {} ({} cells)\n{}", m.origin, m.metrics.cellCount(), m.layout.describe());
     fmt::print("{}\n", m.quality.toText());
   }
-  const flow::FreeStream fs = freeStreamFromCase(c);
-  const flow::SpatialScheme scheme = schemeFromCase(c);
-  flow::SpatialScheme first = scheme;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<2> residual(m.metrics, m.layout, fs, scheme);
-  flow::EulerResidual<2> first_order(m.metrics, m.layout, fs, first);
+  const flow::FreeStream& fs = disc.free_stream;
+  const auto& residual = disc.residual;
 
   const int every = static_cast<int>(c.integer("output.residual_every"));
   io::CsvWriter history(out_dir + "/residual.csv",
@@ -65,20 +69,20 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
       fmt::print("iter {:4d}  residual {:.4e}  drop {:6.2f}  cfl {:9.3e}  gmres {:3d}  t {:7.2f} s\n", r.iteration,
                  r.residual, r.drop_orders, r.cfl, r.linear_iterations, r.wall_seconds);
   };
-  const SteadyResult result = solveSteady<2>(residual, first_order, m.metrics, residual.freeStreamState(),
+  const SteadyResult result = solveSteady<Dim>(residual, disc.first_order, m.metrics, residual.freeStreamState(),
                                              steadyOptionsFromCase(c), progress);
   history.close();
 
-  const auto surface = flow::surfacePressure<2>(residual, m.metrics, result.state.data());
-  const auto forces = flow::integrateForces(surface, fs, 0.25);
+  const auto surface = flow::surfacePressure<Dim>(residual, m.metrics, result.state.data());
+  const auto forces = flow::integrateForces(surface, fs, 0.25, 0.0, forceReferenceArea(m.block));
   {
     io::CsvWriter csv(out_dir + "/surface.csv", {"x", "y", "cp", "cp_extrapolated"});
     for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp, sp.cp_extrapolated});
     csv.close();
   }
-  writeState(out_dir + "/state.bin", result.state, residual.cellCount(), 4);
+  writeState(out_dir + "/state.bin", result.state, residual.cellCount(), Dim + 2);
   if (c.flag("output.vtk"))
-    io::writeVtkStructuredGrid(out_dir + "/flow.vts", m.block, flowFields(result.state, fs, residual.cellCount()));
+    io::writeVtkStructuredGrid(out_dir + "/flow.vts", m.block, flowFields<Dim>(result.state, fs, residual.cellCount()));
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json s;
@@ -121,5 +125,8 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool
   }
   return o;
 }
+
+template RunOutcome runSteadyAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool);
+template RunOutcome runSteadyAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool);
 
 }  // namespace aeromol::analysis

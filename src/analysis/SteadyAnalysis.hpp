@@ -1,5 +1,5 @@
 #pragma once
-// Analysis type "steady": builds the mesh and the discretization from the case, converges the
+// Analysis type "steady": on the case's discretization (analysis/Discretization.hpp), converges the
 // steady Euler solution and writes summary.json, surface.csv, residual.csv, flow.vts and the
 // final (or last good) state.
 #include "flow/Gas.hpp"
@@ -15,9 +15,13 @@ struct RunOutcome {
   std::string message;    // one line for the terminal
 };
 
-// Density, velocity, pressure, Mach number and Cp per cell (2-D conserved state U) for VTK output.
+// Density, velocity, pressure, Mach number and Cp per cell (conserved state U) for VTK output.
+template <int Dim>
 std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells);
 
-RunOutcome runSteadyAnalysis(const io::Case& c, const std::string& out_dir, bool verbose);
+template <int Dim> struct FlowDiscretization;
+template <int Dim>
+RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                             bool verbose);
 
 }  // namespace aeromol::analysis

@@ -1,4 +1,5 @@
 // aeromol command line: `aeromol run CASE.toml [--out DIR] [--set key=value ...]` and helpers.
+#include "analysis/Discretization.hpp"
 #include "analysis/Setup.hpp"
 #include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/ForcedAnalysis.hpp"
@@ -199,21 +200,23 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (out_dir.empty()) out_dir = defaultOutDir(case_path);
+    analysis::checkCaseRules(c, !restart_dir.empty());
     const std::string type = c.text("analysis.type");
-    analysis::RunOutcome outcome;
-    if (type == "steady") outcome = analysis::runSteadyAnalysis(c, out_dir, !quiet);
-    else if (type == "forced" || type == "pulse") outcome = analysis::runForcedAnalysis(c, out_dir, !quiet);
-    else if (type == "aeroelastic") {
+    if (type == "aeroelastic") {
       std::signal(SIGINT, onStopSignal);
       std::signal(SIGTERM, onStopSignal);
-      analysis::AeroelasticRunControl control;
-      control.restart_dir = restart_dir;
-      control.stop = &g_stop_signal;
-      control.progress = !quiet;
-      outcome = analysis::runAeroelasticAnalysis(c, out_dir, !quiet, control);
     }
-    if (!restart_dir.empty() && type != "aeroelastic")
-      throw std::invalid_argument("--restart applies to analysis.type = \"aeroelastic\" only");
+    const analysis::RunOutcome outcome = analysis::withDiscretization(c, [&](const auto& disc) {
+      if (type == "forced" || type == "pulse") return analysis::runForcedAnalysis(c, disc, out_dir, !quiet);
+      if (type == "aeroelastic") {
+        analysis::AeroelasticRunControl control;
+        control.restart_dir = restart_dir;
+        control.stop = &g_stop_signal;
+        control.progress = !quiet;
+        return analysis::runAeroelasticAnalysis(c, disc, out_dir, !quiet, control);
+      }
+      return analysis::runSteadyAnalysis(c, disc, out_dir, !quiet);
+    });
     fmt::print("{}\n", outcome.message);
     return outcome.exit_code;
   } catch (const std::exception& e) {

@@ -52,15 +52,15 @@ double excitationPulse(double amplitude, double width, double t) {
 template <int Dim>
 MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-    const motion::SpringMesh& springs, const std::vector<motion::Displacements>& wall_shapes,
-    std::vector<std::vector<mesh::Vec3>> face_shapes, const structure::StateSpace& structure, double load_scale,
+    const motion::SpringMesh& springs, const structure::ModeShapes& wall_shapes, structure::ModeShapes face_shapes,
+    const structure::StateSpace& structure, double load_scale,
     MonolithicOptions options)
-    : residual_(residual), reference_(springs.reference()), ncells_(residual.cellCount()), modes_(wall_shapes.size()),
+    : residual_(residual), reference_(springs.reference()), ncells_(residual.cellCount()), modes_(wall_shapes.modeCount()),
       face_shapes_(std::move(face_shapes)), A_(structure.A), B_(structure.B), load_scale_(load_scale),
       options_(options), structure_offset_(0), first_order_(first_order),
       flow_preconditioner_(residual, first_order, options.preconditioner) {
   if (A_.rows() != static_cast<Eigen::Index>(2 * modes_) || B_.cols() != static_cast<Eigen::Index>(modes_) ||
-      face_shapes_.size() != modes_)
+      face_shapes_.modeCount() != modes_)
     throw std::invalid_argument("monolithic system: structure, wall shapes and face shapes disagree on the mode count");
   if (!(options_.mesh_relaxation >= 0)) throw std::invalid_argument("monolithic system: mesh relaxation must be >= 0");
   const auto& role = springs.roles();
@@ -75,10 +75,11 @@ MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
   for (std::size_t n = 0; n < nn; ++n)
     if (free_slot_[n] < 0 && role[rep[n]] == motion::NodeRole::Free) free_slot_[n] = free_slot_[rep[n]];
   // Static spring response of each mode with the reference stiffness.
-  for (const auto& w : wall_shapes) {
-    if (w.size() != nn) throw std::invalid_argument("monolithic system: a wall shape does not match the mesh");
-    shapes_.push_back(springs.staticResponse(w));
-  }
+  if (wall_shapes.modeCount() > 0 && wall_shapes.pointCount() != nn)
+    throw std::invalid_argument("monolithic system: a wall shape does not match the mesh");
+  std::vector<structure::PointField> responses;
+  for (std::size_t j = 0; j < modes_; ++j) responses.push_back(springs.staticResponse(wall_shapes[j]));
+  shapes_ = structure::ModeShapes(std::move(responses));
   structure_offset_ = meshOffset() + Dim * free_nodes_.size();
   // Built here, not at the first stage solve, so that its errors reach the caller (a failing
   // preconditioner setup counts as recoverable for SUNDIALS and would only cut the step).
@@ -98,12 +99,7 @@ void MonolithicAeroelasticSystem<Dim>::nodes(const double* y, std::vector<mesh::
   x = x0;
   xdot.assign(x0.size(), {0.0, 0.0, 0.0});
   for (std::size_t n = 0; n < x0.size(); ++n) {
-    mesh::Vec3 sq{0, 0, 0}, sqd{0, 0, 0};
-    for (std::size_t j = 0; j < modes_; ++j)
-      for (int a = 0; a < 3; ++a) {
-        sq[a] += shapes_[j][n][a] * q[j];
-        sqd[a] += shapes_[j][n][a] * qd[j];
-      }
+    const mesh::Vec3 sq = shapes_.at(n, q), sqd = shapes_.at(n, qd);
     const long slot = free_slot_[n];
     if (slot < 0) {
       for (int a = 0; a < 3; ++a) {
@@ -150,12 +146,10 @@ std::vector<double> MonolithicAeroelasticSystem<Dim>::initialState(const std::ve
     throw std::invalid_argument("monolithic system: initial state has the wrong size");
   std::vector<double> y(size(), 0.0);
   std::copy(x.data(), x.data() + x.size(), y.begin() + static_cast<std::ptrdiff_t>(structure_offset_));
-  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
-    for (int a = 0; a < Dim; ++a) {
-      double v = 0.0;
-      for (std::size_t j = 0; j < modes_; ++j) v += shapes_[j][free_nodes_[k]][a] * x(static_cast<Eigen::Index>(j));
-      y[meshOffset() + k * Dim + a] = v;
-    }
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k) {
+    const mesh::Vec3 v = shapes_.at(free_nodes_[k], x.data());
+    for (int a = 0; a < Dim; ++a) y[meshOffset() + k * Dim + a] = v[a];
+  }
   const auto g = geometry(y.data());
   for (std::size_t c = 0; c < ncells_; ++c) {
     for (int a = 0; a < Nv; ++a) y[c * Nv + a] = g.volume[c] * U[c * Nv + a];
@@ -167,12 +161,10 @@ std::vector<double> MonolithicAeroelasticSystem<Dim>::initialState(const std::ve
 template <int Dim> double MonolithicAeroelasticSystem<Dim>::meshEquilibriumDefect(const double* y) const {
   const double* q = y + structure_offset_;
   double worst = 0.0;
-  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
-    for (int a = 0; a < Dim; ++a) {
-      double sq = 0.0;
-      for (std::size_t j = 0; j < modes_; ++j) sq += shapes_[j][free_nodes_[k]][a] * q[j];
-      worst = std::max(worst, std::abs(y[meshOffset() + k * Dim + a] - sq));
-    }
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k) {
+    const mesh::Vec3 sq = shapes_.at(free_nodes_[k], q);
+    for (int a = 0; a < Dim; ++a) worst = std::max(worst, std::abs(y[meshOffset() + k * Dim + a] - sq[a]));
+  }
   return worst;
 }
 
@@ -187,15 +179,10 @@ void MonolithicAeroelasticSystem<Dim>::flowAndMeshRates(const double* y, double*
   const double* q = y + structure_offset_;
   const double* qd = q + modes_;
   const double lambda = options_.mesh_relaxation;
-  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
-    for (int a = 0; a < Dim; ++a) {
-      double sq = 0.0, sqd = 0.0;
-      for (std::size_t j = 0; j < modes_; ++j) {
-        sq += shapes_[j][free_nodes_[k]][a] * q[j];
-        sqd += shapes_[j][free_nodes_[k]][a] * qd[j];
-      }
-      ydot[meshOffset() + k * Dim + a] = sqd - lambda * (d[k * Dim + a] - sq);
-    }
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k) {
+    const mesh::Vec3 sq = shapes_.at(free_nodes_[k], q), sqd = shapes_.at(free_nodes_[k], qd);
+    for (int a = 0; a < Dim; ++a) ydot[meshOffset() + k * Dim + a] = sqd[a] - lambda * (d[k * Dim + a] - sq[a]);
+  }
   ++rhs_count_;
 }
 
@@ -203,7 +190,7 @@ template <int Dim>
 void MonolithicAeroelasticSystem<Dim>::structureRates(double t, const double* y, const mesh::BlockMetrics& g,
                                                       double* ydot) const {
   const std::vector<double> U = conserved(y);
-  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_);
+  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_.fields());
   const Eigen::Map<const Eigen::VectorXd> x(y + structure_offset_, static_cast<Eigen::Index>(2 * modes_));
   Eigen::VectorXd u(static_cast<Eigen::Index>(modes_));
   for (std::size_t j = 0; j < modes_; ++j) {
@@ -289,13 +276,15 @@ template <int Dim> void MonolithicAeroelasticSystem<Dim>::preconditionerSolve(co
   const double lambda = options_.mesh_relaxation;
   const double* zq = z + structure_offset_;
   const double* zqd = zq + modes_;
-  for (std::size_t k = 0; k < free_nodes_.size(); ++k)
+  std::vector<double> w(modes_);  // the mesh row's right-hand side per mode: lambda z_q + z_q'
+  for (std::size_t j = 0; j < modes_; ++j) w[j] = lambda * zq[j] + zqd[j];
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k) {
+    const mesh::Vec3 s = shapes_.at(free_nodes_[k], w.data());
     for (int a = 0; a < Dim; ++a) {
-      double s = 0.0;
-      for (std::size_t j = 0; j < modes_; ++j) s += shapes_[j][free_nodes_[k]][a] * (lambda * zq[j] + zqd[j]);
       const std::size_t i = meshOffset() + k * Dim + a;
-      z[i] = (r[i] + gamma_ * s) / (1.0 + gamma_ * lambda);
+      z[i] = (r[i] + gamma_ * s[a]) / (1.0 + gamma_ * lambda);
     }
+  }
   std::copy(r + volumeOffset(), r + volumeOffset() + ncells_, z + volumeOffset());
   flow_preconditioner_.solve(r, z + volumeOffset(), z);
 }
@@ -345,7 +334,7 @@ typename MonolithicAeroelasticSystem<Dim>::Loads MonolithicAeroelasticSystem<Dim
   const std::vector<double> U = conserved(y);
   const auto surface = flow::surfacePressure<Dim>(residual_, g, U.data());
   Loads l;
-  l.cq = flow::modalForceCoefficients(surface, face_shapes_);
+  l.cq = flow::modalForceCoefficients(surface, face_shapes_.fields());
   const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0);
   l.cl = f.cl;
   l.cm = f.cm;

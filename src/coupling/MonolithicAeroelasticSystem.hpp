@@ -43,6 +43,7 @@
 #include "mesh/StructuredBlock.hpp"
 #include "motion/SpringMesh.hpp"
 #include "structure/ModalModel.hpp"
+#include "structure/ModeShapes.hpp"
 #include "time/OdeSystem.hpp"
 
 #include <Eigen/Dense>
@@ -77,8 +78,8 @@ public:
   // at the wall faces (flow::surfacePressure order) for the generalized forces;
   // structure: x' = A x + B u with x = [q; q']; load_scale: u = load_scale * C_Q.
   MonolithicAeroelasticSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                              const motion::SpringMesh& springs, const std::vector<motion::Displacements>& wall_shapes,
-                              std::vector<std::vector<mesh::Vec3>> face_shapes, const structure::StateSpace& structure,
+                              const motion::SpringMesh& springs, const structure::ModeShapes& wall_shapes,
+                              structure::ModeShapes face_shapes, const structure::StateSpace& structure,
                               double load_scale, MonolithicOptions options);
   ~MonolithicAeroelasticSystem() override;
 
@@ -141,8 +142,8 @@ private:
   std::size_t ncells_, modes_;
   std::vector<std::size_t> free_nodes_;      // representative free nodes, in d's order
   std::vector<long> free_slot_;              // per node: its d slot (its representative's), or -1
-  std::vector<motion::Displacements> shapes_;  // S_j at every node
-  std::vector<std::vector<mesh::Vec3>> face_shapes_;
+  structure::ModeShapes shapes_;             // S_j at every node
+  structure::ModeShapes face_shapes_;
   Eigen::MatrixXd A_, B_;
   double load_scale_;
   MonolithicOptions options_;

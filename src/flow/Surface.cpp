@@ -52,7 +52,7 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
 }
 
 ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs, double x_ref,
-                                  double y_ref) {
+                                  double y_ref, double reference_area) {
   ForceCoefficients c;
   double mz = 0.0;
   for (const auto& sp : surface) {
@@ -63,7 +63,7 @@ ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, cons
     mz += (sp.x[0] - x_ref) * f[1] - (sp.x[1] - y_ref) * f[0];
   }
   const double a = fs.alpha_deg * M_PI / 180.0;
-  const double q = fs.dynamicPressure();
+  const double q = fs.dynamicPressure() * reference_area;
   c.cl = (-c.force[0] * std::sin(a) + c.force[1] * std::cos(a)) / q;
   c.cd = (c.force[0] * std::cos(a) + c.force[1] * std::sin(a)) / q;
   c.cm = -mz / q;  // counter-clockwise moment is nose down for flow in +x

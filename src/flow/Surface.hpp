@@ -32,9 +32,10 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
                                           const double* U);
 
 // Reference length = chord 1, moment reference point (x_ref, y_ref) (default the quarter chord of
-// the airfoil at rest; a plunging airfoil carries its reference point along).
+// the airfoil at rest; a plunging airfoil carries its reference point along); coefficients per
+// unit dynamic pressure and reference_area (1 in 2-D: unit span; the wall's planform in 3-D).
 ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs,
-                                  double x_ref = 0.25, double y_ref = 0.0);
+                                  double x_ref = 0.25, double y_ref = 0.0, double reference_area = 1.0);
 
 // Generalized force coefficients of structural modes, C_Qi = -Σ_faces Cp (n . d_i) area, with d_i
 // the displacement of mode i per unit q_i at each wall face (surfacePressure's face order).

@@ -99,6 +99,15 @@ std::vector<KeyDef> buildSchema() {
           "Keep every n-th grid line in each direction of the generated or read mesh (1 keeps all): "
           "exactly nested meshes for grid-convergence studies.")
           .atLeast(1));
+  add(Def("mesh.span_planes", kInt, I{1},
+          "Spanwise planes of a 3-D mesh made by extruding the generated or read 2-D mesh along z "
+          "(1: the 2-D mesh itself). The extruded block has symmetry planes at both ends; the "
+          "analyses run in 3-D on it (a check of the 3-D path against the 2-D answer).")
+          .atLeast(1).atMost(4096));
+  add(Def("mesh.span", kReal, 1.0,
+          "Spanwise extent of the extruded 3-D mesh (mesh.span_planes > 1), chords; the force "
+          "coefficients are per unit span.")
+          .above(0));
 
   // [flow]
   add(Def("flow.mach", kReal, 0.8, "Free-stream Mach number.").above(0));

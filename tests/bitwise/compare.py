@@ -20,7 +20,7 @@ def strip(obj, ref=None, path=""):
         for k, v in obj.items():
             if k in TIMING:
                 continue
-            if path.endswith("/case") and ref is not None and k not in ref:
+            if path.startswith("/case") and ref is not None and k not in ref:
                 continue
             out[k] = strip(v, ref.get(k) if isinstance(ref, dict) else None, path + "/" + k)
         return out

@@ -6,7 +6,8 @@
 //   2. wall seconds, Newton and GMRES iterations per step of ESDIRK3 and ARK3-IMEX with
 //      block Gauss-Seidel GMRES (default), coupled-KLU-preconditioned GMRES and KLU direct.
 // usage: aeromol_bench_coupled_jacobian [ni=81] [nj=25] [steps=10] [dt=0.1] [direct=1]
-#include "analysis/Aeroelastic.hpp"
+#include "analysis/SectionAeroelastic.hpp"
+#include "coupling/MonolithicScheme.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "coupling/CoupledJacobian.hpp"
 
@@ -71,17 +72,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   fmt::print("steady start: {:.2f} orders\n", steady.drop_orders);
-  analysis::AeroelasticOptions base;
+  analysis::SectionAeroelasticOptions base;
   base.qbar = 0.5;
-  base.dt = dt;
-  base.scheme = analysis::CouplingScheme::MonolithicImplicit;
+  base.march.dt = dt;
+  base.scheme = coupling::CouplingSchemeKind::MonolithicImplicit;
 
   // 1. The matrices.
   {
-    analysis::AeroelasticMarch march(r2, r1, bc.block, bc.layout, steady.state, base);
-    for (int n = 0; n < 3; ++n) march.step();
-    auto& sys = const_cast<coupling::MonolithicAeroelasticSystem<2>&>(*march.monolithicSystem());
-    const std::vector<double> y = march.state();
+    auto march = analysis::makeSectionScheme<2>(r2, r1, bc.block, bc.layout, steady.state, base);
+    for (int n = 0; n < 3; ++n) march->step();
+    auto& sys = (*coupling::monolithicSystemOf(*march));
+    const std::vector<double> y = march->state();
     const double gamma = dt * 0.4358665215;  // ESDIRK3's diagonal coefficient
     fmt::print("{}x{} mesh, N = {} unknowns; gamma = {:.4f}\n", ni, nj, sys.size(), gamma);
     fmt::print("{:<32} {:>9} {:>10} {:>7} {:>7} {:>10} {:>10} {:>9} {:>10}\n", "Jacobian", "nonzeros", "assembly s",
@@ -103,19 +104,19 @@ int main(int argc, char** argv) {
   // 2. Per-step cost of the stage solvers.
   struct Variant {
     const char* name;
-    analysis::CouplingScheme scheme;
+    coupling::CouplingSchemeKind scheme;
     bool coupled;
     bool direct;
     bool flow_klu;
   };
   const Variant variants[] = {
-      {"ESDIRK3, block-GS(ILU0) GMRES", analysis::CouplingScheme::MonolithicImplicit, false, false, false},
-      {"ESDIRK3, block-GS(KLU) GMRES", analysis::CouplingScheme::MonolithicImplicit, false, false, true},
-      {"ESDIRK3, coupled-KLU GMRES", analysis::CouplingScheme::MonolithicImplicit, true, false, false},
-      {"ESDIRK3, KLU direct", analysis::CouplingScheme::MonolithicImplicit, false, true, false},
-      {"ARK3 IMEX, block-GS(ILU0) GMRES", analysis::CouplingScheme::MonolithicImex, false, false, false},
-      {"ARK3 IMEX, coupled-KLU GMRES", analysis::CouplingScheme::MonolithicImex, true, false, false},
-      {"ARK3 IMEX, KLU direct", analysis::CouplingScheme::MonolithicImex, false, true, false},
+      {"ESDIRK3, block-GS(ILU0) GMRES", coupling::CouplingSchemeKind::MonolithicImplicit, false, false, false},
+      {"ESDIRK3, block-GS(KLU) GMRES", coupling::CouplingSchemeKind::MonolithicImplicit, false, false, true},
+      {"ESDIRK3, coupled-KLU GMRES", coupling::CouplingSchemeKind::MonolithicImplicit, true, false, false},
+      {"ESDIRK3, KLU direct", coupling::CouplingSchemeKind::MonolithicImplicit, false, true, false},
+      {"ARK3 IMEX, block-GS(ILU0) GMRES", coupling::CouplingSchemeKind::MonolithicImex, false, false, false},
+      {"ARK3 IMEX, coupled-KLU GMRES", coupling::CouplingSchemeKind::MonolithicImex, true, false, false},
+      {"ARK3 IMEX, KLU direct", coupling::CouplingSchemeKind::MonolithicImex, false, true, false},
   };
   fmt::print("\ndt {} c/a_inf, {} steps per variant (fixed steps, Newton tolerance from rtol 1e-6)\n", dt, steps);
   fmt::print("{:<32} {:>9} {:>10} {:>9} {:>10}\n", "stage solver", "s/step", "Newton/st", "GMRES/st", "Jacobians");
@@ -123,21 +124,21 @@ int main(int argc, char** argv) {
     if (v.direct && !direct) continue;
     auto o = base;
     o.scheme = v.scheme;
-    o.coupled_preconditioner = v.coupled;
-    if (v.flow_klu) o.preconditioner = coupling::PreconditionerKind::Klu;
-    if (v.direct) o.integrator.linear_solver = time::LinearSolverKind::KluDirect;
-    analysis::AeroelasticMarch march(r2, r1, bc.block, bc.layout, steady.state, o);
+    o.monolithic.coupled_preconditioner = v.coupled;
+    if (v.flow_klu) o.partitioned.preconditioner = o.monolithic.preconditioner = coupling::PreconditionerKind::Klu;
+    if (v.direct) o.march.integrator.linear_solver = time::LinearSolverKind::KluDirect;
+    auto march = analysis::makeSectionScheme<2>(r2, r1, bc.block, bc.layout, steady.state, o);
     const auto t0 = Clock::now();
     try {
-      for (int n = 0; n < steps; ++n) march.step();
+      for (int n = 0; n < steps; ++n) march->step();
     } catch (const std::exception& e) {
       fmt::print("{:<32} failed: {}\n", v.name, e.what());
       continue;
     }
     const double wall = seconds(t0);
-    const auto st = march.statistics();
+    const auto st = march->statistics();
     fmt::print("{:<32} {:>9.3f} {:>10.2f} {:>9.1f} {:>10}\n", v.name, wall / steps,
-               double(st.nonlinear_iterations) / steps, double(st.linear_iterations) / steps, march.jacobianEvaluations());
+               double(st.nonlinear_iterations) / steps, double(st.linear_iterations) / steps, march->jacobianEvaluations());
   }
   return 0;
 }

@@ -1,0 +1,171 @@
+#include "io/Checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <initializer_list>
+#include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace aeromol::io {
+namespace {
+
+constexpr char kMagic[16] = "aeromol-ckpt";
+constexpr std::uint8_t kIntegers = 1, kReals = 2;
+constexpr std::size_t kHeaderBytes = 16 + 4 + 4 + 8 + 8;
+
+template <class T> void append(std::string& s, const T& v) { s.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+template <class T> T take(const std::string& s, std::size_t at) {
+  T v;
+  std::memcpy(&v, s.data() + at, sizeof(T));
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void CheckpointWriter::section(const std::string& name, std::uint8_t kind, const void* data, std::uint64_t count) {
+  append<std::uint32_t>(payload_, static_cast<std::uint32_t>(name.size()));
+  payload_ += name;
+  append<std::uint8_t>(payload_, kind);
+  append<std::uint64_t>(payload_, count);
+  payload_.append(static_cast<const char*>(data), count * 8);
+}
+
+void CheckpointWriter::integers(const std::string& name, const std::vector<std::int64_t>& v) {
+  section(name, kIntegers, v.data(), v.size());
+}
+void CheckpointWriter::reals(const std::string& name, const std::vector<double>& v) { reals(name, v.data(), v.size()); }
+void CheckpointWriter::reals(const std::string& name, const double* v, std::size_t n) { section(name, kReals, v, n); }
+
+void CheckpointWriter::write(const std::string& path) const {
+  std::string header(kMagic, sizeof(kMagic));
+  append<std::uint32_t>(header, CheckpointReader::kVersion);
+  append<std::uint32_t>(header, 0);
+  append<std::uint64_t>(header, payload_.size());
+  append<std::uint64_t>(header, fnv1a64(payload_));
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot write checkpoint ({})", tmp, std::strerror(errno)));
+  auto fail = [&](const char* what) {
+    const int e = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: {} the checkpoint failed ({})", tmp, what, std::strerror(e)));
+  };
+  for (const std::string* part : std::initializer_list<const std::string*>{&header, &payload_}) {
+    const char* p = part->data();
+    std::size_t left = part->size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        fail("writing");
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+  if (::fsync(fd) != 0) fail("flushing");
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: closing the checkpoint failed ({})", tmp, std::strerror(e)));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: cannot replace the checkpoint ({})", path, std::strerror(e)));
+  }
+}
+
+CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot open checkpoint");
+  std::string header(kHeaderBytes, '\0');
+  f.read(header.data(), static_cast<std::streamsize>(header.size()));
+  if (f.gcount() < 16 || std::string(header.data()) != kMagic)
+    throw std::runtime_error(path + ": not an aeromol checkpoint");
+  if (!f) throw std::runtime_error(path + ": checkpoint is truncated (header)");
+  const auto version = take<std::uint32_t>(header, 16);
+  if (version != kVersion)
+    throw std::runtime_error(fmt::format("{}: checkpoint format version {}, this aeromol reads version {}", path, version,
+                                         kVersion));
+  const auto bytes = take<std::uint64_t>(header, 24), checksum = take<std::uint64_t>(header, 32);
+  struct stat st{};
+  if (::stat(path.c_str(), &st) != 0 || static_cast<std::uint64_t>(st.st_size) != kHeaderBytes + bytes)
+    throw std::runtime_error(fmt::format("{}: checkpoint is truncated or has trailing bytes (header says {} payload "
+                                         "bytes, the file has {})", path, bytes,
+                                         static_cast<long long>(st.st_size) - static_cast<long long>(kHeaderBytes)));
+  data_.resize(bytes);
+  f.read(data_.data(), static_cast<std::streamsize>(bytes));
+  if (!f) throw std::runtime_error(path + ": checkpoint is truncated");
+  if (fnv1a64(data_) != checksum) throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupt file)");
+  std::size_t at = 0;
+  auto need = [&](std::uint64_t n, const char* what) {
+    if (n > data_.size() - at) throw std::runtime_error(fmt::format("{}: checkpoint section table is corrupt ({})", path, what));
+  };
+  while (at < data_.size()) {
+    need(4, "name length");
+    const auto len = take<std::uint32_t>(data_, at);
+    at += 4;
+    need(len, "name");
+    std::string name = data_.substr(at, len);
+    at += len;
+    need(9, "kind and count");
+    Section s;
+    s.kind = take<std::uint8_t>(data_, at);
+    s.count = take<std::uint64_t>(data_, at + 1);
+    at += 9;
+    if (s.kind != kIntegers && s.kind != kReals)
+      throw std::runtime_error(fmt::format("{}: checkpoint section '{}' has an unknown kind", path, name));
+    if (s.count > (data_.size() - at) / 8)
+      throw std::runtime_error(fmt::format("{}: checkpoint section '{}' claims {} values, more than the file holds", path,
+                                           name, s.count));
+    s.offset = at;
+    at += s.count * 8;
+    if (!sections_.emplace(name, s).second)
+      throw std::runtime_error(fmt::format("{}: checkpoint section '{}' appears twice", path, name));
+  }
+}
+
+const CheckpointReader::Section& CheckpointReader::find(const std::string& name, std::uint8_t kind,
+                                                        std::size_t expected) const {
+  const auto it = sections_.find(name);
+  if (it == sections_.end()) throw std::runtime_error(fmt::format("{}: checkpoint has no section '{}'", path_, name));
+  if (it->second.kind != kind)
+    throw std::runtime_error(fmt::format("{}: checkpoint section '{}' has the wrong type", path_, name));
+  if (expected != SIZE_MAX && it->second.count != expected)
+    throw std::runtime_error(fmt::format("{}: checkpoint {} has {} values, this case needs {}", path_, name,
+                                         it->second.count, expected));
+  return it->second;
+}
+
+std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, std::size_t expected) const {
+  const auto& s = find(name, kIntegers, expected);
+  std::vector<std::int64_t> v(s.count);
+  if (s.count) std::memcpy(v.data(), data_.data() + s.offset, s.count * 8);
+  return v;
+}
+
+std::vector<double> CheckpointReader::reals(const std::string& name, std::size_t expected) const {
+  const auto& s = find(name, kReals, expected);
+  std::vector<double> v(s.count);
+  if (s.count) std::memcpy(v.data(), data_.data() + s.offset, s.count * 8);
+  return v;
+}
+
+}  // namespace aeromol::io
