@@ -1,6 +1,7 @@
 #include "app/Study.hpp"
 
 #include "analysis/ModalIdentification.hpp"
+#include "analysis/StudyNumerics.hpp"
 #include "app/ChildRuns.hpp"
 #include "io/Output.hpp"
 #include "io/SvgPlot.hpp"
@@ -70,21 +71,24 @@ void load(RunResult& r, const StudyRequest& req) {
     r.failure = "no summary.json (see " + r.dir + "/log.txt)";
     return;
   }
-  std::vector<std::vector<double>> h;  // t, tau, q1, q2
+  std::vector<std::vector<double>> h;  // t, tau, the signal, q1 ... qm
   try {
     const auto s = nlohmann::json::parse(f);
     if (s.contains("failure")) r.failure = s["failure"].get<std::string>();
     r.wall = s.value("march_wall_seconds", NAN);
     if (s.contains("statistics")) r.statistics = s["statistics"];
-    h = io::readCsvColumns(r.dir + "/history.csv", {"t", "tau", "q1", "q2"});
+    const std::size_t modes = s.contains("wind_off_modes") ? s["wind_off_modes"].size() : 0;
+    std::vector<std::string> columns{"t", "tau", req.signal};
+    for (std::size_t i = 1; i <= modes; ++i) columns.push_back(fmt::format("q{}", i));
+    h = io::readCsvColumns(r.dir + "/history.csv", columns);
     r.t = h[0];
-    r.q = {h[2], h[3]};
+    r.q.assign(h.begin() + 3, h.end());
   } catch (const std::exception& e) {
     if (r.failure.empty()) r.failure = r.dir + ": " + e.what();
     return;
   }
   try {
-    const auto fit = analysis::identifyModesFrom(h[1], req.signal == "q1" ? h[2] : h[3], req.fit_start, req.fit_modes);
+    const auto fit = analysis::identifyModesFrom(h[1], h[2], req.fit_start, req.fit_modes);
     for (const auto& m : fit.modes) {
       r.sigma.push_back(m.sigma);
       r.omega.push_back(m.omega);
@@ -96,20 +100,8 @@ void load(RunResult& r, const StudyRequest& req) {
 
 void compare(RunResult& r, const RunResult& ref) {
   if (r.t.empty() || ref.t.empty()) return;
-  const double dt_ref = ref.t.size() > 1 ? ref.t[1] - ref.t[0] : 1.0;
-  r.err_qi.assign(r.q.size(), 0.0);
   std::size_t matched = 0;
-  for (std::size_t i = 0; i < r.q.size(); ++i) {
-    double peak = 0.0, worst = 0.0;
-    for (double v : ref.q[i]) peak = std::max(peak, std::fabs(v));
-    for (std::size_t k = 0; k < r.t.size(); ++k) {
-      const auto kr = static_cast<std::size_t>(std::llround(r.t[k] / dt_ref));
-      if (kr >= ref.t.size() || std::fabs(ref.t[kr] - r.t[k]) > 1e-9 * (1.0 + r.t[k])) continue;
-      worst = std::max(worst, std::fabs(r.q[i][k] - ref.q[i][kr]));
-      if (i == 0) ++matched;
-    }
-    r.err_qi[i] = peak > 0 ? worst / peak : NAN;
-  }
+  r.err_qi = analysis::relativeHistoryErrors(r.t, r.q, ref.t, ref.q, matched);
   r.err_q = matched >= 2 ? *std::max_element(r.err_qi.begin(), r.err_qi.end()) : NAN;
   for (std::size_t j = 0; j < std::min(r.sigma.size(), ref.sigma.size()); ++j) {
     r.err_sigma.push_back(std::fabs(r.sigma[j] - ref.sigma[j]));
@@ -119,8 +111,7 @@ void compare(RunResult& r, const RunResult& ref) {
 
 double at(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; }
 double order(double e_coarse, double e_fine, double h_coarse, double h_fine) {
-  if (!(e_coarse > 0) || !(e_fine > 0)) return NAN;
-  return std::log(e_coarse / e_fine) / std::log(h_coarse / h_fine);
+  return analysis::observedOrder(e_coarse, e_fine, h_coarse, h_fine);
 }
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 nlohmann::json nums(const std::vector<double>& v) {
@@ -219,12 +210,11 @@ int runStudy(const StudyRequest& req) {
       const auto* c = mr[mr.size() - 2];
       const auto* f = mr.back();
       const double p = designOrder(m) > 0 ? designOrder(m) : (oq.empty() ? NAN : oq.back());
-      const double factor = std::pow(c->dt / f->dt, p) - 1.0;
       nlohmann::json rich{{"order_used", num(p)}};
       std::vector<double> rs, ro;
       for (std::size_t j = 0; j < std::min(c->sigma.size(), f->sigma.size()); ++j) {
-        rs.push_back(f->sigma[j] + (f->sigma[j] - c->sigma[j]) / factor);
-        ro.push_back(f->omega[j] + (f->omega[j] - c->omega[j]) / factor);
+        rs.push_back(analysis::richardson(c->sigma[j], f->sigma[j], c->dt, f->dt, p));
+        ro.push_back(analysis::richardson(c->omega[j], f->omega[j], c->dt, f->dt, p));
       }
       rich["sigma_over_omega_alpha"] = nums(rs);
       rich["omega_over_omega_alpha"] = nums(ro);
@@ -250,23 +240,43 @@ int runStudy(const StudyRequest& req) {
     }
   }
 
-  io::CsvWriter csv(req.out_dir + "/" + req.kind + ".csv",
-                    {"method", "dt", "exit_code", "wall_seconds", "newton_iterations", "linear_iterations", "flow_steps",
-                     "error_q", "error_q1", "error_q2", "sigma1", "omega1", "sigma2", "omega2", "error_sigma1",
-                     "error_omega1", "error_sigma2", "error_omega2", "order_q", "order_sigma1"});
+  // Columns: error_q<i> per structural mode (as many as the reference history has), then sigma<j>,
+  // omega<j> and their errors per identified mode of the signal (aeroelastic.identify_modes).
+  const std::size_t nq = ref.q.size(), nf = static_cast<std::size_t>(std::max(req.fit_modes, 1));
+  std::vector<std::string> header{"method", "dt", "exit_code", "wall_seconds", "newton_iterations", "linear_iterations",
+                                  "flow_steps", "error_q"};
+  for (std::size_t i = 1; i <= nq; ++i) header.push_back(fmt::format("error_q{}", i));
+  for (std::size_t j = 1; j <= nf; ++j) {
+    header.push_back(fmt::format("sigma{}", j));
+    header.push_back(fmt::format("omega{}", j));
+  }
+  for (std::size_t j = 1; j <= nf; ++j) {
+    header.push_back(fmt::format("error_sigma{}", j));
+    header.push_back(fmt::format("error_omega{}", j));
+  }
+  header.insert(header.end(), {"order_q", "order_sigma1"});
+  io::CsvWriter csv(req.out_dir + "/" + req.kind + ".csv", header);
   nlohmann::json rj = nlohmann::json::array();
   for (const auto& r : runs) {
     auto stat = [&](const char* k) { return r.statistics.contains(k) ? r.statistics[k].get<double>() : NAN; };
     const auto oq = order_q.count({r.method, r.dt}) ? order_q[{r.method, r.dt}] : NAN;
     const auto os = order_s1.count({r.method, r.dt}) ? order_s1[{r.method, r.dt}] : NAN;
-    csv.row({r.method, fmt::format("{:.6g}", r.dt), std::to_string(r.exit_code), fmt::format("{:.4g}", r.wall),
-             fmt::format("{:.0f}", stat("nonlinear_iterations")), fmt::format("{:.0f}", stat("linear_iterations")),
-             fmt::format("{:.0f}", stat("flow_steps")), fmt::format("{:.6e}", r.err_q), fmt::format("{:.6e}", at(r.err_qi, 0)),
-             fmt::format("{:.6e}", at(r.err_qi, 1)), fmt::format("{:.8f}", at(r.sigma, 0)), fmt::format("{:.8f}", at(r.omega, 0)),
-             fmt::format("{:.8f}", at(r.sigma, 1)), fmt::format("{:.8f}", at(r.omega, 1)),
-             fmt::format("{:.6e}", at(r.err_sigma, 0)), fmt::format("{:.6e}", at(r.err_omega, 0)),
-             fmt::format("{:.6e}", at(r.err_sigma, 1)), fmt::format("{:.6e}", at(r.err_omega, 1)), fmt::format("{:.3f}", oq),
-             fmt::format("{:.3f}", os)});
+    std::vector<std::string> row{r.method, fmt::format("{:.6g}", r.dt), std::to_string(r.exit_code),
+                                 fmt::format("{:.4g}", r.wall), fmt::format("{:.0f}", stat("nonlinear_iterations")),
+                                 fmt::format("{:.0f}", stat("linear_iterations")), fmt::format("{:.0f}", stat("flow_steps")),
+                                 fmt::format("{:.6e}", r.err_q)};
+    for (std::size_t i = 0; i < nq; ++i) row.push_back(fmt::format("{:.6e}", at(r.err_qi, i)));
+    for (std::size_t j = 0; j < nf; ++j) {
+      row.push_back(fmt::format("{:.8f}", at(r.sigma, j)));
+      row.push_back(fmt::format("{:.8f}", at(r.omega, j)));
+    }
+    for (std::size_t j = 0; j < nf; ++j) {
+      row.push_back(fmt::format("{:.6e}", at(r.err_sigma, j)));
+      row.push_back(fmt::format("{:.6e}", at(r.err_omega, j)));
+    }
+    row.push_back(fmt::format("{:.3f}", oq));
+    row.push_back(fmt::format("{:.3f}", os));
+    csv.row(row);
     nlohmann::json j{{"method", r.method}, {"dt", r.dt}, {"directory", r.dir}, {"exit_code", r.exit_code},
                      {"wall_seconds", num(r.wall)}, {"statistics", r.statistics},
                      {"sigma_over_omega_alpha", nums(r.sigma)}, {"omega_over_omega_alpha", nums(r.omega)},

@@ -25,6 +25,15 @@ namespace {
 std::atomic<int> g_stop_signal{0};
 extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
 
+// A generalized-displacement column of history.csv: q1, q2, ... (as many as the case has modes).
+const CLI::Validator kModalSignal(
+    [](std::string& v) {
+      const bool ok = v.size() > 1 && v[0] == 'q' && v[1] != '0' &&
+                      v.find_first_not_of("0123456789", 1) == std::string::npos;
+      return ok ? std::string() : "expected q1, q2, ... (a generalized displacement), not '" + v + "'";
+    },
+    "q<mode>");
+
 std::string defaultOutDir(const std::string& case_path) {
   return "results/" + std::filesystem::path(case_path).stem().string();
 }
@@ -77,8 +86,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--max-points", sweep_request.max_points, "With --auto: at most this many points in all");
   sweep->add_flag("--collect", sweep_request.collect_only, "Do not run: re-identify the histories already in the output "
                                                           "directory (e.g. with another --set aeroelastic.fit_start)");
-  sweep->add_option("--signal", sweep_request.signal, "Generalized displacement whose fit gives the damping (q1 or q2)")
-      ->check(CLI::IsMember({"q1", "q2"}));
+  sweep->add_option("--signal", sweep_request.signal, "Generalized displacement whose fit gives the damping (q1, q2, ...)")
+      ->check(kModalSignal);
 
   std::string history_path, signal_name = "q2";
   int fit_modes = 2;
@@ -111,8 +120,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--set", overrides, "Override a case key for every run (repeatable)")->type_name("KEY=VALUE");
     cmd->add_option("--jobs", study.jobs, "Parallel runs (default: the number of cores)");
     cmd->add_flag("--reuse", study.reuse, "Keep runs in the output directory that finished without failure");
-    cmd->add_option("--signal", study.signal, "Generalized displacement whose fit gives sigma and omega (q1 or q2)")
-        ->check(CLI::IsMember({"q1", "q2"}));
+    cmd->add_option("--signal", study.signal, "Generalized displacement whose fit gives sigma and omega (q1, q2, ...)")
+        ->check(kModalSignal);
     study.methods.clear();
     return cmd;
   };

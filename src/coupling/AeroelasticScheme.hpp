@@ -49,7 +49,7 @@ template <int Dim> struct AeroelasticProblem {
   structure::StateSpace structure;        // x' = A x + B u, x = [q; q'], flow time units
   double load_scale = 1.0;                // u = load_scale * C_Q
   Eigen::VectorXd initial_state;          // x(0) = [q(0); q'(0)], flow units (q(0) = 0)
-  double force_reference_area = 1.0;      // cl, cm per unit dynamic pressure and this area
+  double force_reference_area = 1.0;      // C_Q, cl, cm per unit dynamic pressure and this area
   // External generalized force per mode (flow units, added to u): a smooth pulse
   // amplitude_i exp(-((t - 4 width)/width)^2), for a start without the impulsive velocity.
   std::vector<double> excitation_amplitude;

@@ -279,7 +279,8 @@ template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y
   // Structure - fluid: u = scale C_Q(p_wall(U)), dp/dU exactly by complex step per colour.
   if (!load_rows_.empty()) {
     const auto surface = flow::surfacePressure<Dim>(s.residual_, g, U.data());
-    const auto weights = flow::modalForcePressureWeights(surface, s.face_shapes_.fields(), s.residual_.freeStream());
+    const auto weights = flow::modalForcePressureWeights(surface, s.face_shapes_.fields(), s.residual_.freeStream(),
+                                                         s.options_.force_reference_area);
     std::vector<double> G(wall_cells_.size() * m * Nv, 0.0);  // [wall_index_][mode][variable]
     std::vector<flow::Complex> Uc(U.size()), flux;
     for (std::size_t colour = 0; colour < wall_colors_; ++colour)

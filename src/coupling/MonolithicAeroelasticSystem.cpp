@@ -190,7 +190,8 @@ template <int Dim>
 void MonolithicAeroelasticSystem<Dim>::structureRates(double t, const double* y, const mesh::BlockMetrics& g,
                                                       double* ydot) const {
   const std::vector<double> U = conserved(y);
-  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_.fields());
+  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_.fields(),
+                                               options_.force_reference_area);
   const Eigen::Map<const Eigen::VectorXd> x(y + structure_offset_, static_cast<Eigen::Index>(2 * modes_));
   Eigen::VectorXd u(static_cast<Eigen::Index>(modes_));
   for (std::size_t j = 0; j < modes_; ++j) {
@@ -334,8 +335,8 @@ typename MonolithicAeroelasticSystem<Dim>::Loads MonolithicAeroelasticSystem<Dim
   const std::vector<double> U = conserved(y);
   const auto surface = flow::surfacePressure<Dim>(residual_, g, U.data());
   Loads l;
-  l.cq = flow::modalForceCoefficients(surface, face_shapes_.fields());
-  const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0);
+  l.cq = flow::modalForceCoefficients(surface, face_shapes_.fields(), options_.force_reference_area);
+  const auto f = flow::integrateForces(surface, residual_.freeStream(), 0.25, 0.0, options_.force_reference_area);
   l.cl = f.cl;
   l.cm = f.cm;
   return l;

@@ -64,6 +64,7 @@ struct MonolithicOptions {
   // u_i += amplitude_i exp(-((t - 4 width) / width)^2).
   std::vector<double> excitation_amplitude;
   double excitation_width = 1.0;
+  double force_reference_area = 1.0;  // C_Q, cl and cm per unit dynamic pressure and this area
 };
 
 // The smooth external pulse of MonolithicOptions / AeroelasticOptions at t (per mode).

@@ -16,6 +16,7 @@ MonolithicScheme<Dim>::MonolithicScheme(AeroelasticProblem<Dim> problem, const s
   const auto& p = this->problem_;
   options.excitation_amplitude = p.excitation_amplitude;
   options.excitation_width = p.excitation_width;
+  options.force_reference_area = p.force_reference_area;
   system_ = std::make_unique<MonolithicAeroelasticSystem<Dim>>(*p.residual, *p.first_order, p.springs, p.node_shapes,
                                                                p.face_shapes, p.structure, p.load_scale, options);
   this->y_ = system_->initialState(steady_state, this->x_n_);

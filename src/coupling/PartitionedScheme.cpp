@@ -59,7 +59,7 @@ std::vector<double> PartitionedScheme<Dim>::loads(double t, const std::vector<do
   const auto f = flow::integrateForces(surface, p.residual->freeStream(), 0.25, 0.0, p.force_reference_area);
   s.cl = f.cl;
   s.cm = f.cm;
-  s.load = flow::modalForceCoefficients(surface, p.face_shapes.fields());
+  s.load = flow::modalForceCoefficients(surface, p.face_shapes.fields(), p.force_reference_area);
   std::vector<double> u(m, 0.0);
   for (std::size_t i = 0; i < m; ++i) {
     u[i] = p.load_scale * s.load[i];

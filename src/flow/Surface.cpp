@@ -86,23 +86,26 @@ void requireFaceShapes(const std::vector<SurfacePoint>& surface, const std::vect
 }  // namespace
 
 std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surface,
-                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes) {
+                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes,
+                                           double reference_area) {
   requireFaceShapes(surface, face_shapes, "modalForceCoefficients");
   std::vector<double> cq(face_shapes.size(), 0.0);
-  for (std::size_t i = 0; i < face_shapes.size(); ++i)
+  for (std::size_t i = 0; i < face_shapes.size(); ++i) {
     for (std::size_t k = 0; k < surface.size(); ++k)
       cq[i] -= surface[k].cp * normalComponent(surface[k], face_shapes[i][k]) * surface[k].area;
+    cq[i] /= reference_area;
+  }
   return cq;
 }
 
 std::vector<std::vector<double>> modalForcePressureWeights(const std::vector<SurfacePoint>& surface,
                                                            const std::vector<std::vector<mesh::Vec3>>& face_shapes,
-                                                           const FreeStream& fs) {
+                                                           const FreeStream& fs, double reference_area) {
   requireFaceShapes(surface, face_shapes, "modalForcePressureWeights");
   std::vector<std::vector<double>> w(face_shapes.size(), std::vector<double>(surface.size(), 0.0));
   for (std::size_t i = 0; i < face_shapes.size(); ++i)
     for (std::size_t k = 0; k < surface.size(); ++k)
-      w[i][k] = -normalComponent(surface[k], face_shapes[i][k]) * surface[k].area / fs.dynamicPressure();
+      w[i][k] = -normalComponent(surface[k], face_shapes[i][k]) * surface[k].area / fs.dynamicPressure() / reference_area;
   return w;
 }
 

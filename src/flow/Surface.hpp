@@ -37,15 +37,16 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
 ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs,
                                   double x_ref = 0.25, double y_ref = 0.0, double reference_area = 1.0);
 
-// Generalized force coefficients of structural modes, C_Qi = -Σ_faces Cp (n . d_i) area, with d_i
-// the displacement of mode i per unit q_i at each wall face (surfacePressure's face order).
+// Generalized force coefficients of structural modes, C_Qi = -Σ_faces Cp (n . d_i) area / reference_area,
+// with d_i the displacement of mode i per unit q_i at each wall face (surfacePressure's face order).
 std::vector<double> modalForceCoefficients(const std::vector<SurfacePoint>& surface,
-                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes);
+                                           const std::vector<std::vector<mesh::Vec3>>& face_shapes,
+                                           double reference_area = 1.0);
 
 // dC_Qi / dp_k, the weight of wall-face k's pressure in mode i's generalized force (C_Q is linear
-// in the face pressures): -(n_k . d_ik) area_k / q_inf. Indexed [i][k].
+// in the face pressures): -(n_k . d_ik) area_k / q_inf / reference_area. Indexed [i][k].
 std::vector<std::vector<double>> modalForcePressureWeights(const std::vector<SurfacePoint>& surface,
                                                            const std::vector<std::vector<mesh::Vec3>>& face_shapes,
-                                                           const FreeStream& fs);
+                                                           const FreeStream& fs, double reference_area = 1.0);
 
 }  // namespace aeromol::flow
