@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/CaseKeys.hpp"
 #include "io/Case.hpp"
 
 using aeromol::io::Case;
@@ -30,7 +31,7 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 std::string errorFromString(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  return errorOf([&] { Case::fromString(text, "case.toml", overrides); });
+  return errorOf([&] { aeromol::analysis::readCaseString(text, "case.toml", overrides); });
 }
 
 bool contains(const std::string& haystack, const std::string& needle) {
@@ -59,7 +60,7 @@ struct TempDir {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(defaults) {
-  const Case c = Case::fromString("", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("", "case.toml");
   BOOST_TEST(c.source() == "case.toml");
   BOOST_TEST(c.text("analysis.type") == "steady");
   BOOST_TEST(c.text("mesh.file").empty());
@@ -90,7 +91,7 @@ BOOST_AUTO_TEST_CASE(defaults) {
   BOOST_TEST(c.flag("output.vtk") == true);
   BOOST_TEST(c.integer("output.residual_every") == 1);
 
-  for (const auto& d : aeromol::io::caseSchema()) {
+  for (const auto& d : aeromol::analysis::caseSchema()) {
     BOOST_TEST_CONTEXT(d.key) {
       BOOST_TEST(!c.isSet(d.key));
       BOOST_TEST(d.default_value.index() == static_cast<std::size_t>(d.type));
@@ -99,11 +100,11 @@ BOOST_AUTO_TEST_CASE(defaults) {
       BOOST_TEST(d.key.find('.') != std::string::npos);
     }
   }
-  BOOST_TEST(aeromol::io::findKeyDef("mesh.file_planes") == nullptr);
+  BOOST_TEST(aeromol::io::findKeyDef(aeromol::analysis::caseSchema(), "mesh.file_planes") == nullptr);
 }
 
 BOOST_AUTO_TEST_CASE(file_values) {
-  const Case c = Case::fromString(R"(
+  const Case c = aeromol::analysis::readCaseString(R"(
 # a transonic case
 [mesh]
 airfoil = "naca2412"
@@ -136,12 +137,12 @@ vtk = false
   BOOST_TEST(c.real("flow.gamma") == 1.4);
 
   // The other accepted airfoil names, and dotted keys at the top level.
-  BOOST_TEST(Case::fromString("mesh.airfoil = \"naca64a010\"", "c").text("mesh.airfoil") == "naca64a010");
-  BOOST_TEST(Case::fromString("[mesh]\nairfoil = \"naca65a004\"", "c").text("mesh.airfoil") == "naca65a004");
+  BOOST_TEST(aeromol::analysis::readCaseString("mesh.airfoil = \"naca64a010\"", "c").text("mesh.airfoil") == "naca64a010");
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nairfoil = \"naca65a004\"", "c").text("mesh.airfoil") == "naca65a004");
 }
 
 BOOST_AUTO_TEST_CASE(integer_for_real) {
-  const Case c = Case::fromString("[flow]\nmach = 1\nalpha_deg = -3\n[steady]\ncfl_max = 1000000\n", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 1\nalpha_deg = -3\n[steady]\ncfl_max = 1000000\n", "case.toml");
   BOOST_TEST(c.real("flow.mach") == 1.0);
   BOOST_TEST(c.real("flow.alpha_deg") == -3.0);
   BOOST_TEST(c.real("steady.cfl_max") == 1.0e6);
@@ -157,7 +158,7 @@ BOOST_AUTO_TEST_CASE(integer_for_real) {
 }
 
 BOOST_AUTO_TEST_CASE(overrides) {
-  const Case c = Case::fromString("[flow]\nmach = 0.8\n", "case.toml",
+  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 0.8\n", "case.toml",
                                   {"flow.mach=0.5", "flow.alpha_deg=1.25", "mesh.airfoil_points=61", "mesh.ni=97"});
   BOOST_TEST(c.real("flow.mach") == 0.5);
   BOOST_TEST(c.real("flow.alpha_deg") == 1.25);
@@ -167,7 +168,7 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(c.isSet("mesh.ni"));
 
   // Integers are fine for reals, later overrides win, whitespace and quotes are stripped.
-  const Case d = Case::fromString("", "case.toml",
+  const Case d = aeromol::analysis::readCaseString("", "case.toml",
                                   {"flow.mach=1", "flow.mach = 0.6", "scheme.flux=\"roe\"", "scheme.limiter='none'",
                                    "steady.cfl_max=1e8", "mesh.file=grids/my grid.x", "steady.max_iterations=+50"});
   BOOST_TEST(d.real("flow.mach") == 0.6);
@@ -178,10 +179,10 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(d.integer("steady.max_iterations") == 50);
 
   for (const std::string yes : {"true", "1", "yes", "True", "YES"}) {
-    BOOST_TEST(Case::fromString("[output]\nvtk = false", "c", {"output.vtk=" + yes}).flag("output.vtk") == true);
+    BOOST_TEST(aeromol::analysis::readCaseString("[output]\nvtk = false", "c", {"output.vtk=" + yes}).flag("output.vtk") == true);
   }
   for (const std::string no : {"false", "0", "no", "FALSE"}) {
-    BOOST_TEST(Case::fromString("", "c", {"output.vtk=" + no}).flag("output.vtk") == false);
+    BOOST_TEST(aeromol::analysis::readCaseString("", "c", {"output.vtk=" + no}).flag("output.vtk") == false);
   }
 
   BOOST_TEST(errorFromString("", {"mesh.ni=97.5"}) == "--set mesh.ni=97.5: expected an integer");
@@ -203,7 +204,7 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(errorFromString("[mesh]\nairfoil_points = 111\n", {"mesh.ni=97"}) ==
              "case.toml: mesh.airfoil_points = 111 must be less than mesh.ni = 97 (from --set)");
   // With the automatic airfoil point count, mesh.ni alone can be changed.
-  BOOST_TEST(Case::fromString("", "case.toml", {"mesh.ni=97"}).integer("mesh.ni") == 97);
+  BOOST_TEST(aeromol::analysis::readCaseString("", "case.toml", {"mesh.ni=97"}).integer("mesh.ni") == 97);
 }
 
 BOOST_AUTO_TEST_CASE(unknown_key) {
@@ -248,7 +249,7 @@ BOOST_AUTO_TEST_CASE(out_of_range) {
   BOOST_TEST(errorFromString("[scheme]\norder = 3\n") ==
              "case.toml: scheme.order = 3 is out of range (expected >= 1 and <= 2)");
   // Boundaries that are inclusive are accepted.
-  const Case c = Case::fromString("[flow]\nalpha_deg = -30\n[scheme]\nkappa = -1\nentropy_fix = 0\n", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("[flow]\nalpha_deg = -30\n[scheme]\nkappa = -1\nentropy_fix = 0\n", "case.toml");
   BOOST_TEST(c.real("flow.alpha_deg") == -30.0);
   BOOST_TEST(c.real("scheme.kappa") == -1.0);
   BOOST_TEST(c.real("scheme.entropy_fix") == 0.0);
@@ -277,7 +278,7 @@ BOOST_AUTO_TEST_CASE(odd_counts) {
   BOOST_TEST(errorFromString("[mesh]\nairfoil_points = 100\n") ==
              "case.toml: mesh.airfoil_points = 100: expected 0 (automatic) or an odd integer >= 11");
   BOOST_TEST(errorFromString("", {"mesh.ni=98"}) == "--set mesh.ni=98: expected an odd integer");
-  BOOST_TEST(Case::fromString("[mesh]\nnj = 50\n", "case.toml").integer("mesh.nj") == 50);
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nnj = 50\n", "case.toml").integer("mesh.nj") == 50);
 }
 
 BOOST_AUTO_TEST_CASE(cross_keys) {
@@ -285,7 +286,7 @@ BOOST_AUTO_TEST_CASE(cross_keys) {
              "case.toml: mesh.airfoil_points = 159 must be less than mesh.ni = 159");
   BOOST_TEST(errorFromString("[mesh]\nni = 101\nairfoil_points = 111\n") ==
              "case.toml: mesh.airfoil_points = 111 must be less than mesh.ni = 101");
-  BOOST_TEST(Case::fromString("[mesh]\nni = 113\n", "case.toml").integer("mesh.ni") == 113);
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nni = 113\n", "case.toml").integer("mesh.ni") == 113);
 }
 
 BOOST_AUTO_TEST_CASE(parse_error) {
@@ -299,13 +300,13 @@ BOOST_AUTO_TEST_CASE(parse_error) {
 }
 
 BOOST_AUTO_TEST_CASE(json_and_toml_round_trip) {
-  const Case c = Case::fromString("[flow]\nmach = 0.7\nalpha_deg = 1\n[mesh]\nfile = \"a \\\"quoted\\\" name.x\"\n",
+  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 0.7\nalpha_deg = 1\n[mesh]\nfile = \"a \\\"quoted\\\" name.x\"\n",
                                   "case.toml", {"mesh.nj=65", "output.vtk=no", "scheme.flux=roe"});
   const nlohmann::json j = c.toJson();
 
   std::size_t count = 0;
   for (const auto& [section, keys] : j.items()) count += keys.size();
-  BOOST_TEST(count == aeromol::io::caseSchema().size());
+  BOOST_TEST(count == aeromol::analysis::caseSchema().size());
 
   BOOST_TEST(j["flow"]["mach"].is_number_float());
   BOOST_TEST(j["flow"]["mach"].get<double>() == 0.7);
@@ -324,14 +325,14 @@ BOOST_AUTO_TEST_CASE(json_and_toml_round_trip) {
   // JSON -> text -> JSON is lossless, and so is the TOML written by toToml().
   BOOST_TEST(nlohmann::json::parse(j.dump()) == j);
   const std::string toml = c.toToml();
-  const Case back = Case::fromString(toml, "written.toml");
+  const Case back = aeromol::analysis::readCaseString(toml, "written.toml");
   BOOST_TEST(back.toJson() == j);
   BOOST_TEST(back.real("scheme.kappa") == c.real("scheme.kappa"));
   BOOST_TEST(back.real("steady.cfl_max") == 1.0e12);
 }
 
 BOOST_AUTO_TEST_CASE(forced_motion_defaults) {
-  const Case c = Case::fromString("", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("", "case.toml");
   BOOST_TEST(c.text("motion.mode") == "both");
   BOOST_TEST(c.text("motion.mesh") == "deforming");
   BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.125, 0.25, 0.5, 0.75, 1.0}),
@@ -349,16 +350,16 @@ BOOST_AUTO_TEST_CASE(forced_motion_defaults) {
   BOOST_TEST(c.real("time.atol") == 1e-9);
   BOOST_TEST(!c.isSet("motion.reduced_frequencies"));
 
-  const aeromol::io::KeyDef* k = aeromol::io::findKeyDef("motion.reduced_frequencies");
+  const aeromol::io::KeyDef* k = aeromol::io::findKeyDef(aeromol::analysis::caseSchema(), "motion.reduced_frequencies");
   BOOST_REQUIRE(k != nullptr);
   BOOST_TEST(k->min_size == 1u);
   BOOST_TEST(k->max_size.value_or(0) == 10u);
-  BOOST_TEST(aeromol::io::findKeyDef("mesh.ni")->min_size == 0u);
-  BOOST_TEST(!aeromol::io::findKeyDef("mesh.ni")->max_size);
+  BOOST_TEST(aeromol::io::findKeyDef(aeromol::analysis::caseSchema(), "mesh.ni")->min_size == 0u);
+  BOOST_TEST(!aeromol::io::findKeyDef(aeromol::analysis::caseSchema(), "mesh.ni")->max_size);
 }
 
 BOOST_AUTO_TEST_CASE(forced_analysis_and_motion_keys) {
-  const Case c = Case::fromString(R"(
+  const Case c = aeromol::analysis::readCaseString(R"(
 [analysis]
 type = "forced"
 [motion]
@@ -386,7 +387,7 @@ rtol = 1e-5
   BOOST_TEST(c.integer("time.steps_per_cycle") == 4);
   BOOST_TEST(c.integer("time.max_cycles") == 2);
   BOOST_TEST(c.real("time.rtol") == 1e-5);
-  BOOST_TEST(Case::fromString("", "c", {"analysis.type=forced"}).text("analysis.type") == "forced");
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {"analysis.type=forced"}).text("analysis.type") == "forced");
 
   BOOST_TEST(errorFromString("[motion]\nmode = \"heave\"\n") ==
              "case.toml: motion.mode = \"heave\" is not one of: plunge, pitch, both");
@@ -409,27 +410,27 @@ rtol = 1e-5
 
 BOOST_AUTO_TEST_CASE(real_list_from_toml) {
   using List = std::vector<double>;
-  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0, 0.125, 0.5]\n", "c").reals(
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.125, 0.5]\n", "c").reals(
                  "motion.reduced_frequencies") == (List{0.0, 0.125, 0.5}),
              boost::test_tools::per_element());
   // Integers only, reals only, a single element, several lines with a trailing comma, a dotted key.
-  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [1, 2, 3]\n", "c").reals(
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [1, 2, 3]\n", "c").reals(
                  "motion.reduced_frequencies") == (List{1.0, 2.0, 3.0}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0.25, 1e-3]\n", "c").reals(
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.25, 1e-3]\n", "c").reals(
                  "motion.reduced_frequencies") == (List{0.25, 1e-3}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0.75]\n", "c").reals(
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.75]\n", "c").reals(
                  "motion.reduced_frequencies") == (List{0.75}),
              boost::test_tools::per_element());
-  const Case c = Case::fromString("[motion]\nreduced_frequencies = [\n  0.0,  # steady\n  0.5,\n  2,\n]\n", "c");
+  const Case c = aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [\n  0.0,  # steady\n  0.5,\n  2,\n]\n", "c");
   BOOST_TEST(c.reals("motion.reduced_frequencies") == (List{0.0, 0.5, 2.0}), boost::test_tools::per_element());
   BOOST_TEST(c.isSet("motion.reduced_frequencies"));
-  BOOST_TEST(Case::fromString("motion.reduced_frequencies = [0.1]", "c").reals("motion.reduced_frequencies") ==
+  BOOST_TEST(aeromol::analysis::readCaseString("motion.reduced_frequencies = [0.1]", "c").reals("motion.reduced_frequencies") ==
                  (List{0.1}),
              boost::test_tools::per_element());
   // Ten elements is the limit.
-  BOOST_TEST(Case::fromString("[motion]\nreduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n", "c")
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n", "c")
                  .reals("motion.reduced_frequencies")
                  .size() == 10u);
 }
@@ -437,18 +438,18 @@ BOOST_AUTO_TEST_CASE(real_list_from_toml) {
 BOOST_AUTO_TEST_CASE(real_list_from_set) {
   using List = std::vector<double>;
   const std::string key = "motion.reduced_frequencies";
-  BOOST_TEST(Case::fromString("", "c", {key + "=0,0.25,0.5"}).reals(key) == (List{0.0, 0.25, 0.5}),
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0,0.25,0.5"}).reals(key) == (List{0.0, 0.25, 0.5}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("", "c", {key + "=[0, 0.25, 0.5]"}).reals(key) == (List{0.0, 0.25, 0.5}),
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=[0, 0.25, 0.5]"}).reals(key) == (List{0.0, 0.25, 0.5}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("", "c", {key + " = [ 0 ,0.25 , 0.5 ] "}).reals(key) == (List{0.0, 0.25, 0.5}),
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + " = [ 0 ,0.25 , 0.5 ] "}).reals(key) == (List{0.0, 0.25, 0.5}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("", "c", {key + "=0, 0.25, 1e-2, +2"}).reals(key) == (List{0.0, 0.25, 0.01, 2.0}),
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0, 0.25, 1e-2, +2"}).reals(key) == (List{0.0, 0.25, 0.01, 2.0}),
              boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("", "c", {key + "=0.5"}).reals(key) == (List{0.5}), boost::test_tools::per_element());
-  BOOST_TEST(Case::fromString("", "c", {key + "=[1]"}).reals(key) == (List{1.0}), boost::test_tools::per_element());
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0.5"}).reals(key) == (List{0.5}), boost::test_tools::per_element());
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=[1]"}).reals(key) == (List{1.0}), boost::test_tools::per_element());
   // An override replaces the list of the file as a whole.
-  const Case c = Case::fromString("[motion]\nreduced_frequencies = [0, 0.1, 0.2]\n", "c", {key + "=0.3"});
+  const Case c = aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.1, 0.2]\n", "c", {key + "=0.3"});
   BOOST_TEST(c.reals(key) == (List{0.3}), boost::test_tools::per_element());
   BOOST_TEST(c.isSet(key));
 }
@@ -508,13 +509,13 @@ BOOST_AUTO_TEST_CASE(real_list_empty_rejected) {
              "--set motion.reduced_frequencies=[ ]: expected at least one real number");
   BOOST_TEST(errorFromString("", {"motion.reduced_frequencies="}) ==
              "--set motion.reduced_frequencies=: expected at least one real number");
-  Case c = Case::fromString("", "c");
+  Case c = aeromol::analysis::readCaseString("", "c");
   BOOST_TEST(errorOf([&] { c.set("motion.reduced_frequencies", std::vector<double>{}); }) ==
              "Case::set: motion.reduced_frequencies = []: expected at least one real number");
 }
 
 BOOST_AUTO_TEST_CASE(real_list_set_and_accessors) {
-  Case c = Case::fromString("", "c");
+  Case c = aeromol::analysis::readCaseString("", "c");
   c.set("motion.reduced_frequencies", std::vector<double>{0.0, 0.5});
   BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.5}), boost::test_tools::per_element());
   BOOST_TEST(c.isSet("motion.reduced_frequencies"));
@@ -536,7 +537,7 @@ BOOST_AUTO_TEST_CASE(real_list_set_and_accessors) {
 }
 
 BOOST_AUTO_TEST_CASE(real_list_json_and_toml) {
-  const Case c = Case::fromString("[motion]\nreduced_frequencies = [0, 0.1, 1e-7, 2]\n", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.1, 1e-7, 2]\n", "case.toml");
   const nlohmann::json j = c.toJson();
   const nlohmann::json& list = j["motion"]["reduced_frequencies"];
   BOOST_REQUIRE(list.is_array());
@@ -545,48 +546,48 @@ BOOST_AUTO_TEST_CASE(real_list_json_and_toml) {
   BOOST_TEST(list.get<std::vector<double>>() == (std::vector<double>{0.0, 0.1, 1e-7, 2.0}),
              boost::test_tools::per_element());
   BOOST_TEST(contains(j.dump(), "\"reduced_frequencies\":[0.0,0.1,1e-07,2.0]"));
-  BOOST_TEST(contains(Case::fromString("", "c").toJson().dump(),
+  BOOST_TEST(contains(aeromol::analysis::readCaseString("", "c").toJson().dump(),
                       "\"reduced_frequencies\":[0.0,0.125,0.25,0.5,0.75,1.0]"));
 
   const std::string toml = c.toToml();
   BOOST_TEST(contains(toml, "\nreduced_frequencies = [0.0, 0.1, 1e-07, 2.0]\n"));
-  const Case back = Case::fromString(toml, "written.toml");
+  const Case back = aeromol::analysis::readCaseString(toml, "written.toml");
   BOOST_TEST(back.reals("motion.reduced_frequencies") == c.reals("motion.reduced_frequencies"),
              boost::test_tools::per_element());
   BOOST_TEST(back.toJson() == j);
 
   // Values that need all their digits read back exactly as well.
-  Case d = Case::fromString("", "c");
+  Case d = aeromol::analysis::readCaseString("", "c");
   d.set("motion.reduced_frequencies", std::vector<double>{1.0 / 3.0, 0.1, 123456789.125, 2.5e-6});
-  BOOST_TEST(Case::fromString(d.toToml(), "c").reals("motion.reduced_frequencies") ==
+  BOOST_TEST(aeromol::analysis::readCaseString(d.toToml(), "c").reals("motion.reduced_frequencies") ==
                  d.reals("motion.reduced_frequencies"),
              boost::test_tools::per_element());
 }
 
 BOOST_AUTO_TEST_CASE(files_and_paths) {
   const std::string missing = "no/such/dir/case.toml";
-  BOOST_TEST(errorOf([&] { Case::fromFile(missing); }) == "no/such/dir/case.toml: cannot open case file");
+  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(missing); }) == "no/such/dir/case.toml: cannot open case file");
 
   TempDir dir;
   const std::string path = dir.write("case.toml", "[mesh]\nfile = \"grids/naca.x\"\n[flow]\nmach = 0.5\n");
-  const Case c = Case::fromFile(path, {"flow.alpha_deg=2"});
+  const Case c = aeromol::analysis::readCase(path, {"flow.alpha_deg=2"});
   BOOST_TEST(c.source() == path);
   BOOST_TEST(c.real("flow.mach") == 0.5);
   BOOST_TEST(c.real("flow.alpha_deg") == 2.0);
   BOOST_TEST(c.resolvePath("mesh.file") == (dir.path / "grids" / "naca.x").string());
 
-  BOOST_TEST(Case::fromFile(path, {"mesh.file=/abs/grid.x"}).resolvePath("mesh.file") == "/abs/grid.x");
-  BOOST_TEST(Case::fromFile(path, {"mesh.file="}).resolvePath("mesh.file").empty());
-  BOOST_TEST(Case::fromString("[mesh]\nfile = \"g.x\"\n", "mem").resolvePath("mesh.file") == "g.x");
+  BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file=/abs/grid.x"}).resolvePath("mesh.file") == "/abs/grid.x");
+  BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file="}).resolvePath("mesh.file").empty());
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nfile = \"g.x\"\n", "mem").resolvePath("mesh.file") == "g.x");
 
   // Errors from a file name the path as given.
   const std::string bad = dir.write("bad.toml", "[flow]\nmach = -2\n");
-  BOOST_TEST(errorOf([&] { Case::fromFile(bad); }) == bad + ": flow.mach = -2 is out of range (expected > 0)");
-  BOOST_TEST(errorOf([&] { Case::fromFile(dir.path.string()); }) == dir.path.string() + ": cannot open case file");
+  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(bad); }) == bad + ": flow.mach = -2 is out of range (expected > 0)");
+  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(dir.path.string()); }) == dir.path.string() + ": cannot open case file");
 }
 
 BOOST_AUTO_TEST_CASE(programmatic_set) {
-  Case c = Case::fromString("", "case.toml");
+  Case c = aeromol::analysis::readCaseString("", "case.toml");
   c.set("flow.mach", 0.3);
   c.set("flow.alpha_deg", std::int64_t{4});  // integers are fine for reals
   c.set("mesh.airfoil_points", std::int64_t{51});
@@ -614,7 +615,7 @@ BOOST_AUTO_TEST_CASE(programmatic_set) {
 }
 
 BOOST_AUTO_TEST_CASE(programming_errors) {
-  const Case c = Case::fromString("", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("", "case.toml");
   BOOST_CHECK_THROW(c.real("flow.mahc"), std::logic_error);
   BOOST_CHECK_THROW(c.isSet("nope"), std::logic_error);
   BOOST_CHECK_THROW(c.integer("flow.mach"), std::logic_error);
@@ -687,12 +688,12 @@ BOOST_AUTO_TEST_CASE(messages_are_one_line_and_name_source_and_key) {
 }
 
 BOOST_AUTO_TEST_CASE(reference_markdown) {
-  const std::string md = aeromol::io::caseReferenceMarkdown();
+  const std::string md = aeromol::io::caseReferenceMarkdown(aeromol::analysis::caseSchema());
   for (const std::string section : {"analysis", "mesh", "flow", "scheme", "steady", "motion", "time", "output"}) {
     BOOST_TEST(contains(md, "## `[" + section + "]`"));
   }
   std::set<std::string> sections;
-  for (const auto& d : aeromol::io::caseSchema()) {
+  for (const auto& d : aeromol::analysis::caseSchema()) {
     BOOST_TEST_CONTEXT(d.key) {
       const std::string name = d.key.substr(d.key.find('.') + 1);
       BOOST_TEST(contains(md, "| `" + name + "` | " + aeromol::io::typeName(d.type) + " | `" +
@@ -722,9 +723,9 @@ BOOST_AUTO_TEST_CASE(value_formatting) {
   BOOST_TEST(aeromol::io::typeName(aeromol::io::ValueType::RealList) == "list of reals");
   // Values written this way read back exactly.
   for (const double x : {1.0 / 3.0, 1e12, 2.5e-6, 0.1, 123456789.125}) {
-    Case c = Case::fromString("", "c");
+    Case c = aeromol::analysis::readCaseString("", "c");
     c.set("steady.cfl_max", x);
-    BOOST_TEST(Case::fromString(c.toToml(), "c").real("steady.cfl_max") == x);
+    BOOST_TEST(aeromol::analysis::readCaseString(c.toToml(), "c").real("steady.cfl_max") == x);
   }
 }
 

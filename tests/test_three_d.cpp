@@ -8,6 +8,7 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/Discretization.hpp"
 #include "analysis/SteadyAnalysis.hpp"
+#include "analysis/CaseKeys.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 
@@ -43,7 +44,7 @@ std::vector<std::string> coarse(std::vector<std::string> extra, int planes) {
 // Runs the case's analysis at the mesh's dimension into dir; returns the exit code.
 int run(const std::string& model, const std::vector<std::string>& overrides, const std::string& dir, int expected_dim,
         const std::string& restart = "") {
-  const auto c = io::Case::fromFile(source() + "/models/" + model, overrides);
+  const auto c = aeromol::analysis::readCase(source() + "/models/" + model, overrides);
   return analysis::withDiscretization(c, [&](const auto& disc) {
     constexpr int Dim = std::decay_t<decltype(disc.residual)>::Nv - 2;
     BOOST_TEST(Dim == expected_dim);

@@ -75,15 +75,18 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   o.march.jacobian_refresh_steps = static_cast<int>(c.integer("aeroelastic.jacobian_refresh_steps"));
   o.partitioned.preconditioner = preconditionerFromCase(c);
   o.partitioned.exact_jacobian_products = exactJacobianProductsFromCase(c);
-  o.partitioned.hermite_mesh_motion = c.text("coupling.mesh_trajectory") == "hermite";
-  o.partitioned.static_mode_mesh = c.text("aeroelastic.mesh_motion") == "static-modes";
-  o.partitioned.wall_velocity_from_structure = c.text("coupling.load_wall_velocity") == "structure";
+  o.partitioned.hermite_mesh_motion =
+      coupling::hermiteMeshMotionNames().parse(c.text("coupling.mesh_trajectory"), "coupling.mesh_trajectory");
+  o.partitioned.static_mode_mesh =
+      coupling::staticModeMeshNames().parse(c.text("aeroelastic.mesh_motion"), "aeroelastic.mesh_motion");
+  o.partitioned.wall_velocity_from_structure =
+      coupling::wallVelocityFromStructureNames().parse(c.text("coupling.load_wall_velocity"), "coupling.load_wall_velocity");
   o.subiteration.acceleration = coupling::interfaceAccelerationFromString(c.text("coupling.acceleration"));
   o.subiteration.tolerance = c.real("coupling.tolerance");
   o.subiteration.max_subiterations = static_cast<int>(c.integer("coupling.max_subiterations"));
   o.monolithic.mesh_relaxation = c.real("coupling.mesh_relaxation");
   o.monolithic.preconditioner = o.partitioned.preconditioner;
-  o.monolithic.coupled_preconditioner = c.text("time.preconditioner") == "coupled-klu";
+  o.monolithic.coupled_preconditioner = coupledPreconditionerFromCase(c);
   return o;
 }
 

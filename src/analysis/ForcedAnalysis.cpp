@@ -83,15 +83,15 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   restart.reference_residual = steady.history.front().residual;
   restart.residual_drop = std::min(sopt.residual_drop, 6.0);
 
-  const std::string mode_key = c.text("motion.mode");
+  const ForcedModes which = forcedModeNames().parse(c.text("motion.mode"), "motion.mode");
   std::vector<RigidMode> modes;
-  if (mode_key != "pitch") modes.push_back(RigidMode::Plunge);
-  if (mode_key != "plunge") modes.push_back(RigidMode::Pitch);
-  const MeshMovement movement = c.text("motion.mesh") == "rigid" ? MeshMovement::Rigid : MeshMovement::Deforming;
+  if (which != ForcedModes::Pitch) modes.push_back(RigidMode::Plunge);
+  if (which != ForcedModes::Plunge) modes.push_back(RigidMode::Pitch);
+  const MeshMovement movement = meshMovementNames().parse(c.text("motion.mesh"), "motion.mesh");
   motion::SpringOptions springs;
   springs.stiffness_power = c.real("motion.spring_power");
   const std::vector<double>& ks = c.reals("motion.reduced_frequencies");
-  const bool pulse_mode = c.text("analysis.type") == "pulse";
+  const bool pulse_mode = analysisTypeFromCase(c) == AnalysisType::Pulse;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   nlohmann::json gaf;

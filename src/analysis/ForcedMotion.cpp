@@ -12,8 +12,8 @@
 
 namespace aeromol::analysis {
 
-const char* toString(RigidMode m) { return m == RigidMode::Plunge ? "plunge" : "pitch"; }
-const char* toString(MeshMovement m) { return m == MeshMovement::Deforming ? "deforming" : "rigid"; }
+const char* toString(RigidMode m) { return rigidModeNames().name(m); }
+const char* toString(MeshMovement m) { return meshMovementNames().name(m); }
 
 namespace {
 constexpr double kPivotX = 0.25;

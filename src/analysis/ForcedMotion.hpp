@@ -9,6 +9,7 @@
 // displacement applied to every node ("rigid"). Pitch uses the linearized rotation, exact to
 // O(a^2) = 3e-6 relative for the paper's 0.1 degree.
 #include "analysis/StepCallbacks.hpp"
+#include "base/NameTable.hpp"
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "motion/SpringMesh.hpp"
@@ -22,6 +23,19 @@ namespace aeromol::analysis {
 
 enum class RigidMode { Plunge, Pitch };
 enum class MeshMovement { Deforming, Rigid };
+enum class ForcedModes { Plunge, Pitch, Both };  // motion.mode: which modes are moved
+inline const NameTable<RigidMode>& rigidModeNames() {
+  static const NameTable<RigidMode> t{{RigidMode::Plunge, "plunge"}, {RigidMode::Pitch, "pitch"}};
+  return t;
+}
+inline const NameTable<MeshMovement>& meshMovementNames() {
+  static const NameTable<MeshMovement> t{{MeshMovement::Deforming, "deforming"}, {MeshMovement::Rigid, "rigid"}};
+  return t;
+}
+inline const NameTable<ForcedModes>& forcedModeNames() {
+  static const NameTable<ForcedModes> t{{ForcedModes::Plunge, "plunge"}, {ForcedModes::Pitch, "pitch"}, {ForcedModes::Both, "both"}};
+  return t;
+}
 
 const char* toString(RigidMode m);
 const char* toString(MeshMovement m);

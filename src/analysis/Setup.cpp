@@ -74,35 +74,6 @@ double forceReferenceArea(const mesh::StructuredBlock& b) {
   return zmax - zmin;
 }
 
-void checkCaseRules(const io::Case& c, bool restart) {
-  const std::string type = c.text("analysis.type");
-  const std::string scheme = c.text("coupling.scheme");
-  const bool monolithic = scheme == "monolithic-imex" || scheme == "monolithic-implicit";
-  const bool klu_direct = c.text("time.linear_solver") == "klu", coupled = c.text("time.preconditioner") == "coupled-klu";
-  if (restart && type != "aeroelastic")
-    throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
-                                type + "\"");
-  if ((type == "forced" || type == "pulse") && (klu_direct || coupled))
-    throw std::invalid_argument(c.source() + ": " +
-                                (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
-                                " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
-  if (type != "aeroelastic") return;
-  if (!monolithic && (coupled || klu_direct))
-    throw std::invalid_argument(c.source() + ": " +
-                                (coupled ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
-                                " needs a monolithic coupling.scheme (monolithic-imex or monolithic-implicit), not \"" +
-                                scheme + "\"");
-  if (scheme == "subiterated" && c.text("time.integrator") == "cvode-bdf")
-    throw std::invalid_argument(c.source() + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
-                                "ARKODE time.integrator, not \"cvode-bdf\"");
-  const std::string& table = c.text("time.table");
-  if (scheme == "monolithic-imex" && !table.empty() &&
-      (table.rfind("ARKODE_ARK", 0) != 0 || table.find("_DIRK_") == std::string::npos))
-    throw std::invalid_argument(c.source() + ": time.table = \"" + table +
-                                "\": coupling.scheme = \"monolithic-imex\" needs the DIRK table of an ARK pair "
-                                "(e.g. ARKODE_ARK324L2SA_DIRK_4_2_3) or an empty time.table");
-}
-
 MeshSetup buildMesh(const io::Case& c) {
   MeshSetup m;
   const std::string file = c.resolvePath("mesh.file");
@@ -171,13 +142,10 @@ flow::FreeStream freeStreamFromCase(const io::Case& c) {
 
 flow::SpatialScheme schemeFromCase(const io::Case& c) {
   flow::SpatialScheme s;
-  s.flux = c.text("scheme.flux") == "roe" ? flow::FluxScheme::Roe : flow::FluxScheme::VanLeer;
+  s.flux = flow::fluxSchemeNames().parse(c.text("scheme.flux"), "scheme.flux");
   s.reconstruction.order = static_cast<int>(c.integer("scheme.order"));
   s.reconstruction.kappa = c.real("scheme.kappa");
-  const std::string& lim = c.text("scheme.limiter");
-  s.reconstruction.limiter = lim == "none"     ? flow::Limiter::None
-                             : lim == "minmod" ? flow::Limiter::MinMod
-                                               : flow::Limiter::VanAlbada;
+  s.reconstruction.limiter = flow::limiterNames().parse(c.text("scheme.limiter"), "scheme.limiter");
   s.entropy_fix = c.real("scheme.entropy_fix");
   s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
   return s;
@@ -190,12 +158,9 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   o.cfl_initial = c.real("steady.cfl_initial");
   o.cfl_max = c.real("steady.cfl_max");
   o.ser_exponent = c.real("steady.ser_exponent");
-  const std::string& ls = c.text("steady.linear_solver");
-  o.linear_solver = ls == "klu-direct"          ? SteadyLinearSolver::KluDirect
-                    : ls == "defect-correction" ? SteadyLinearSolver::DefectCorrection
-                                                : SteadyLinearSolver::NewtonKrylov;
+  o.linear_solver = steadyLinearSolverNames().parse(c.text("steady.linear_solver"), "steady.linear_solver");
   o.krylov_tolerance = c.real("steady.krylov_tolerance");
-  o.eisenstat_walker = c.text("steady.krylov_forcing") == "eisenstat-walker";
+  o.eisenstat_walker = krylovForcingNames().parse(c.text("steady.krylov_forcing"), "steady.krylov_forcing");
   o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
   o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
   return o;
@@ -203,10 +168,7 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
 
 time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   time::IntegratorOptions o;
-  const std::string& kind = c.text("time.integrator");
-  o.kind = kind == "cvode-bdf"    ? time::IntegratorKind::CvodeBdf
-           : kind == "arkode-erk" ? time::IntegratorKind::ArkodeErk
-                                  : time::IntegratorKind::ArkodeDirk;
+  o.kind = time::integratorNames().parse(c.text("time.integrator"), "time.integrator");
   o.table = c.text("time.table");
   o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
   o.rtol = c.real("time.rtol");
@@ -214,15 +176,28 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
   o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");  // 0: per integrator (Integrator.hpp)
-  o.linear_solver = c.text("time.linear_solver") == "klu" ? time::LinearSolverKind::KluDirect : time::LinearSolverKind::Gmres;
+  o.linear_solver = time::linearSolverNames().parse(c.text("time.linear_solver"), "time.linear_solver");
   return o;
 }
 
 coupling::PreconditionerKind preconditionerFromCase(const io::Case& c) {
-  return c.text("time.preconditioner") == "klu" ? coupling::PreconditionerKind::Klu
-                                                : coupling::PreconditionerKind::BlockIlu0;
+  // The flow block's factorization (coupled-klu: block ILU(0) of the flow block, unused then).
+  return stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") == StagePreconditioner::Klu
+             ? coupling::PreconditionerKind::Klu
+             : coupling::PreconditionerKind::BlockIlu0;
 }
 
-bool exactJacobianProductsFromCase(const io::Case& c) { return c.text("time.jacobian_product") == "complex-step"; }
+bool exactJacobianProductsFromCase(const io::Case& c) {
+  return coupling::exactJacobianProductNames().parse(c.text("time.jacobian_product"), "time.jacobian_product");
+}
+
+bool coupledPreconditionerFromCase(const io::Case& c) {
+  return stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
+         StagePreconditioner::CoupledKlu;
+}
+
+AnalysisType analysisTypeFromCase(const io::Case& c) {
+  return analysisTypeNames().parse(c.text("analysis.type"), "analysis.type");
+}
 
 }  // namespace aeromol::analysis

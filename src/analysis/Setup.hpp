@@ -2,6 +2,7 @@
 // Translation of a case (io::Case) into the solver's objects: the mesh (built-in C-mesh
 // generator or a Plot3D file), its boundary layout, the free stream and the spatial scheme.
 #include "analysis/SteadySolver.hpp"
+#include "base/NameTable.hpp"
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "io/Case.hpp"
@@ -38,9 +39,23 @@ MeshSetup buildMesh(const io::Case& c);
 // The area that force coefficients are per: 1 in 2-D (unit span), the spanwise extent of a 3-D block.
 double forceReferenceArea(const mesh::StructuredBlock& b);
 
-// The rules between keys (scheme and solver combinations, --restart), checked in one place before
-// any mesh is built; each violation is one line naming the case file and the keys.
-void checkCaseRules(const io::Case& c, bool restart);
+enum class AnalysisType { Steady, Forced, Pulse, Aeroelastic };
+inline const NameTable<AnalysisType>& analysisTypeNames() {
+  static const NameTable<AnalysisType> t{{AnalysisType::Steady, "steady"}, {AnalysisType::Forced, "forced"},
+                                         {AnalysisType::Pulse, "pulse"}, {AnalysisType::Aeroelastic, "aeroelastic"}};
+  return t;
+}
+AnalysisType analysisTypeFromCase(const io::Case& c);
+
+// time.preconditioner: the flow block's (ILU(0), KLU) or, for the monolithic schemes, KLU of the
+// whole coupled Jacobian.
+enum class StagePreconditioner { Ilu0, Klu, CoupledKlu };
+inline const NameTable<StagePreconditioner>& stagePreconditionerNames() {
+  static const NameTable<StagePreconditioner> t{{StagePreconditioner::Ilu0, "ilu0"}, {StagePreconditioner::Klu, "klu"},
+                                                {StagePreconditioner::CoupledKlu, "coupled-klu"}};
+  return t;
+}
+bool coupledPreconditionerFromCase(const io::Case& c);
 
 flow::FreeStream freeStreamFromCase(const io::Case& c);
 flow::SpatialScheme schemeFromCase(const io::Case& c);

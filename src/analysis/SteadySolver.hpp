@@ -9,6 +9,7 @@
 //                      symbolic analysis and refactorizes numerically);
 //   klu-direct         KLU on the full second-order Jacobian (exact Newton; costly refactorizations);
 //   defect-correction  KLU on the first-order Jacobian alone.
+#include "base/NameTable.hpp"
 #include "flow/EulerResidual.hpp"
 
 #include <functional>
@@ -18,6 +19,17 @@
 namespace aeromol::analysis {
 
 enum class SteadyLinearSolver { NewtonKrylov, KluDirect, DefectCorrection };
+inline const NameTable<SteadyLinearSolver>& steadyLinearSolverNames() {
+  static const NameTable<SteadyLinearSolver> t{{SteadyLinearSolver::NewtonKrylov, "newton-krylov"},
+                                               {SteadyLinearSolver::KluDirect, "klu-direct"},
+                                               {SteadyLinearSolver::DefectCorrection, "defect-correction"}};
+  return t;
+}
+// steady.krylov_forcing: SteadyOptions::eisenstat_walker.
+inline const NameTable<bool>& krylovForcingNames() {
+  static const NameTable<bool> t{{false, "constant"}, {true, "eisenstat-walker"}};
+  return t;
+}
 
 struct SteadyOptions {
   int max_iterations = 300;

@@ -6,6 +6,7 @@
 #include "analysis/SteadyAnalysis.hpp"
 #include "app/Study.hpp"
 #include "app/Sweep.hpp"
+#include "analysis/CaseKeys.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 #include "mesh/Plot3D.hpp"
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (keys->parsed()) {
-      std::cout << io::caseReferenceMarkdown();
+      std::cout << io::caseReferenceMarkdown(aeromol::analysis::caseSchema());
       return 0;
     }
     if (identify->parsed()) {
@@ -162,9 +163,9 @@ int main(int argc, char** argv) {
       std::cout << j.dump() << "\n";
       return 0;
     }
-    const io::Case c = io::Case::fromFile(case_path, overrides);
+    const io::Case c = aeromol::analysis::readCase(case_path, overrides);
     if (sweep->parsed()) {
-      if (c.text("analysis.type") != "aeroelastic")
+      if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
         throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a sweep");
       sweep_request.case_path = case_path;
       sweep_request.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_sweep" : out_dir;
@@ -176,7 +177,7 @@ int main(int argc, char** argv) {
       return app::runSweep(sweep_request);
     }
     if (convergence->parsed() || couplingcmd->parsed()) {
-      if (c.text("analysis.type") != "aeroelastic")
+      if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
         throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a study");
       study.kind = convergence->parsed() ? "convergence" : "coupling";
       const std::string methods = !study_methods.empty() ? study_methods
@@ -209,15 +210,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (out_dir.empty()) out_dir = defaultOutDir(case_path);
-    analysis::checkCaseRules(c, !restart_dir.empty());
-    const std::string type = c.text("analysis.type");
-    if (type == "aeroelastic") {
+    using analysis::AnalysisType;
+    const AnalysisType type = analysis::analysisTypeFromCase(c);
+    if (!restart_dir.empty() && type != AnalysisType::Aeroelastic)
+      throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
+                                  c.text("analysis.type") + "\"");
+    if (type == AnalysisType::Aeroelastic) {
       std::signal(SIGINT, onStopSignal);
       std::signal(SIGTERM, onStopSignal);
     }
     const analysis::RunOutcome outcome = analysis::withDiscretization(c, [&](const auto& disc) {
-      if (type == "forced" || type == "pulse") return analysis::runForcedAnalysis(c, disc, out_dir, !quiet);
-      if (type == "aeroelastic") {
+      if (type == AnalysisType::Forced || type == AnalysisType::Pulse)
+        return analysis::runForcedAnalysis(c, disc, out_dir, !quiet);
+      if (type == AnalysisType::Aeroelastic) {
         analysis::AeroelasticRunControl control;
         control.restart_dir = restart_dir;
         control.stop = &g_stop_signal;

@@ -13,6 +13,7 @@
 // Every scheme marches the same AeroelasticProblem (any dimension, any number of modes); the
 // modal equations are in the flow's time unit c/a_inf (docs/aeroelastic.md):
 //   q'' + 2 zeta w q' + w^2 q = u,   u = load_scale C_Q,   C_Qi = -∮ Cp n . S_i ds.
+#include "base/NameTable.hpp"
 #include "coupling/InterfaceAcceleration.hpp"
 #include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "flow/EulerResidual.hpp"
@@ -86,6 +87,21 @@ struct PartitionedOptions {
   // structure's, instead of linearly (the paper's constant grid speed).
   bool hermite_mesh_motion = false;
 };
+
+// The name tables of the partitioned options (aeroelastic.mesh_motion, coupling.mesh_trajectory,
+// coupling.load_wall_velocity): false is the paper's choice.
+inline const NameTable<bool>& staticModeMeshNames() {
+  static const NameTable<bool> t{{false, "spring-jacobi"}, {true, "static-modes"}};
+  return t;
+}
+inline const NameTable<bool>& hermiteMeshMotionNames() {
+  static const NameTable<bool> t{{false, "linear"}, {true, "hermite"}};
+  return t;
+}
+inline const NameTable<bool>& wallVelocityFromStructureNames() {
+  static const NameTable<bool> t{{false, "grid"}, {true, "structure"}};
+  return t;
+}
 
 // Subiterated scheme: the fixed point on q^{n+1}.
 struct SubiterationOptions {

@@ -20,6 +20,7 @@
 // The W block is factored either exactly by KLU or incompletely by block ILU(0) (4x4 / 5x5 blocks
 // of a cell); ILU(0) is ~15x cheaper per solve and, at unsteady time steps, needs few more GMRES
 // iterations (docs/performance.md).
+#include "base/NameTable.hpp"
 #include "coupling/FlowPreconditioner.hpp"
 #include "flow/EulerResidual.hpp"
 #include "motion/MeshMotion.hpp"
@@ -29,6 +30,12 @@
 #include <vector>
 
 namespace aeromol::coupling {
+
+// time.jacobian_product: exact (complex-step) Jacobian-vector products instead of differences.
+inline const NameTable<bool>& exactJacobianProductNames() {
+  static const NameTable<bool> t{{false, "finite-difference"}, {true, "complex-step"}};
+  return t;
+}
 
 template <int Dim> class AleFlowSystem final : public time::OdeSystem {
 public:

@@ -3,6 +3,7 @@
 // coordinates: the face enters through its area vector S (the integrated metrics of eq. (1)) and
 // its grid flux  g = ∫ x_t·n dS, so the relative normal velocity is  u·n - g/|S|.
 // All functions return the flux integrated over the face (i.e. multiplied by |S|).
+#include "base/NameTable.hpp"
 #include "flow/Gas.hpp"
 
 #include <cmath>
@@ -10,6 +11,10 @@
 namespace aeromol::flow {
 
 enum class FluxScheme { VanLeer, Roe };
+inline const NameTable<FluxScheme>& fluxSchemeNames() {
+  static const NameTable<FluxScheme> t{{FluxScheme::VanLeer, "van-leer"}, {FluxScheme::Roe, "roe"}};
+  return t;
+}
 
 template <int Dim> struct FaceGeometry {
   double n[Dim];   // unit normal

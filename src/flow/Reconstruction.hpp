@@ -3,11 +3,16 @@
 // as used in CFL3D): the face value on the "plus" side of cell 0, from cells -1, 0, +1.
 //   q_face = q0 + 1/4 [ (1 - kappa) d- + (1 + kappa) d+ ],  d- = q0 - q-1,  d+ = q+1 - q0,
 // kappa = 1/3 is the paper's third-order upwind-biased scheme.
+#include "base/NameTable.hpp"
 #include "flow/Scalar.hpp"
 
 namespace aeromol::flow {
 
 enum class Limiter { None, MinMod, VanAlbada };
+inline const NameTable<Limiter>& limiterNames() {
+  static const NameTable<Limiter> t{{Limiter::None, "none"}, {Limiter::MinMod, "minmod"}, {Limiter::VanAlbada, "van-albada"}};
+  return t;
+}
 
 struct Reconstruction {
   int order = 2;          // 1: piecewise constant, 2: MUSCL

@@ -1,4 +1,4 @@
-// Reading, validating, overriding and writing case files (schema in CaseSchema.cpp).
+// Reading, validating, overriding and writing case files against a schema (helpers in Schema.cpp).
 #include "io/Case.hpp"
 
 #include <algorithm>
@@ -81,34 +81,34 @@ std::size_t levenshtein(const std::string& a, const std::string& b) {
 // ---------------------------------------------------------------------------------------------
 // Schema look-ups and suggestions
 
-std::vector<std::string> schemaSections() {
+std::vector<std::string> schemaSections(const Schema& schema) {
   std::vector<std::string> sections;
-  for (const KeyDef& d : caseSchema()) {
+  for (const KeyDef& d : schema) {
     const std::string s = sectionOf(d.key);
     if (std::find(sections.begin(), sections.end(), s) == sections.end()) sections.push_back(s);
   }
   return sections;
 }
 
-bool isSection(const std::string& name) {
-  const auto sections = schemaSections();
+bool isSection(const Schema& schema, const std::string& name) {
+  const auto sections = schemaSections(schema);
   return std::find(sections.begin(), sections.end(), name) != sections.end();
 }
 
 // " (did you mean 'flow.mach'?)" or "". A key with the same name in another section wins (the
 // section was mixed up); otherwise the nearest key by edit distance, if within 3 edits.
-std::string keySuggestion(const std::string& key) {
+std::string keySuggestion(const Schema& schema, const std::string& key) {
   const std::string name = nameOf(key);
   const KeyDef* best = nullptr;
   std::size_t best_dist = std::numeric_limits<std::size_t>::max();
-  for (const KeyDef& d : caseSchema()) {
+  for (const KeyDef& d : schema) {
     if (d.key != key && nameOf(d.key) == name) {
       const std::size_t dist = levenshtein(key, d.key);
       if (dist < best_dist) { best = &d; best_dist = dist; }
     }
   }
   if (!best) {
-    for (const KeyDef& d : caseSchema()) {
+    for (const KeyDef& d : schema) {
       const std::size_t dist = levenshtein(key, d.key);
       if (dist < best_dist) { best = &d; best_dist = dist; }
     }
@@ -117,10 +117,10 @@ std::string keySuggestion(const std::string& key) {
   return best ? fmt::format(" (did you mean '{}'?)", best->key) : std::string();
 }
 
-std::string sectionSuggestion(const std::string& section) {
+std::string sectionSuggestion(const Schema& schema, const std::string& section) {
   std::string best;
   std::size_t best_dist = std::numeric_limits<std::size_t>::max();
-  for (const std::string& s : schemaSections()) {
+  for (const std::string& s : schemaSections(schema)) {
     const std::size_t dist = levenshtein(section, s);
     if (dist < best_dist) { best = s; best_dist = dist; }
   }
@@ -150,11 +150,11 @@ const char* accessorFor(ValueType type) {
   return "?";
 }
 
-const KeyDef& requireKeyDef(const std::string& key, const char* caller) {
-  const KeyDef* def = findKeyDef(key);
+const KeyDef& requireKeyDef(const Schema& schema, const std::string& key, const char* caller) {
+  const KeyDef* def = findKeyDef(schema, key);
   if (!def) {
     throw std::logic_error(
-        oneLine(fmt::format("aeromol::io::Case::{}: unknown key '{}'{}", caller, key, keySuggestion(key))));
+        oneLine(fmt::format("aeromol::io::Case::{}: unknown key '{}'{}", caller, key, keySuggestion(schema, key))));
   }
   return *def;
 }
@@ -389,12 +389,12 @@ nlohmann::json toJsonValue(const Value& v) {
 
 CaseError::CaseError(const std::string& message) : std::runtime_error(oneLine(message)) {}
 
-Case::Case(std::string source, std::string base_dir)
-    : source_(std::move(source)), base_dir_(std::move(base_dir)) {
-  for (const KeyDef& d : caseSchema()) values_[d.key] = Entry{d.default_value, Origin::Default};
+Case::Case(const Schema& schema, std::string source, std::string base_dir)
+    : schema_(&schema), source_(std::move(source)), base_dir_(std::move(base_dir)) {
+  for (const KeyDef& d : schema) values_[d.key] = Entry{d.default_value, Origin::Default};
 }
 
-Case Case::fromFile(const std::string& path, const std::vector<std::string>& overrides) {
+Case Case::fromFile(const Schema& schema, const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   std::ifstream in(path, std::ios::binary);
   if (!in || std::filesystem::is_directory(path, ec)) {
@@ -404,16 +404,16 @@ Case Case::fromFile(const std::string& path, const std::vector<std::string>& ove
   buffer << in.rdbuf();
   if (in.bad()) throw CaseError(fmt::format("{}: cannot read case file", path));
 
-  Case c(path, std::filesystem::path(path).parent_path().string());
+  Case c(schema, path, std::filesystem::path(path).parent_path().string());
   c.loadToml(buffer.str());
   for (const std::string& o : overrides) c.applyOverride(o);
   c.validateCrossKeys();
   return c;
 }
 
-Case Case::fromString(const std::string& toml_text, const std::string& source_name,
+Case Case::fromString(const Schema& schema, const std::string& toml_text, const std::string& source_name,
                       const std::vector<std::string>& overrides) {
-  Case c(source_name, "");
+  Case c(schema, source_name, "");
   c.loadToml(toml_text);
   for (const std::string& o : overrides) c.applyOverride(o);
   c.validateCrossKeys();
@@ -444,7 +444,7 @@ void Case::loadToml(const std::string& toml_text) {
     const std::string section(section_key.str());
     const toml::source_region& where = whereOf(section_key, section_node);
     if (!section_node.is_table()) {
-      if (isSection(section)) {
+      if (isSection(*schema_, section)) {
         if (section_node.is_array_of_tables()) {
           report(where, fmt::format("{}: [[{}]] is not allowed (write a single [{}] section)", source_, section,
                                     section));
@@ -453,12 +453,12 @@ void Case::loadToml(const std::string& toml_text) {
         }
       } else {
         report(where, fmt::format("{}: key '{}' must be inside a section{}", source_, section,
-                                  keySuggestion(section)));
+                                  keySuggestion(*schema_, section)));
       }
       continue;
     }
-    if (!isSection(section)) {
-      report(where, fmt::format("{}: unknown section [{}]{}", source_, section, sectionSuggestion(section)));
+    if (!isSection(*schema_, section)) {
+      report(where, fmt::format("{}: unknown section [{}]{}", source_, section, sectionSuggestion(*schema_, section)));
       continue;
     }
     for (auto&& [name_key, node] : *section_node.as_table()) {
@@ -469,9 +469,9 @@ void Case::loadToml(const std::string& toml_text) {
                                source_, key));
         continue;
       }
-      const KeyDef* def = findKeyDef(key);
+      const KeyDef* def = findKeyDef(*schema_, key);
       if (!def) {
-        report(at, fmt::format("{}: unknown key '{}'{}", source_, key, keySuggestion(key)));
+        report(at, fmt::format("{}: unknown key '{}'{}", source_, key, keySuggestion(*schema_, key)));
         continue;
       }
       Value v;
@@ -501,8 +501,8 @@ void Case::applyOverride(const std::string& assignment) {
   const std::string key = eq == std::string::npos ? std::string() : trim(assignment.substr(0, eq));
   if (key.empty()) throw CaseError(subject + ": expected key=value");
 
-  const KeyDef* def = findKeyDef(key);
-  if (!def) throw CaseError(fmt::format("{}: unknown key '{}'{}", subject, key, keySuggestion(key)));
+  const KeyDef* def = findKeyDef(*schema_, key);
+  if (!def) throw CaseError(fmt::format("{}: unknown key '{}'{}", subject, key, keySuggestion(*schema_, key)));
 
   Value v;
   std::vector<std::string> element_text;
@@ -523,21 +523,11 @@ std::string Case::describeOrigin(const std::string& key) const {
 }
 
 void Case::validateCrossKeys() const {
-  const std::int64_t ni = integer("mesh.ni");
-  const std::int64_t airfoil_points = integer("mesh.airfoil_points");
-  if (airfoil_points != 0 && (airfoil_points % 2 == 0 || airfoil_points < 11)) {
-    throw CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
-                                source_, airfoil_points, describeOrigin("mesh.airfoil_points")));
-  }
-  if (airfoil_points >= ni) {
-    throw CaseError(fmt::format("{}: mesh.airfoil_points = {}{} must be less than mesh.ni = {}{}", source_,
-                                airfoil_points, describeOrigin("mesh.airfoil_points"), ni,
-                                describeOrigin("mesh.ni")));
-  }
+  if (schema_->cross_key_rules) schema_->cross_key_rules(*this);
 }
 
 const Case::Entry& Case::entry(const std::string& key, ValueType wanted, const char* accessor) const {
-  const KeyDef& def = requireKeyDef(key, accessor);
+  const KeyDef& def = requireKeyDef(*schema_, key, accessor);
   if (def.type != wanted) {
     throw std::logic_error(fmt::format("aeromol::io::Case::{}: key '{}' is a {}, read it with Case::{}", accessor,
                                        key, typeName(def.type), accessorFor(def.type)));
@@ -566,12 +556,12 @@ const std::vector<double>& Case::reals(const std::string& key) const {
 }
 
 bool Case::isSet(const std::string& key) const {
-  requireKeyDef(key, "isSet");
+  requireKeyDef(*schema_, key, "isSet");
   return values_.at(key).origin != Origin::Default;
 }
 
 void Case::set(const std::string& key, Value v) {
-  const KeyDef& def = requireKeyDef(key, "set");
+  const KeyDef& def = requireKeyDef(*schema_, key, "set");
   if (def.type == ValueType::Real && std::holds_alternative<std::int64_t>(v)) {
     v = static_cast<double>(std::get<std::int64_t>(v));
   }
@@ -605,7 +595,7 @@ std::string Case::resolvePath(const std::string& key) const {
 
 nlohmann::json Case::toJson() const {
   nlohmann::json j = nlohmann::json::object();
-  for (const KeyDef& d : caseSchema()) {
+  for (const KeyDef& d : *schema_) {
     j[sectionOf(d.key)][nameOf(d.key)] = toJsonValue(values_.at(d.key).value);
   }
   return j;
@@ -614,7 +604,7 @@ nlohmann::json Case::toJson() const {
 std::string Case::toToml() const {
   std::string out = fmt::format("# aeromol case: effective values of {}, defaults included\n", oneLine(source_));
   std::string section;
-  for (const KeyDef& d : caseSchema()) {
+  for (const KeyDef& d : *schema_) {
     const std::string s = sectionOf(d.key);
     if (s != section) {
       section = s;

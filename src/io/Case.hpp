@@ -8,7 +8,7 @@
 //   alpha_deg = 1.25
 //
 // Every key has a type, a default and optional constraints (range, choices, pattern, odd, list
-// size), all listed in caseSchema(). A list of reals is a TOML array of numbers
+// size), all listed in the schema the case is read with. A list of reals is a TOML array of numbers
 // (`reduced_frequencies = [0, 0.125, 0.5]`). Values may also be overridden from the command line with strings
 // "key=value" (`--set flow.mach=0.5`; lists as `--set motion.reduced_frequencies=0,0.25,0.5`
 // or `[0, 0.25, 0.5]`). Mistakes in the file or in an override raise CaseError
@@ -16,6 +16,7 @@
 // code that uses a Case (unknown key, wrong accessor type) raise std::logic_error.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -48,11 +49,55 @@ struct KeyDef {
   std::optional<std::size_t> max_size;  // lists: most elements; unset = no limit
 };
 
-// The schema, in documentation order (sections appear in the order of their first key).
-const std::vector<KeyDef>& caseSchema();
+class Case;
+
+// A schema: every key in documentation order (sections appear in the order of their first key),
+// and the rules between keys, which throw CaseError naming the keys (checked when a case is read
+// and after every set()). aeromol's is analysis::caseSchema() (analysis/CaseKeys.hpp).
+struct Schema : std::vector<KeyDef> {
+  std::function<void(const Case&)> cross_key_rules;
+};
+
+// Builder so that a schema table reads one key per statement.
+class Def {
+public:
+  Def(std::string key, ValueType type, Value default_value, std::string description) {
+    d_.key = std::move(key);
+    d_.type = type;
+    d_.default_value = std::move(default_value);
+    d_.description = std::move(description);
+  }
+  Def& atLeast(double v) { d_.min = v; d_.min_exclusive = false; return *this; }
+  Def& above(double v) { d_.min = v; d_.min_exclusive = true; return *this; }
+  Def& atMost(double v) { d_.max = v; d_.max_exclusive = false; return *this; }
+  Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
+  Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
+  Def& odd() { d_.odd = true; return *this; }
+  Def& sizeBetween(std::size_t min_size, std::size_t max_size) {
+    d_.min_size = min_size;
+    d_.max_size = max_size;
+    return *this;
+  }
+  Def& matching(std::string forms, std::string hint) {
+    d_.pattern = std::move(forms);
+    d_.pattern_hint = std::move(hint);
+    return *this;
+  }
+  operator KeyDef() const { return d_; }
+
+private:
+  KeyDef d_;
+};
+
+constexpr ValueType kBool = ValueType::Boolean;
+constexpr ValueType kInt = ValueType::Integer;
+constexpr ValueType kReal = ValueType::Real;
+constexpr ValueType kText = ValueType::String;
+constexpr ValueType kList = ValueType::RealList;
+
 
 // The definition of `key` ("section.name"), or nullptr if the schema has no such key.
-const KeyDef* findKeyDef(const std::string& key);
+const KeyDef* findKeyDef(const Schema& schema, const std::string& key);
 
 // True if `value` matches one of the forms of a KeyDef::pattern (see there); an empty pattern
 // matches everything.
@@ -71,7 +116,7 @@ std::string rangeText(const KeyDef& def);
 
 // The schema rendered as Markdown (one table per section: key, type, default, allowed, meaning);
 // the source of docs/case-reference.md.
-std::string caseReferenceMarkdown();
+std::string caseReferenceMarkdown(const Schema& schema);
 
 // A mistake in a case file or an override. The message is always a single line.
 class CaseError : public std::runtime_error {
@@ -85,10 +130,10 @@ public:
   // Errors from the file use `path` as given as their source; errors from overrides use
   // "--set key=value". Relative paths in the case (see resolvePath) are relative to the
   // directory of `path`.
-  static Case fromFile(const std::string& path, const std::vector<std::string>& overrides = {});
+  static Case fromFile(const Schema& schema, const std::string& path, const std::vector<std::string>& overrides = {});
   // As fromFile, but from text in memory; `source_name` is used in messages. Relative paths in
   // the case stay relative to the current working directory.
-  static Case fromString(const std::string& toml_text, const std::string& source_name,
+  static Case fromString(const Schema& schema, const std::string& toml_text, const std::string& source_name,
                          const std::vector<std::string>& overrides = {});
 
   // Typed accessors; an unknown key or an accessor that does not match the key's schema type
@@ -110,9 +155,11 @@ public:
   // matter (e.g. lower mesh.airfoil_points before lowering mesh.ni).
   void set(const std::string& key, Value v);
 
-  // Rules that involve more than one key (mesh.airfoil_points < mesh.ni). Called at
-  // construction and by set(); throws CaseError naming both keys.
+  // The schema's rules that involve more than one key (e.g. mesh.airfoil_points < mesh.ni).
+  // Called at construction and by set(); throws CaseError naming the keys.
   void validateCrossKeys() const;
+  // " (default)", " (from --set)", " (set in code)" or "" (from the file): where the value came from.
+  std::string describeOrigin(const std::string& key) const;
 
   // The string value of `key` as a file path: empty stays empty, absolute stays as is, relative
   // is taken relative to the directory of the case file (when read with fromFile).
@@ -128,6 +175,7 @@ public:
   // The name errors from the file were reported under (the path given to fromFile, or the
   // source_name given to fromString).
   const std::string& source() const { return source_; }
+  const Schema& schema() const { return *schema_; }
 
 private:
   enum class Origin { Default, File, Override, Program };
@@ -136,12 +184,12 @@ private:
     Origin origin = Origin::Default;
   };
 
-  Case(std::string source, std::string base_dir);
+  Case(const Schema& schema, std::string source, std::string base_dir);
   void loadToml(const std::string& toml_text);
   void applyOverride(const std::string& assignment);
   const Entry& entry(const std::string& key, ValueType wanted, const char* accessor) const;
-  std::string describeOrigin(const std::string& key) const;
 
+  const Schema* schema_;
   std::string source_;
   std::string base_dir_;
   std::map<std::string, Entry> values_;

@@ -5,6 +5,7 @@
 // system's exact Jacobian-vector product, preconditioned by the system's own preconditioner, or
 // (KluDirect) with the system's assembled sparse Jacobian, I - gamma J factored by KLU.
 // Every SUNDIALS failure becomes an exception naming the flag, the time and the step.
+#include "base/NameTable.hpp"
 #include "time/OdeSystem.hpp"
 #include "time/Sundials.hpp"
 
@@ -80,5 +81,19 @@ std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const d
 
 const char* toString(IntegratorKind k);
 const char* toString(LinearSolverKind k);
+
+// The name tables (time.integrator: every kind but arkode-imex, which coupling.scheme =
+// monolithic-imex selects; time.linear_solver).
+inline const NameTable<IntegratorKind>& integratorNames() {
+  static const NameTable<IntegratorKind> t{{IntegratorKind::ArkodeDirk, "arkode-dirk"},
+                                           {IntegratorKind::ArkodeErk, "arkode-erk"},
+                                           {IntegratorKind::CvodeBdf, "cvode-bdf"},
+                                           {IntegratorKind::ArkodeImex, "arkode-imex"}};
+  return t;
+}
+inline const NameTable<LinearSolverKind>& linearSolverNames() {
+  static const NameTable<LinearSolverKind> t{{LinearSolverKind::Gmres, "gmres"}, {LinearSolverKind::KluDirect, "klu"}};
+  return t;
+}
 
 }  // namespace aeromol::time

@@ -1,58 +1,89 @@
-// The case-file schema: every key, its type, default, constraints and meaning; and the helpers
-// that describe keys in text (also used for docs/case-reference.md).
-#include "io/Case.hpp"
+// The case-file schema of aeromol: every key, its type, default, constraints and meaning. The
+// allowed values of an enumerated option come from the name table of the module that owns it.
+#include "analysis/CaseKeys.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <utility>
+#include "analysis/ForcedMotion.hpp"
+#include "analysis/Setup.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "coupling/AeroelasticScheme.hpp"
+#include "coupling/AleFlowSystem.hpp"
+#include "flow/Flux.hpp"
+#include "flow/Reconstruction.hpp"
+#include "time/Integrator.hpp"
 
 #include <fmt/format.h>
 
-namespace aeromol::io {
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace aeromol::analysis {
 
 namespace {
 
-// Small builder so that the schema table below reads one key per statement.
-class Def {
-public:
-  Def(std::string key, ValueType type, Value default_value, std::string description) {
-    d_.key = std::move(key);
-    d_.type = type;
-    d_.default_value = std::move(default_value);
-    d_.description = std::move(description);
-  }
-  Def& atLeast(double v) { d_.min = v; d_.min_exclusive = false; return *this; }
-  Def& above(double v) { d_.min = v; d_.min_exclusive = true; return *this; }
-  Def& atMost(double v) { d_.max = v; d_.max_exclusive = false; return *this; }
-  Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
-  Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
-  Def& odd() { d_.odd = true; return *this; }
-  Def& sizeBetween(std::size_t min_size, std::size_t max_size) {
-    d_.min_size = min_size;
-    d_.max_size = max_size;
-    return *this;
-  }
-  Def& matching(std::string forms, std::string hint) {
-    d_.pattern = std::move(forms);
-    d_.pattern_hint = std::move(hint);
-    return *this;
-  }
-  operator KeyDef() const { return d_; }
+using io::Def;
+constexpr io::ValueType kBool = io::ValueType::Boolean;
+constexpr io::ValueType kInt = io::ValueType::Integer;
+constexpr io::ValueType kReal = io::ValueType::Real;
+constexpr io::ValueType kText = io::ValueType::String;
+constexpr io::ValueType kList = io::ValueType::RealList;
 
-private:
-  KeyDef d_;
-};
+template <class E> std::vector<std::string> namesOf(const std::vector<std::pair<E, const char*>>& table) {
+  std::vector<std::string> v;
+  for (const auto& e : table) v.emplace_back(e.second);
+  return v;
+}
 
-constexpr ValueType kBool = ValueType::Boolean;
-constexpr ValueType kInt = ValueType::Integer;
-constexpr ValueType kReal = ValueType::Real;
-constexpr ValueType kText = ValueType::String;
-constexpr ValueType kList = ValueType::RealList;
+// time.integrator: IMEX is not chosen here but by coupling.scheme = monolithic-imex.
+std::vector<std::string> caseIntegratorNames() {
+  std::vector<std::string> v;
+  for (const auto& [k, n] : time::integratorNames().entries())
+    if (k != time::IntegratorKind::ArkodeImex) v.emplace_back(n);
+  return v;
+}
 
-std::vector<KeyDef> buildSchema() {
-  std::vector<KeyDef> s;
-  auto add = [&s](const KeyDef& d) { s.push_back(d); };
+// The rules between keys: combinations that cannot work are refused when the case is read,
+// before any mesh is built, each in one line naming the case file and the keys.
+void crossKeyRules(const io::Case& c) {
+  const std::string& src = c.source();
+  const std::int64_t ni = c.integer("mesh.ni");
+  const std::int64_t airfoil_points = c.integer("mesh.airfoil_points");
+  if (airfoil_points != 0 && (airfoil_points % 2 == 0 || airfoil_points < 11))
+    throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
+                                    src, airfoil_points, c.describeOrigin("mesh.airfoil_points")));
+  if (airfoil_points >= ni)
+    throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{} must be less than mesh.ni = {}{}", src,
+                                    airfoil_points, c.describeOrigin("mesh.airfoil_points"), ni,
+                                    c.describeOrigin("mesh.ni")));
+  const AnalysisType type = analysisTypeNames().parse(c.text("analysis.type"), "analysis.type");
+  const auto scheme = coupling::couplingSchemeFromString(c.text("coupling.scheme"));
+  const bool klu_direct = time::linearSolverNames().parse(c.text("time.linear_solver"), "time.linear_solver") ==
+                          time::LinearSolverKind::KluDirect;
+  const bool coupled = stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
+                       StagePreconditioner::CoupledKlu;
+  const auto integrator = time::integratorNames().parse(c.text("time.integrator"), "time.integrator");
+  if ((type == AnalysisType::Forced || type == AnalysisType::Pulse) && (klu_direct || coupled))
+    throw io::CaseError(src + ": " + (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
+                        " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
+  if (type != AnalysisType::Aeroelastic) return;
+  if (!coupling::isMonolithic(scheme) && (coupled || klu_direct))
+    throw io::CaseError(src + ": " + (coupled ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
+                        " needs a monolithic coupling.scheme (monolithic-imex or monolithic-implicit), not \"" +
+                        c.text("coupling.scheme") + "\"");
+  if (scheme == coupling::CouplingSchemeKind::Subiterated && integrator == time::IntegratorKind::CvodeBdf)
+    throw io::CaseError(src + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
+                        "ARKODE time.integrator, not \"cvode-bdf\"");
+  const std::string& table = c.text("time.table");
+  if (scheme == coupling::CouplingSchemeKind::MonolithicImex && !table.empty() &&
+      (table.rfind("ARKODE_ARK", 0) != 0 || table.find("_DIRK_") == std::string::npos))
+    throw io::CaseError(src + ": time.table = \"" + table +
+                        "\": coupling.scheme = \"monolithic-imex\" needs the DIRK table of an ARK pair "
+                        "(e.g. ARKODE_ARK324L2SA_DIRK_4_2_3) or an empty time.table");
+}
+
+io::Schema buildSchema() {
+  io::Schema s;
+  auto add = [&s](const io::KeyDef& d) { s.push_back(d); };
   using I = std::int64_t;
   using List = std::vector<double>;
 
@@ -64,7 +95,7 @@ std::vector<KeyDef> buildSchema() {
           "frequencies from one exponentially shaped pulse of motion per mode (FFT transfer function), "
           "aeroelastic marches the typical section of [structure] in time with the flow from that "
           "steady solution and identifies its modal damping and frequencies ([aeroelastic], [coupling]).")
-          .oneOf({"steady", "forced", "pulse", "aeroelastic"}));
+          .oneOf(analysisTypeNames().names()));
 
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
@@ -118,7 +149,7 @@ std::vector<KeyDef> buildSchema() {
   add(Def("scheme.flux", kText, std::string("van-leer"),
           "Inviscid flux function: van Leer flux-vector splitting or Roe's approximate Riemann "
           "solver.")
-          .oneOf({"van-leer", "roe"}));
+          .oneOf(flow::fluxSchemeNames().names()));
   add(Def("scheme.kappa", kReal, 1.0 / 3.0,
           "MUSCL reconstruction parameter: 1/3 gives the third-order upwind-biased scheme, -1 the "
           "second-order fully upwind scheme and 0 Fromm's scheme.")
@@ -126,7 +157,7 @@ std::vector<KeyDef> buildSchema() {
   add(Def("scheme.limiter", kText, std::string("van-albada"),
           "Slope limiter applied to the MUSCL reconstruction (none gives the unlimited scheme, "
           "suitable only for flows without shocks).")
-          .oneOf({"none", "minmod", "van-albada"}));
+          .oneOf(flow::limiterNames().names()));
   add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
           "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
           "the limiter smoother (better Newton convergence) and less active.")
@@ -157,14 +188,14 @@ std::vector<KeyDef> buildSchema() {
           "Jacobian-vector product with a KLU-factored first-order preconditioner, klu-direct "
           "factors the full second-order Jacobian with KLU, defect-correction factors only the "
           "first-order Jacobian with KLU.")
-          .oneOf({"newton-krylov", "klu-direct", "defect-correction"}));
+          .oneOf(steadyLinearSolverNames().names()));
   add(Def("steady.krylov_tolerance", kReal, 0.01,
           "Relative tolerance of each linear solve (reduction of the GMRES residual).")
           .above(0).below(1));
   add(Def("steady.krylov_forcing", kText, std::string("eisenstat-walker"),
           "Linear tolerance of each Newton step: constant (steady.krylov_tolerance) or eisenstat-walker "
           "(0.9 (R_k/R_k-1)^2, safeguarded, between krylov_tolerance/10 and 0.5).")
-          .oneOf({"constant", "eisenstat-walker"}));
+          .oneOf(krylovForcingNames().names()));
   add(Def("steady.krylov_max_iterations", kInt, I{60},
           "Maximum number of GMRES iterations per linear solve.")
           .atLeast(1));
@@ -177,11 +208,11 @@ std::vector<KeyDef> buildSchema() {
   add(Def("motion.mode", kText, std::string("both"),
           "Rigid-body mode(s) forced: plunge (mode 1), pitch about the quarter chord (mode 2), or "
           "both (two runs, one per mode).")
-          .oneOf({"plunge", "pitch", "both"}));
+          .oneOf(forcedModeNames().names()));
   add(Def("motion.mesh", kText, std::string("deforming"),
           "How the mesh follows the body: deforming moves the interior nodes by the static response "
           "of a spring mesh to the displaced wall, rigid moves the whole mesh with the body.")
-          .oneOf({"deforming", "rigid"}));
+          .oneOf(meshMovementNames().names()));
   add(Def("motion.reduced_frequencies", kList, List{0.0, 0.125, 0.25, 0.5, 0.75, 1.0},
           "Reduced frequencies k = omega c / (2 U) of the harmonic runs; k = 0 gives the steady "
           "derivative from two statically displaced steady solutions.")
@@ -205,7 +236,7 @@ std::vector<KeyDef> buildSchema() {
   add(Def("time.integrator", kText, std::string("arkode-dirk"),
           "SUNDIALS time integrator: arkode-dirk (ARKODE, diagonally implicit Runge-Kutta), "
           "arkode-erk (ARKODE, explicit Runge-Kutta) or cvode-bdf (CVODE, variable-order BDF).")
-          .oneOf({"arkode-dirk", "arkode-erk", "cvode-bdf"}));
+          .oneOf(caseIntegratorNames()));
   add(Def("time.table", kText, std::string(""),
           "ARKODE Butcher table name (e.g. ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_SDIRK_2_1_2, "
           "ARKODE_BOGACKI_SHAMPINE_4_2_3); empty chooses the default of the integrator."));
@@ -235,18 +266,18 @@ std::vector<KeyDef> buildSchema() {
           "of the flow block (inside block Gauss-Seidel for the monolithic schemes), or coupled-klu "
           "(monolithic schemes only: KLU of the assembled Jacobian of every block, flow, mesh and "
           "structure, with the first-order flow block; docs/monolithic.md).")
-          .oneOf({"ilu0", "klu", "coupled-klu"}));
+          .oneOf(stagePreconditionerNames().names()));
   add(Def("time.linear_solver", kText, std::string("gmres"),
           "Linear solver of the Newton iterations: gmres (matrix-free Jacobian products with "
           "time.preconditioner) or klu (monolithic schemes only: the exact assembled sparse Jacobian of "
           "the whole coupled system, factored by KLU and reused for aeroelastic.jacobian_refresh_steps "
           "steps; a modified Newton method, given at least 30 iterations per stage; for small meshes, "
           "docs/monolithic.md).")
-          .oneOf({"gmres", "klu"}));
+          .oneOf(time::linearSolverNames().names()));
   add(Def("time.jacobian_product", kText, std::string("finite-difference"),
           "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
           "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
-          .oneOf({"finite-difference", "complex-step"}));
+          .oneOf(coupling::exactJacobianProductNames().names()));
   add(Def("time.max_newton_iterations", kInt, I{8},
           "Newton iterations allowed per implicit stage before the stage counts as a convergence failure "
           "(tight tolerances such as 1e-10 may need more).")
@@ -320,7 +351,7 @@ std::vector<KeyDef> buildSchema() {
           "and aeroelastic.jacobi_sweeps Jacobi sweeps with current stiffness) or static-modes "
           "(d = sum S_j q_j, the static spring response to each mode with the reference stiffness, as "
           "the monolithic schemes).")
-          .oneOf({"spring-jacobi", "static-modes"}));
+          .oneOf(coupling::staticModeMeshNames().names()));
 
   // [coupling]
   add(Def("coupling.scheme", kText, std::string("stm"),
@@ -331,16 +362,16 @@ std::vector<KeyDef> buildSchema() {
           "coupling.acceleration); monolithic-imex (fluid, mesh and structure in one state vector, "
           "ARKODE additive Runge-Kutta with the structure explicit); monolithic-implicit (the same "
           "state, fully implicit with time.integrator: arkode-dirk, cvode-bdf or arkode-erk).")
-          .oneOf({"stm", "staggered", "subiterated", "monolithic-imex", "monolithic-implicit"}));
+          .oneOf(namesOf(coupling::couplingSchemeNames())));
   add(Def("coupling.mesh_trajectory", kText, std::string("linear"),
           "Partitioned schemes: mesh path within a step: linear (constant grid speed (X^{n+1} - X^n)/dt, "
           "as the paper) or hermite (cubic, the wall moving with the structure's velocity at both ends).")
-          .oneOf({"linear", "hermite"}));
+          .oneOf(coupling::hermiteMeshMotionNames().names()));
   add(Def("coupling.load_wall_velocity", kText, std::string("grid"),
           "Partitioned schemes: wall velocity in the wall pressure of the end-of-step load u^{n+1}: grid "
           "(the step's mean grid speed (X^{n+1} - X^n)/dt, as the paper; lags by half a step) or "
           "structure (the structure's predicted dq/dt at t^{n+1}).")
-          .oneOf({"grid", "structure"}));
+          .oneOf(coupling::wallVelocityFromStructureNames().names()));
   add(Def("coupling.mesh_relaxation", kReal, 1.0,
           "Monolithic schemes: rate lambda (per c/a_inf) at which the mesh returns to its spring "
           "equilibrium (d' = S q' - lambda (d - S q)).")
@@ -349,7 +380,7 @@ std::vector<KeyDef> buildSchema() {
           "Subiterated scheme: acceleration of the fixed-point iteration on the modal displacements: "
           "none (plain fixed point), aitken (dynamic Aitken relaxation) or iqn-ils (interface "
           "quasi-Newton with inverse least-squares Jacobian).")
-          .oneOf({"none", "aitken", "iqn-ils"}));
+          .oneOf(namesOf(coupling::interfaceAccelerationNames())));
   add(Def("coupling.tolerance", kReal, 1e-6,
           "Subiterated scheme: convergence tolerance of the interface residual, relative to the "
           "size of the structural state.")
@@ -370,178 +401,24 @@ std::vector<KeyDef> buildSchema() {
   return s;
 }
 
-std::string formatNumber(double v, ValueType type) {
-  if (type == ValueType::Integer && std::nearbyint(v) == v) {
-    return fmt::format("{}", static_cast<std::int64_t>(v));
-  }
-  return fmt::format("{}", v);
-}
-
-std::string escapeMarkdownCell(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += ' ';
-    else out += c;
-  }
-  return out;
-}
-
 }  // namespace
 
-const std::vector<KeyDef>& caseSchema() {
-  static const std::vector<KeyDef> schema = buildSchema();
+const io::Schema& caseSchema() {
+  static const io::Schema schema = [] {
+    io::Schema s = buildSchema();
+    s.cross_key_rules = crossKeyRules;
+    return s;
+  }();
   return schema;
 }
 
-const KeyDef* findKeyDef(const std::string& key) {
-  for (const KeyDef& d : caseSchema()) {
-    if (d.key == key) return &d;
-  }
-  return nullptr;
+io::Case readCase(const std::string& path, const std::vector<std::string>& overrides) {
+  return io::Case::fromFile(caseSchema(), path, overrides);
 }
 
-bool matchesPattern(const std::string& value, const std::string& pattern) {
-  if (pattern.empty()) return true;
-  std::size_t begin = 0;
-  while (begin <= pattern.size()) {
-    const std::size_t end = std::min(pattern.find('|', begin), pattern.size());
-    const std::size_t length = end - begin;
-    if (value.size() == length) {
-      bool match = true;
-      for (std::size_t i = 0; i < length && match; ++i) {
-        const char p = pattern[begin + i];
-        match = p == '#' ? (value[i] >= '0' && value[i] <= '9') : value[i] == p;
-      }
-      if (match) return true;
-    }
-    begin = end + 1;
-  }
-  return false;
+io::Case readCaseString(const std::string& toml_text, const std::string& source_name,
+                        const std::vector<std::string>& overrides) {
+  return io::Case::fromString(caseSchema(), toml_text, source_name, overrides);
 }
 
-std::string typeName(ValueType type) {
-  switch (type) {
-    case ValueType::Boolean: return "boolean";
-    case ValueType::Integer: return "integer";
-    case ValueType::Real: return "real";
-    case ValueType::String: return "string";
-    case ValueType::RealList: return "list of reals";
-  }
-  return "?";
-}
-
-std::string formatValue(const Value& v) {
-  struct Visitor {
-    std::string operator()(bool b) const { return b ? "true" : "false"; }
-    std::string operator()(std::int64_t i) const { return fmt::format("{}", i); }
-    std::string operator()(double d) const {
-      if (std::isnan(d)) return "nan";
-      if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-      const double magnitude = std::abs(d);
-      if (magnitude >= 1e7 || (magnitude != 0.0 && magnitude < 1e-4)) {
-        // Shortest exponent form that reads back exactly: 1e+12, 2.5e-06.
-        for (int digits = 0; digits < 17; ++digits) {
-          const std::string s = fmt::format("{:.{}e}", d, digits);
-          if (std::strtod(s.c_str(), nullptr) == d) return s;
-        }
-        return fmt::format("{:.17e}", d);
-      }
-      std::string s = fmt::format("{}", d);
-      if (s.find_first_of(".eE") == std::string::npos) s += ".0";
-      return s;
-    }
-    std::string operator()(const std::string& s) const {
-      std::string out = "\"";
-      for (char c : s) {
-        const auto u = static_cast<unsigned char>(c);
-        switch (c) {
-          case '"': out += "\\\""; break;
-          case '\\': out += "\\\\"; break;
-          case '\b': out += "\\b"; break;
-          case '\t': out += "\\t"; break;
-          case '\n': out += "\\n"; break;
-          case '\f': out += "\\f"; break;
-          case '\r': out += "\\r"; break;
-          default:
-            if (u < 0x20 || u == 0x7f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
-            else out += c;
-        }
-      }
-      out += '"';
-      return out;
-    }
-    std::string operator()(const std::vector<double>& list) const {
-      std::string out = "[";
-      for (std::size_t i = 0; i < list.size(); ++i) out += (i == 0 ? "" : ", ") + (*this)(list[i]);
-      return out + "]";
-    }
-  };
-  return std::visit(Visitor{}, v);
-}
-
-std::string rangeText(const KeyDef& def) {
-  std::string lower, upper;
-  if (def.min) lower = fmt::format("{} {}", def.min_exclusive ? ">" : ">=", formatNumber(*def.min, def.type));
-  if (def.max) upper = fmt::format("{} {}", def.max_exclusive ? "<" : "<=", formatNumber(*def.max, def.type));
-  if (!lower.empty() && !upper.empty()) return lower + " and " + upper;
-  return lower + upper;
-}
-
-std::string caseReferenceMarkdown() {
-  std::string md;
-  md += "# Case file reference\n\n";
-  md += "<!-- Generated from src/io/CaseSchema.cpp (aeromol::io::caseReferenceMarkdown); do not "
-        "edit by hand. -->\n\n";
-  md += "A case file is a TOML file with one table per section and `name = value` pairs inside "
-        "each (`[flow]` then `mach = 0.8`); deeper nesting is not allowed. Keys that are not given "
-        "take the default below. Any key can be overridden on the command line with "
-        "`--set section.name=value`, e.g. `--set flow.mach=0.5`. An integer may be given for a "
-        "real key, but not a real for an integer key; reals must be finite. A list of reals is a "
-        "TOML array of numbers (`reduced_frequencies = [0, 0.125, 0.5]`); on the command line it "
-        "is written as comma-separated numbers, with or without brackets "
-        "(`--set motion.reduced_frequencies=0,0.25,0.5` or `--set \"motion.reduced_frequencies=[0, 0.25, 0.5]\"`).\n";
-
-  std::string section;
-  for (const KeyDef& d : caseSchema()) {
-    const auto dot = d.key.find('.');
-    const std::string sec = d.key.substr(0, dot);
-    const std::string name = d.key.substr(dot + 1);
-    if (sec != section) {
-      section = sec;
-      md += fmt::format("\n## `[{}]`\n\n", sec);
-      md += "| Key | Type | Default | Allowed | Meaning |\n";
-      md += "|-----|------|---------|---------|---------|\n";
-    }
-    std::vector<std::string> allowed;
-    if (d.odd) allowed.push_back("odd");
-    if (const std::string r = rangeText(d); !r.empty()) {
-      allowed.push_back(d.type == ValueType::RealList ? "each " + r : r);
-    }
-    if (d.type == ValueType::RealList) {
-      const auto count = [](std::size_t n) { return fmt::format("{} value{}", n, n == 1 ? "" : "s"); };
-      if (d.max_size && d.min_size > 0) {
-        allowed.push_back(fmt::format("{} to {}", d.min_size, count(*d.max_size)));
-      } else if (d.max_size) {
-        allowed.push_back("at most " + count(*d.max_size));
-      } else if (d.min_size > 0) {
-        allowed.push_back("at least " + count(d.min_size));
-      }
-    }
-    if (!d.choices.empty()) {
-      std::string c;
-      for (const auto& choice : d.choices) c += (c.empty() ? "" : ", ") + ("`" + choice + "`");
-      allowed.push_back(c);
-    }
-    if (!d.pattern_hint.empty()) allowed.push_back(d.pattern_hint);
-    std::string allowed_text;
-    for (const auto& a : allowed) allowed_text += (allowed_text.empty() ? "" : "; ") + a;
-    if (allowed_text.empty()) allowed_text = "any";
-    md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", name, typeName(d.type),
-                      formatValue(d.default_value), escapeMarkdownCell(allowed_text),
-                      escapeMarkdownCell(d.description));
-  }
-  return md;
-}
-
-}  // namespace aeromol::io
+}  // namespace aeromol::analysis
