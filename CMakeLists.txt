@@ -32,17 +32,36 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
 
-# The solver library: one folder per responsibility (see docs/layout.md).
-file(GLOB AEROMOL_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/structure/*.cpp src/time/*.cpp src/motion/*.cpp src/flow/*.cpp src/io/*.cpp src/coupling/*.cpp src/analysis/*.cpp)
-add_library(aeromol_lib ${AEROMOL_SOURCES})
-target_include_directories(aeromol_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${KLU_INCLUDE_DIR})
-target_compile_definitions(aeromol_lib PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")
-target_link_libraries(aeromol_lib PUBLIC
+# The solver: one static library per folder (docs/layout.md), each linked only to the layers below
+#   app -> analysis -> coupling -> flow, motion, io -> time, mesh, structure -> base
+# so a call that reaches up a layer fails to link. aeromol_lib is the whole solver for programs.
+add_library(aeromol_base INTERFACE)
+target_include_directories(aeromol_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Each layer is also linked whole into a small program with only its declared dependencies: a
+# symbol of a higher layer used from it is an undefined reference there, and the build fails.
+function(aeromol_layer name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(aeromol_${name} STATIC ${sources})
+  target_link_libraries(aeromol_${name} PUBLIC aeromol_base ${ARGN})
+  add_executable(aeromol_layer_check_${name} tests/layer_check.cpp)
+  target_link_libraries(aeromol_layer_check_${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,aeromol_${name}>")
+  set_target_properties(aeromol_layer_check_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/layer_check)
+endfunction()
+aeromol_layer(mesh fmt::fmt)
+aeromol_layer(structure Eigen3::Eigen)
+aeromol_layer(time Eigen3::Eigen fmt::fmt
   SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::ida_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
-  SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
-  ${KLU_LIBRARY} Eigen3::Eigen PkgConfig::TOMLPP PkgConfig::FFTW fmt::fmt nlohmann_json::nlohmann_json)
+  SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared ${KLU_LIBRARY})
+target_include_directories(aeromol_time PUBLIC ${KLU_INCLUDE_DIR})
+aeromol_layer(flow aeromol_mesh aeromol_time)
+aeromol_layer(motion aeromol_mesh Eigen3::Eigen)
+aeromol_layer(io aeromol_mesh PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt)
+aeromol_layer(coupling aeromol_flow aeromol_motion aeromol_io aeromol_structure)
+aeromol_layer(analysis aeromol_coupling PkgConfig::FFTW)
+target_compile_definitions(aeromol_analysis PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")
+add_library(aeromol_lib INTERFACE)
+target_link_libraries(aeromol_lib INTERFACE aeromol_analysis)
 
 file(GLOB AEROMOL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(aeromol ${AEROMOL_APP_SOURCES})

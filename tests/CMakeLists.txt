@@ -1,18 +1,20 @@
-# One Boost.Test executable per module. Label "fast" runs in CI; "verification" are long runs.
-function(aeromol_test name)
-  add_executable(test_${name} test_${name}.cpp)
+# One Boost.Test executable per test file, in a folder per module (tests/<module>/test_<name>.cpp,
+# mirroring src/). Label "fast" runs in CI; "verification" are long runs.
+function(aeromol_test src)
+  get_filename_component(stem ${src} NAME_WE)
+  string(REPLACE "test_" "" name ${stem})
+  add_executable(test_${name} ${src})
   target_link_libraries(test_${name} PRIVATE aeromol_lib Boost::unit_test_framework)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${name} PRIVATE BOOST_TEST_DYN_LINK)
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES LABELS fast
     ENVIRONMENT "AEROMOL_BIN=$<TARGET_FILE:aeromol>;AEROMOL_SOURCE=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src ${test_sources})
-  get_filename_component(stem ${src} NAME_WE)
-  string(REPLACE "test_" "" name ${stem})
-  aeromol_test(${name})
+  aeromol_test(${src})
 endforeach()
 
 # docs/case-reference.md must be what the schema renders.
