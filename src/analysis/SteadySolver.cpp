@@ -1,9 +1,9 @@
 #include "analysis/SteadySolver.hpp"
 
 #include "flow/Jacobian.hpp"
+#include "time/KluSolver.hpp"
 #include "time/Sundials.hpp"
 
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
@@ -24,7 +24,7 @@ template <int Dim> struct NewtonSystem {
   const mesh::BlockMetrics& geom;
   const std::vector<double>& U;
   const std::vector<double>& diag;  // V/dt per cell
-  time::LinearSolver* klu = nullptr;
+  time::KluSolver* klu = nullptr;
   time::SparseMatrix* precond = nullptr;
   time::Vector* scratch = nullptr;
   SteadyStatistics* stats = nullptr;
@@ -45,7 +45,12 @@ template <int Dim> struct NewtonSystem {
   static int psolve(void* data, N_Vector r, N_Vector z, double, int) {
     auto* s = static_cast<NewtonSystem*>(data);
     const auto t0 = Clock::now();
-    const int flag = SUNLinSolSolve(s->klu->get(), s->precond->get(), z, r, 0.0);
+    // A failed solve is recoverable for GMRES, so no exception may cross its C frames.
+    int flag = -1;
+    try {
+      flag = s->klu->solve(*s->precond, z, r);
+    } catch (const std::exception&) {
+    }
     s->stats->preconditioner_solves++;
     s->stats->seconds_psolve += since(t0);
     return flag == SUNLS_SUCCESS ? 0 : 1;
@@ -96,12 +101,9 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   const flow::JacobianAssembler<Dim>& factored = direct ? exact : approx;
   auto M = factored.createMatrix(ctx);
   time::Vector x(static_cast<sunindextype>(N), ctx), b(static_cast<sunindextype>(N), ctx);
-  time::LinearSolver klu(SUNLinSol_KLU(x.get(), M->get(), ctx.get()));
-  if (!klu.get()) throw time::SundialsError("SUNLinSol_KLU failed to create the solver");
-  // AMD (0) instead of SUNDIALS' default COLAMD: the Jacobian is structurally symmetric, and AMD
+  // AMD instead of SUNDIALS' default COLAMD: the Jacobian is structurally symmetric, and AMD
   // gives far less fill on it.
-  time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu.get(), 0), "SUNLinSol_KLUSetOrdering");
-  time::checkLinearSolver(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize(KLU)");
+  time::KluSolver klu(*M, x, "steady KLU", time::KluOrdering::Amd);
 
   std::vector<double> diag(ncell), lambda, R(N), Unew(N);
   NewtonSystem<Dim> sys{residual, exact, geom, U, diag, &klu, M.get(), &x, &out.stats};
@@ -181,9 +183,9 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       out.stats.jacobian_assemblies++;
       out.stats.seconds_assembly += since(t0);
       t0 = Clock::now();
-      time::checkLinearSolver(SUNLinSolSetup(klu.get(), M->get()), "SUNLinSolSetup(KLU)");
+      klu.factor(*M);
       out.stats.factorizations++;
-      if (const auto* num = SUNLinSol_KLUGetNumeric(klu.get())) out.stats.lu_nonzeros = num->lnz + num->unz;
+      out.stats.lu_nonzeros = klu.luNonzeros();
       out.stats.seconds_factor += since(t0);
       since_factor = 0;
       cfl_at_factor = cfl_eff;
@@ -212,7 +214,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       time::checkLinearSolver(flag, "SUNLinSolSolve(SPGMR)");
       rec.linear_iterations = SUNLinSolNumIters(gmres.get());
     } else {
-      time::checkLinearSolver(SUNLinSolSolve(klu.get(), M->get(), x.get(), b.get(), 0.0), "SUNLinSolSolve(KLU)");
+      klu.solve(*M, x, b);
       rec.linear_iterations = 1;
     }
     out.stats.linear_iterations += rec.linear_iterations;

@@ -1,6 +1,6 @@
 #include "coupling/FlowPreconditioner.hpp"
 
-#include <sunlinsol/sunlinsol_klu.h>
+#include "time/KluSolver.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -34,10 +34,7 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
     rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
     zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
     if (kind_ == PreconditionerKind::Klu) {
-      klu_ = time::LinearSolver(SUNLinSol_KLU(rvec_->get(), pre_->get(), ctx_.get()));
-      if (!klu_.get()) throw time::SundialsError("SUNLinSol_KLU failed");
-      time::checkLinearSolver(SUNLinSol_KLUSetOrdering(klu_.get(), 0), "SUNLinSol_KLUSetOrdering");
-      time::checkLinearSolver(SUNLinSolInitialize(klu_.get()), "SUNLinSolInitialize(KLU)");
+      klu_ = std::make_unique<time::KluSolver>(*pre_, *rvec_, "KLU preconditioner", time::KluOrdering::Amd);
     } else {
       ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
     }
@@ -63,7 +60,7 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
   if (ilu_)
     ilu_->factorize(*pre_);
   else
-    time::checkLinearSolver(SUNLinSolSetup(klu_.get(), pre_->get()), "SUNLinSolSetup(KLU preconditioner)");
+    klu_->factor(*pre_);
   return recompute;
 }
 
@@ -75,8 +72,7 @@ template <int Dim> void FlowPreconditioner<Dim>::solve(const double* r_W, const 
   if (ilu_) {
     ilu_->solve(rv, z_W);
   } else {
-    time::checkLinearSolver(SUNLinSolSolve(klu_.get(), pre_->get(), zvec_->get(), rvec_->get(), 0.0),
-                            "SUNLinSolSolve(KLU preconditioner)");
+    klu_->solve(*pre_, *zvec_, *rvec_);
     std::copy(zvec_->data(), zvec_->data() + n, z_W);
   }
   for (std::size_t c = 0; c < ncells_; ++c)

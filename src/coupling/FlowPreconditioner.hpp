@@ -12,6 +12,7 @@
 #include "flow/EulerResidual.hpp"
 #include "flow/Jacobian.hpp"
 #include "time/BlockIlu.hpp"
+#include "time/KluSolver.hpp"
 #include "time/Sundials.hpp"
 
 #include <memory>
@@ -56,7 +57,7 @@ private:
   flow::JacobianAssembler<Dim> assembler_;
   std::unique_ptr<time::SparseMatrix> jac_, pre_;
   std::unique_ptr<time::Vector> rvec_, zvec_;
-  time::LinearSolver klu_;
+  std::unique_ptr<time::KluSolver> klu_;
   PreconditionerKind kind_;
   std::unique_ptr<time::BlockIlu0<Nv>> ilu_;
   std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state

@@ -1,8 +1,7 @@
 #include "coupling/MonolithicAeroelasticSystem.hpp"
 
 #include "time/FiniteDifference.hpp"
-
-#include <sunlinsol/sunlinsol_klu.h>
+#include "time/KluSolver.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,27 +17,23 @@ template <int Dim> struct MonolithicAeroelasticSystem<Dim>::CoupledPreconditione
   std::vector<std::size_t> diagonal;  // position of each row's diagonal entry
   time::SparseMatrix matrix;          // I - gamma J~ (pattern of J~)
   time::Vector r, z;
-  time::LinearSolver klu;
+  time::KluSolver klu;
   bool have = false;
 
   CoupledPreconditioner(const MonolithicAeroelasticSystem& system, const flow::EulerResidual<Dim>& first_order)
       : jacobian(system, first_order), values(jacobian.pattern().nonzeros(), 0.0),
         diagonal(jacobian.pattern().diagonalPositions()), matrix(jacobian.pattern(), ctx),
-        r(static_cast<sunindextype>(system.size()), ctx), z(static_cast<sunindextype>(system.size()), ctx) {
-    klu = time::LinearSolver(SUNLinSol_KLU(r.get(), matrix.get(), ctx.get()));
-    if (!klu.get()) throw time::SundialsError("SUNLinSol_KLU failed");
-    time::checkLinearSolver(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize(coupled KLU)");
-  }
+        r(static_cast<sunindextype>(system.size()), ctx), z(static_cast<sunindextype>(system.size()), ctx),
+        klu(matrix, r, "coupled KLU preconditioner") {}
   void factor(double gamma) {
     double* a = matrix.values();
     for (std::size_t k = 0; k < values.size(); ++k) a[k] = -gamma * values[k];
     for (std::size_t d : diagonal) a[d] += 1.0;
-    time::checkLinearSolver(SUNLinSolSetup(klu.get(), matrix.get()), "SUNLinSolSetup(coupled KLU preconditioner)");
+    klu.factor(matrix);
   }
   void solve(const double* rhs, double* out) {
     std::copy(rhs, rhs + r.size(), r.data());
-    time::checkLinearSolver(SUNLinSolSolve(klu.get(), matrix.get(), z.get(), r.get(), 0.0),
-                            "SUNLinSolSolve(coupled KLU preconditioner)");
+    klu.solve(matrix, z, r);
     std::copy(z.data(), z.data() + z.size(), out);
   }
 };

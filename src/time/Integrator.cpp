@@ -1,12 +1,14 @@
 #include "time/Integrator.hpp"
 
+#include "time/KluSolver.hpp"
+
 #include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
 #include <fmt/format.h>
 
@@ -16,22 +18,42 @@ namespace {
 struct Bridge {
   OdeSystem* system = nullptr;
   long preconditioner_solves = 0;
+  // Why a callback failed (its exception's text): SUNDIALS only sees the return code, and
+  // advance() appends this to its error message.
+  std::string failure;
 };
 
-// Right-hand-side callbacks: f, or the explicit or implicit part of an IMEX split.
-template <void (OdeSystem::*Part)(double, const double*, double*)>
-int partFn(double t, N_Vector y, N_Vector ydot, void* data) {
-  auto* b = static_cast<Bridge*>(data);
+// Runs a callback's body for SUNDIALS: an exception becomes `code` (negative: unrecoverable,
+// positive: recoverable, as SUNDIALS reads it) and its text is kept in the bridge. A recoverable
+// callback that succeeds means SUNDIALS got past its earlier failure (an unrecoverable one ends
+// the integration), so that reason is dropped.
+template <class Body> int guarded(Bridge& b, const char* who, int code, Body&& body) {
   try {
-    (b->system->*Part)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    body();
+  } catch (const std::exception& e) {
+    b.failure = fmt::format("{} threw: {}", who, e.what());
+    return code;
   } catch (...) {
-    return -1;  // unrecoverable: SUNDIALS reports it, and the exception text is lost only here
+    b.failure = fmt::format("{} threw: unknown exception", who);
+    return code;
   }
+  if (code > 0) b.failure.clear();
   return 0;
 }
-constexpr auto rhsFn = partFn<&OdeSystem::rhs>;
-constexpr auto explicitFn = partFn<&OdeSystem::explicitPart>;
-constexpr auto implicitFn = partFn<&OdeSystem::implicitPart>;
+
+// Right-hand-side callbacks: f, or the explicit or implicit part of an IMEX split.
+constexpr char kRhsName[] = "the right-hand side";
+constexpr char kExplicitName[] = "the explicit part";
+constexpr char kImplicitName[] = "the implicit part";
+template <void (OdeSystem::*Part)(double, const double*, double*), const char* Who>
+int partFn(double t, N_Vector y, N_Vector ydot, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  // Unrecoverable: SUNDIALS stops and reports it.
+  return guarded(*b, Who, -1, [&] { (b->system->*Part)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+}
+constexpr auto rhsFn = partFn<&OdeSystem::rhs, kRhsName>;
+constexpr auto explicitFn = partFn<&OdeSystem::explicitPart, kExplicitName>;
+constexpr auto implicitFn = partFn<&OdeSystem::implicitPart, kImplicitName>;
 
 // The ERK partner of an ARK pair's DIRK table: ARKODE_ARK324L2SA_DIRK_4_2_3 -> ARKODE_ARK324L2SA_ERK_4_2_3.
 std::string erkPartner(const std::string& dirk) {
@@ -51,54 +73,50 @@ int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* d
 // Sparse Jacobian callback (ARKODE and CVODE share the signature): pattern and values of df_I/dy.
 int jacFn(double t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
   auto* b = static_cast<Bridge*>(data);
-  try {
+  return guarded(*b, "the Jacobian", -1, [&] {
     SparseMatrix::setPattern(J, *b->system->jacobianPattern());
     b->system->jacobianMatrix(t, N_VGetArrayPointer(y), SM_DATA_S(J));
-  } catch (...) {
-    return -1;
-  }
-  return 0;
+  });
 }
 
 // Linear solver of the implicit stages: GMRES with the system's preconditioner, or KLU on the
 // system's assembled Jacobian. Owns the SUNDIALS objects.
 struct StageLinearSolver {
-  LinearSolver ls;
   std::unique_ptr<SparseMatrix> matrix;
-  bool direct = false;
+  std::unique_ptr<KluSolver> klu;
+  LinearSolver gmres;
 
   StageLinearSolver(OdeSystem& system, const Vector& y, const IntegratorOptions& o, const Context& ctx) {
     if (o.linear_solver == LinearSolverKind::KluDirect) {
       const CsrPattern* p = system.jacobianPattern();
       if (!p) throw std::invalid_argument("linear solver klu: this system does not assemble its Jacobian");
       matrix = std::make_unique<SparseMatrix>(*p, ctx);
-      ls = LinearSolver(SUNLinSol_KLU(y.get(), matrix->get(), ctx.get()));
-      if (!ls.get()) throw SundialsError("SUNLinSol_KLU failed");
-      direct = true;
+      // Handed to the integrator, which initializes, factors and solves it.
+      klu = std::make_unique<KluSolver>(*matrix, y, "KLU stage solver");
     } else {
-      ls = LinearSolver(SUNLinSol_SPGMR(y.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx.get()));
-      if (!ls.get()) throw SundialsError("SUNLinSol_SPGMR failed");
-      if (SUNLinSol_SPGMRSetMaxRestarts(ls.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
+      gmres = LinearSolver(SUNLinSol_SPGMR(y.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx.get()));
+      if (!gmres.get()) throw SundialsError("SUNLinSol_SPGMR failed");
+      if (SUNLinSol_SPGMRSetMaxRestarts(gmres.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
     }
   }
+  bool direct() const { return klu != nullptr; }
+  SUNLinearSolver get() const { return klu ? klu->get() : gmres.get(); }
   SUNMatrix a() const { return matrix ? matrix->get() : nullptr; }
   // The direct solver reuses the Jacobian of the step start, so Newton is a modified Newton method
   // with linear convergence (~0.3 per iteration measured on the coarse aeroelastic test case,
   // where the smooth limiter's slope ratio varies fast with the state): it gets at least 30
   // (cheap) iterations per stage.
   int newtonIterations(const IntegratorOptions& o) const {
-    return direct ? std::max(o.max_nonlinear_iterations, 30) : o.max_nonlinear_iterations;
+    return direct() ? std::max(o.max_nonlinear_iterations, 30) : o.max_nonlinear_iterations;
   }
 };
 
 int psetupFn(double t, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur, double gamma, void* data) {
   auto* b = static_cast<Bridge*>(data);
-  try {
+  // Recoverable: the integrator retries with a smaller step.
+  return guarded(*b, "the preconditioner setup", 1, [&] {
     *jcur = b->system->preconditionerSetup(t, N_VGetArrayPointer(y), gamma, jok) ? SUNTRUE : SUNFALSE;
-  } catch (...) {
-    return 1;  // recoverable: the integrator retries with a smaller step
-  }
-  return 0;
+  });
 }
 
 int psolveFn(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double, int, void* data) {
@@ -108,25 +126,185 @@ int psolveFn(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double,
   return 0;
 }
 
-std::string arkFlag(int flag) {
-  char* name = ARKStepGetReturnFlagName(flag);
-  std::string s = name ? name : "unknown";
-  std::free(name);
-  return s;
-}
-std::string cvFlag(int flag) {
-  char* name = CVodeGetReturnFlagName(flag);
-  std::string s = name ? name : "unknown";
-  std::free(name);
-  return s;
-}
+// The calls ARKStep and CVODE both have, by package: the base class below makes them in the
+// same order for both, and names them "<prefix><suffix>" in its messages.
+struct ArkStepApi {
+  static constexpr const char* prefix = "ARKStep";
+  static std::string flagName(int flag) {
+    char* name = ARKStepGetReturnFlagName(flag);
+    std::string s = name ? name : "unknown";
+    std::free(name);
+    return s;
+  }
+  static int evolve(void* mem, double t_out, N_Vector y, double* tret) {
+    return ARKStepEvolve(mem, t_out, y, tret, ARK_NORMAL);
+  }
+  static void rhsEvaluations(void* mem, IntegratorStatistics& s) {
+    ARKStepGetNumRhsEvals(mem, &s.rhs_explicit, &s.rhs_implicit);
+  }
+  static constexpr auto destroy = &ARKStepFree;
+  static constexpr auto setUserData = &ARKStepSetUserData;
+  static constexpr auto sStolerances = &ARKStepSStolerances;
+  static constexpr auto setMaxNumSteps = &ARKStepSetMaxNumSteps;
+  static constexpr auto setInitStep = &ARKStepSetInitStep;
+  static constexpr auto setMaxStep = &ARKStepSetMaxStep;
+  static constexpr auto setStopTime = &ARKStepSetStopTime;
+  static constexpr auto setLinearSolver = &ARKStepSetLinearSolver;
+  static constexpr auto setJacFn = &ARKStepSetJacFn;
+  static constexpr auto setJacEvalFrequency = &ARKStepSetJacEvalFrequency;
+  static constexpr auto setPreconditioner = &ARKStepSetPreconditioner;
+  static constexpr auto setJacTimes = &ARKStepSetJacTimes;
+  static constexpr auto setEpsLin = &ARKStepSetEpsLin;
+  static constexpr auto setMaxNonlinIters = &ARKStepSetMaxNonlinIters;
+  static constexpr auto getNumSteps = &ARKStepGetNumSteps;
+  static constexpr auto getNumErrTestFails = &ARKStepGetNumErrTestFails;
+  static constexpr auto getNumNonlinSolvIters = &ARKStepGetNumNonlinSolvIters;
+  static constexpr auto getNumNonlinSolvConvFails = &ARKStepGetNumNonlinSolvConvFails;
+  static constexpr auto getNumLinIters = &ARKStepGetNumLinIters;
+  static constexpr auto getNumLinConvFails = &ARKStepGetNumLinConvFails;
+  static constexpr auto getNumPrecEvals = &ARKStepGetNumPrecEvals;
+  static constexpr auto getNumJtimesEvals = &ARKStepGetNumJtimesEvals;
+  static constexpr auto getNumJacEvals = &ARKStepGetNumJacEvals;
+};
 
-class ArkodeIntegrator final : public Integrator {
+struct CvodeApi {
+  static constexpr const char* prefix = "CVode";
+  static std::string flagName(int flag) {
+    char* name = CVodeGetReturnFlagName(flag);
+    std::string s = name ? name : "unknown";
+    std::free(name);
+    return s;
+  }
+  static int evolve(void* mem, double t_out, N_Vector y, double* tret) { return CVode(mem, t_out, y, tret, CV_NORMAL); }
+  static void rhsEvaluations(void* mem, IntegratorStatistics& s) { CVodeGetNumRhsEvals(mem, &s.rhs_implicit); }
+  static constexpr auto destroy = &CVodeFree;
+  static constexpr auto setUserData = &CVodeSetUserData;
+  static constexpr auto sStolerances = &CVodeSStolerances;
+  static constexpr auto setMaxNumSteps = &CVodeSetMaxNumSteps;
+  static constexpr auto setInitStep = &CVodeSetInitStep;
+  static constexpr auto setMaxStep = &CVodeSetMaxStep;
+  static constexpr auto setStopTime = &CVodeSetStopTime;
+  static constexpr auto setLinearSolver = &CVodeSetLinearSolver;
+  static constexpr auto setJacFn = &CVodeSetJacFn;
+  static constexpr auto setJacEvalFrequency = &CVodeSetJacEvalFrequency;
+  static constexpr auto setPreconditioner = &CVodeSetPreconditioner;
+  static constexpr auto setJacTimes = &CVodeSetJacTimes;
+  static constexpr auto setEpsLin = &CVodeSetEpsLin;
+  static constexpr auto setMaxNonlinIters = &CVodeSetMaxNonlinIters;
+  static constexpr auto getNumSteps = &CVodeGetNumSteps;
+  static constexpr auto getNumErrTestFails = &CVodeGetNumErrTestFails;
+  static constexpr auto getNumNonlinSolvIters = &CVodeGetNumNonlinSolvIters;
+  static constexpr auto getNumNonlinSolvConvFails = &CVodeGetNumNonlinSolvConvFails;
+  static constexpr auto getNumLinIters = &CVodeGetNumLinIters;
+  static constexpr auto getNumLinConvFails = &CVodeGetNumLinConvFails;
+  static constexpr auto getNumPrecEvals = &CVodeGetNumPrecEvals;
+  static constexpr auto getNumJtimesEvals = &CVodeGetNumJtimesEvals;
+  static constexpr auto getNumJacEvals = &CVodeGetNumJacEvals;
+};
+
+// What ARKODE and CVODE integrators share: the state vector and the callbacks' data, options,
+// stage linear solver, stepping loop, statistics and error messages. The derived classes create
+// the integrator memory and make the calls only their package has, in the order they always did.
+template <class Api> class SundialsIntegrator : public Integrator {
 public:
-  ArkodeIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
-      : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_) {
+  ~SundialsIntegrator() override { Api::destroy(&mem_); }
+
+  void advance(double t_out, double* y) final {
+    bridge_.failure.clear();
+    checkCommon(Api::setStopTime(mem_, t_out), "SetStopTime");
+    double tret = t_;
+    const int flag = Api::evolve(mem_, t_out, y_.get(), &tret);
+    if (flag < 0) {
+      long steps = 0;
+      Api::getNumSteps(mem_, &steps);
+      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}", evolveName(), Api::flagName(flag),
+                                      tret, steps, failureHint(flag),
+                                      bridge_.failure.empty() ? std::string() : "; " + bridge_.failure));
+    }
+    t_ = tret;
+    std::copy(y_.data(), y_.data() + y_.size(), y);
+  }
+  double time() const final { return t_; }
+  IntegratorStatistics statistics() const final {
+    IntegratorStatistics s;
+    Api::getNumSteps(mem_, &s.steps);
+    Api::rhsEvaluations(mem_, s);
+    Api::getNumErrTestFails(mem_, &s.error_test_failures);
+    if (ls_) {  // implicit
+      Api::getNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
+      Api::getNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
+      Api::getNumLinIters(mem_, &s.linear_iterations);
+      Api::getNumLinConvFails(mem_, &s.linear_failures);
+      Api::getNumPrecEvals(mem_, &s.preconditioner_setups);
+      Api::getNumJtimesEvals(mem_, &s.jacobian_times);
+      Api::getNumJacEvals(mem_, &s.jacobian_evaluations);
+    }
+    s.preconditioner_solves = bridge_.preconditioner_solves;
+    return s;
+  }
+
+protected:
+  SundialsIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
+      : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_), t_(t0) {
     bridge_.system = &system;
     std::copy(y0, y0 + system.size(), y_.data());
+  }
+
+  // Throws "<call> failed: <FLAG>" on a negative flag.
+  static void check(int flag, const char* call) {
+    if (flag < 0) throw SundialsError(fmt::format("{} failed: {}", call, Api::flagName(flag)));
+  }
+  // The same for a call both packages have, named by what follows the package's prefix.
+  static void checkCommon(int flag, const char* suffix) {
+    if (flag < 0) throw SundialsError(fmt::format("{}{} failed: {}", Api::prefix, suffix, Api::flagName(flag)));
+  }
+
+  void setUserData() { checkCommon(Api::setUserData(mem_, &bridge_), "SetUserData"); }
+  void setTolerances() {
+    checkCommon(Api::sStolerances(mem_, opt_.rtol, opt_.atol), "SStolerances");
+    checkCommon(Api::setMaxNumSteps(mem_, opt_.max_steps), "SetMaxNumSteps");
+  }
+  void setAdaptiveSteps() {
+    if (opt_.dt > 0) checkCommon(Api::setInitStep(mem_, opt_.dt), "SetInitStep");
+    if (opt_.max_step > 0) checkCommon(Api::setMaxStep(mem_, opt_.max_step), "SetMaxStep");
+  }
+  // Newton's linear solver: KLU with the system's Jacobian, or GMRES with its Jacobian products
+  // and preconditioner (GMRES tolerance factor eps_lin unless the options give one).
+  void attachLinearSolver(double eps_lin) {
+    ls_ = std::make_unique<StageLinearSolver>(*bridge_.system, y_, opt_, ctx_);
+    checkCommon(Api::setLinearSolver(mem_, ls_->get(), ls_->a()), "SetLinearSolver");
+    if (ls_->direct()) {
+      checkCommon(Api::setJacFn(mem_, jacFn), "SetJacFn");
+      if (opt_.jacobian_eval_frequency > 0)
+        checkCommon(Api::setJacEvalFrequency(mem_, opt_.jacobian_eval_frequency), "SetJacEvalFrequency");
+    } else {
+      checkCommon(Api::setPreconditioner(mem_, psetupFn, psolveFn), "SetPreconditioner");
+      checkCommon(Api::setJacTimes(mem_, nullptr, jtimesFn), "SetJacTimes");
+      checkCommon(Api::setEpsLin(mem_, opt_.linear_tolerance_factor > 0 ? opt_.linear_tolerance_factor : eps_lin),
+                  "SetEpsLin");
+    }
+    checkCommon(Api::setMaxNonlinIters(mem_, ls_->newtonIterations(opt_)), "SetMaxNonlinIters");
+  }
+  const char* directDescription() const { return ls_ && ls_->direct() ? ", Newton with KLU on the assembled Jacobian" : ""; }
+
+  IntegratorOptions opt_;
+  Context ctx_;
+  Vector y_;
+  std::unique_ptr<StageLinearSolver> ls_;
+  Bridge bridge_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+
+private:
+  // The failed call as advance()'s message names it, and a hint appended for some failures.
+  virtual std::string evolveName() const = 0;
+  virtual std::string failureHint(int /*flag*/) const { return ""; }
+};
+
+class ArkodeIntegrator final : public SundialsIntegrator<ArkStepApi> {
+public:
+  ArkodeIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
+      : SundialsIntegrator(system, t0, y0, o) {
     const bool imex = o.kind == IntegratorKind::ArkodeImex;
     const bool implicit = o.kind == IntegratorKind::ArkodeDirk || imex;
     if (imex)
@@ -134,8 +312,7 @@ public:
     else
       mem_ = ARKStepCreate(implicit ? nullptr : rhsFn, implicit ? rhsFn : nullptr, t0, y_.get(), ctx_.get());
     if (!mem_) throw SundialsError("ARKStepCreate failed");
-    t_ = t0;
-    check(ARKStepSetUserData(mem_, &bridge_), "ARKStepSetUserData");
+    setUserData();
     if (imex) {
       table_ = o.table.empty() ? "ARKODE_ARK324L2SA_DIRK_4_2_3" : o.table;
       const std::string erk = erkPartner(table_);
@@ -146,171 +323,62 @@ public:
                      : ARKStepSetTableName(mem_, "ARKODE_DIRK_NONE", table_.c_str()),
             ("ARKStepSetTableName(" + table_ + ")").c_str());
     }
-    check(ARKStepSStolerances(mem_, o.rtol, o.atol), "ARKStepSStolerances");
-    check(ARKStepSetMaxNumSteps(mem_, o.max_steps), "ARKStepSetMaxNumSteps");
+    setTolerances();
     if (o.fixed_step) check(ARKStepSetFixedStep(mem_, o.dt), "ARKStepSetFixedStep");
-    else {
-      if (o.dt > 0) check(ARKStepSetInitStep(mem_, o.dt), "ARKStepSetInitStep");
-      if (o.max_step > 0) check(ARKStepSetMaxStep(mem_, o.max_step), "ARKStepSetMaxStep");
-    }
+    else setAdaptiveSteps();
     if (implicit) {
-      ls_ = std::make_unique<StageLinearSolver>(system, y_, o, ctx_);
-      check(ARKStepSetLinearSolver(mem_, ls_->ls.get(), ls_->a()), "ARKStepSetLinearSolver");
-      if (ls_->direct) {
-        check(ARKStepSetJacFn(mem_, jacFn), "ARKStepSetJacFn");
-        if (o.jacobian_eval_frequency > 0)
-          check(ARKStepSetJacEvalFrequency(mem_, o.jacobian_eval_frequency), "ARKStepSetJacEvalFrequency");
-      } else {
-        check(ARKStepSetPreconditioner(mem_, psetupFn, psolveFn), "ARKStepSetPreconditioner");
-        check(ARKStepSetJacTimes(mem_, nullptr, jtimesFn), "ARKStepSetJacTimes");
-        check(ARKStepSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.5), "ARKStepSetEpsLin");
-      }
-      check(ARKStepSetMaxNonlinIters(mem_, ls_->newtonIterations(o)), "ARKStepSetMaxNonlinIters");
+      attachLinearSolver(0.5);
       check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
     }
   }
-  ~ArkodeIntegrator() override { ARKStepFree(&mem_); }
 
-  void advance(double t_out, double* y) override {
-    check(ARKStepSetStopTime(mem_, t_out), "ARKStepSetStopTime");
-    double tret = t_;
-    const int flag = ARKStepEvolve(mem_, t_out, y_.get(), &tret, ARK_NORMAL);
-    if (flag < 0) {
-      long steps = 0;
-      ARKStepGetNumSteps(mem_, &steps);
-      // A fixed step cannot be cut, and the direct solver's Newton keeps the Jacobian of the step
-      // start (modified Newton), which a fast transient such as an impulsive start can defeat.
-      const bool hint = flag == ARK_CONV_FAILURE && opt_.fixed_step && ls_ && ls_->direct;
-      throw SundialsError(fmt::format("ARKStepEvolve ({}) failed: {} at t = {:.9g} after step {}{}", table_,
-                                      arkFlag(flag), tret, steps,
-                                      hint ? " (KLU direct reuses the Jacobian of the step start; try time.adaptive "
-                                             "= true, a smaller step or time.linear_solver = gmres)"
-                                           : ""));
-    }
-    t_ = tret;
-    std::copy(y_.data(), y_.data() + y_.size(), y);
-  }
   void rightHandSideChanged(double t, const double* y) override {
     std::copy(y, y + y_.size(), y_.data());
     check(ARKStepReset(mem_, t, y_.get()), "ARKStepReset");
     t_ = t;
   }
-  double time() const override { return t_; }
-  IntegratorStatistics statistics() const override {
-    IntegratorStatistics s;
-    ARKStepGetNumSteps(mem_, &s.steps);
-    ARKStepGetNumRhsEvals(mem_, &s.rhs_explicit, &s.rhs_implicit);
-    ARKStepGetNumErrTestFails(mem_, &s.error_test_failures);
-    if (opt_.kind == IntegratorKind::ArkodeDirk || opt_.kind == IntegratorKind::ArkodeImex) {
-      ARKStepGetNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
-      ARKStepGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
-      ARKStepGetNumLinIters(mem_, &s.linear_iterations);
-      ARKStepGetNumLinConvFails(mem_, &s.linear_failures);
-      ARKStepGetNumPrecEvals(mem_, &s.preconditioner_setups);
-      ARKStepGetNumJtimesEvals(mem_, &s.jacobian_times);
-      ARKStepGetNumJacEvals(mem_, &s.jacobian_evaluations);
-    }
-    s.preconditioner_solves = bridge_.preconditioner_solves;
-    return s;
-  }
   std::string description() const override {
     return fmt::format("ARKODE ARKStep {} ({}{}{})", table_, opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ",
-                       opt_.fixed_step ? opt_.dt : opt_.rtol,
-                       ls_ && ls_->direct ? ", Newton with KLU on the assembled Jacobian" : "");
+                       opt_.fixed_step ? opt_.dt : opt_.rtol, directDescription());
   }
 
 private:
-  static void check(int flag, const char* call) {
-    if (flag < 0) throw SundialsError(fmt::format("{} failed: {}", call, arkFlag(flag)));
+  std::string evolveName() const override { return "ARKStepEvolve (" + table_ + ")"; }
+  std::string failureHint(int flag) const override {
+    // A fixed step cannot be cut, and the direct solver's Newton keeps the Jacobian of the step
+    // start (modified Newton), which a fast transient such as an impulsive start can defeat.
+    const bool hint = flag == ARK_CONV_FAILURE && opt_.fixed_step && ls_ && ls_->direct();
+    return hint ? " (KLU direct reuses the Jacobian of the step start; try time.adaptive = true, a smaller step or "
+                  "time.linear_solver = gmres)"
+                : "";
   }
-  IntegratorOptions opt_;
-  Context ctx_;
-  Vector y_;
-  std::unique_ptr<StageLinearSolver> ls_;
-  Bridge bridge_;
-  void* mem_ = nullptr;
-  double t_ = 0.0;
   std::string table_;
 };
 
-class CvodeIntegrator final : public Integrator {
+class CvodeIntegrator final : public SundialsIntegrator<CvodeApi> {
 public:
   CvodeIntegrator(OdeSystem& system, double t0, const double* y0, const IntegratorOptions& o)
-      : opt_(o), y_(static_cast<sunindextype>(system.size()), ctx_) {
-    bridge_.system = &system;
-    std::copy(y0, y0 + system.size(), y_.data());
+      : SundialsIntegrator(system, t0, y0, o) {
     mem_ = CVodeCreate(CV_BDF, ctx_.get());
     if (!mem_) throw SundialsError("CVodeCreate failed");
-    t_ = t0;
     check(CVodeInit(mem_, rhsFn, t0, y_.get()), "CVodeInit");
-    check(CVodeSetUserData(mem_, &bridge_), "CVodeSetUserData");
-    check(CVodeSStolerances(mem_, o.rtol, o.atol), "CVodeSStolerances");
-    check(CVodeSetMaxNumSteps(mem_, o.max_steps), "CVodeSetMaxNumSteps");
-    if (o.dt > 0) check(CVodeSetInitStep(mem_, o.dt), "CVodeSetInitStep");
-    if (o.max_step > 0) check(CVodeSetMaxStep(mem_, o.max_step), "CVodeSetMaxStep");
-    ls_ = std::make_unique<StageLinearSolver>(system, y_, o, ctx_);
-    check(CVodeSetLinearSolver(mem_, ls_->ls.get(), ls_->a()), "CVodeSetLinearSolver");
-    if (ls_->direct) {
-      check(CVodeSetJacFn(mem_, jacFn), "CVodeSetJacFn");
-      if (o.jacobian_eval_frequency > 0)
-        check(CVodeSetJacEvalFrequency(mem_, o.jacobian_eval_frequency), "CVodeSetJacEvalFrequency");
-    } else {
-      check(CVodeSetPreconditioner(mem_, psetupFn, psolveFn), "CVodeSetPreconditioner");
-      check(CVodeSetJacTimes(mem_, nullptr, jtimesFn), "CVodeSetJacTimes");
-      check(CVodeSetEpsLin(mem_, o.linear_tolerance_factor > 0 ? o.linear_tolerance_factor : 0.05), "CVodeSetEpsLin");
-    }
-    check(CVodeSetMaxNonlinIters(mem_, ls_->newtonIterations(o)), "CVodeSetMaxNonlinIters");
+    setUserData();
+    setTolerances();
+    setAdaptiveSteps();  // CVODE is always adaptive
+    attachLinearSolver(0.05);
     if (o.max_order > 0) check(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
   }
-  ~CvodeIntegrator() override { CVodeFree(&mem_); }
 
-  void advance(double t_out, double* y) override {
-    check(CVodeSetStopTime(mem_, t_out), "CVodeSetStopTime");
-    double tret = t_;
-    const int flag = CVode(mem_, t_out, y_.get(), &tret, CV_NORMAL);
-    if (flag < 0) {
-      long steps = 0;
-      CVodeGetNumSteps(mem_, &steps);
-      throw SundialsError(fmt::format("CVode (BDF) failed: {} at t = {:.9g} after step {}", cvFlag(flag), tret, steps));
-    }
-    t_ = tret;
-    std::copy(y_.data(), y_.data() + y_.size(), y);
-  }
   void rightHandSideChanged(double t, const double*) override {
     if (t != t_) throw SundialsError(fmt::format("CVODE: right-hand side changed at t = {} but the solution is at {}", t, t_));
   }
-  double time() const override { return t_; }
-  IntegratorStatistics statistics() const override {
-    IntegratorStatistics s;
-    CVodeGetNumSteps(mem_, &s.steps);
-    CVodeGetNumRhsEvals(mem_, &s.rhs_implicit);
-    CVodeGetNumErrTestFails(mem_, &s.error_test_failures);
-    CVodeGetNumNonlinSolvIters(mem_, &s.nonlinear_iterations);
-    CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
-    CVodeGetNumLinIters(mem_, &s.linear_iterations);
-    CVodeGetNumLinConvFails(mem_, &s.linear_failures);
-    CVodeGetNumPrecEvals(mem_, &s.preconditioner_setups);
-    CVodeGetNumJtimesEvals(mem_, &s.jacobian_times);
-    CVodeGetNumJacEvals(mem_, &s.jacobian_evaluations);
-    s.preconditioner_solves = bridge_.preconditioner_solves;
-    return s;
-  }
   std::string description() const override {
     return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {}{})", opt_.rtol, opt_.max_order > 0 ? opt_.max_order : 5,
-                       ls_->direct ? ", Newton with KLU on the assembled Jacobian" : "");
+                       directDescription());
   }
 
 private:
-  static void check(int flag, const char* call) {
-    if (flag < 0) throw SundialsError(fmt::format("{} failed: {}", call, cvFlag(flag)));
-  }
-  IntegratorOptions opt_;
-  Context ctx_;
-  Vector y_;
-  std::unique_ptr<StageLinearSolver> ls_;
-  Bridge bridge_;
-  void* mem_ = nullptr;
-  double t_ = 0.0;
+  std::string evolveName() const override { return "CVode (BDF)"; }
 };
 
 }  // namespace

@@ -1,0 +1,264 @@
+// time::KluSolver on a small made-up sparse system (solve, refactor, errors), and the SUNDIALS
+// integrators on a made-up oscillator: accuracy with GMRES and KLU stage solves, and error
+// messages that keep the text of an exception thrown in a callback (and no stale one).
+#define BOOST_TEST_MODULE integrator
+#include <boost/test/unit_test.hpp>
+
+#include "time/Integrator.hpp"
+#include "time/KluSolver.hpp"
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace aeromol;
+
+namespace {
+
+// 1-D Laplacian tridiag(-1, diagonal, -1) of size n.
+std::unique_ptr<time::SparseMatrix> laplacian(std::size_t n, double diagonal, const time::Context& ctx) {
+  time::CsrPattern p;
+  p.row_start.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) p.column.push_back(static_cast<std::int64_t>(i - 1));
+    p.column.push_back(static_cast<std::int64_t>(i));
+    if (i + 1 < n) p.column.push_back(static_cast<std::int64_t>(i + 1));
+    p.row_start.push_back(static_cast<std::int64_t>(p.column.size()));
+  }
+  auto A = std::make_unique<time::SparseMatrix>(p, ctx);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k)
+      A->values()[k] = p.column[static_cast<std::size_t>(k)] == static_cast<std::int64_t>(i) ? diagonal : -1.0;
+  return A;
+}
+
+// Largest |x - x_exact| after solving A x = A x_exact.
+double solveError(time::KluSolver& klu, const time::SparseMatrix& A, const std::vector<double>& exact,
+                  const time::Context& ctx) {
+  const auto n = static_cast<sunindextype>(exact.size());
+  time::Vector x(n, ctx), b(n, ctx);
+  A.multiply(exact.data(), b.data());
+  BOOST_TEST(klu.solve(A, x, b) == 0);
+  double e = 0.0;
+  for (sunindextype i = 0; i < n; ++i) e = std::max(e, std::abs(x.data()[i] - exact[static_cast<std::size_t>(i)]));
+  return e;
+}
+
+std::string failureOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const time::SundialsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
+
+struct NotAStdException {};
+
+// y1' = y2, y2' = -y1: y = (sin t, cos t) from (0, 1). Every part of the OdeSystem contract, with
+// made-up failures on request.
+struct Oscillator final : time::OdeSystem {
+  double fail_after = std::numeric_limits<double>::infinity();  // rhs throws for t > fail_after
+  bool fail_unknown = false;        // ... something that is not a std::exception
+  int psetup_failures = 0;          // the first preconditioner setups throw
+  int psetup_calls = 0;
+  bool jacobian_fails = false;
+  double gamma = 0.0;
+  time::CsrPattern pattern{{0, 2, 4}, {0, 1, 0, 1}};
+
+  std::size_t size() const override { return 2; }
+  void rhs(double t, const double* y, double* ydot) override {
+    if (t > fail_after) {
+      if (fail_unknown) throw NotAStdException{};
+      throw std::runtime_error("made-up failure");
+    }
+    ydot[0] = y[1];
+    ydot[1] = -y[0];
+  }
+  void jacobianTimes(double, const double*, const double*, const double* v, double* Jv) override {
+    Jv[0] = v[1];
+    Jv[1] = -v[0];
+  }
+  bool preconditionerSetup(double, const double*, double g, bool) override {
+    if (psetup_calls++ < psetup_failures) throw std::runtime_error("made-up preconditioner failure");
+    gamma = g;
+    return true;
+  }
+  // Exact: (I - gamma J)^{-1} r.
+  void preconditionerSolve(const double* r, double* z) override {
+    const double det = 1.0 + gamma * gamma;
+    z[0] = (r[0] + gamma * r[1]) / det;
+    z[1] = (r[1] - gamma * r[0]) / det;
+  }
+  const time::CsrPattern* jacobianPattern() override { return &pattern; }
+  void jacobianMatrix(double, const double*, double* v) override {
+    if (jacobian_fails) throw std::runtime_error("made-up Jacobian failure");
+    v[0] = 0.0, v[1] = 1.0, v[2] = -1.0, v[3] = 0.0;
+  }
+};
+
+time::IntegratorOptions options(time::IntegratorKind kind, time::LinearSolverKind ls = time::LinearSolverKind::Gmres) {
+  time::IntegratorOptions o;
+  o.kind = kind;
+  o.linear_solver = ls;
+  o.dt = 0.01;
+  return o;
+}
+
+const std::vector<time::IntegratorOptions>& everyIntegrator() {
+  static const std::vector<time::IntegratorOptions> all = {
+      options(time::IntegratorKind::ArkodeErk), options(time::IntegratorKind::ArkodeDirk),
+      options(time::IntegratorKind::ArkodeDirk, time::LinearSolverKind::KluDirect),
+      options(time::IntegratorKind::ArkodeImex), options(time::IntegratorKind::CvodeBdf),
+      options(time::IntegratorKind::CvodeBdf, time::LinearSolverKind::KluDirect)};
+  return all;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(klu_solver)
+
+BOOST_AUTO_TEST_CASE(laplacian_solve_and_refactor) {
+  for (auto ordering : {time::KluOrdering::Colamd, time::KluOrdering::Amd, time::KluOrdering::Natural}) {
+    BOOST_TEST_CONTEXT("ordering " << static_cast<int>(ordering)) {
+      time::Context ctx;
+      const std::size_t n = 12;
+      auto A = laplacian(n, 2.0, ctx);
+      time::Vector tmpl(static_cast<sunindextype>(n), ctx);
+      time::KluSolver klu(*A, tmpl, "test KLU", ordering);
+      BOOST_TEST(klu.luNonzeros() == 0);
+      std::vector<double> exact(n);
+      for (std::size_t i = 0; i < n; ++i) exact[i] = std::sin(1.0 + static_cast<double>(i)) + 0.5;
+      BOOST_TEST(klu.factor(*A) == 0);
+      BOOST_TEST(klu.luNonzeros() >= A->nnz());
+      BOOST_TEST(solveError(klu, *A, exact, ctx) < 1e-12);
+      // New values on the same pattern (numeric refactorization), made unsymmetric.
+      for (sunindextype k = 0; k < A->nnz(); ++k) A->values()[k] *= 1.0 + 0.1 * static_cast<double>(k % 3);
+      A->values()[0] += 1.0;
+      BOOST_TEST(klu.factor(*A) == 0);
+      BOOST_TEST(solveError(klu, *A, exact, ctx) < 1e-12);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(errors_name_the_call_and_the_site) {
+  time::Context ctx;
+  auto A = laplacian(4, 0.0, ctx);
+  std::fill(A->values(), A->values() + A->nnz(), 0.0);  // singular
+  time::Vector tmpl(4, ctx);
+  time::KluSolver klu(*A, tmpl, "test KLU");
+  const std::string msg = failureOf([&] { klu.factor(*A); });
+  BOOST_TEST(contains(msg, "SUNLinSolSetup(test KLU) failed"), msg);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(integrator)
+
+BOOST_AUTO_TEST_CASE(oscillator_accuracy) {
+  for (auto o : everyIntegrator()) {
+    BOOST_TEST_CONTEXT(time::toString(o.kind) << " " << time::toString(o.linear_solver)) {
+      o.fixed_step = false;
+      o.rtol = 1e-8;
+      o.atol = 1e-10;
+      Oscillator sys;
+      const double y0[2] = {0.0, 1.0};
+      auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+      double y[2];
+      integ->advance(1.0, y);
+      BOOST_TEST(integ->time() == 1.0);
+      BOOST_TEST(std::abs(y[0] - std::sin(1.0)) < 1e-5);
+      BOOST_TEST(std::abs(y[1] - std::cos(1.0)) < 1e-5);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(rhs_exception_text_reaches_the_message) {
+  for (const auto& o : everyIntegrator()) {
+    BOOST_TEST_CONTEXT(time::toString(o.kind) << " " << time::toString(o.linear_solver)) {
+      Oscillator sys;
+      sys.fail_after = 0.5;
+      const double y0[2] = {0.0, 1.0};
+      auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+      double y[2];
+      const std::string msg = failureOf([&] { integ->advance(1.0, y); });
+      // RHSFUNC_FAIL, or CONV_FAILURE where ARKODE's fixed step cannot be cut.
+      BOOST_TEST(contains(msg, "failed: "), msg);
+      BOOST_TEST(contains(msg, "threw: made-up failure"), msg);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(unknown_exception_and_jacobian_failure) {
+  const double y0[2] = {0.0, 1.0};
+  double y[2];
+  {
+    Oscillator sys;
+    sys.fail_after = 0.5;
+    sys.fail_unknown = true;
+    auto integ = time::makeIntegrator(sys, 0.0, y0, options(time::IntegratorKind::ArkodeErk));
+    const std::string msg = failureOf([&] { integ->advance(1.0, y); });
+    BOOST_TEST(contains(msg, "the right-hand side threw: unknown exception"), msg);
+  }
+  {
+    Oscillator sys;
+    sys.jacobian_fails = true;
+    auto integ = time::makeIntegrator(sys, 0.0, y0, options(time::IntegratorKind::CvodeBdf, time::LinearSolverKind::KluDirect));
+    const std::string msg = failureOf([&] { integ->advance(1.0, y); });
+    BOOST_TEST(contains(msg, "the Jacobian threw: made-up Jacobian failure"), msg);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(preconditioner_failure_reason) {
+  const double y0[2] = {0.0, 1.0};
+  double y[2];
+  for (auto kind : {time::IntegratorKind::ArkodeDirk, time::IntegratorKind::CvodeBdf}) {
+    BOOST_TEST_CONTEXT(time::toString(kind)) {
+      auto o = options(kind);
+      o.fixed_step = false;
+      {
+        // Every setup fails: the reason of the last one is in the message.
+        Oscillator sys;
+        sys.psetup_failures = 1000000;
+        auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+        const std::string msg = failureOf([&] { integ->advance(1.0, y); });
+        BOOST_TEST(contains(msg, "the preconditioner setup threw: made-up preconditioner failure"), msg);
+      }
+      {
+        // The first setup fails, SUNDIALS recovers, and a later failure of another kind (too
+        // many steps) must not carry the recovered one's reason.
+        Oscillator sys;
+        sys.psetup_failures = 1;
+        o.max_steps = 20;
+        auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+        const std::string msg = failureOf([&] { integ->advance(1e6, y); });
+        BOOST_TEST(sys.psetup_calls > 1);
+        BOOST_TEST(contains(msg, "TOO_MUCH_WORK"), msg);
+        BOOST_TEST(!contains(msg, "threw"), msg);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(reason_is_cleared_at_each_advance) {
+  Oscillator sys;
+  sys.fail_after = 0.5;
+  auto o = options(time::IntegratorKind::ArkodeErk);
+  o.max_steps = 1000;
+  const double y0[2] = {0.0, 1.0};
+  double y[2];
+  auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+  std::string msg = failureOf([&] { integ->advance(1.0, y); });
+  BOOST_TEST(contains(msg, "made-up failure"), msg);
+  sys.fail_after = std::numeric_limits<double>::infinity();
+  msg = failureOf([&] { integ->advance(100.0, y); });  // 1000 steps of 0.01 do not get there
+  BOOST_TEST(contains(msg, "TOO_MUCH_WORK"), msg);
+  BOOST_TEST(!contains(msg, "made-up"), msg);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
