@@ -9,7 +9,10 @@
 // -U∞ Σ g_f (face vectors of a closed cell sum to zero), so d(W - U∞ V)/dt = 0 exactly, a linear
 // invariant that every Runge-Kutta and multistep method preserves to round-off.
 //
-// Jacobian-vector products are exact (complex step through the whole right-hand side). The
+// Jacobian-vector products are by default a one-sided finite difference from f(t, y)
+// (time/FiniteDifference.hpp: one residual evaluation, relative error ~1e-8); they are exact, by
+// complex step through the whole right-hand side, with time.jacobian_product = complex-step
+// (setExactJacobianProducts) or when the integrator does not pass f(t, y). The
 // preconditioner is I - gamma J~ with J~ the same system built on the first-order residual
 // Jacobian J1, *including* its dependence on V (dW/dt depends on V through U = W/V):
 //   [ I + gamma J1 diag(1/V)   -gamma J1 diag(U/V) ] [z_W]   [r_W]
