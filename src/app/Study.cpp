@@ -18,34 +18,52 @@
 
 namespace aeromol::app {
 
-std::vector<std::string> knownMethods() {
-  return {"staggered",           "stm",               "stm-hermite",    "subiterated-aitken", "subiterated-iqn-ils",
-          "monolithic-imex",     "monolithic-implicit", "monolithic-sdirk2", "monolithic-bdf", "monolithic-erk"};
+namespace {
+
+// The study methods in one table: name, the case overrides that select it, its design order in
+// dt (0: not stated, e.g. BDF of variable order).
+struct StudyMethod {
+  const char* name;
+  std::vector<std::string> overrides;
+  int design_order;
+};
+
+const std::vector<StudyMethod>& studyMethods() {
+  static const std::vector<StudyMethod> methods{
+      {"staggered", {"coupling.scheme=staggered", "coupling.mesh_trajectory=linear"}, 1},
+      {"stm", {"coupling.scheme=stm", "coupling.mesh_trajectory=linear"}, 2},
+      {"stm-hermite", {"coupling.scheme=stm", "coupling.mesh_trajectory=hermite"}, 2},
+      {"subiterated-aitken", {"coupling.scheme=subiterated", "coupling.acceleration=aitken"}, 2},
+      {"subiterated-iqn-ils", {"coupling.scheme=subiterated", "coupling.acceleration=iqn-ils"}, 2},
+      {"monolithic-imex", {"coupling.scheme=monolithic-imex"}, 3},
+      {"monolithic-implicit",
+       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3"}, 3},
+      {"monolithic-sdirk2",
+       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"}, 2},
+      {"monolithic-bdf", {"coupling.scheme=monolithic-implicit", "time.integrator=cvode-bdf"}, 0},
+      {"monolithic-erk", {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-erk", "time.table="}, 3}};
+  return methods;
 }
 
-std::vector<std::string> methodOverrides(const std::string& m) {
-  if (m == "staggered" || m == "stm") return {"coupling.scheme=" + m, "coupling.mesh_trajectory=linear"};
-  if (m == "stm-hermite") return {"coupling.scheme=stm", "coupling.mesh_trajectory=hermite"};
-  if (m == "subiterated-aitken") return {"coupling.scheme=subiterated", "coupling.acceleration=aitken"};
-  if (m == "subiterated-iqn-ils") return {"coupling.scheme=subiterated", "coupling.acceleration=iqn-ils"};
-  if (m == "monolithic-imex") return {"coupling.scheme=monolithic-imex"};
-  if (m == "monolithic-implicit")
-    return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3"};
-  if (m == "monolithic-sdirk2")
-    return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"};
-  if (m == "monolithic-bdf") return {"coupling.scheme=monolithic-implicit", "time.integrator=cvode-bdf"};
-  if (m == "monolithic-erk") return {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-erk", "time.table="};
+const StudyMethod& studyMethod(const std::string& m) {
+  for (const auto& method : studyMethods())
+    if (m == method.name) return method;
   std::string known;
   for (const auto& k : knownMethods()) known += (known.empty() ? "" : ", ") + k;
   throw std::invalid_argument("unknown method '" + m + "' (known: " + known + ")");
 }
 
-int designOrder(const std::string& m) {
-  if (m == "staggered") return 1;
-  if (m == "stm" || m == "stm-hermite" || m == "subiterated-aitken" || m == "subiterated-iqn-ils" || m == "monolithic-sdirk2") return 2;
-  if (m == "monolithic-imex" || m == "monolithic-implicit" || m == "monolithic-erk") return 3;
-  return 0;
+}  // namespace
+
+std::vector<std::string> knownMethods() {
+  std::vector<std::string> v;
+  for (const auto& m : studyMethods()) v.emplace_back(m.name);
+  return v;
 }
+
+std::vector<std::string> methodOverrides(const std::string& m) { return studyMethod(m).overrides; }
+
+int designOrder(const std::string& m) { return studyMethod(m).design_order; }
 
 namespace {
 

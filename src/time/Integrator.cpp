@@ -383,17 +383,8 @@ private:
 
 }  // namespace
 
-const char* toString(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::ArkodeDirk: return "arkode-dirk";
-    case IntegratorKind::ArkodeErk: return "arkode-erk";
-    case IntegratorKind::ArkodeImex: return "arkode-imex";
-    case IntegratorKind::CvodeBdf: return "cvode-bdf";
-  }
-  return "?";
-}
-
-const char* toString(LinearSolverKind k) { return k == LinearSolverKind::KluDirect ? "klu" : "gmres"; }
+const char* toString(IntegratorKind k) { return integratorNames().name(k); }
+const char* toString(LinearSolverKind k) { return linearSolverNames().name(k); }
 
 std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const double* y0,
                                            const IntegratorOptions& options) {
