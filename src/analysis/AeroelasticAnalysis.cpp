@@ -1,10 +1,10 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 
 #include "analysis/SectionAeroelastic.hpp"
-#include "analysis/StepCallbacks.hpp"
-#include "io/Checkpoint.hpp"
 #include "analysis/Setup.hpp"
 #include "analysis/SteadySolver.hpp"
+#include "analysis/StepCallbacks.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/Output.hpp"
 
 #include <fmt/format.h>
@@ -26,9 +26,15 @@ ModalFit identifyInOmegaAlphaUnits(const std::vector<double>& t, const std::vect
 nlohmann::json toJson(const ModalFit& f) {
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& m : f.modes)
-    modes.push_back({{"sigma_over_omega_alpha", m.sigma}, {"omega_over_omega_alpha", m.omega}, {"amplitude", m.amplitude()},
-                     {"a", m.a}, {"b", m.b}});
-  return {{"a0", f.a0}, {"modes", modes}, {"relative_residual", f.relative_residual}, {"iterations", f.iterations},
+    modes.push_back({{"sigma_over_omega_alpha", m.sigma},
+                     {"omega_over_omega_alpha", m.omega},
+                     {"amplitude", m.amplitude()},
+                     {"a", m.a},
+                     {"b", m.b}});
+  return {{"a0", f.a0},
+          {"modes", modes},
+          {"relative_residual", f.relative_residual},
+          {"iterations", f.iterations},
           {"converged", f.converged}};
 }
 
@@ -79,8 +85,8 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
       coupling::hermiteMeshMotionNames().parse(c.text("coupling.mesh_trajectory"), "coupling.mesh_trajectory");
   o.partitioned.static_mode_mesh =
       coupling::staticModeMeshNames().parse(c.text("aeroelastic.mesh_motion"), "aeroelastic.mesh_motion");
-  o.partitioned.wall_velocity_from_structure =
-      coupling::wallVelocityFromStructureNames().parse(c.text("coupling.load_wall_velocity"), "coupling.load_wall_velocity");
+  o.partitioned.wall_velocity_from_structure = coupling::wallVelocityFromStructureNames().parse(
+      c.text("coupling.load_wall_velocity"), "coupling.load_wall_velocity");
   o.subiteration.acceleration = coupling::interfaceAccelerationFromString(c.text("coupling.acceleration"));
   o.subiteration.tolerance = c.real("coupling.tolerance");
   o.subiteration.max_subiterations = static_cast<int>(c.integer("coupling.max_subiterations"));
@@ -116,7 +122,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   const std::string checkpoint = out_dir + "/checkpoint.bin";
   if (!control.restart_dir.empty()) {
     march->readState(io::CheckpointReader(control.restart_dir + "/checkpoint.bin"));
-    if (verbose) fmt::print("restarted from {}/checkpoint.bin at step {} (t = {})\n", control.restart_dir, march->stepIndex(), march->time());
+    if (verbose)
+      fmt::print("restarted from {}/checkpoint.bin at step {} (t = {})\n", control.restart_dir, march->stepIndex(),
+                 march->time());
   }
   if (verbose) {
     const auto& md = sm.modes;
@@ -182,8 +190,11 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   s["seconds_per_flow_time"] = sm.seconds_per_flow_time;
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& md : sm.modes)
-    modes.push_back({{"omega_rad_s", md.omega}, {"omega_over_omega_alpha", md.omega / o.section.omega_alpha},
-                     {"h_over_b", md.h_over_b}, {"alpha", md.alpha}, {"pivot_x_over_c", md.pivot_x}});
+    modes.push_back({{"omega_rad_s", md.omega},
+                     {"omega_over_omega_alpha", md.omega / o.section.omega_alpha},
+                     {"h_over_b", md.h_over_b},
+                     {"alpha", md.alpha},
+                     {"pivot_x_over_c", md.pivot_x}});
   s["wind_off_modes"] = modes;
   nlohmann::json ident;
   const int nfit = static_cast<int>(c.integer("aeroelastic.identify_modes"));

@@ -17,9 +17,9 @@
 namespace aeromol::analysis {
 
 struct AeroelasticRunControl {
-  std::string restart_dir;                   // continue from restart_dir/checkpoint.bin (empty: start anew)
-  const std::atomic<int>* stop = nullptr;    // nonzero: checkpoint and stop (set by a signal handler)
-  bool progress = false;                     // progress bar with ETA on stderr
+  std::string restart_dir;                 // continue from restart_dir/checkpoint.bin (empty: start anew)
+  const std::atomic<int>* stop = nullptr;  // nonzero: checkpoint and stop (set by a signal handler)
+  bool progress = false;                   // progress bar with ETA on stderr
 };
 
 template <int Dim>

@@ -63,15 +63,18 @@ void crossKeyRules(const io::Case& c) {
                        StagePreconditioner::CoupledKlu;
   const auto integrator = time::integratorNames().parse(c.text("time.integrator"), "time.integrator");
   if ((type == AnalysisType::Forced || type == AnalysisType::Pulse) && (klu_direct || coupled))
-    throw io::CaseError(src + ": " + (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
+    throw io::CaseError(src + ": " +
+                        (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
                         " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
   if (type != AnalysisType::Aeroelastic) return;
   if (!coupling::isMonolithic(scheme) && (coupled || klu_direct))
-    throw io::CaseError(src + ": " + (coupled ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
+    throw io::CaseError(src + ": " +
+                        (coupled ? "time.preconditioner = \"coupled-klu\"" : "time.linear_solver = \"klu\"") +
                         " needs a monolithic coupling.scheme (monolithic-imex or monolithic-implicit), not \"" +
                         c.text("coupling.scheme") + "\"");
   if (scheme == coupling::CouplingSchemeKind::Subiterated && integrator == time::IntegratorKind::CvodeBdf)
-    throw io::CaseError(src + ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
+    throw io::CaseError(src +
+                        ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
                         "ARKODE time.integrator, not \"cvode-bdf\"");
   const std::string& table = c.text("time.table");
   if (scheme == coupling::CouplingSchemeKind::MonolithicImex && !table.empty() &&
@@ -101,15 +104,15 @@ io::Schema buildSchema() {
   add(Def("mesh.file", kText, std::string(""),
           "Plot3D grid file to use instead of the built-in C-mesh generator (relative paths are "
           "relative to the case file's directory; empty means generate the mesh)."));
-  add(Def("mesh.airfoil", kText, std::string("naca0012"),
-          "Airfoil section used by the built-in C-mesh generator.")
+  add(Def("mesh.airfoil", kText, std::string("naca0012"), "Airfoil section used by the built-in C-mesh generator.")
           .matching("naca####|naca64a010|naca65a004",
                     "'naca' followed by 4 digits such as naca0012 or naca2412, or one of "
                     "naca64a010, naca65a004"));
   add(Def("mesh.ni", kInt, I{159},
           "Number of grid points in the wrap-around direction of the C-mesh (along the wake cut, "
           "around the airfoil and back).")
-          .atLeast(21).odd());
+          .atLeast(21)
+          .odd());
   add(Def("mesh.nj", kInt, I{49},
           "Number of grid points in the normal direction, from the airfoil to the outer boundary.")
           .atLeast(5));
@@ -117,11 +120,9 @@ io::Schema buildSchema() {
           "Number of the wrap-around points that lie on the airfoil surface (odd, at least 11, less "
           "than mesh.ni); 0 chooses 2 floor(0.35 mesh.ni) + 1 (111 for 159).")
           .atLeast(0));
-  add(Def("mesh.far_field_chords", kReal, 15.0,
-          "Distance of the outer boundary from the airfoil, in chords.")
+  add(Def("mesh.far_field_chords", kReal, 15.0, "Distance of the outer boundary from the airfoil, in chords.")
           .above(1));
-  add(Def("mesh.wall_spacing", kReal, 0.004, "Height of the first cell at the wall, in chords.")
-          .above(0).below(0.1));
+  add(Def("mesh.wall_spacing", kReal, 0.004, "Height of the first cell at the wall, in chords.").above(0).below(0.1));
   add(Def("mesh.smoothing_iterations", kInt, I{300},
           "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
           "keeps the algebraic mesh); if cells are still folded, sweeps are added until all are valid.")
@@ -134,7 +135,8 @@ io::Schema buildSchema() {
           "Spanwise planes of a 3-D mesh made by extruding the generated or read 2-D mesh along z "
           "(1: the 2-D mesh itself). The extruded block has symmetry planes at both ends; the "
           "analyses run in 3-D on it (a check of the 3-D path against the 2-D answer).")
-          .atLeast(1).atMost(4096));
+          .atLeast(1)
+          .atMost(4096));
   add(Def("mesh.span", kReal, 1.0,
           "Spanwise extent of the extruded 3-D mesh (mesh.span_planes > 1), chords; the force "
           "coefficients are per unit span.")
@@ -153,7 +155,8 @@ io::Schema buildSchema() {
   add(Def("scheme.kappa", kReal, 1.0 / 3.0,
           "MUSCL reconstruction parameter: 1/3 gives the third-order upwind-biased scheme, -1 the "
           "second-order fully upwind scheme and 0 Fromm's scheme.")
-          .atLeast(-1).atMost(1));
+          .atLeast(-1)
+          .atMost(1));
   add(Def("scheme.limiter", kText, std::string("van-albada"),
           "Slope limiter applied to the MUSCL reconstruction (none gives the unlimited scheme, "
           "suitable only for flows without shocks).")
@@ -161,18 +164,19 @@ io::Schema buildSchema() {
   add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
           "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
           "the limiter smoother (better Newton convergence) and less active.")
-          .above(0).below(1));
+          .above(0)
+          .below(1));
   add(Def("scheme.order", kInt, I{2},
           "Spatial order: 1 is first order without reconstruction, 2 is second-order MUSCL.")
-          .atLeast(1).atMost(2));
+          .atLeast(1)
+          .atMost(2));
   add(Def("scheme.entropy_fix", kReal, 0.05,
           "Width of Harten's entropy fix for the Roe flux, as a fraction of the spectral radius.")
-          .atLeast(0).below(1));
+          .atLeast(0)
+          .below(1));
 
   // [steady]
-  add(Def("steady.max_iterations", kInt, I{300},
-          "Maximum number of nonlinear (pseudo-time) iterations.")
-          .atLeast(1));
+  add(Def("steady.max_iterations", kInt, I{300}, "Maximum number of nonlinear (pseudo-time) iterations.").atLeast(1));
   add(Def("steady.residual_drop", kReal, 10.0,
           "Target drop of the residual L2 norm, in orders of magnitude, at which the solution "
           "counts as converged.")
@@ -191,13 +195,13 @@ io::Schema buildSchema() {
           .oneOf(steadyLinearSolverNames().names()));
   add(Def("steady.krylov_tolerance", kReal, 0.01,
           "Relative tolerance of each linear solve (reduction of the GMRES residual).")
-          .above(0).below(1));
+          .above(0)
+          .below(1));
   add(Def("steady.krylov_forcing", kText, std::string("eisenstat-walker"),
           "Linear tolerance of each Newton step: constant (steady.krylov_tolerance) or eisenstat-walker "
           "(0.9 (R_k/R_k-1)^2, safeguarded, between krylov_tolerance/10 and 0.5).")
           .oneOf(krylovForcingNames().names()));
-  add(Def("steady.krylov_max_iterations", kInt, I{60},
-          "Maximum number of GMRES iterations per linear solve.")
+  add(Def("steady.krylov_max_iterations", kInt, I{60}, "Maximum number of GMRES iterations per linear solve.")
           .atLeast(1));
   add(Def("steady.preconditioner_lag", kInt, I{5},
           "Number of Newton iterations between refactorizations of the preconditioner (1 "
@@ -218,19 +222,21 @@ io::Schema buildSchema() {
           "derivative from two statically displaced steady solutions.")
           .atLeast(0)
           .sizeBetween(1, 10));
-  add(Def("motion.plunge_amplitude", kReal, 0.01, "Amplitude of the plunge motion, in chords.")
-          .above(0).atMost(0.5));
+  add(Def("motion.plunge_amplitude", kReal, 0.01, "Amplitude of the plunge motion, in chords.").above(0).atMost(0.5));
   add(Def("motion.pitch_amplitude_deg", kReal, 0.1,
           "Amplitude of the pitch motion about the quarter chord, in degrees.")
-          .above(0).atMost(5));
+          .above(0)
+          .atMost(5));
   add(Def("motion.spring_power", kReal, 2.0,
           "Exponent p of the spring stiffness 1/L^p of a mesh edge of length L in the deforming "
           "mesh (paper eq. 2).")
-          .atLeast(0).atMost(4));
+          .atLeast(0)
+          .atMost(4));
   add(Def("motion.pulse_width", kReal, 1.0,
           "Width w of the pulse a(t) = A exp(-((t - 4w)/w)^2), in time units c/a_inf; its spectrum "
           "exp(-(omega w/2)^2) must cover the reduced frequencies of interest.")
-          .above(0).atMost(20));
+          .above(0)
+          .atMost(20));
 
   // [time]
   add(Def("time.integrator", kText, std::string("arkode-dirk"),
@@ -243,11 +249,8 @@ io::Schema buildSchema() {
   add(Def("time.adaptive", kBool, false,
           "Take adaptive time steps controlled by time.rtol and time.atol instead of fixed steps "
           "(CVODE is always adaptive, with the step limited to 1/time.steps_per_cycle of a cycle)."));
-  add(Def("time.steps_per_cycle", kInt, I{64},
-          "Number of time steps per cycle of the forced motion.")
-          .atLeast(4));
-  add(Def("time.max_cycles", kInt, I{8}, "Maximum number of cycles simulated per reduced frequency.")
-          .atLeast(2));
+  add(Def("time.steps_per_cycle", kInt, I{64}, "Number of time steps per cycle of the forced motion.").atLeast(4));
+  add(Def("time.max_cycles", kInt, I{8}, "Maximum number of cycles simulated per reduced frequency.").atLeast(2));
   add(Def("time.pulse_duration", kReal, 60.0,
           "Simulated time of a pulse run (c/a_inf); the forces must have decayed by its end.")
           .above(0));
@@ -255,11 +258,13 @@ io::Schema buildSchema() {
   add(Def("time.bdf_max_order", kInt, I{2},
           "Highest order of CVODE's BDF method; above 2 BDF is not A-stable and amplifies round-off in "
           "these flows (see docs/unsteady.md).")
-          .atLeast(1).atMost(5));
+          .atLeast(1)
+          .atMost(5));
   add(Def("time.cycle_tolerance", kReal, 0.005,
           "Relative change of the generalized forces between two successive cycles below which "
           "the motion counts as periodic and the run stops.")
-          .above(0).below(1));
+          .above(0)
+          .below(1));
   add(Def("time.preconditioner", kText, std::string("ilu0"),
           "Preconditioner of the Newton-Krylov stage solves, built on the first-order Jacobian: ilu0 "
           "(block incomplete LU without fill, cheap per solve) or klu (exact sparse LU, SuiteSparse KLU) "
@@ -281,23 +286,22 @@ io::Schema buildSchema() {
   add(Def("time.max_newton_iterations", kInt, I{8},
           "Newton iterations allowed per implicit stage before the stage counts as a convergence failure "
           "(tight tolerances such as 1e-10 may need more).")
-          .atLeast(1).atMost(100));
+          .atLeast(1)
+          .atMost(100));
   add(Def("time.linear_tolerance_factor", kReal, 0.0,
           "GMRES tolerance of each Newton iteration as a fraction of the Newton tolerance (SUNDIALS' "
           "eplifac). 0 chooses per integrator: 0.5 for ARKODE (30 % less wall time than SUNDIALS' 0.05 "
           "at unchanged Newton counts, docs/performance.md), 0.05 for CVODE BDF (0.5 made it take "
           "more steps).")
-          .atLeast(0).atMost(1));
-  add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.")
-          .above(0).below(1));
-  add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.")
-          .above(0));
+          .atLeast(0)
+          .atMost(1));
+  add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.").above(0).below(1));
+  add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.").above(0));
 
   // [structure]
   add(Def("structure.a", kReal, -2.0,
           "Elastic-axis position of the typical section, semichords aft of mid-chord (Isogai Case A: -2)."));
-  add(Def("structure.x_alpha", kReal, 1.8,
-          "Centre of mass aft of the elastic axis, semichords (Isogai Case A: 1.8)."));
+  add(Def("structure.x_alpha", kReal, 1.8, "Centre of mass aft of the elastic axis, semichords (Isogai Case A: 1.8)."));
   add(Def("structure.r_alpha", kReal, 1.865,
           "Radius of gyration about the elastic axis, semichords (Isogai Case A: 1.865, which gives the "
           "paper's wind-off frequencies 71.33 and 535.65 rad/s).")
@@ -310,8 +314,7 @@ io::Schema buildSchema() {
           .sizeBetween(2, 2));
 
   // [aeroelastic]
-  add(Def("aeroelastic.qbar", kReal, 0.5,
-          "Nondimensional dynamic pressure Qbar = (U / (b omega_alpha sqrt(mu)))^2.")
+  add(Def("aeroelastic.qbar", kReal, 0.5, "Nondimensional dynamic pressure Qbar = (U / (b omega_alpha sqrt(mu)))^2.")
           .above(0));
   add(Def("aeroelastic.initial_velocity", kList, List{2.0, 0.01},
           "Initial generalized velocities dq_i/dt of the coupled modes, in 1/s (the paper's "
@@ -321,7 +324,8 @@ io::Schema buildSchema() {
   add(Def("aeroelastic.duration", kReal, 100.0, "Simulated time, c/a_inf.").above(0));
   add(Def("aeroelastic.identify_modes", kInt, I{2},
           "Number of damped sinusoids in the modal identification fit (eq. 9).")
-          .atLeast(1).atMost(6));
+          .atLeast(1)
+          .atMost(6));
   add(Def("aeroelastic.fit_start", kReal, 5.0,
           "Start of the identification window in tau = omega_alpha t (radians of the uncoupled pitch "
           "frequency); the default skips the aerodynamic start-up transient, which two damped sinusoids "
@@ -337,7 +341,8 @@ io::Schema buildSchema() {
           .atLeast(1));
   add(Def("aeroelastic.jacobi_sweeps", kInt, I{4},
           "Jacobi sweeps of the spring-mesh corrector per step (eqs. 4; the paper: 2-4).")
-          .atLeast(0).atMost(100));
+          .atLeast(0)
+          .atMost(100));
 
   add(Def("aeroelastic.excitation_amplitude", kList, List{0.0, 0.0},
           "External generalized force per mode, a smooth pulse A_i exp(-((t - 4w)/w)^2) added to the "
@@ -387,7 +392,8 @@ io::Schema buildSchema() {
           .above(0));
   add(Def("coupling.max_subiterations", kInt, I{20},
           "Subiterated scheme: maximum subiterations per step (a step that does not converge is an error).")
-          .atLeast(1).atMost(1000));
+          .atLeast(1)
+          .atMost(1000));
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));
@@ -396,8 +402,7 @@ io::Schema buildSchema() {
           "snapshots/flow_<step>.vts, listed with their times in snapshots/flow.pvd for ParaView "
           "(0: no snapshots).")
           .atLeast(0));
-  add(Def("output.residual_every", kInt, I{1}, "Log the residual every n iterations.")
-          .atLeast(1));
+  add(Def("output.residual_every", kInt, I{1}, "Log the residual every n iterations.").atLeast(1));
   return s;
 }
 

@@ -19,7 +19,10 @@ template <int Dim> struct FlowDiscretization {
   flow::EulerResidual<Dim> residual, first_order;
 
   FlowDiscretization(MeshSetup m, const flow::FreeStream& fs, const flow::SpatialScheme& s)
-      : mesh(std::move(m)), free_stream(fs), scheme(s), residual(mesh.metrics, mesh.layout, fs, s),
+      : mesh(std::move(m)),
+        free_stream(fs),
+        scheme(s),
+        residual(mesh.metrics, mesh.layout, fs, s),
         first_order(mesh.metrics, mesh.layout, fs, firstOrder(s)) {}
   FlowDiscretization(const FlowDiscretization&) = delete;
   FlowDiscretization& operator=(const FlowDiscretization&) = delete;

@@ -39,9 +39,12 @@ std::optional<FlutterPoint> flutterByQuadraticInterpolation(std::vector<double> 
   }
   // Third point: the nearer neighbour of the bracket.
   std::size_t k;
-  if (*i == 0) k = 2;
-  else if (*i + 2 >= p.size()) k = *i - 1;
-  else k = (f.lo - p[*i - 1].q) <= (p[*i + 2].q - f.hi) ? *i - 1 : *i + 2;
+  if (*i == 0)
+    k = 2;
+  else if (*i + 2 >= p.size())
+    k = *i - 1;
+  else
+    k = (f.lo - p[*i - 1].q) <= (p[*i + 2].q - f.hi) ? *i - 1 : *i + 2;
   // Lagrange quadratic through the three points, root inside [lo, hi] by bisection (it is there:
   // the quadratic interpolates the bracketing signs).
   std::vector<Point> pts{p[*i], p[*i + 1], p[k]};

@@ -9,8 +9,8 @@ namespace aeromol::analysis {
 
 struct FlutterPoint {
   double qbar = 0.0;
-  double lo = 0.0, hi = 0.0;   // the bracketing sweep points
-  std::vector<double> used;     // Qbar of the points of the quadratic
+  double lo = 0.0, hi = 0.0;  // the bracketing sweep points
+  std::vector<double> used;   // Qbar of the points of the quadratic
 };
 
 // qbar need not be sorted; non-finite sigma values are ignored. Empty if no sign change from

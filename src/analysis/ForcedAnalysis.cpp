@@ -1,33 +1,31 @@
 #include "analysis/ForcedAnalysis.hpp"
 
-#include "analysis/ForcedMotion.hpp"
 #include "analysis/Discretization.hpp"
-#include "analysis/StepCallbacks.hpp"
+#include "analysis/ForcedMotion.hpp"
 #include "analysis/SteadySolver.hpp"
+#include "analysis/StepCallbacks.hpp"
 #include "flow/Surface.hpp"
 #include "io/Output.hpp"
 
-#include <chrono>
-#include <stdexcept>
-#include <cmath>
 #include <fmt/format.h>
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <tuple>
 
 namespace aeromol::analysis {
 namespace {
 
-
-
 // VTK snapshots every output.snapshot_every steps into dir, listed in dir/flow.pvd.
-template <int Dim> std::unique_ptr<StepCallbacks> snapshots(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
+template <int Dim>
+std::unique_ptr<StepCallbacks> snapshots(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
   auto callbacks = std::make_unique<StepCallbacks>();
-  callbacks->add(std::make_unique<SnapshotCallback>(dir, c.integer("output.snapshot_every"), 0.0,
-                                                    [fs](const std::vector<double>& U) {
-                                                      return flowFields<Dim>(U, fs, U.size() / (Dim + 2));
-                                                    }));
+  callbacks->add(std::make_unique<SnapshotCallback>(
+      dir, c.integer("output.snapshot_every"), 0.0,
+      [fs](const std::vector<double>& U) { return flowFields<Dim>(U, fs, U.size() / (Dim + 2)); }));
   return callbacks;
 }
 
@@ -45,7 +43,8 @@ Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape,
     for (int q = 0; q < 3; ++q) b.nodes()[n][q] += a * shape[n][q];
   const auto g = mesh::computeMetrics(b);
   mesh::requirePositiveVolumes(g, fmt::format("statically displaced mesh ({} {:.4g})", toString(mode), a));
-  flow::EulerResidual<Dim> r2(g, m.layout, fs, scheme), r1(g, m.layout, fs, FlowDiscretization<Dim>::firstOrder(scheme));
+  flow::EulerResidual<Dim> r2(g, m.layout, fs, scheme),
+      r1(g, m.layout, fs, FlowDiscretization<Dim>::firstOrder(scheme));
   const auto res = solveSteady<Dim>(r2, r1, g, start, opt);
   if (!res.converged) throw std::runtime_error("steady solution on the displaced mesh: " + res.failure);
   const auto f = flow::integrateForces(flow::surfacePressure<Dim>(r2, g, res.state.data()), fs, 0.25,
@@ -101,12 +100,13 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
     gaf[std::string(n) + "_im"] = std::vector<double>(ks.size(), nan);
   }
   nlohmann::json runs = nlohmann::json::array();
-  io::CsvWriter table(out_dir + "/gaf.csv", {"k", "mode", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "cycles", "converged"});
+  io::CsvWriter table(out_dir + "/gaf.csv",
+                      {"k", "mode", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "cycles", "converged"});
   bool all_converged = true;
   for (RigidMode mode : modes) {
     const int j = mode == RigidMode::Plunge ? 1 : 2;
-    const double amplitude =
-        mode == RigidMode::Plunge ? c.real("motion.plunge_amplitude") : c.real("motion.pitch_amplitude_deg") * M_PI / 180.0;
+    const double amplitude = mode == RigidMode::Plunge ? c.real("motion.plunge_amplitude")
+                                                       : c.real("motion.pitch_amplitude_deg") * M_PI / 180.0;
     const auto shape = modeShape(m.block, m.layout, mode, movement, springs);
     PulseResult pulse;
     for (std::size_t ik = 0; ik < ks.size(); ++ik) {
@@ -122,11 +122,11 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
             po.duration = c.real("time.pulse_duration");
             po.dt = c.real("time.pulse_dt");
             po.integrator = integratorOptionsFromCase(c);
-          po.preconditioner = preconditionerFromCase(c);
-          po.exact_jacobian_products = exactJacobianProductsFromCase(c);
-          po.force_reference_area = forceReferenceArea(m.block);
-          const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
-          po.callbacks = callbacks.get();
+            po.preconditioner = preconditionerFromCase(c);
+            po.exact_jacobian_products = exactJacobianProductsFromCase(c);
+            po.force_reference_area = forceReferenceArea(m.block);
+            const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
+            po.callbacks = callbacks.get();
             pulse = runPulse<Dim>(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
                             {"t", "displacement", "cl", "cd", "cm"});
@@ -224,8 +224,8 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   RunOutcome o;
   o.exit_code = all_converged ? 0 : 2;
   o.message = all_converged
-                  ? fmt::format("{}: {} results in {:.1f} s; results in {}", pulse_mode ? "pulse" : "forced", runs.size(),
-                                wall, out_dir)
+                  ? fmt::format("{}: {} results in {:.1f} s; results in {}", pulse_mode ? "pulse" : "forced",
+                                runs.size(), wall, out_dir)
                   : fmt::format("{}: {}", c.source(),
                                 pulse_mode ? "pulse: the forces had not decayed to 1 % of their peak by "
                                              "time.pulse_duration (see summary.json)"

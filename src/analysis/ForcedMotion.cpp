@@ -25,8 +25,8 @@ mesh::Vec3 unitDisplacement(const mesh::Vec3& x, RigidMode mode) {
 }
 }  // namespace
 
-std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
-                                  MeshMovement movement, const motion::SpringOptions& springs) {
+std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout,
+                                  RigidMode mode, MeshMovement movement, const motion::SpringOptions& springs) {
   std::vector<mesh::Vec3> d(block.nodeCount(), {0, 0, 0});
   if (movement == MeshMovement::Rigid) {
     for (std::size_t n = 0; n < d.size(); ++n) d[n] = unitDisplacement(block.nodes()[n], mode);
@@ -42,7 +42,8 @@ std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow
 namespace {
 // The step callbacks' view of a forced run at step n, time t.
 template <int Dim>
-StepView forcedView(long n, long last, double t, const coupling::AleFlowSystem<Dim>& system, const std::vector<double>& y) {
+StepView forcedView(long n, long last, double t, const coupling::AleFlowSystem<Dim>& system,
+                    const std::vector<double>& y) {
   StepView v;
   v.step = n;
   v.last_step = last;
@@ -81,7 +82,8 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
     const auto U = system.conserved(y.data());
     const auto surface = flow::surfacePressure<Dim>(residual, g, U.data());
     const double a = A * std::sin(omega * t);
-    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
+    const auto f =
+        flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
@@ -117,7 +119,8 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
       break;
     }
   }
-  if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(long(r.history.size()) - 1, last, r.history.back().t, system, y));
+  if (o.callbacks)
+    o.callbacks->finalize(forcedView<Dim>(long(r.history.size()) - 1, last, r.history.back().t, system, y));
   r.statistics = integrator->statistics();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
@@ -144,7 +147,8 @@ PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::Euler
     const auto U = system.conserved(y.data());
     const auto surface = flow::surfacePressure<Dim>(residual, g, U.data());
     const double a = pulse.value(t);
-    const auto f = flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
+    const auto f =
+        flow::integrateForces(surface, fs, kPivotX, mode == RigidMode::Plunge ? a : 0.0, o.force_reference_area);
     r.history.push_back({t, a, f.cl, f.cd, f.cm});
   };
   sample(0.0);
@@ -177,12 +181,12 @@ PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::Euler
   return r;
 }
 
-#define AEROMOL_INSTANTIATE(D)                                                                                         \
-  template HarmonicResult runHarmonic<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,                  \
-                                         const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode,       \
-                                         const std::vector<double>&, const HarmonicOptions&);                          \
-  template PulseResult runPulse<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,                        \
-                                   const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode,             \
+#define AEROMOL_INSTANTIATE(D)                                                                                    \
+  template HarmonicResult runHarmonic<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,            \
+                                         const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode, \
+                                         const std::vector<double>&, const HarmonicOptions&);                     \
+  template PulseResult runPulse<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&,                  \
+                                   const mesh::StructuredBlock&, const std::vector<mesh::Vec3>&, RigidMode,       \
                                    const std::vector<double>&, const PulseOptions&);
 AEROMOL_INSTANTIATE(2)
 AEROMOL_INSTANTIATE(3)

@@ -33,7 +33,8 @@ inline const NameTable<MeshMovement>& meshMovementNames() {
   return t;
 }
 inline const NameTable<ForcedModes>& forcedModeNames() {
-  static const NameTable<ForcedModes> t{{ForcedModes::Plunge, "plunge"}, {ForcedModes::Pitch, "pitch"}, {ForcedModes::Both, "both"}};
+  static const NameTable<ForcedModes> t{
+      {ForcedModes::Plunge, "plunge"}, {ForcedModes::Pitch, "pitch"}, {ForcedModes::Both, "both"}};
   return t;
 }
 
@@ -42,20 +43,19 @@ const char* toString(MeshMovement m);
 
 // Node displacements for a unit amplitude of the mode (1 chord up; 1 radian nose up about
 // (0.25, 0)); the wall nodes of the C-mesh are those between the trailing-edge nodes of `layout`.
-std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout, RigidMode mode,
-                                  MeshMovement movement, const motion::SpringOptions& springs);
-
+std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout,
+                                  RigidMode mode, MeshMovement movement, const motion::SpringOptions& springs);
 
 struct HarmonicOptions {
-  double amplitude = 0.01;       // chords (plunge) or radians (pitch)
+  double amplitude = 0.01;  // chords (plunge) or radians (pitch)
   double reduced_frequency = 0.5;
   int steps_per_cycle = 64;
   int max_cycles = 8;
-  double tolerance = 0.005;      // stop when A_1j and A_2j change less than this (relative) between cycles
+  double tolerance = 0.005;            // stop when A_1j and A_2j change less than this (relative) between cycles
   time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
-  double force_reference_area = 1.0;  // forces per unit dynamic pressure and this area
+  double force_reference_area = 1.0;   // forces per unit dynamic pressure and this area
   StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step
 };
 
@@ -82,22 +82,22 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
                            const std::vector<double>& steady_state, const HarmonicOptions& options);
 
 struct PulseOptions {
-  double amplitude = 0.01;   // peak of the pulse, chords or radians
-  double width = 1.0;        // w of a(t) = A exp(-((t - 4w)/w)^2), time units c/a_inf
-  double duration = 60.0;    // simulated time (the forces must have decayed by then)
+  double amplitude = 0.01;  // peak of the pulse, chords or radians
+  double width = 1.0;       // w of a(t) = A exp(-((t - 4w)/w)^2), time units c/a_inf
+  double duration = 60.0;   // simulated time (the forces must have decayed by then)
   double dt = 0.05;
   time::IntegratorOptions integrator;
   coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
   bool exact_jacobian_products = false;
-  double force_reference_area = 1.0;  // forces per unit dynamic pressure and this area
+  double force_reference_area = 1.0;   // forces per unit dynamic pressure and this area
   StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step
 };
 
 struct PulseResult {
   std::vector<HarmonicSample> history;
-  std::vector<double> k;                                   // FFT bins as reduced frequencies
-  std::vector<std::complex<double>> lift, moment;          // A_1j(k), A_2j(k) at the bins
-  std::vector<double> input_magnitude;                     // |F[a]| at the bins
+  std::vector<double> k;                           // FFT bins as reduced frequencies
+  std::vector<std::complex<double>> lift, moment;  // A_1j(k), A_2j(k) at the bins
+  std::vector<double> input_magnitude;             // |F[a]| at the bins
   time::IntegratorStatistics statistics;
   double wall_seconds = 0.0;
   double final_force_ratio = 0.0;  // max |Q(t_end) - Q(0)| / max |Q(t) - Q(0)|: has the response decayed?

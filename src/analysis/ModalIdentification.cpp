@@ -25,7 +25,8 @@ double uniformStep(const std::vector<double>& t) {
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (std::size_t k = 1; k < t.size(); ++k)
     if (std::fabs(t[k] - t[k - 1] - dt) > 1e-6 * dt)
-      throw std::invalid_argument("modal identification: samples are not uniformly spaced (at sample " + std::to_string(k) + ")");
+      throw std::invalid_argument("modal identification: samples are not uniformly spaced (at sample " +
+                                  std::to_string(k) + ")");
   return dt;
 }
 
@@ -193,7 +194,8 @@ ModalFit identifyModes(const std::vector<double>& t, const std::vector<double>& 
       md.omega = -md.omega;
       md.b = -md.b;
     }
-  std::sort(out.modes.begin(), out.modes.end(), [](const DampedMode& a, const DampedMode& b) { return a.omega < b.omega; });
+  std::sort(out.modes.begin(), out.modes.end(),
+            [](const DampedMode& a, const DampedMode& b) { return a.omega < b.omega; });
   out.iterations = f.iterations;
   out.converged = f.converged;
   out.relative_residual = relativeResidual(tau, q, out);

@@ -16,8 +16,8 @@ struct DampedMode {
 
 struct ModalFit {
   double a0 = 0.0;
-  std::vector<DampedMode> modes;  // ascending omega
-  double relative_residual = 0.0; // ||fit - q|| / ||q - mean(q)||
+  std::vector<DampedMode> modes;   // ascending omega
+  double relative_residual = 0.0;  // ||fit - q|| / ||q - mean(q)||
   int iterations = 0;
   bool converged = false;
   double evaluate(double t) const;  // t from the window start

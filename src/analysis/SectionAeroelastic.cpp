@@ -60,21 +60,22 @@ coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>&
 
 template <int Dim>
 std::unique_ptr<coupling::AeroelasticScheme<Dim>> makeSectionScheme(const flow::EulerResidual<Dim>& residual,
-                                                                     const flow::EulerResidual<Dim>& first_order,
-                                                                     const mesh::StructuredBlock& block,
-                                                                     const flow::BoundaryLayout& layout,
-                                                                     const std::vector<double>& steady_state,
-                                                                     const SectionAeroelasticOptions& o) {
-  return coupling::makeAeroelasticScheme<Dim>(o.scheme, sectionProblem<Dim>(residual, first_order, block, layout, steady_state, o),
-                                              steady_state, o.march, o.partitioned, o.subiteration, o.monolithic);
+                                                                    const flow::EulerResidual<Dim>& first_order,
+                                                                    const mesh::StructuredBlock& block,
+                                                                    const flow::BoundaryLayout& layout,
+                                                                    const std::vector<double>& steady_state,
+                                                                    const SectionAeroelasticOptions& o) {
+  return coupling::makeAeroelasticScheme<Dim>(
+      o.scheme, sectionProblem<Dim>(residual, first_order, block, layout, steady_state, o), steady_state, o.march,
+      o.partitioned, o.subiteration, o.monolithic);
 }
 
-#define AEROMOL_INSTANTIATE(D)                                                                                         \
-  template coupling::AeroelasticProblem<D> sectionProblem<D>(const flow::EulerResidual<D>&, const flow::EulerResidual<D>&, \
-                                                             const mesh::StructuredBlock&, const flow::BoundaryLayout&,  \
-                                                             const std::vector<double>&, const SectionAeroelasticOptions&); \
-  template std::unique_ptr<coupling::AeroelasticScheme<D>> makeSectionScheme<D>(                                       \
-      const flow::EulerResidual<D>&, const flow::EulerResidual<D>&, const mesh::StructuredBlock&,                       \
+#define AEROMOL_INSTANTIATE(D)                                                                    \
+  template coupling::AeroelasticProblem<D> sectionProblem<D>(                                     \
+      const flow::EulerResidual<D>&, const flow::EulerResidual<D>&, const mesh::StructuredBlock&, \
+      const flow::BoundaryLayout&, const std::vector<double>&, const SectionAeroelasticOptions&); \
+  template std::unique_ptr<coupling::AeroelasticScheme<D>> makeSectionScheme<D>(                  \
+      const flow::EulerResidual<D>&, const flow::EulerResidual<D>&, const mesh::StructuredBlock&, \
       const flow::BoundaryLayout&, const std::vector<double>&, const SectionAeroelasticOptions&);
 AEROMOL_INSTANTIATE(2)
 AEROMOL_INSTANTIATE(3)

@@ -51,10 +51,10 @@ coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>&
 // sectionProblem marched by options.scheme.
 template <int Dim>
 std::unique_ptr<coupling::AeroelasticScheme<Dim>> makeSectionScheme(const flow::EulerResidual<Dim>& residual,
-                                                                     const flow::EulerResidual<Dim>& first_order,
-                                                                     const mesh::StructuredBlock& block,
-                                                                     const flow::BoundaryLayout& layout,
-                                                                     const std::vector<double>& steady_state,
-                                                                     const SectionAeroelasticOptions& options);
+                                                                    const flow::EulerResidual<Dim>& first_order,
+                                                                    const mesh::StructuredBlock& block,
+                                                                    const flow::BoundaryLayout& layout,
+                                                                    const std::vector<double>& steady_state,
+                                                                    const SectionAeroelasticOptions& options);
 
 }  // namespace aeromol::analysis

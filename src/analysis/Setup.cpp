@@ -3,9 +3,9 @@
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Plot3D.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <stdexcept>
 
 #ifndef AEROMOL_DEFAULT_DATA_DIR
@@ -46,8 +46,10 @@ nlohmann::json MeshSetup::toJson() const {
 mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::string& what) {
   for (int d = 0; d < b.dimension(); ++d)
     if ((b.dims()[d] - 1) % n != 0)
-      throw std::runtime_error(fmt::format("{}: mesh.coarsening = {} needs (points - 1) divisible by {} in every "
-                                           "direction, but the mesh is {}x{}x{}", what, n, n, b.ni(), b.nj(), b.nk()));
+      throw std::runtime_error(
+          fmt::format("{}: mesh.coarsening = {} needs (points - 1) divisible by {} in every "
+                      "direction, but the mesh is {}x{}x{}",
+                      what, n, n, b.ni(), b.nj(), b.nk()));
   const int nk = b.dimension() == 2 ? 1 : (b.nk() - 1) / n + 1;
   mesh::StructuredBlock r((b.ni() - 1) / n + 1, (b.nj() - 1) / n + 1, nk);
   for (int k = 0; k < nk; ++k)
@@ -80,8 +82,8 @@ MeshSetup buildMesh(const io::Case& c) {
   if (!file.empty()) {
     auto blocks = mesh::readPlot3D(file);
     if (blocks.size() != 1)
-      throw std::runtime_error(fmt::format("{}: {} blocks found; aeromol's 2-D cases expect one C-mesh block", file,
-                                           blocks.size()));
+      throw std::runtime_error(
+          fmt::format("{}: {} blocks found; aeromol's 2-D cases expect one C-mesh block", file, blocks.size()));
     mesh::StructuredBlock b = std::move(blocks.front());
     if (b.nk() == 2 || b.ni() == 2 || b.nj() == 2) b = mesh::planarSliceFromCfl3d2D(b);
     m.block = std::move(b);
@@ -107,8 +109,8 @@ MeshSetup buildMesh(const io::Case& c) {
   const int planes = static_cast<int>(c.integer("mesh.span_planes"));
   if (planes > 1) {
     if (m.block.dimension() != 2)
-      throw std::runtime_error(fmt::format("{}: mesh.span_planes = {} extrudes a 2-D mesh, but the mesh is 3-D",
-                                           c.source(), planes));
+      throw std::runtime_error(
+          fmt::format("{}: mesh.span_planes = {} extrudes a 2-D mesh, but the mesh is 3-D", c.source(), planes));
     m.block = extrude(m.block, planes, c.real("mesh.span"));
     m.origin += fmt::format(" extruded to {} planes over {} chords", planes, c.real("mesh.span"));
   }
@@ -182,7 +184,8 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
 
 coupling::PreconditionerKind preconditionerFromCase(const io::Case& c) {
   // The flow block's factorization (coupled-klu: block ILU(0) of the flow block, unused then).
-  return stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") == StagePreconditioner::Klu
+  return stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
+                 StagePreconditioner::Klu
              ? coupling::PreconditionerKind::Klu
              : coupling::PreconditionerKind::BlockIlu0;
 }

@@ -6,8 +6,8 @@
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "io/Case.hpp"
-#include "time/Integrator.hpp"
 #include "mesh/MeshQuality.hpp"
+#include "time/Integrator.hpp"
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -41,8 +41,10 @@ double forceReferenceArea(const mesh::StructuredBlock& b);
 
 enum class AnalysisType { Steady, Forced, Pulse, Aeroelastic };
 inline const NameTable<AnalysisType>& analysisTypeNames() {
-  static const NameTable<AnalysisType> t{{AnalysisType::Steady, "steady"}, {AnalysisType::Forced, "forced"},
-                                         {AnalysisType::Pulse, "pulse"}, {AnalysisType::Aeroelastic, "aeroelastic"}};
+  static const NameTable<AnalysisType> t{{AnalysisType::Steady, "steady"},
+                                         {AnalysisType::Forced, "forced"},
+                                         {AnalysisType::Pulse, "pulse"},
+                                         {AnalysisType::Aeroelastic, "aeroelastic"}};
   return t;
 }
 AnalysisType analysisTypeFromCase(const io::Case& c);
@@ -51,7 +53,8 @@ AnalysisType analysisTypeFromCase(const io::Case& c);
 // whole coupled Jacobian.
 enum class StagePreconditioner { Ilu0, Klu, CoupledKlu };
 inline const NameTable<StagePreconditioner>& stagePreconditionerNames() {
-  static const NameTable<StagePreconditioner> t{{StagePreconditioner::Ilu0, "ilu0"}, {StagePreconditioner::Klu, "klu"},
+  static const NameTable<StagePreconditioner> t{{StagePreconditioner::Ilu0, "ilu0"},
+                                                {StagePreconditioner::Klu, "klu"},
                                                 {StagePreconditioner::CoupledKlu, "coupled-klu"}};
   return t;
 }

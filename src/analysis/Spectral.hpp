@@ -16,9 +16,9 @@ namespace aeromol::analysis {
 std::complex<double> firstHarmonic(const std::vector<double>& f, double t0, double dt, double omega);
 
 struct TransferFunction {
-  std::vector<double> omega;                  // angular frequencies k 2π/(n dt), k = 0..n/2
-  std::vector<std::complex<double>> value;    // Y/X
-  std::vector<double> input_magnitude;        // |X| (to judge where H is meaningful)
+  std::vector<double> omega;                // angular frequencies k 2π/(n dt), k = 0..n/2
+  std::vector<std::complex<double>> value;  // Y/X
+  std::vector<double> input_magnitude;      // |X| (to judge where H is meaningful)
 };
 
 // x, y sampled at the same uniform dt from t = 0; both zero-padded to n_fft (>= size, 0: the

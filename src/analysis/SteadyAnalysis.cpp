@@ -5,9 +5,9 @@
 #include "flow/Surface.hpp"
 #include "io/Output.hpp"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 
 namespace aeromol::analysis {
@@ -59,9 +59,8 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   const auto& residual = disc.residual;
 
   const int every = static_cast<int>(c.integer("output.residual_every"));
-  io::CsvWriter history(out_dir + "/residual.csv",
-                        {"iteration", "residual_l2", "drop_orders", "cfl", "linear_iterations", "relaxation",
-                         "wall_seconds"});
+  io::CsvWriter history(out_dir + "/residual.csv", {"iteration", "residual_l2", "drop_orders", "cfl",
+                                                    "linear_iterations", "relaxation", "wall_seconds"});
   auto progress = [&](const SteadyIteration& r) {
     history.row({double(r.iteration), r.residual, r.drop_orders, r.cfl, double(r.linear_iterations), r.relaxation,
                  r.wall_seconds});
@@ -70,7 +69,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
                  r.residual, r.drop_orders, r.cfl, r.linear_iterations, r.wall_seconds);
   };
   const SteadyResult result = solveSteady<Dim>(residual, disc.first_order, m.metrics, residual.freeStreamState(),
-                                             steadyOptionsFromCase(c), progress);
+                                               steadyOptionsFromCase(c), progress);
   history.close();
 
   const auto surface = flow::surfacePressure<Dim>(residual, m.metrics, result.state.data());
@@ -115,9 +114,9 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
 
   RunOutcome o;
   if (result.converged) {
-    o.message = fmt::format("converged: {:.2f} orders in {} iterations, {:.2f} s; cl {:.6f} cd {:.6f} cm {:.6f}; results in {}",
-                            result.drop_orders, s["iterations"].get<int>(), wall, forces.cl, forces.cd, forces.cm,
-                            out_dir);
+    o.message =
+        fmt::format("converged: {:.2f} orders in {} iterations, {:.2f} s; cl {:.6f} cd {:.6f} cm {:.6f}; results in {}",
+                    result.drop_orders, s["iterations"].get<int>(), wall, forces.cl, forces.cd, forces.cm, out_dir);
   } else {
     o.exit_code = 2;
     o.message = fmt::format("{}: {}; last good state written to {}/state.bin{}", c.source(), result.failure, out_dir,

@@ -11,8 +11,8 @@
 namespace aeromol::analysis {
 
 struct RunOutcome {
-  int exit_code = 0;      // 0 converged, 2 not converged or stopped on a non-physical state
-  std::string message;    // one line for the terminal
+  int exit_code = 0;    // 0 converged, 2 not converged or stopped on a non-physical state
+  std::string message;  // one line for the terminal
 };
 
 // Density, velocity, pressure, Mach number and Cp per cell (conserved state U) for VTK output.

@@ -6,10 +6,10 @@
 
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace aeromol::analysis {
 namespace {
@@ -134,7 +134,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
 
   double res = evalResidual(U);
   const double res0 = opt.reference_residual > 0.0 ? opt.reference_residual : res;
-  double cfl_scale = 1.0;   // reduced after a relaxed (positivity-limited) update
+  double cfl_scale = 1.0;  // reduced after a relaxed (positivity-limited) update
   int since_factor = opt.preconditioner_lag;
   double cfl_at_factor = 0.0;
   double eta_prev = opt.krylov_tolerance;
@@ -233,8 +233,10 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       }
       if (ok) break;
       if (halving == 12) {
-        out.failure = fmt::format("update at iteration {} gives negative density or pressure (or NaN) in {} even "
-                                  "when relaxed by 1/4096", it, cellName(geom, bad));
+        out.failure = fmt::format(
+            "update at iteration {} gives negative density or pressure (or NaN) in {} even "
+            "when relaxed by 1/4096",
+            it, cellName(geom, bad));
         break;
       }
       omega *= 0.5;

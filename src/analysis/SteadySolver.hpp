@@ -39,7 +39,7 @@ struct SteadyOptions {
   double ser_exponent = 1.0;
   SteadyLinearSolver linear_solver = SteadyLinearSolver::NewtonKrylov;
   double krylov_tolerance = 0.01;
-  bool eisenstat_walker = true;   // adaptive linear tolerance (krylov_tolerance/10 ... 0.5)
+  bool eisenstat_walker = true;  // adaptive linear tolerance (krylov_tolerance/10 ... 0.5)
   int krylov_max_iterations = 60;
   int preconditioner_lag = 5;
   // Residual the drop is measured against (0: the initial residual). A restart from a nearly
@@ -49,8 +49,8 @@ struct SteadyOptions {
 
 struct SteadyIteration {
   int iteration = 0;
-  double residual = 0.0;      // L2 norm of R/V over all cells and equations
-  double drop_orders = 0.0;   // log10(R0 / R)
+  double residual = 0.0;     // L2 norm of R/V over all cells and equations
+  double drop_orders = 0.0;  // log10(R0 / R)
   double cfl = 0.0;
   int linear_iterations = 0;
   double relaxation = 1.0;
@@ -64,18 +64,18 @@ struct SteadyStatistics {
   long factorizations = 0;
   long linear_iterations = 0;
   double seconds_residual = 0.0, seconds_assembly = 0.0, seconds_factor = 0.0;
-  double seconds_linear = 0.0;      // whole linear solves, including the two below
+  double seconds_linear = 0.0;  // whole linear solves, including the two below
   double seconds_jv = 0.0, seconds_psolve = 0.0;
   long preconditioner_solves = 0;
-  long lu_nonzeros = 0;             // nonzeros of the KLU factors L + U (last factorization)
+  long lu_nonzeros = 0;  // nonzeros of the KLU factors L + U (last factorization)
 };
 
 struct SteadyResult {
-  std::vector<double> state;          // converged (or last good) conserved state
+  std::vector<double> state;  // converged (or last good) conserved state
   std::vector<SteadyIteration> history;
   SteadyStatistics stats;
   bool converged = false;
-  std::string failure;                // empty, or why the run stopped early (non-finite state, ...)
+  std::string failure;  // empty, or why the run stopped early (non-finite state, ...)
   double drop_orders = 0.0;
   double wall_seconds = 0.0;
 };

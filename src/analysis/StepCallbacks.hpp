@@ -21,9 +21,9 @@ struct StepView {
   long step = 0;       // steps done
   long last_step = 0;  // steps the run will have done at its end
   double t = 0.0;
-  std::function<mesh::StructuredBlock()> mesh;      // the current mesh (called only when needed)
-  std::function<std::vector<double>()> conserved;   // the current conserved state U
-  std::function<std::string()> status;              // a short status for the progress line
+  std::function<mesh::StructuredBlock()> mesh;     // the current mesh (called only when needed)
+  std::function<std::vector<double>()> conserved;  // the current conserved state U
+  std::function<std::string()> status;             // a short status for the progress line
 };
 
 class StepCallback {
@@ -41,9 +41,15 @@ public:
     callbacks_.push_back(std::move(c));
     return *this;
   }
-  void initialize(const StepView& v) { for (auto& c : callbacks_) c->initialize(v); }
-  void afterStep(const StepView& v) { for (auto& c : callbacks_) c->afterStep(v); }
-  void finalize(const StepView& v) { for (auto& c : callbacks_) c->finalize(v); }
+  void initialize(const StepView& v) {
+    for (auto& c : callbacks_) c->initialize(v);
+  }
+  void afterStep(const StepView& v) {
+    for (auto& c : callbacks_) c->afterStep(v);
+  }
+  void finalize(const StepView& v) {
+    for (auto& c : callbacks_) c->finalize(v);
+  }
   bool stopRequested() const {
     for (const auto& c : callbacks_)
       if (c->stopRequested()) return true;

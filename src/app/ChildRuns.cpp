@@ -36,8 +36,8 @@ pid_t launchRun(const std::string& executable, const std::string& case_path, con
   return pid;
 }
 
-void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs, int jobs,
-                 const std::function<void(std::size_t, int)>& on_done) {
+void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs,
+                 int jobs, const std::function<void(std::size_t, int)>& on_done) {
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   while (next < runs.size() || !running.empty()) {

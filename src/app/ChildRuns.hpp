@@ -2,9 +2,9 @@
 // Child processes of this executable: `aeromol run CASE --out DIR -q --set ...`, each isolated
 // (its own process, output directory, log and checkpoint), at most `jobs` at a time. Used by the
 // sweep and by the convergence and coupling studies.
+#include <sys/types.h>
 #include <functional>
 #include <string>
-#include <sys/types.h>
 #include <vector>
 
 namespace aeromol::app {
@@ -18,8 +18,8 @@ struct ChildRun {
 pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run);
 
 // Runs them all, at most `jobs` at a time; on_done(index, exit_code) as each finishes.
-void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs, int jobs,
-                 const std::function<void(std::size_t, int)>& on_done);
+void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs,
+                 int jobs, const std::function<void(std::size_t, int)>& on_done);
 
 // The number of cores (at least 1).
 int coreCount();

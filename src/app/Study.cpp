@@ -37,9 +37,11 @@ const std::vector<StudyMethod>& studyMethods() {
       {"subiterated-iqn-ils", {"coupling.scheme=subiterated", "coupling.acceleration=iqn-ils"}, 2},
       {"monolithic-imex", {"coupling.scheme=monolithic-imex"}, 3},
       {"monolithic-implicit",
-       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3"}, 3},
+       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3"},
+       3},
       {"monolithic-sdirk2",
-       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"}, 2},
+       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"},
+       2},
       {"monolithic-bdf", {"coupling.scheme=monolithic-implicit", "time.integrator=cvode-bdf"}, 0},
       {"monolithic-erk", {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-erk", "time.table="}, 3}};
   return methods;
@@ -166,9 +168,9 @@ int runStudy(const StudyRequest& req) {
     c.overrides.push_back(fmt::format("aeroelastic.dt={:.12g}", dt));
     children.push_back(c);
   };
-  add("reference", dt_ref, {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk",
-                            "time.table=ARKODE_ESDIRK324L2SA_4_2_3", fmt::format("time.rtol={:.3g}", req.reference_rtol),
-                            fmt::format("time.atol={:.3g}", req.reference_rtol)},
+  add("reference", dt_ref,
+      {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_ESDIRK324L2SA_4_2_3",
+       fmt::format("time.rtol={:.3g}", req.reference_rtol), fmt::format("time.atol={:.3g}", req.reference_rtol)},
       req.out_dir + "/reference");
   for (const auto& m : req.methods)
     for (double d : dts) add(m, d, methodOverrides(m), fmt::format("{}/{}_dt{:.6g}", req.out_dir, m, d));
@@ -201,7 +203,8 @@ int runStudy(const StudyRequest& req) {
   for (auto& r : runs) load(r, req);
   const RunResult& ref = runs.front();
   if (!ref.failure.empty() || ref.exit_code != 0)
-    throw std::runtime_error(fmt::format("{}: the reference run failed (exit {}): {}", req.kind, ref.exit_code, ref.failure));
+    throw std::runtime_error(
+        fmt::format("{}: the reference run failed (exit {}): {}", req.kind, ref.exit_code, ref.failure));
   for (std::size_t k = 1; k < runs.size(); ++k) compare(runs[k], ref);
 
   // Per method: observed orders between successive steps, Richardson estimates from the two finest.
@@ -237,7 +240,8 @@ int runStudy(const StudyRequest& req) {
       rich["sigma_over_omega_alpha"] = nums(rs);
       rich["omega_over_omega_alpha"] = nums(ro);
       rich["estimated_error_sigma"] = nlohmann::json::array();
-      for (std::size_t j = 0; j < rs.size(); ++j) rich["estimated_error_sigma"].push_back(num(std::fabs(f->sigma[j] - rs[j])));
+      for (std::size_t j = 0; j < rs.size(); ++j)
+        rich["estimated_error_sigma"].push_back(num(std::fabs(f->sigma[j] - rs[j])));
       mj["richardson"] = rich;
     }
     methods[m] = mj;
@@ -249,9 +253,11 @@ int runStudy(const StudyRequest& req) {
       schemes[m] = {{"dt", r0->dt},
                     {"sigma_over_omega_alpha", nums(r0->sigma)},
                     {"omega_over_omega_alpha", nums(r0->omega)},
-                    {"error_vs_reference", {{"q", num(r0->err_q)}, {"q_per_mode", nums(r0->err_qi)},
-                                            {"sigma_over_omega_alpha", nums(r0->err_sigma)},
-                                            {"omega_relative", nums(r0->err_omega)}}},
+                    {"error_vs_reference",
+                     {{"q", num(r0->err_q)},
+                      {"q_per_mode", nums(r0->err_qi)},
+                      {"sigma_over_omega_alpha", nums(r0->err_sigma)},
+                      {"omega_relative", nums(r0->err_omega)}}},
                     {"wall_seconds", num(r0->wall)},
                     {"exit_code", r0->exit_code}};
       if (!r0->failure.empty()) schemes[m]["failure"] = r0->failure;
@@ -261,8 +267,8 @@ int runStudy(const StudyRequest& req) {
   // Columns: error_q<i> per structural mode (as many as the reference history has), then sigma<j>,
   // omega<j> and their errors per identified mode of the signal (aeroelastic.identify_modes).
   const std::size_t nq = ref.q.size(), nf = static_cast<std::size_t>(std::max(req.fit_modes, 1));
-  std::vector<std::string> header{"method", "dt", "exit_code", "wall_seconds", "newton_iterations", "linear_iterations",
-                                  "flow_steps", "error_q"};
+  std::vector<std::string> header{
+      "method", "dt", "exit_code", "wall_seconds", "newton_iterations", "linear_iterations", "flow_steps", "error_q"};
   for (std::size_t i = 1; i <= nq; ++i) header.push_back(fmt::format("error_q{}", i));
   for (std::size_t j = 1; j <= nf; ++j) {
     header.push_back(fmt::format("sigma{}", j));
@@ -279,9 +285,13 @@ int runStudy(const StudyRequest& req) {
     auto stat = [&](const char* k) { return r.statistics.contains(k) ? r.statistics[k].get<double>() : NAN; };
     const auto oq = order_q.count({r.method, r.dt}) ? order_q[{r.method, r.dt}] : NAN;
     const auto os = order_s1.count({r.method, r.dt}) ? order_s1[{r.method, r.dt}] : NAN;
-    std::vector<std::string> row{r.method, fmt::format("{:.6g}", r.dt), std::to_string(r.exit_code),
-                                 fmt::format("{:.4g}", r.wall), fmt::format("{:.0f}", stat("nonlinear_iterations")),
-                                 fmt::format("{:.0f}", stat("linear_iterations")), fmt::format("{:.0f}", stat("flow_steps")),
+    std::vector<std::string> row{r.method,
+                                 fmt::format("{:.6g}", r.dt),
+                                 std::to_string(r.exit_code),
+                                 fmt::format("{:.4g}", r.wall),
+                                 fmt::format("{:.0f}", stat("nonlinear_iterations")),
+                                 fmt::format("{:.0f}", stat("linear_iterations")),
+                                 fmt::format("{:.0f}", stat("flow_steps")),
                                  fmt::format("{:.6e}", r.err_q)};
     for (std::size_t i = 0; i < nq; ++i) row.push_back(fmt::format("{:.6e}", at(r.err_qi, i)));
     for (std::size_t j = 0; j < nf; ++j) {
@@ -295,11 +305,18 @@ int runStudy(const StudyRequest& req) {
     row.push_back(fmt::format("{:.3f}", oq));
     row.push_back(fmt::format("{:.3f}", os));
     csv.row(row);
-    nlohmann::json j{{"method", r.method}, {"dt", r.dt}, {"directory", r.dir}, {"exit_code", r.exit_code},
-                     {"wall_seconds", num(r.wall)}, {"statistics", r.statistics},
-                     {"sigma_over_omega_alpha", nums(r.sigma)}, {"omega_over_omega_alpha", nums(r.omega)},
-                     {"error_q", num(r.err_q)}, {"error_q_per_mode", nums(r.err_qi)},
-                     {"error_sigma", nums(r.err_sigma)}, {"error_omega_relative", nums(r.err_omega)}};
+    nlohmann::json j{{"method", r.method},
+                     {"dt", r.dt},
+                     {"directory", r.dir},
+                     {"exit_code", r.exit_code},
+                     {"wall_seconds", num(r.wall)},
+                     {"statistics", r.statistics},
+                     {"sigma_over_omega_alpha", nums(r.sigma)},
+                     {"omega_over_omega_alpha", nums(r.omega)},
+                     {"error_q", num(r.err_q)},
+                     {"error_q_per_mode", nums(r.err_qi)},
+                     {"error_sigma", nums(r.err_sigma)},
+                     {"error_omega_relative", nums(r.err_omega)}};
     if (!r.failure.empty()) j["failure"] = r.failure;
     if (!r.fit_failure.empty()) j["identification_failure"] = r.fit_failure;
     rj.push_back(j);
@@ -310,16 +327,21 @@ int runStudy(const StudyRequest& req) {
                      {"overrides", req.overrides},
                      {"signal", req.signal},
                      {"fit_start_tau", req.fit_start},
-                     {"reference", {{"dt", dt_ref}, {"rtol", req.reference_rtol}, {"method", "monolithic-implicit"},
-                                    {"sigma_over_omega_alpha", nums(ref.sigma)}, {"omega_over_omega_alpha", nums(ref.omega)},
-                                    {"wall_seconds", num(ref.wall)}}},
+                     {"reference",
+                      {{"dt", dt_ref},
+                       {"rtol", req.reference_rtol},
+                       {"method", "monolithic-implicit"},
+                       {"sigma_over_omega_alpha", nums(ref.sigma)},
+                       {"omega_over_omega_alpha", nums(ref.omega)},
+                       {"wall_seconds", num(ref.wall)}}},
                      {"methods", methods},
                      {"schemes", schemes},
                      {"runs", rj}};
   io::writeJson(req.out_dir + "/summary.json", out);
 
   // Plots (log10 axes).
-  const std::vector<std::string> colors{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#17becf"};
+  const std::vector<std::string> colors{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                        "#8c564b", "#e377c2", "#7f7f7f", "#17becf"};
   io::SvgPanel pq{"Displacement error vs step", "log10 dt", "log10 max |q - q_ref| / max |q_ref|", {}, false};
   io::SvgPanel ps{"Damping error vs step", "log10 dt", "log10 |sigma1 - sigma1_ref| / omega_alpha", {}, false};
   io::SvgPanel pw{"Displacement error vs cost", "log10 wall seconds", "log10 displacement error", {}, false};
@@ -360,7 +382,9 @@ int runStudy(const StudyRequest& req) {
     const auto oq = order_q.count({r.method, r.dt}) ? order_q[{r.method, r.dt}] : NAN;
     fmt::print("{:<22} {:>8.4g} {:>10.1f} {:>11.3e} {:>7.2f} {:>+10.5f} {:>9.5f} {:>10.2e}{}\n", r.method, r.dt, r.wall,
                r.err_q, oq, at(r.sigma, 0), at(r.omega, 0), at(r.err_sigma, 0),
-               !r.failure.empty() ? "  FAILED: " + r.failure : !r.fit_failure.empty() ? "  (no fit: " + r.fit_failure + ")" : "");
+               !r.failure.empty()       ? "  FAILED: " + r.failure
+               : !r.fit_failure.empty() ? "  (no fit: " + r.fit_failure + ")"
+                                        : "");
   }
   fmt::print("{}: results in {}\n", req.kind, req.out_dir);
   return ok ? 0 : 2;

@@ -15,16 +15,16 @@
 namespace aeromol::app {
 
 struct StudyRequest {
-  std::string kind;                  // "convergence" or "coupling" (names the outputs)
+  std::string kind;  // "convergence" or "coupling" (names the outputs)
   std::string case_path, out_dir, executable;
   std::vector<std::string> overrides;
   std::vector<std::string> methods;  // see methodOverrides()
   std::vector<double> dt;            // empty: the case's aeroelastic.dt
   double case_dt = 0.1;
-  double reference_dt = 0.0;         // 0: min(dt) / 4
+  double reference_dt = 0.0;  // 0: min(dt) / 4
   double reference_rtol = 1e-10;
-  int jobs = 0;                      // 0: the number of cores
-  bool reuse = false;                // keep runs whose summary.json shows success
+  int jobs = 0;        // 0: the number of cores
+  bool reuse = false;  // keep runs whose summary.json shows success
   std::string signal = "q2";
   int fit_modes = 2;
   double fit_start = 5.0;

@@ -1,8 +1,8 @@
 #include "app/Sweep.hpp"
 
-#include "app/ChildRuns.hpp"
 #include "analysis/Flutter.hpp"
 #include "analysis/ModalIdentification.hpp"
+#include "app/ChildRuns.hpp"
 #include "io/Output.hpp"
 #include "io/SvgPlot.hpp"
 
@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -161,18 +161,27 @@ int runSweep(const SweepRequest& r) {
   for (const auto& [qb, p] : results) {
     auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
     csv.row({qb, at(p.sigma, 0), at(p.omega, 0), at(p.sigma, 1), at(p.omega, 1), double(p.exit_code)});
-    nlohmann::json pj{{"qbar", qb}, {"exit_code", p.exit_code}, {"sigma_over_omega_alpha", p.sigma},
-                      {"omega_over_omega_alpha", p.omega}, {"wall_seconds", p.wall_seconds}, {"fit_relative_residual", p.fit_residual},
+    nlohmann::json pj{{"qbar", qb},
+                      {"exit_code", p.exit_code},
+                      {"sigma_over_omega_alpha", p.sigma},
+                      {"omega_over_omega_alpha", p.omega},
+                      {"wall_seconds", p.wall_seconds},
+                      {"fit_relative_residual", p.fit_residual},
                       {"directory", pointDir(r, qb)}};
     if (!p.failure.empty()) pj["failure"] = p.failure;
     points.push_back(pj);
     all_ok = all_ok && p.exit_code == 0;
   }
   csv.close();
-  nlohmann::json out{{"case", r.case_path}, {"signal", r.signal}, {"fit_start_tau", r.fit_start},
-                     {"fit_modes", r.fit_modes}, {"points", points}};
+  nlohmann::json out{{"case", r.case_path},
+                     {"signal", r.signal},
+                     {"fit_start_tau", r.fit_start},
+                     {"fit_modes", r.fit_modes},
+                     {"points", points}};
   if (flutter)
-    out["flutter"] = {{"qbar", flutter->qbar}, {"bracket", {flutter->lo, flutter->hi}}, {"points_used", flutter->used},
+    out["flutter"] = {{"qbar", flutter->qbar},
+                      {"bracket", {flutter->lo, flutter->hi}},
+                      {"points_used", flutter->used},
                       {"method", "quadratic interpolation of the mode-1 damping through zero"}};
   else
     out["flutter"] = nullptr;
@@ -180,14 +189,14 @@ int runSweep(const SweepRequest& r) {
   const auto [qo1, o1] = series(0, false);
   const auto [qs2, s2] = series(1, true);
   const auto [qo2, o2] = series(1, false);
-  io::writeSvgPlot(r.out_dir + "/sweep.svg",
-                   {{"Damping", "Qbar", "sigma / omega_alpha",
-                     {{"mode 1", q, s1, "#1f77b4"}, {"mode 2", qs2, s2, "#d62728"}}, true},
-                    {"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false},
-                    {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false}});
+  io::writeSvgPlot(
+      r.out_dir + "/sweep.svg",
+      {{"Damping", "Qbar", "sigma / omega_alpha", {{"mode 1", q, s1, "#1f77b4"}, {"mode 2", qs2, s2, "#d62728"}}, true},
+       {"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false},
+       {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false}});
   if (flutter)
-    fmt::print("sweep: flutter at Qbar = {:.4f} (crossing between {} and {}); results in {}\n", flutter->qbar, flutter->lo,
-               flutter->hi, r.out_dir);
+    fmt::print("sweep: flutter at Qbar = {:.4f} (crossing between {} and {}); results in {}\n", flutter->qbar,
+               flutter->lo, flutter->hi, r.out_dir);
   else
     fmt::print("sweep: no stable-to-unstable crossing of the mode-1 damping in the points computed; results in {}\n",
                r.out_dir);

@@ -12,9 +12,9 @@ struct SweepRequest {
   std::string case_path, out_dir, executable;
   std::vector<std::string> overrides;
   std::vector<double> qbar;
-  int jobs = 0;               // 0: the number of cores
-  bool auto_refine = false;   // add points until the crossing is bracketed and refined
-  double resolution = 0.05;   // refine until the bracket is at most this wide
+  int jobs = 0;              // 0: the number of cores
+  bool auto_refine = false;  // add points until the crossing is bracketed and refined
+  double resolution = 0.05;  // refine until the bracket is at most this wide
   int max_points = 12;
   std::string signal = "q2";  // generalized displacement whose fit gives the damping
   int fit_modes = 2;

@@ -1,21 +1,21 @@
 // aeromol command line: `aeromol run CASE.toml [--out DIR] [--set key=value ...]` and helpers.
-#include "analysis/Discretization.hpp"
-#include "analysis/Setup.hpp"
 #include "analysis/AeroelasticAnalysis.hpp"
+#include "analysis/CaseKeys.hpp"
+#include "analysis/Discretization.hpp"
 #include "analysis/ForcedAnalysis.hpp"
+#include "analysis/Setup.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "app/Study.hpp"
 #include "app/Sweep.hpp"
-#include "analysis/CaseKeys.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 #include "mesh/Plot3D.hpp"
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 #include <sstream>
 
@@ -29,8 +29,8 @@ extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
 // A generalized-displacement column of history.csv: q1, q2, ... (as many as the case has modes).
 const CLI::Validator kModalSignal(
     [](std::string& v) {
-      const bool ok = v.size() > 1 && v[0] == 'q' && v[1] != '0' &&
-                      v.find_first_not_of("0123456789", 1) == std::string::npos;
+      const bool ok =
+          v.size() > 1 && v[0] == 'q' && v[1] != '0' && v.find_first_not_of("0123456789", 1) == std::string::npos;
       return ok ? std::string() : "expected q1, q2, ... (a generalized displacement), not '" + v + "'";
     },
     "q<mode>");
@@ -52,20 +52,24 @@ int main(int argc, char** argv) {
   std::string case_path, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
-  auto* run = app.add_subcommand("run", "Run the analysis selected by the case's [analysis] type: steady, forced, pulse, aeroelastic.\n"
-                                        "Writes DIR/summary.json, surface.csv, residual.csv, flow.vts, state.bin.");
+  auto* run = app.add_subcommand(
+      "run",
+      "Run the analysis selected by the case's [analysis] type: steady, forced, pulse, aeroelastic.\n"
+      "Writes DIR/summary.json, surface.csv, residual.csv, flow.vts, state.bin.");
   run->add_option("case", case_path, "Case file (TOML)")->required();
   run->add_option("--out", out_dir, "Output directory (default results/<case name>)");
-  run->add_option("--set", overrides, "Override a case key with type checking, e.g. --set flow.mach=0.5 "
-                                      "--set flow.alpha_deg=1.25 --set mesh.ni=97 (repeatable)")
+  run->add_option("--set", overrides,
+                  "Override a case key with type checking, e.g. --set flow.mach=0.5 "
+                  "--set flow.alpha_deg=1.25 --set mesh.ni=97 (repeatable)")
       ->type_name("KEY=VALUE");
   run->add_flag("-q,--quiet", quiet, "Print only the final line");
   std::string restart_dir;
   run->add_option("--restart", restart_dir, "Continue an aeroelastic run from DIR/checkpoint.bin");
 
   std::string mesh_out, mesh_format = "unformatted";
-  auto* meshcmd = app.add_subcommand("mesh", "Build the case's mesh, print its quality report and boundary layout, "
-                                             "optionally write it as Plot3D.");
+  auto* meshcmd = app.add_subcommand("mesh",
+                                     "Build the case's mesh, print its quality report and boundary layout, "
+                                     "optionally write it as Plot3D.");
   meshcmd->add_option("case", case_path, "Case file (TOML)")->required();
   meshcmd->add_option("--set", overrides, "Override a case key (repeatable)")->type_name("KEY=VALUE");
   meshcmd->add_option("--write", mesh_out, "Write the mesh to this Plot3D file");
@@ -74,28 +78,34 @@ int main(int argc, char** argv) {
 
   std::string qbar_text;
   app::SweepRequest sweep_request;
-  auto* sweep = app.add_subcommand("sweep", "Aeroelastic transients at several Qbar in parallel (one process per core); "
-                                            "damping and frequency vs Qbar (sweep.csv, sweep.json, sweep.svg) and the "
-                                            "flutter Qbar by quadratic interpolation of the mode-1 damping.");
+  auto* sweep = app.add_subcommand("sweep",
+                                   "Aeroelastic transients at several Qbar in parallel (one process per core); "
+                                   "damping and frequency vs Qbar (sweep.csv, sweep.json, sweep.svg) and the "
+                                   "flutter Qbar by quadratic interpolation of the mode-1 damping.");
   sweep->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
   sweep->add_option("--qbar", qbar_text, "Qbar values: 0.2,0.3,0.5 or a range FIRST:LAST:STEP")->required();
   sweep->add_option("--out", out_dir, "Output directory (default results/<case name>_sweep)");
   sweep->add_option("--set", overrides, "Override a case key for every point (repeatable)")->type_name("KEY=VALUE");
   sweep->add_option("--jobs", sweep_request.jobs, "Parallel runs (default: the number of cores)");
-  sweep->add_flag("--auto", sweep_request.auto_refine, "Add points until the damping crossing is bracketed and refined");
+  sweep->add_flag("--auto", sweep_request.auto_refine,
+                  "Add points until the damping crossing is bracketed and refined");
   sweep->add_option("--resolution", sweep_request.resolution, "With --auto: refine until the bracket is this narrow");
   sweep->add_option("--max-points", sweep_request.max_points, "With --auto: at most this many points in all");
-  sweep->add_flag("--collect", sweep_request.collect_only, "Do not run: re-identify the histories already in the output "
-                                                          "directory (e.g. with another --set aeroelastic.fit_start)");
-  sweep->add_option("--signal", sweep_request.signal, "Generalized displacement whose fit gives the damping (q1, q2, ...)")
+  sweep->add_flag("--collect", sweep_request.collect_only,
+                  "Do not run: re-identify the histories already in the output "
+                  "directory (e.g. with another --set aeroelastic.fit_start)");
+  sweep
+      ->add_option("--signal", sweep_request.signal,
+                   "Generalized displacement whose fit gives the damping (q1, q2, ...)")
       ->check(kModalSignal);
 
   std::string history_path, signal_name = "q2";
   int fit_modes = 2;
   double fit_from = 0.0, fit_to = 0.0;
-  auto* identify = app.add_subcommand("identify", "Modal identification (eq. 9) of one column of an aeroelastic "
-                                                  "history.csv against its tau = omega_alpha t column; prints JSON "
-                                                  "with sigma/omega_alpha and omega/omega_alpha per fitted mode.");
+  auto* identify = app.add_subcommand("identify",
+                                      "Modal identification (eq. 9) of one column of an aeroelastic "
+                                      "history.csv against its tau = omega_alpha t column; prints JSON "
+                                      "with sigma/omega_alpha and omega/omega_alpha per fitted mode.");
   identify->add_option("history", history_path, "history.csv of an aeroelastic run")->required();
   identify->add_option("--signal", signal_name, "Column to fit (q1, q2, ...)");
   identify->add_option("--modes", fit_modes, "Number of damped sinusoids")->check(CLI::Range(1, 6));
@@ -109,12 +119,12 @@ int main(int argc, char** argv) {
     auto* cmd = app.add_subcommand(name, help);
     cmd->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
     cmd->add_option("--dt", study_dt, "Time steps, e.g. 0.2,0.1,0.05 (default: the case's aeroelastic.dt)");
-    cmd->add_option("--methods", study_methods, std::string("Comma-separated methods (default ") + default_methods + "): " +
-                                                    [] {
-                                                      std::string k;
-                                                      for (const auto& m : app::knownMethods()) k += (k.empty() ? "" : ", ") + m;
-                                                      return k;
-                                                    }());
+    cmd->add_option(
+        "--methods", study_methods, std::string("Comma-separated methods (default ") + default_methods + "): " + [] {
+          std::string k;
+          for (const auto& m : app::knownMethods()) k += (k.empty() ? "" : ", ") + m;
+          return k;
+        }());
     cmd->add_option("--reference-dt", study.reference_dt, "Step of the reference run (default: smallest --dt / 4)");
     cmd->add_option("--reference-rtol", study.reference_rtol, "Stage tolerance of the reference run (default 1e-10)");
     cmd->add_option("--out", out_dir, std::string("Output directory (default results/<case name>_") + name + ")");
@@ -131,14 +141,16 @@ int main(int argc, char** argv) {
                                "reference run; errors of q(t), sigma and omega, observed orders, Richardson estimates "
                                "(convergence.csv, summary.json, convergence.svg).",
                                "stm,monolithic-imex,monolithic-implicit");
-  auto* couplingcmd = addStudy("coupling",
-                               "Coupling-strategy comparison: the same aeroelastic case with every coupling scheme; "
-                               "sigma, omega, error vs a reference run, wall time, error-vs-cost plot "
-                               "(coupling.csv, summary.json, coupling.svg).",
-                               "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit");
+  auto* couplingcmd =
+      addStudy("coupling",
+               "Coupling-strategy comparison: the same aeroelastic case with every coupling scheme; "
+               "sigma, omega, error vs a reference run, wall time, error-vs-cost plot "
+               "(coupling.csv, summary.json, coupling.svg).",
+               "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit");
 
-  auto* keys = app.add_subcommand("keys", "Print every case key with its type, default, allowed values and meaning "
-                                          "(Markdown).");
+  auto* keys = app.add_subcommand("keys",
+                                  "Print every case key with its type, default, allowed values and meaning "
+                                  "(Markdown).");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -180,10 +192,11 @@ int main(int argc, char** argv) {
       if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
         throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a study");
       study.kind = convergence->parsed() ? "convergence" : "coupling";
-      const std::string methods = !study_methods.empty() ? study_methods
-                                  : convergence->parsed()
-                                      ? "stm,monolithic-imex,monolithic-implicit"
-                                      : "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit";
+      const std::string methods =
+          !study_methods.empty() ? study_methods
+          : convergence->parsed()
+              ? "stm,monolithic-imex,monolithic-implicit"
+              : "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit";
       std::stringstream ms(methods);
       for (std::string m; std::getline(ms, m, ',');) study.methods.push_back(m);
       if (!study_dt.empty()) study.dt = app::parseNumberList(study_dt, "--dt");
@@ -201,9 +214,9 @@ int main(int argc, char** argv) {
       fmt::print("mesh: {} ({} cells)\n{}{}\n", m.origin, m.metrics.cellCount(), m.layout.describe(),
                  m.quality.toText());
       if (!mesh_out.empty()) {
-        const auto fmtv = mesh_format == "formatted"     ? mesh::Plot3DFormat::Formatted
-                          : mesh_format == "binary"      ? mesh::Plot3DFormat::Binary
-                                                         : mesh::Plot3DFormat::Unformatted;
+        const auto fmtv = mesh_format == "formatted" ? mesh::Plot3DFormat::Formatted
+                          : mesh_format == "binary"  ? mesh::Plot3DFormat::Binary
+                                                     : mesh::Plot3DFormat::Unformatted;
         mesh::writePlot3D(mesh_out, {m.block}, fmtv, true);
         fmt::print("wrote {}\n", mesh_out);
       }

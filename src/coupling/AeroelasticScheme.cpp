@@ -47,8 +47,9 @@ AeroelasticScheme<Dim>::AeroelasticScheme(AeroelasticProblem<Dim> problem, const
   if (problem_.face_shapes.modeCount() != m || problem_.initial_state.size() != static_cast<Eigen::Index>(2 * m))
     throw std::invalid_argument("aeroelastic: mode shapes, face shapes and initial state disagree on the mode count");
   if (problem_.initial_state.head(static_cast<Eigen::Index>(m)).norm() != 0.0)
-    throw std::invalid_argument("aeroelastic: nonzero initial displacements need a matching start mesh (not supported; "
-                                "start from q = 0 with an initial velocity)");
+    throw std::invalid_argument(
+        "aeroelastic: nonzero initial displacements need a matching start mesh (not supported; "
+        "start from q = 0 with an initial velocity)");
   reference_volume_ = mesh::computeMetrics(problem_.springs.reference()).volume;
   x_n_ = problem_.initial_state;
 }
@@ -136,13 +137,15 @@ template <int Dim> void AeroelasticScheme<Dim>::readState(const io::CheckpointRe
   const std::size_t m = problem_.modeCount();
   const double dt = r.real("dt");
   if (dt != march_.dt)
-    throw std::runtime_error(fmt::format("{}: checkpoint was written with dt = {}, the case has {}", r.path(), dt, march_.dt));
+    throw std::runtime_error(
+        fmt::format("{}: checkpoint was written with dt = {}, the case has {}", r.path(), dt, march_.dt));
   if (r.integer("modes") != static_cast<std::int64_t>(m))
     throw std::runtime_error(fmt::format("{}: checkpoint has {} modes, this case {}", r.path(), r.integer("modes"), m));
   const auto n = r.integer("step");
   const auto samples = r.integer("history_samples");
   if (n < 0 || samples != n + 1)
-    throw std::runtime_error(fmt::format("{}: checkpoint step {} and history of {} samples disagree", r.path(), n, samples));
+    throw std::runtime_error(
+        fmt::format("{}: checkpoint step {} and history of {} samples disagree", r.path(), n, samples));
   auto y = r.reals("flow_state", y_.size());
   const auto x = r.reals("structure_state", 2 * m), un = r.reals("loads", m), unm1 = r.reals("previous_loads", m);
   typename FlowPreconditioner<Dim>::State ps;
@@ -182,33 +185,36 @@ std::unique_ptr<AeroelasticScheme<Dim>> makeAeroelasticScheme(CouplingSchemeKind
                                                               const MonolithicOptions& monolithic) {
   if (!isMonolithic(kind) &&
       (monolithic.coupled_preconditioner || march.integrator.linear_solver == time::LinearSolverKind::KluDirect))
-    throw std::invalid_argument("the coupled KLU preconditioner and the KLU direct solver need a monolithic "
-                                "coupling scheme (the partitioned flow system assembles no coupled Jacobian)");
+    throw std::invalid_argument(
+        "the coupled KLU preconditioner and the KLU direct solver need a monolithic "
+        "coupling scheme (the partitioned flow system assembles no coupled Jacobian)");
   if (kind == CouplingSchemeKind::Subiterated && march.integrator.kind == time::IntegratorKind::CvodeBdf)
-    throw std::invalid_argument("coupling.scheme = subiterated repeats each flow step and needs a one-step "
-                                "(ARKODE) integrator, not cvode-bdf");
+    throw std::invalid_argument(
+        "coupling.scheme = subiterated repeats each flow step and needs a one-step "
+        "(ARKODE) integrator, not cvode-bdf");
   switch (kind) {
-  case CouplingSchemeKind::Staggered:
-    return std::make_unique<StaggeredScheme<Dim>>(std::move(problem), steady_state, march, partitioned);
-  case CouplingSchemeKind::Stm:
-    return std::make_unique<StmScheme<Dim>>(std::move(problem), steady_state, march, partitioned);
-  case CouplingSchemeKind::Subiterated:
-    return std::make_unique<SubiteratedScheme<Dim>>(std::move(problem), steady_state, march, partitioned, subiteration);
-  case CouplingSchemeKind::MonolithicImex:
-  case CouplingSchemeKind::MonolithicImplicit: {
-    MonolithicOptions mo = monolithic;
-    mo.split = kind == CouplingSchemeKind::MonolithicImex ? MonolithicSplit::StructureExplicit
-                                                          : MonolithicSplit::FullyImplicit;
-    return std::make_unique<MonolithicScheme<Dim>>(std::move(problem), steady_state, march, mo);
-  }
+    case CouplingSchemeKind::Staggered:
+      return std::make_unique<StaggeredScheme<Dim>>(std::move(problem), steady_state, march, partitioned);
+    case CouplingSchemeKind::Stm:
+      return std::make_unique<StmScheme<Dim>>(std::move(problem), steady_state, march, partitioned);
+    case CouplingSchemeKind::Subiterated:
+      return std::make_unique<SubiteratedScheme<Dim>>(std::move(problem), steady_state, march, partitioned,
+                                                      subiteration);
+    case CouplingSchemeKind::MonolithicImex:
+    case CouplingSchemeKind::MonolithicImplicit: {
+      MonolithicOptions mo = monolithic;
+      mo.split = kind == CouplingSchemeKind::MonolithicImex ? MonolithicSplit::StructureExplicit
+                                                            : MonolithicSplit::FullyImplicit;
+      return std::make_unique<MonolithicScheme<Dim>>(std::move(problem), steady_state, march, mo);
+    }
   }
   throw std::invalid_argument("unknown coupling scheme");
 }
 
-#define AEROMOL_INSTANTIATE(D)                                                                                         \
-  template class AeroelasticScheme<D>;                                                                                 \
-  template std::unique_ptr<AeroelasticScheme<D>> makeAeroelasticScheme<D>(                                              \
-      CouplingSchemeKind, AeroelasticProblem<D>, const std::vector<double>&, const MarchOptions&,                      \
+#define AEROMOL_INSTANTIATE(D)                                                                    \
+  template class AeroelasticScheme<D>;                                                            \
+  template std::unique_ptr<AeroelasticScheme<D>> makeAeroelasticScheme<D>(                        \
+      CouplingSchemeKind, AeroelasticProblem<D>, const std::vector<double>&, const MarchOptions&, \
       const PartitionedOptions&, const SubiterationOptions&, const MonolithicOptions&);
 AEROMOL_INSTANTIATE(2)
 AEROMOL_INSTANTIATE(3)

@@ -44,13 +44,13 @@ template <int Dim> struct AeroelasticProblem {
   explicit AeroelasticProblem(motion::SpringMesh mesh_springs) : springs(std::move(mesh_springs)) {}
   const flow::EulerResidual<Dim>* residual = nullptr;
   const flow::EulerResidual<Dim>* first_order = nullptr;  // preconditions the implicit solves
-  motion::SpringMesh springs;             // the mesh at rest, its node roles (wall prescribed) and springs
-  structure::ModeShapes node_shapes;      // per mode, at the mesh nodes (read at the prescribed wall nodes)
-  structure::ModeShapes face_shapes;      // per mode, at the wall faces (the generalized forces)
-  structure::StateSpace structure;        // x' = A x + B u, x = [q; q'], flow time units
-  double load_scale = 1.0;                // u = load_scale * C_Q
-  Eigen::VectorXd initial_state;          // x(0) = [q(0); q'(0)], flow units (q(0) = 0)
-  double force_reference_area = 1.0;      // C_Q, cl, cm per unit dynamic pressure and this area
+  motion::SpringMesh springs;         // the mesh at rest, its node roles (wall prescribed) and springs
+  structure::ModeShapes node_shapes;  // per mode, at the mesh nodes (read at the prescribed wall nodes)
+  structure::ModeShapes face_shapes;  // per mode, at the wall faces (the generalized forces)
+  structure::StateSpace structure;    // x' = A x + B u, x = [q; q'], flow time units
+  double load_scale = 1.0;            // u = load_scale * C_Q
+  Eigen::VectorXd initial_state;      // x(0) = [q(0); q'(0)], flow units (q(0) = 0)
+  double force_reference_area = 1.0;  // C_Q, cl, cm per unit dynamic pressure and this area
   // External generalized force per mode (flow units, added to u): a smooth pulse
   // amplitude_i exp(-((t - 4 width)/width)^2), for a start without the impulsive velocity.
   std::vector<double> excitation_amplitude;
@@ -59,10 +59,10 @@ template <int Dim> struct AeroelasticProblem {
 };
 
 struct AeroelasticSample {
-  double t = 0.0;                       // c/a_inf
-  std::vector<double> q, qdot, load;    // qdot per c/a_inf; load = C_Qi
-  double cl = 0.0, cm = 0.0;            // cm about the quarter chord
-  double min_volume_ratio = 1.0;        // smallest cell volume / its reference volume
+  double t = 0.0;                     // c/a_inf
+  std::vector<double> q, qdot, load;  // qdot per c/a_inf; load = C_Qi
+  double cl = 0.0, cm = 0.0;          // cm about the quarter chord
+  double min_volume_ratio = 1.0;      // smallest cell volume / its reference volume
 };
 
 // Options every scheme has.

@@ -15,8 +15,12 @@ constexpr double kStep = 1.0e-30;
 template <int Dim>
 AleFlowSystem<Dim>::AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
                                   const motion::MeshMotion& motion, PreconditionerKind preconditioner)
-    : residual_(residual), first_order_(first_order), motion_(motion), ncells_(residual.cellCount()),
-      block_(motion.reference()), preconditioner_(residual, first_order, preconditioner) {}
+    : residual_(residual),
+      first_order_(first_order),
+      motion_(motion),
+      ncells_(residual.cellCount()),
+      block_(motion.reference()),
+      preconditioner_(residual, first_order, preconditioner) {}
 
 template <int Dim> AleFlowSystem<Dim>::~AleFlowSystem() = default;
 
@@ -39,8 +43,7 @@ template <int Dim> mesh::StructuredBlock AleFlowSystem<Dim>::meshAt(double t) co
   return b;
 }
 
-template <int Dim>
-std::vector<double> AleFlowSystem<Dim>::initialState(double t, const std::vector<double>& U) {
+template <int Dim> std::vector<double> AleFlowSystem<Dim>::initialState(double t, const std::vector<double>& U) {
   const auto& g = geometry(t);
   std::vector<double> y(size());
   for (std::size_t c = 0; c < ncells_; ++c) {
@@ -70,7 +73,8 @@ template <int Dim>
 void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) {
   const std::size_t n = size();
   if (!exact_products_ && fy) {
-    time::finiteDifferenceProduct(n, y, fy, v, Jv, [&](const double* yy, double* ff) { rhs(t, yy, ff); }, yp_, fp_);
+    time::finiteDifferenceProduct(
+        n, y, fy, v, Jv, [&](const double* yy, double* ff) { rhs(t, yy, ff); }, yp_, fp_);
     for (std::size_t c = 0; c < ncells_; ++c) Jv[ncells_ * Nv + c] = 0.0;  // exactly: dV/dt does not depend on y
     return;
   }

@@ -32,8 +32,9 @@ CoupledJacobian<Dim>::CoupledJacobian(const MonolithicAeroelasticSystem<Dim>& sy
   const std::array<int, 3> nd = ref.dims();
   const std::array<int, 3> cells{nd[0] - 1, nd[1] - 1, Dim == 3 ? nd[2] - 1 : 1};
   auto cellIndex = [&](int i, int j, int k) {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(cells[0]) *
-           (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(cells[0]) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
   };
 
   const int radius = s.residual_.scheme().reconstruction.stencilRadius();
@@ -109,7 +110,8 @@ CoupledJacobian<Dim>::CoupledJacobian(const MonolithicAeroelasticSystem<Dim>& sy
   for (std::size_t j = 0; j < m; ++j) {
     double smax = 0.0;
     for (const auto& v : s.shapes_[j]) smax = std::max(smax, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
-    if (!(smax > 0)) throw std::invalid_argument("coupled Jacobian: mode " + std::to_string(j + 1) + " does not move the mesh");
+    if (!(smax > 0))
+      throw std::invalid_argument("coupled Jacobian: mode " + std::to_string(j + 1) + " does not move the mesh");
     modal_step_[j] = kNodeStepFraction * shortest_edge / smax;
     modal_step_[m + j] = kGridSpeedStep / smax;
   }
@@ -307,7 +309,8 @@ template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y
         for (int v = 0; v < Nv; ++v) {
           double du = 0.0;
           for (std::size_t i = 0; i < m; ++i)
-            du += s.B_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i)) * s.load_scale_ * G[(l * m + i) * Nv + v];
+            du += s.B_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i)) * s.load_scale_ *
+                  G[(l * m + i) * Nv + v];
           values[position(row, c * Nv + v)] = du / V[c];
           dv -= du * U[c * Nv + v] / V[c];
         }

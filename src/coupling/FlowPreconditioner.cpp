@@ -9,9 +9,12 @@ namespace aeromol::coupling {
 
 const char* toString(PreconditionerKind k) {
   switch (k) {
-  case PreconditionerKind::Klu: return "klu";
-  case PreconditionerKind::BlockIlu0: return "ilu0";
-  case PreconditionerKind::BlockIlu0Muscl: return "ilu0-muscl";
+    case PreconditionerKind::Klu:
+      return "klu";
+    case PreconditionerKind::BlockIlu0:
+      return "ilu0";
+    case PreconditionerKind::BlockIlu0Muscl:
+      return "ilu0-muscl";
   }
   return "?";
 }
@@ -19,7 +22,8 @@ const char* toString(PreconditionerKind k) {
 template <int Dim>
 FlowPreconditioner<Dim>::FlowPreconditioner(const flow::EulerResidual<Dim>& residual,
                                             const flow::EulerResidual<Dim>& first_order, PreconditionerKind kind)
-    : ncells_(residual.cellCount()), assembler_(kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
+    : ncells_(residual.cellCount()),
+      assembler_(kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
       kind_(kind) {}
 
 template <int Dim> FlowPreconditioner<Dim>::~FlowPreconditioner() = default;

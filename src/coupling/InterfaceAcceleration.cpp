@@ -30,7 +30,8 @@ Eigen::VectorXd AitkenRelaxation::next(const Eigen::VectorXd& q, const Eigen::Ve
   requireSameSize(q, h);
   const Eigen::VectorXd r = h - q;
   if (has_previous_) {
-    if (r.size() != r_prev_.size()) throw std::invalid_argument("Aitken relaxation: interface size changed within a step");
+    if (r.size() != r_prev_.size())
+      throw std::invalid_argument("Aitken relaxation: interface size changed within a step");
     const Eigen::VectorXd d = r - r_prev_;
     if (d.squaredNorm() > 0) omega_ = -omega_ * r_prev_.dot(d) / d.squaredNorm();
   }
@@ -104,9 +105,12 @@ InterfaceAccelerationKind interfaceAccelerationFromString(const std::string& s) 
 
 std::unique_ptr<InterfaceAcceleration> makeInterfaceAcceleration(InterfaceAccelerationKind kind) {
   switch (kind) {
-    case InterfaceAccelerationKind::None: return std::make_unique<ConstantRelaxation>(1.0);
-    case InterfaceAccelerationKind::Aitken: return std::make_unique<AitkenRelaxation>(1.0);
-    case InterfaceAccelerationKind::IqnIls: return std::make_unique<IqnIls>(0);
+    case InterfaceAccelerationKind::None:
+      return std::make_unique<ConstantRelaxation>(1.0);
+    case InterfaceAccelerationKind::Aitken:
+      return std::make_unique<AitkenRelaxation>(1.0);
+    case InterfaceAccelerationKind::IqnIls:
+      return std::make_unique<IqnIls>(0);
   }
   throw std::invalid_argument("unknown interface acceleration kind");
 }

@@ -20,7 +20,7 @@
 namespace aeromol::coupling {
 
 class InterfaceAcceleration {
- public:
+public:
   virtual ~InterfaceAcceleration() = default;
   // Forgets the previous time step: history and relaxation factor back to their initial state.
   virtual void startStep() = 0;
@@ -31,27 +31,27 @@ class InterfaceAcceleration {
 };
 
 class ConstantRelaxation final : public InterfaceAcceleration {
- public:
+public:
   explicit ConstantRelaxation(double omega) : omega_(omega) {}
   void startStep() override {}
   Eigen::VectorXd next(const Eigen::VectorXd& q, const Eigen::VectorXd& h) override;
   const char* name() const override { return "constant-relaxation"; }
   double omega() const { return omega_; }
 
- private:
+private:
   double omega_;
 };
 
 // omega_k = -omega_{k-1} r_{k-1}.(r_k - r_{k-1}) / |r_k - r_{k-1}|^2 (kept when r_k = r_{k-1}).
 class AitkenRelaxation final : public InterfaceAcceleration {
- public:
+public:
   explicit AitkenRelaxation(double initial_omega = 1.0) : initial_omega_(initial_omega), omega_(initial_omega) {}
   void startStep() override;
   Eigen::VectorXd next(const Eigen::VectorXd& q, const Eigen::VectorXd& h) override;
   const char* name() const override { return "aitken"; }
   double omega() const { return omega_; }  // the factor of the latest subiteration
 
- private:
+private:
   double initial_omega_, omega_;
   Eigen::VectorXd r_prev_;
   bool has_previous_ = false;
@@ -62,14 +62,14 @@ class AitkenRelaxation final : public InterfaceAcceleration {
 // them (0: the interface dimension, which keeps the least-squares problem well posed). The first
 // subiteration is q + 1.0 r.
 class IqnIls final : public InterfaceAcceleration {
- public:
+public:
   explicit IqnIls(std::size_t max_columns = 0) : max_columns_(max_columns) {}
   void startStep() override;
   Eigen::VectorXd next(const Eigen::VectorXd& q, const Eigen::VectorXd& h) override;
   const char* name() const override { return "iqn-ils"; }
   std::size_t columns() const { return dr_.size(); }  // history kept (only the columns still usable)
 
- private:
+private:
   std::size_t max_columns_;
   std::vector<Eigen::VectorXd> dr_, dh_;  // newest first
   Eigen::VectorXd r_prev_, h_prev_;

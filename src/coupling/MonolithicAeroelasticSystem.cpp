@@ -21,9 +21,12 @@ template <int Dim> struct MonolithicAeroelasticSystem<Dim>::CoupledPreconditione
   bool have = false;
 
   CoupledPreconditioner(const MonolithicAeroelasticSystem& system, const flow::EulerResidual<Dim>& first_order)
-      : jacobian(system, first_order), values(jacobian.pattern().nonzeros(), 0.0),
-        diagonal(jacobian.pattern().diagonalPositions()), matrix(jacobian.pattern(), ctx),
-        r(static_cast<sunindextype>(system.size()), ctx), z(static_cast<sunindextype>(system.size()), ctx),
+      : jacobian(system, first_order),
+        values(jacobian.pattern().nonzeros(), 0.0),
+        diagonal(jacobian.pattern().diagonalPositions()),
+        matrix(jacobian.pattern(), ctx),
+        r(static_cast<sunindextype>(system.size()), ctx),
+        z(static_cast<sunindextype>(system.size()), ctx),
         klu(matrix, r, "coupled KLU preconditioner") {}
   void factor(double gamma) {
     double* a = matrix.values();
@@ -48,11 +51,18 @@ template <int Dim>
 MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
     const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
     const motion::SpringMesh& springs, const structure::ModeShapes& wall_shapes, structure::ModeShapes face_shapes,
-    const structure::StateSpace& structure, double load_scale,
-    MonolithicOptions options)
-    : residual_(residual), reference_(springs.reference()), ncells_(residual.cellCount()), modes_(wall_shapes.modeCount()),
-      face_shapes_(std::move(face_shapes)), A_(structure.A), B_(structure.B), load_scale_(load_scale),
-      options_(options), structure_offset_(0), first_order_(first_order),
+    const structure::StateSpace& structure, double load_scale, MonolithicOptions options)
+    : residual_(residual),
+      reference_(springs.reference()),
+      ncells_(residual.cellCount()),
+      modes_(wall_shapes.modeCount()),
+      face_shapes_(std::move(face_shapes)),
+      A_(structure.A),
+      B_(structure.B),
+      load_scale_(load_scale),
+      options_(options),
+      structure_offset_(0),
+      first_order_(first_order),
       flow_preconditioner_(residual, first_order, options.preconditioner) {
   if (A_.rows() != static_cast<Eigen::Index>(2 * modes_) || B_.cols() != static_cast<Eigen::Index>(modes_) ||
       face_shapes_.modeCount() != modes_)
@@ -136,7 +146,8 @@ template <int Dim> std::vector<double> MonolithicAeroelasticSystem<Dim>::conserv
 }
 
 template <int Dim>
-std::vector<double> MonolithicAeroelasticSystem<Dim>::initialState(const std::vector<double>& U, const Eigen::VectorXd& x) {
+std::vector<double> MonolithicAeroelasticSystem<Dim>::initialState(const std::vector<double>& U,
+                                                                   const Eigen::VectorXd& x) {
   if (U.size() != ncells_ * Nv || x.size() != static_cast<Eigen::Index>(2 * modes_))
     throw std::invalid_argument("monolithic system: initial state has the wrong size");
   std::vector<double> y(size(), 0.0);
@@ -185,14 +196,15 @@ template <int Dim>
 void MonolithicAeroelasticSystem<Dim>::structureRates(double t, const double* y, const mesh::BlockMetrics& g,
                                                       double* ydot) const {
   const std::vector<double> U = conserved(y);
-  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()), face_shapes_.fields(),
-                                               options_.force_reference_area);
+  const auto cq = flow::modalForceCoefficients(flow::surfacePressure<Dim>(residual_, g, U.data()),
+                                               face_shapes_.fields(), options_.force_reference_area);
   const Eigen::Map<const Eigen::VectorXd> x(y + structure_offset_, static_cast<Eigen::Index>(2 * modes_));
   Eigen::VectorXd u(static_cast<Eigen::Index>(modes_));
   for (std::size_t j = 0; j < modes_; ++j) {
     u(static_cast<Eigen::Index>(j)) = load_scale_ * cq[j];
     if (j < options_.excitation_amplitude.size())
-      u(static_cast<Eigen::Index>(j)) += excitationPulse(options_.excitation_amplitude[j], options_.excitation_width, t);
+      u(static_cast<Eigen::Index>(j)) +=
+          excitationPulse(options_.excitation_amplitude[j], options_.excitation_width, t);
   }
   Eigen::Map<Eigen::VectorXd>(ydot + structure_offset_, static_cast<Eigen::Index>(2 * modes_)) = A_ * x + B_ * u;
 }
@@ -300,7 +312,8 @@ template <int Dim> void MonolithicAeroelasticSystem<Dim>::jacobianMatrix(double 
 }
 
 template <int Dim>
-typename MonolithicAeroelasticSystem<Dim>::PreconditionerState MonolithicAeroelasticSystem<Dim>::preconditionerState() const {
+typename MonolithicAeroelasticSystem<Dim>::PreconditionerState MonolithicAeroelasticSystem<Dim>::preconditionerState()
+    const {
   if (!options_.coupled_preconditioner) return flow_preconditioner_.state();
   PreconditionerState s;
   if (coupled_ && coupled_->have) {

@@ -57,7 +57,7 @@ enum class MonolithicSplit { FullyImplicit, StructureExplicit };
 
 struct MonolithicOptions {
   MonolithicSplit split = MonolithicSplit::FullyImplicit;
-  double mesh_relaxation = 1.0;  // lambda (per c/a_inf)
+  double mesh_relaxation = 1.0;                                       // lambda (per c/a_inf)
   PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;  // flow block of block Gauss-Seidel
   bool coupled_preconditioner = false;  // KLU of I - gamma J~ over all blocks instead of block Gauss-Seidel
   // External generalized force added to u (a smooth pulse, for verification with a smooth start):
@@ -141,9 +141,9 @@ private:
   const flow::EulerResidual<Dim>& residual_;
   mesh::StructuredBlock reference_;
   std::size_t ncells_, modes_;
-  std::vector<std::size_t> free_nodes_;      // representative free nodes, in d's order
-  std::vector<long> free_slot_;              // per node: its d slot (its representative's), or -1
-  structure::ModeShapes shapes_;             // S_j at every node
+  std::vector<std::size_t> free_nodes_;  // representative free nodes, in d's order
+  std::vector<long> free_slot_;          // per node: its d slot (its representative's), or -1
+  structure::ModeShapes shapes_;         // S_j at every node
   structure::ModeShapes face_shapes_;
   Eigen::MatrixXd A_, B_;
   double load_scale_;

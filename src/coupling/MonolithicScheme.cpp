@@ -54,7 +54,8 @@ template <int Dim> void MonolithicScheme<Dim>::step() {
   this->y_ = std::move(y);
   this->u_nm1_ = this->u_n_;
   this->u_n_ = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(m));
-  this->x_n_ = Eigen::Map<const Eigen::VectorXd>(this->y_.data() + system_->structureOffset(), static_cast<Eigen::Index>(2 * m));
+  this->x_n_ =
+      Eigen::Map<const Eigen::VectorXd>(this->y_.data() + system_->structureOffset(), static_cast<Eigen::Index>(2 * m));
   this->record(s, min_ratio);
 }
 

@@ -28,7 +28,9 @@ private:
   static MarchOptions withIntegrator(MarchOptions m, MonolithicSplit split);
   std::vector<double> loads(const std::vector<double>& y, AeroelasticSample& s) const;
   time::OdeSystem& odeSystem() override { return *system_; }
-  typename FlowPreconditioner<Dim>::State preconditionerState() const override { return system_->preconditionerState(); }
+  typename FlowPreconditioner<Dim>::State preconditionerState() const override {
+    return system_->preconditionerState();
+  }
   void restorePreconditioner(const typename FlowPreconditioner<Dim>::State& s) override {
     system_->restorePreconditionerState(s);
   }

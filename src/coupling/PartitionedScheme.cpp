@@ -11,7 +11,9 @@ namespace aeromol::coupling {
 template <int Dim>
 PartitionedScheme<Dim>::PartitionedScheme(AeroelasticProblem<Dim> problem, const std::vector<double>& steady_state,
                                           const MarchOptions& march, const PartitionedOptions& options)
-    : AeroelasticScheme<Dim>(std::move(problem), march), stm_(this->problem_.structure, march.dt), options_(options),
+    : AeroelasticScheme<Dim>(std::move(problem), march),
+      stm_(this->problem_.structure, march.dt),
+      options_(options),
       motion_(this->problem_.springs.reference()) {
   const auto& p = this->problem_;
   const auto& block = p.springs.reference();
@@ -95,7 +97,8 @@ std::vector<double> PartitionedScheme<Dim>::flowStep(double t0, double t1, const
     // predicted); the other nodes with the step's mean speed.
     const std::size_t m = p.modeCount();
     std::vector<mesh::Vec3> x0 = p.springs.displaced(d_n_).nodes(), x1 = next.nodes();
-    std::vector<mesh::Vec3> v0 = p.node_shapes.superpose(this->x_n_.data() + m), v1 = p.node_shapes.superpose(x_hat.data() + m);
+    std::vector<mesh::Vec3> v0 = p.node_shapes.superpose(this->x_n_.data() + m),
+                            v1 = p.node_shapes.superpose(x_hat.data() + m);
     const auto& roles = p.springs.roles();
     for (std::size_t n = 0; n < x0.size(); ++n)
       if (roles[n] != motion::NodeRole::Prescribed)
@@ -140,7 +143,8 @@ template <int Dim> void PartitionedScheme<Dim>::step() {
   this->record(e.sample, e.min_ratio);
 }
 
-template <int Dim> void SubiteratedScheme<Dim>::iterate(typename PartitionedScheme<Dim>::Evaluation& e, double t0, double t1) {
+template <int Dim>
+void SubiteratedScheme<Dim>::iterate(typename PartitionedScheme<Dim>::Evaluation& e, double t0, double t1) {
   const auto mi = static_cast<Eigen::Index>(this->problem_.modeCount());
   acceleration_->startStep();
   Eigen::VectorXd q = e.x_hat.head(mi);
@@ -148,8 +152,10 @@ template <int Dim> void SubiteratedScheme<Dim>::iterate(typename PartitionedSche
     const Eigen::VectorXd h = e.x.head(mi);
     if (convergence_.converged(q, h)) break;
     if (k >= options_.max_subiterations)
-      throw std::runtime_error(fmt::format("subiterated coupling did not converge in {} subiterations at step {} "
-                                           "(t = {:.6g}): |r| = {:.3e}", k, this->n_ + 1, t1, convergence_.residual(q, h)));
+      throw std::runtime_error(
+          fmt::format("subiterated coupling did not converge in {} subiterations at step {} "
+                      "(t = {:.6g}): |r| = {:.3e}",
+                      k, this->n_ + 1, t1, convergence_.residual(q, h)));
     q = acceleration_->next(q, h);
     e.x_hat.head(mi) = q;
     this->evaluate(e, t0, t1, true);

@@ -29,12 +29,12 @@ protected:
 
   // One coupled evaluation of step n -> n+1 for the prediction x_hat.
   struct Evaluation {
-    Eigen::VectorXd x_hat;        // structural prediction [q; q'] at t1
-    motion::Displacements d;      // mesh of x_hat
+    Eigen::VectorXd x_hat;    // structural prediction [q; q'] at t1
+    motion::Displacements d;  // mesh of x_hat
     double min_ratio = 1.0;
-    std::vector<double> y;        // flow state at t1
+    std::vector<double> y;  // flow state at t1
     AeroelasticSample sample;
-    Eigen::VectorXd u, x;         // loads at t1, corrected structural state
+    Eigen::VectorXd u, x;  // loads at t1, corrected structural state
   };
   void evaluate(Evaluation& e, double t0, double t1, bool permit_reuse);
   virtual Eigen::VectorXd predict() const = 0;
@@ -43,7 +43,9 @@ protected:
   virtual void iterate(Evaluation&, double, double) {}
 
   time::OdeSystem& odeSystem() override { return *system_; }
-  typename FlowPreconditioner<Dim>::State preconditionerState() const override { return system_->preconditionerState(); }
+  typename FlowPreconditioner<Dim>::State preconditionerState() const override {
+    return system_->preconditionerState();
+  }
   void restorePreconditioner(const typename FlowPreconditioner<Dim>::State& s) override {
     system_->restorePreconditionerState(s);
   }
@@ -100,7 +102,9 @@ template <int Dim> class SubiteratedScheme final : public StmScheme<Dim> {
 public:
   SubiteratedScheme(AeroelasticProblem<Dim> p, const std::vector<double>& steady, const MarchOptions& m,
                     const PartitionedOptions& o, const SubiterationOptions& s)
-      : StmScheme<Dim>(std::move(p), steady, m, o), options_(s), acceleration_(makeInterfaceAcceleration(s.acceleration)),
+      : StmScheme<Dim>(std::move(p), steady, m, o),
+        options_(s),
+        acceleration_(makeInterfaceAcceleration(s.acceleration)),
         convergence_{s.tolerance} {}
   const char* name() const override { return toString(CouplingSchemeKind::Subiterated); }
 

@@ -1,18 +1,22 @@
 #include "flow/Boundary.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace aeromol::flow {
 
 const char* toString(BoundaryKind k) {
   switch (k) {
-    case BoundaryKind::Wall: return "wall";
-    case BoundaryKind::FarField: return "far-field";
-    case BoundaryKind::CMeshCut: return "wake-cut";
-    case BoundaryKind::Symmetry: return "symmetry";
+    case BoundaryKind::Wall:
+      return "wall";
+    case BoundaryKind::FarField:
+      return "far-field";
+    case BoundaryKind::CMeshCut:
+      return "wake-cut";
+    case BoundaryKind::Symmetry:
+      return "symmetry";
   }
   return "?";
 }

@@ -19,8 +19,8 @@ enum class BoundaryKind {
 const char* toString(BoundaryKind k);
 
 struct BoundarySegment {
-  int dir = 1;   // index direction normal to the block face
-  int side = 0;  // 0: min face, 1: max face
+  int dir = 1;                                  // index direction normal to the block face
+  int side = 0;                                 // 0: min face, 1: max face
   std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};  // half-open cell ranges in the tangential directions
   BoundaryKind kind = BoundaryKind::FarField;
 };

@@ -1,8 +1,8 @@
 #include "flow/EulerResidual.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace aeromol::flow {
@@ -11,8 +11,7 @@ template <int Dim>
 EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLayout layout, FreeStream free_stream,
                                   SpatialScheme scheme)
     : layout_(std::move(layout)), free_stream_(free_stream), scheme_(scheme) {
-  if (metrics.dim != Dim)
-    throw std::invalid_argument(fmt::format("EulerResidual<{}>: mesh is {}-D", Dim, metrics.dim));
+  if (metrics.dim != Dim) throw std::invalid_argument(fmt::format("EulerResidual<{}>: mesh is {}-D", Dim, metrics.dim));
   cells_ = metrics.cells;
   ncells_ = metrics.cellCount();
   for (int d = 0; d < 3; ++d) pdims_[d] = d < Dim ? static_cast<std::size_t>(cells_[d] + 4) : 1;
@@ -52,8 +51,12 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
             gi[d] = s.side == 0 ? -g : cells_[d] - 1 + g;
             switch (s.kind) {
               case BoundaryKind::Wall:
-              case BoundaryKind::Symmetry: di[d] = s.side == 0 ? g - 1 : cells_[d] - g; break;
-              case BoundaryKind::FarField: di[d] = s.side == 0 ? 0 : cells_[d] - 1; break;
+              case BoundaryKind::Symmetry:
+                di[d] = s.side == 0 ? g - 1 : cells_[d] - g;
+                break;
+              case BoundaryKind::FarField:
+                di[d] = s.side == 0 ? 0 : cells_[d] - 1;
+                break;
               case BoundaryKind::CMeshCut:
                 if (d != 1 || s.side != 0) throw std::invalid_argument("wake cut must lie on the j-min face");
                 di[0] = cells_[0] - 1 - i;
@@ -85,15 +88,14 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
             t[d] = side == 0 ? -1 : cells_[d];
             if (!covered[padded(t[0], t[1], t[2])]) {
               const char* dn[] = {"i", "j", "k"};
-              throw std::invalid_argument(fmt::format("boundary layout: no condition on the {}-{} face at cell ({}, {}, {})",
-                                                      dn[d], side == 0 ? "min" : "max", i, j, k));
+              throw std::invalid_argument(
+                  fmt::format("boundary layout: no condition on the {}-{} face at cell ({}, {}, {})", dn[d],
+                              side == 0 ? "min" : "max", i, j, k));
             }
           }
 }
 
-template <int Dim>
-template <class T>
-void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W) const {
+template <int Dim> template <class T> void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W) const {
   const double gamma = free_stream_.gamma;
   const auto winf = free_stream_.template primitive<Dim>();
   const double ainf = 1.0;
@@ -199,7 +201,8 @@ void EulerResidual<Dim>::faceFlux(const mesh::BlockMetrics& geom, const T* W, in
 
 template <int Dim>
 template <class T>
-const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws) const {
+const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, const T* U,
+                                             ResidualWorkspace<T>& ws) const {
   ws.primitive.assign(npadded_ * Nv, T(1.0));
   T* W = ws.primitive.data();
   for (std::size_t c = 0; c < ncells_; ++c)
@@ -237,8 +240,7 @@ void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T*
   }
 }
 
-template <int Dim>
-void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const {
+template <int Dim> void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const {
   ResidualWorkspace<double> ws;
   evaluate(geom, U, R, ws);
 }
@@ -288,8 +290,7 @@ std::vector<double> EulerResidual<Dim>::boundaryFluxSum(const mesh::BlockMetrics
   return sum;
 }
 
-template <int Dim>
-std::vector<std::vector<std::size_t>> EulerResidual<Dim>::dependencyStencil(int radius) const {
+template <int Dim> std::vector<std::vector<std::size_t>> EulerResidual<Dim>::dependencyStencil(int radius) const {
   std::vector<std::vector<std::size_t>> dep(ncells_);
   mesh::BlockMetrics idx;
   idx.cells = cells_;
@@ -363,9 +364,13 @@ template void EulerResidual<3>::evaluate<double>(const mesh::BlockMetrics&, cons
                                                  ResidualWorkspace<double>&) const;
 template void EulerResidual<3>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
                                                   ResidualWorkspace<Complex>&) const;
-template void EulerResidual<2>::wallFluxes<double>(const mesh::BlockMetrics&, const double*, std::vector<double>&) const;
-template void EulerResidual<2>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*, std::vector<Complex>&) const;
-template void EulerResidual<3>::wallFluxes<double>(const mesh::BlockMetrics&, const double*, std::vector<double>&) const;
-template void EulerResidual<3>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*, std::vector<Complex>&) const;
+template void EulerResidual<2>::wallFluxes<double>(const mesh::BlockMetrics&, const double*,
+                                                   std::vector<double>&) const;
+template void EulerResidual<2>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*,
+                                                    std::vector<Complex>&) const;
+template void EulerResidual<3>::wallFluxes<double>(const mesh::BlockMetrics&, const double*,
+                                                   std::vector<double>&) const;
+template void EulerResidual<3>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*,
+                                                    std::vector<Complex>&) const;
 
 }  // namespace aeromol::flow

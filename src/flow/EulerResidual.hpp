@@ -25,23 +25,20 @@ struct SpatialScheme {
 
 // Scratch space of one residual evaluation (padded primitive field). Not state: any content is
 // overwritten by every call.
-template <class T> struct ResidualWorkspace {
-  std::vector<T> primitive;
-};
+template <class T> struct ResidualWorkspace { std::vector<T> primitive; };
 
 // One wall face, as needed for surface pressures and forces.
 struct WallFace {
   int dir = 1, side = 0;
-  std::size_t face = 0;   // index into metrics.face_area[dir]
-  std::size_t cell = 0;   // adjacent interior cell
+  std::size_t face = 0;  // index into metrics.face_area[dir]
+  std::size_t cell = 0;  // adjacent interior cell
 };
 
 template <int Dim> class EulerResidual {
 public:
   static constexpr int Nv = Dim + 2;
 
-  EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLayout layout, FreeStream free_stream,
-                SpatialScheme scheme);
+  EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLayout layout, FreeStream free_stream, SpatialScheme scheme);
 
   std::size_t cellCount() const { return ncells_; }
   std::size_t size() const { return ncells_ * Nv; }
@@ -51,8 +48,7 @@ public:
   const std::vector<WallFace>& wallFaces() const { return wall_faces_; }
 
   // R(U) for conserved U (size() values, cell-major: U[c*Nv + v]).
-  template <class T>
-  void evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const;
+  template <class T> void evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const;
   void evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const;
 
   // Net flux through each wall face (integrated, Nv values per wall face): the discrete surface force.
@@ -74,17 +70,17 @@ public:
 
 private:
   struct Ghost {
-    std::size_t padded = 0;   // padded index of the ghost cell
-    std::size_t donor = 0;    // interior cell whose state defines it
+    std::size_t padded = 0;  // padded index of the ghost cell
+    std::size_t donor = 0;   // interior cell whose state defines it
     BoundaryKind kind = BoundaryKind::FarField;
     int dir = 0;
-    std::size_t face = 0;     // boundary face between the ghost layers and the interior
-    double outward = 1.0;     // +1 if the face area vector points out of the domain
+    std::size_t face = 0;  // boundary face between the ghost layers and the interior
+    double outward = 1.0;  // +1 if the face area vector points out of the domain
   };
 
   std::size_t padded(int i, int j, int k) const {
-    return static_cast<std::size_t>(i + 2) + pdims_[0] * (static_cast<std::size_t>(j + 2) +
-           pdims_[1] * static_cast<std::size_t>(Dim == 3 ? k + 2 : 0));
+    return static_cast<std::size_t>(i + 2) +
+           pdims_[0] * (static_cast<std::size_t>(j + 2) + pdims_[1] * static_cast<std::size_t>(Dim == 3 ? k + 2 : 0));
   }
   template <class T> void fillGhosts(const mesh::BlockMetrics& geom, T* W) const;
   // Primitive variables of every cell and ghost, in the workspace's padded layout.
@@ -101,7 +97,7 @@ private:
   FreeStream free_stream_;
   SpatialScheme scheme_;
   std::vector<Ghost> ghosts_;
-  std::vector<long> ghost_donor_;   // padded index -> donor cell, -1 for interior/unused
+  std::vector<long> ghost_donor_;  // padded index -> donor cell, -1 for interior/unused
   std::vector<WallFace> wall_faces_;
   std::vector<std::size_t> interior_padded_;  // cell -> padded index
 };

@@ -17,9 +17,9 @@ inline const NameTable<FluxScheme>& fluxSchemeNames() {
 }
 
 template <int Dim> struct FaceGeometry {
-  double n[Dim];   // unit normal
-  double area;     // |S|
-  double vn;       // normal grid speed g/|S|
+  double n[Dim];  // unit normal
+  double area;    // |S|
+  double vn;      // normal grid speed g/|S|
   static FaceGeometry make(const double* S, double grid_flux) {
     FaceGeometry f;
     double s2 = 0.0;
@@ -32,8 +32,7 @@ template <int Dim> struct FaceGeometry {
 };
 
 // Physical flux F·n: mass rho*Ur, momentum rho u Ur + p n, energy E Ur + p (u·n), Ur = u·n - vn.
-template <int Dim, class T>
-inline void physicalFlux(const T* W, const FaceGeometry<Dim>& f, double gamma, T* F) {
+template <int Dim, class T> inline void physicalFlux(const T* W, const FaceGeometry<Dim>& f, double gamma, T* F) {
   const T rho = W[0], p = W[Dim + 1];
   T un = T(0.0), q2 = T(0.0);
   for (int d = 0; d < Dim; ++d) {
@@ -62,13 +61,17 @@ inline void vanLeerSplit(const T* W, const FaceGeometry<Dim>& f, double gamma, d
   const T ur = un - f.vn;
   const T mach = ur / a;
   if (re(mach) >= 1.0) {
-    if (sign > 0) physicalFlux<Dim>(W, f, gamma, F);
-    else for (int v = 0; v < Dim + 2; ++v) F[v] = T(0.0);
+    if (sign > 0)
+      physicalFlux<Dim>(W, f, gamma, F);
+    else
+      for (int v = 0; v < Dim + 2; ++v) F[v] = T(0.0);
     return;
   }
   if (re(mach) <= -1.0) {
-    if (sign < 0) physicalFlux<Dim>(W, f, gamma, F);
-    else for (int v = 0; v < Dim + 2; ++v) F[v] = T(0.0);
+    if (sign < 0)
+      physicalFlux<Dim>(W, f, gamma, F);
+    else
+      for (int v = 0; v < Dim + 2; ++v) F[v] = T(0.0);
     return;
   }
   const T fm = sign * 0.25 * rho * a * (mach + sign) * (mach + sign);

@@ -10,8 +10,7 @@ namespace aeromol::flow {
 
 template <int Dim> constexpr int numVars() { return Dim + 2; }
 
-template <int Dim, class T>
-inline void consToPrim(const T* U, double gamma, T* W) {
+template <int Dim, class T> inline void consToPrim(const T* U, double gamma, T* W) {
   const T rho = U[0];
   T ke = T(0.0);
   W[0] = rho;
@@ -22,8 +21,7 @@ inline void consToPrim(const T* U, double gamma, T* W) {
   W[Dim + 1] = (gamma - 1.0) * (U[Dim + 1] - 0.5 * ke);
 }
 
-template <int Dim, class T>
-inline void primToCons(const T* W, double gamma, T* U) {
+template <int Dim, class T> inline void primToCons(const T* W, double gamma, T* U) {
   T q2 = T(0.0);
   U[0] = W[0];
   for (int d = 0; d < Dim; ++d) {

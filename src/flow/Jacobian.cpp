@@ -10,8 +10,7 @@ namespace {
 constexpr double kComplexStep = 1.0e-30;
 }
 
-template <int Dim>
-JacobianAssembler<Dim>::JacobianAssembler(const EulerResidual<Dim>& residual) : residual_(residual) {
+template <int Dim> JacobianAssembler<Dim>::JacobianAssembler(const EulerResidual<Dim>& residual) : residual_(residual) {
   rows_ = residual.dependencyStencil(residual.scheme().reconstruction.stencilRadius());
   const std::size_t n = rows_.size();
   col_rows_.assign(n, {});

@@ -34,10 +34,10 @@ public:
 
 private:
   const EulerResidual<Dim>& residual_;
-  std::vector<std::vector<std::size_t>> rows_;   // block row -> sorted block columns
-  std::vector<std::size_t> row_start_;           // block row -> offset of its first block in values
-  std::vector<int> color_;                        // cell -> colour
-  std::vector<std::vector<std::size_t>> members_; // colour -> cells
+  std::vector<std::vector<std::size_t>> rows_;     // block row -> sorted block columns
+  std::vector<std::size_t> row_start_;             // block row -> offset of its first block in values
+  std::vector<int> color_;                         // cell -> colour
+  std::vector<std::vector<std::size_t>> members_;  // colour -> cells
   // for each cell (column block): (row block, position of this column inside that row)
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> col_rows_;
   std::size_t ncolors_ = 0, nnz_ = 0;

@@ -10,12 +10,13 @@ namespace aeromol::flow {
 
 enum class Limiter { None, MinMod, VanAlbada };
 inline const NameTable<Limiter>& limiterNames() {
-  static const NameTable<Limiter> t{{Limiter::None, "none"}, {Limiter::MinMod, "minmod"}, {Limiter::VanAlbada, "van-albada"}};
+  static const NameTable<Limiter> t{
+      {Limiter::None, "none"}, {Limiter::MinMod, "minmod"}, {Limiter::VanAlbada, "van-albada"}};
   return t;
 }
 
 struct Reconstruction {
-  int order = 2;          // 1: piecewise constant, 2: MUSCL
+  int order = 2;  // 1: piecewise constant, 2: MUSCL
   double kappa = 1.0 / 3.0;
   Limiter limiter = Limiter::VanAlbada;
   double epsilon = 1.0e-6;  // smooth-limiter constant: keeps the limiter differentiable at extrema

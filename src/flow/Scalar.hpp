@@ -19,6 +19,9 @@ inline Complex cabs(const Complex& x) { return x.real() < 0.0 ? -x : x; }
 
 template <class T> inline T cmin(const T& a, const T& b) { return re(a) <= re(b) ? a : b; }
 template <class T> inline T cmax(const T& a, const T& b) { return re(a) >= re(b) ? a : b; }
-template <class T> inline T csqrt(const T& x) { using std::sqrt; return sqrt(x); }
+template <class T> inline T csqrt(const T& x) {
+  using std::sqrt;
+  return sqrt(x);
+}
 
 }  // namespace aeromol::flow

@@ -70,18 +70,21 @@ ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, cons
   return c;
 }
 
-template std::vector<SurfacePoint> surfacePressure<2>(const EulerResidual<2>&, const mesh::BlockMetrics&, const double*);
-template std::vector<SurfacePoint> surfacePressure<3>(const EulerResidual<3>&, const mesh::BlockMetrics&, const double*);
+template std::vector<SurfacePoint> surfacePressure<2>(const EulerResidual<2>&, const mesh::BlockMetrics&,
+                                                      const double*);
+template std::vector<SurfacePoint> surfacePressure<3>(const EulerResidual<3>&, const mesh::BlockMetrics&,
+                                                      const double*);
 
 namespace {
 // n_k . d_ik: the normal component of mode i's displacement at wall face k (C_Q's projection).
 double normalComponent(const SurfacePoint& p, const mesh::Vec3& d) {
   return p.normal[0] * d[0] + p.normal[1] * d[1] + p.normal[2] * d[2];
 }
-void requireFaceShapes(const std::vector<SurfacePoint>& surface, const std::vector<std::vector<mesh::Vec3>>& face_shapes,
-                       const char* who) {
+void requireFaceShapes(const std::vector<SurfacePoint>& surface,
+                       const std::vector<std::vector<mesh::Vec3>>& face_shapes, const char* who) {
   for (const auto& f : face_shapes)
-    if (f.size() != surface.size()) throw std::invalid_argument(std::string(who) + ": a mode shape does not match the wall faces");
+    if (f.size() != surface.size())
+      throw std::invalid_argument(std::string(who) + ": a mode shape does not match the wall faces");
 }
 }  // namespace
 
@@ -105,7 +108,8 @@ std::vector<std::vector<double>> modalForcePressureWeights(const std::vector<Sur
   std::vector<std::vector<double>> w(face_shapes.size(), std::vector<double>(surface.size(), 0.0));
   for (std::size_t i = 0; i < face_shapes.size(); ++i)
     for (std::size_t k = 0; k < surface.size(); ++k)
-      w[i][k] = -normalComponent(surface[k], face_shapes[i][k]) * surface[k].area / fs.dynamicPressure() / reference_area;
+      w[i][k] =
+          -normalComponent(surface[k], face_shapes[i][k]) * surface[k].area / fs.dynamicPressure() / reference_area;
   return w;
 }
 

@@ -15,7 +15,7 @@ struct SurfacePoint {
   mesh::Vec3 x{0, 0, 0};       // face centre
   mesh::Vec3 normal{0, 0, 0};  // unit normal out of the body (into the fluid)
   double area = 0.0;
-  double pressure = 0.0;               // from the wall-face momentum flux (used for forces)
+  double pressure = 0.0;  // from the wall-face momentum flux (used for forces)
   double cp = 0.0;
   double pressure_extrapolated = 0.0;  // cell-centre pressure extrapolated from two cells
   double cp_extrapolated = 0.0;
@@ -34,8 +34,8 @@ std::vector<SurfacePoint> surfacePressure(const EulerResidual<Dim>& residual, co
 // Reference length = chord 1, moment reference point (x_ref, y_ref) (default the quarter chord of
 // the airfoil at rest; a plunging airfoil carries its reference point along); coefficients per
 // unit dynamic pressure and reference_area (1 in 2-D: unit span; the wall's planform in 3-D).
-ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs,
-                                  double x_ref = 0.25, double y_ref = 0.0, double reference_area = 1.0);
+ForceCoefficients integrateForces(const std::vector<SurfacePoint>& surface, const FreeStream& fs, double x_ref = 0.25,
+                                  double y_ref = 0.0, double reference_area = 1.0);
 
 // Generalized force coefficients of structural modes, C_Qi = -Σ_faces Cp (n . d_i) area / reference_area,
 // with d_i the displacement of mode i per unit q_i at each wall face (surfacePressure's face order).

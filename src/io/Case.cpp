@@ -104,13 +104,19 @@ std::string keySuggestion(const Schema& schema, const std::string& key) {
   for (const KeyDef& d : schema) {
     if (d.key != key && nameOf(d.key) == name) {
       const std::size_t dist = levenshtein(key, d.key);
-      if (dist < best_dist) { best = &d; best_dist = dist; }
+      if (dist < best_dist) {
+        best = &d;
+        best_dist = dist;
+      }
     }
   }
   if (!best) {
     for (const KeyDef& d : schema) {
       const std::size_t dist = levenshtein(key, d.key);
-      if (dist < best_dist) { best = &d; best_dist = dist; }
+      if (dist < best_dist) {
+        best = &d;
+        best_dist = dist;
+      }
     }
     if (best_dist > 3) best = nullptr;
   }
@@ -122,7 +128,10 @@ std::string sectionSuggestion(const Schema& schema, const std::string& section) 
   std::size_t best_dist = std::numeric_limits<std::size_t>::max();
   for (const std::string& s : schemaSections(schema)) {
     const std::size_t dist = levenshtein(section, s);
-    if (dist < best_dist) { best = s; best_dist = dist; }
+    if (dist < best_dist) {
+      best = s;
+      best_dist = dist;
+    }
   }
   if (best.empty() || best_dist > 3 || best_dist >= section.size()) return {};
   return fmt::format(" (did you mean [{}]?)", best);
@@ -130,22 +139,32 @@ std::string sectionSuggestion(const Schema& schema, const std::string& section) 
 
 std::size_t variantIndex(ValueType type) {
   switch (type) {
-    case ValueType::Boolean: return 0;
-    case ValueType::Integer: return 1;
-    case ValueType::Real: return 2;
-    case ValueType::String: return 3;
-    case ValueType::RealList: return 4;
+    case ValueType::Boolean:
+      return 0;
+    case ValueType::Integer:
+      return 1;
+    case ValueType::Real:
+      return 2;
+    case ValueType::String:
+      return 3;
+    case ValueType::RealList:
+      return 4;
   }
   return 0;
 }
 
 const char* accessorFor(ValueType type) {
   switch (type) {
-    case ValueType::Boolean: return "flag";
-    case ValueType::Integer: return "integer";
-    case ValueType::Real: return "real";
-    case ValueType::String: return "text";
-    case ValueType::RealList: return "reals";
+    case ValueType::Boolean:
+      return "flag";
+    case ValueType::Integer:
+      return "integer";
+    case ValueType::Real:
+      return "real";
+    case ValueType::String:
+      return "text";
+    case ValueType::RealList:
+      return "reals";
   }
   return "?";
 }
@@ -241,9 +260,12 @@ std::string describeNode(const toml::node& node, bool expand_array = false) {
   if (node.is_array()) return "[...]";
   if (node.is_table()) return "{...}";
   std::ostringstream os;
-  if (auto d = node.as_date()) os << d->get();
-  else if (auto t = node.as_time()) os << t->get();
-  else if (auto dt = node.as_date_time()) os << dt->get();
+  if (auto d = node.as_date())
+    os << d->get();
+  else if (auto t = node.as_time())
+    os << t->get();
+  else if (auto dt = node.as_date_time())
+    os << dt->get();
   return os.str();
 }
 
@@ -253,17 +275,32 @@ std::string valueFromNode(const KeyDef& def, const toml::node& node, Value& out,
                           std::vector<std::string>& element_text) {
   switch (def.type) {
     case ValueType::Boolean:
-      if (auto b = node.as_boolean()) { out = b->get(); return {}; }
+      if (auto b = node.as_boolean()) {
+        out = b->get();
+        return {};
+      }
       return ": expected a boolean (true or false)";
     case ValueType::Integer:
-      if (auto i = node.as_integer()) { out = i->get(); return {}; }
+      if (auto i = node.as_integer()) {
+        out = i->get();
+        return {};
+      }
       return ": expected an integer";
     case ValueType::Real:
-      if (auto f = node.as_floating_point()) { out = f->get(); return {}; }
-      if (auto i = node.as_integer()) { out = static_cast<double>(i->get()); return {}; }
+      if (auto f = node.as_floating_point()) {
+        out = f->get();
+        return {};
+      }
+      if (auto i = node.as_integer()) {
+        out = static_cast<double>(i->get());
+        return {};
+      }
       return ": expected a real number";
     case ValueType::String:
-      if (auto s = node.as_string()) { out = s->get(); return {}; }
+      if (auto s = node.as_string()) {
+        out = s->get();
+        return {};
+      }
       return ": expected a quoted string";
     case ValueType::RealList: {
       const toml::array* array = node.as_array();
@@ -272,9 +309,12 @@ std::string valueFromNode(const KeyDef& def, const toml::node& node, Value& out,
       list.reserve(array->size());
       element_text.clear();
       for (const toml::node& element : *array) {
-        if (auto f = element.as_floating_point()) list.push_back(f->get());
-        else if (auto i = element.as_integer()) list.push_back(static_cast<double>(i->get()));
-        else return ": expected a list of real numbers";
+        if (auto f = element.as_floating_point())
+          list.push_back(f->get());
+        else if (auto i = element.as_integer())
+          list.push_back(static_cast<double>(i->get()));
+        else
+          return ": expected a list of real numbers";
         element_text.push_back(describeNode(element));
       }
       out = std::move(list);
@@ -306,17 +346,23 @@ std::string valueFromText(const KeyDef& def, const std::string& text, Value& out
   switch (def.type) {
     case ValueType::Boolean: {
       const std::string t = lower(text);
-      if (t == "true" || t == "1" || t == "yes") { out = true; return {}; }
-      if (t == "false" || t == "0" || t == "no") { out = false; return {}; }
+      if (t == "true" || t == "1" || t == "yes") {
+        out = true;
+        return {};
+      }
+      if (t == "false" || t == "0" || t == "no") {
+        out = false;
+        return {};
+      }
       return ": expected a boolean (true/false, yes/no or 1/0)";
     }
     case ValueType::Integer: {
       std::string digits = text;
       if (!digits.empty() && digits[0] == '+') digits.erase(0, 1);
       const bool all_digits = !digits.empty() &&
-          std::all_of(digits.begin() + (digits[0] == '-' ? 1 : 0), digits.end(),
-                      [](char c) { return c >= '0' && c <= '9'; }) &&
-          digits != "-";
+                              std::all_of(digits.begin() + (digits[0] == '-' ? 1 : 0), digits.end(),
+                                          [](char c) { return c >= '0' && c <= '9'; }) &&
+                              digits != "-";
       if (!all_digits) return ": expected an integer";
       std::int64_t value = 0;
       const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
@@ -346,7 +392,8 @@ std::string valueFromText(const KeyDef& def, const std::string& text, Value& out
           const std::string item = trim(body.substr(begin, comma - begin));
           double value = 0.0;
           if (item.empty()) return ": expected a list of real numbers separated by commas (empty element)";
-          if (!parseReal(item, value)) return fmt::format(": expected a list of real numbers ('{}' is not a number)", item);
+          if (!parseReal(item, value))
+            return fmt::format(": expected a list of real numbers ('{}' is not a number)", item);
           list.push_back(value);
           element_text.push_back(item);
           if (comma == body.size()) break;
@@ -446,8 +493,8 @@ void Case::loadToml(const std::string& toml_text) {
     if (!section_node.is_table()) {
       if (isSection(*schema_, section)) {
         if (section_node.is_array_of_tables()) {
-          report(where, fmt::format("{}: [[{}]] is not allowed (write a single [{}] section)", source_, section,
-                                    section));
+          report(where,
+                 fmt::format("{}: [[{}]] is not allowed (write a single [{}] section)", source_, section, section));
         } else {
           report(where, fmt::format("{}: '{}' must be a section [{}], not a value", source_, section, section));
         }
@@ -465,8 +512,8 @@ void Case::loadToml(const std::string& toml_text) {
       const std::string key = section + "." + std::string(name_key.str());
       const toml::source_region& at = whereOf(name_key, node);
       if (node.is_table()) {
-        report(at, fmt::format("{}: nested table [{}] is not allowed (sections hold only name = value pairs)",
-                               source_, key));
+        report(at, fmt::format("{}: nested table [{}] is not allowed (sections hold only name = value pairs)", source_,
+                               key));
         continue;
       }
       const KeyDef* def = findKeyDef(*schema_, key);
@@ -479,8 +526,8 @@ void Case::loadToml(const std::string& toml_text) {
       std::string problem = valueFromNode(*def, node, v, element_text);
       if (problem.empty()) problem = checkValue(*def, v, element_text);
       if (!problem.empty()) {
-        report(at, fmt::format("{}: {} = {}{}", source_, key,
-                               describeNode(node, def->type == ValueType::RealList), problem));
+        report(at, fmt::format("{}: {} = {}{}", source_, key, describeNode(node, def->type == ValueType::RealList),
+                               problem));
         continue;
       }
       values_[key] = Entry{std::move(v), Origin::File};
@@ -514,10 +561,14 @@ void Case::applyOverride(const std::string& assignment) {
 
 std::string Case::describeOrigin(const std::string& key) const {
   switch (values_.at(key).origin) {
-    case Origin::Default: return " (default)";
-    case Origin::File: return "";
-    case Origin::Override: return " (from --set)";
-    case Origin::Program: return " (set in code)";
+    case Origin::Default:
+      return " (default)";
+    case Origin::File:
+      return "";
+    case Origin::Override:
+      return " (from --set)";
+    case Origin::Program:
+      return " (set in code)";
   }
   return "";
 }
@@ -529,23 +580,19 @@ void Case::validateCrossKeys() const {
 const Case::Entry& Case::entry(const std::string& key, ValueType wanted, const char* accessor) const {
   const KeyDef& def = requireKeyDef(*schema_, key, accessor);
   if (def.type != wanted) {
-    throw std::logic_error(fmt::format("aeromol::io::Case::{}: key '{}' is a {}, read it with Case::{}", accessor,
-                                       key, typeName(def.type), accessorFor(def.type)));
+    throw std::logic_error(fmt::format("aeromol::io::Case::{}: key '{}' is a {}, read it with Case::{}", accessor, key,
+                                       typeName(def.type), accessorFor(def.type)));
   }
   return values_.at(key);
 }
 
-bool Case::flag(const std::string& key) const {
-  return std::get<bool>(entry(key, ValueType::Boolean, "flag").value);
-}
+bool Case::flag(const std::string& key) const { return std::get<bool>(entry(key, ValueType::Boolean, "flag").value); }
 
 std::int64_t Case::integer(const std::string& key) const {
   return std::get<std::int64_t>(entry(key, ValueType::Integer, "integer").value);
 }
 
-double Case::real(const std::string& key) const {
-  return std::get<double>(entry(key, ValueType::Real, "real").value);
-}
+double Case::real(const std::string& key) const { return std::get<double>(entry(key, ValueType::Real, "real").value); }
 
 const std::string& Case::text(const std::string& key) const {
   return std::get<std::string>(entry(key, ValueType::String, "text").value);
@@ -568,8 +615,8 @@ void Case::set(const std::string& key, Value v) {
   if (v.index() != variantIndex(def.type)) {
     static const char* const held[] = {"boolean", "integer", "real", "string", "list of reals"};
     static_assert(std::size(held) == std::variant_size_v<Value>);
-    throw std::logic_error(fmt::format("aeromol::io::Case::set: key '{}' is a {}, not a {}", key,
-                                       typeName(def.type), held[v.index()]));
+    throw std::logic_error(
+        fmt::format("aeromol::io::Case::set: key '{}' is a {}, not a {}", key, typeName(def.type), held[v.index()]));
   }
   const std::string problem = checkValue(def, v);
   if (!problem.empty()) throw CaseError(fmt::format("Case::set: {} = {}{}", key, formatValue(v), problem));

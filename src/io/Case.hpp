@@ -37,16 +37,16 @@ struct KeyDef {
   std::string key;  // "section.name"
   ValueType type;
   Value default_value;
-  std::optional<double> min, max;  // numeric range (for lists: of every element); inclusive
+  std::optional<double> min, max;                     // numeric range (for lists: of every element); inclusive
   bool min_exclusive = false, max_exclusive = false;  // unless *_exclusive
-  std::vector<std::string> choices;  // for strings, empty = any
-  std::string description;           // one sentence, used in docs and in toToml() comments
-  bool odd = false;                  // integers: value must be odd
-  std::string pattern;               // strings: accepted forms separated by '|', '#' = any digit
-                                     // (e.g. "naca####|naca64a010"); empty = any
-  std::string pattern_hint;          // strings: human-readable form of `pattern` for messages and docs
-  std::size_t min_size = 0;          // lists: fewest elements (0 allows an empty list)
-  std::optional<std::size_t> max_size;  // lists: most elements; unset = no limit
+  std::vector<std::string> choices;                   // for strings, empty = any
+  std::string description;                            // one sentence, used in docs and in toToml() comments
+  bool odd = false;                                   // integers: value must be odd
+  std::string pattern;                                // strings: accepted forms separated by '|', '#' = any digit
+                                                      // (e.g. "naca####|naca64a010"); empty = any
+  std::string pattern_hint;                           // strings: human-readable form of `pattern` for messages and docs
+  std::size_t min_size = 0;                           // lists: fewest elements (0 allows an empty list)
+  std::optional<std::size_t> max_size;                // lists: most elements; unset = no limit
 };
 
 class Case;
@@ -67,12 +67,34 @@ public:
     d_.default_value = std::move(default_value);
     d_.description = std::move(description);
   }
-  Def& atLeast(double v) { d_.min = v; d_.min_exclusive = false; return *this; }
-  Def& above(double v) { d_.min = v; d_.min_exclusive = true; return *this; }
-  Def& atMost(double v) { d_.max = v; d_.max_exclusive = false; return *this; }
-  Def& below(double v) { d_.max = v; d_.max_exclusive = true; return *this; }
-  Def& oneOf(std::vector<std::string> choices) { d_.choices = std::move(choices); return *this; }
-  Def& odd() { d_.odd = true; return *this; }
+  Def& atLeast(double v) {
+    d_.min = v;
+    d_.min_exclusive = false;
+    return *this;
+  }
+  Def& above(double v) {
+    d_.min = v;
+    d_.min_exclusive = true;
+    return *this;
+  }
+  Def& atMost(double v) {
+    d_.max = v;
+    d_.max_exclusive = false;
+    return *this;
+  }
+  Def& below(double v) {
+    d_.max = v;
+    d_.max_exclusive = true;
+    return *this;
+  }
+  Def& oneOf(std::vector<std::string> choices) {
+    d_.choices = std::move(choices);
+    return *this;
+  }
+  Def& odd() {
+    d_.odd = true;
+    return *this;
+  }
   Def& sizeBetween(std::size_t min_size, std::size_t max_size) {
     d_.min_size = min_size;
     d_.max_size = max_size;
@@ -94,7 +116,6 @@ constexpr ValueType kInt = ValueType::Integer;
 constexpr ValueType kReal = ValueType::Real;
 constexpr ValueType kText = ValueType::String;
 constexpr ValueType kList = ValueType::RealList;
-
 
 // The definition of `key` ("section.name"), or nullptr if the schema has no such key.
 const KeyDef* findKeyDef(const Schema& schema, const std::string& key);

@@ -2,15 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <fstream>
 #include <initializer_list>
 #include <stdexcept>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace aeromol::io {
 namespace {
@@ -102,21 +102,23 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   if (!f) throw std::runtime_error(path + ": checkpoint is truncated (header)");
   const auto version = take<std::uint32_t>(header, 16);
   if (version != kVersion)
-    throw std::runtime_error(fmt::format("{}: checkpoint format version {}, this aeromol reads version {}", path, version,
-                                         kVersion));
+    throw std::runtime_error(
+        fmt::format("{}: checkpoint format version {}, this aeromol reads version {}", path, version, kVersion));
   const auto bytes = take<std::uint64_t>(header, 24), checksum = take<std::uint64_t>(header, 32);
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || static_cast<std::uint64_t>(st.st_size) != kHeaderBytes + bytes)
-    throw std::runtime_error(fmt::format("{}: checkpoint is truncated or has trailing bytes (header says {} payload "
-                                         "bytes, the file has {})", path, bytes,
-                                         static_cast<long long>(st.st_size) - static_cast<long long>(kHeaderBytes)));
+    throw std::runtime_error(
+        fmt::format("{}: checkpoint is truncated or has trailing bytes (header says {} payload "
+                    "bytes, the file has {})",
+                    path, bytes, static_cast<long long>(st.st_size) - static_cast<long long>(kHeaderBytes)));
   data_.resize(bytes);
   f.read(data_.data(), static_cast<std::streamsize>(bytes));
   if (!f) throw std::runtime_error(path + ": checkpoint is truncated");
   if (fnv1a64(data_) != checksum) throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupt file)");
   std::size_t at = 0;
   auto need = [&](std::uint64_t n, const char* what) {
-    if (n > data_.size() - at) throw std::runtime_error(fmt::format("{}: checkpoint section table is corrupt ({})", path, what));
+    if (n > data_.size() - at)
+      throw std::runtime_error(fmt::format("{}: checkpoint section table is corrupt ({})", path, what));
   };
   while (at < data_.size()) {
     need(4, "name length");
@@ -133,8 +135,8 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
     if (s.kind != kIntegers && s.kind != kReals)
       throw std::runtime_error(fmt::format("{}: checkpoint section '{}' has an unknown kind", path, name));
     if (s.count > (data_.size() - at) / 8)
-      throw std::runtime_error(fmt::format("{}: checkpoint section '{}' claims {} values, more than the file holds", path,
-                                           name, s.count));
+      throw std::runtime_error(
+          fmt::format("{}: checkpoint section '{}' claims {} values, more than the file holds", path, name, s.count));
     s.offset = at;
     at += s.count * 8;
     if (!sections_.emplace(name, s).second)
@@ -149,8 +151,8 @@ const CheckpointReader::Section& CheckpointReader::find(const std::string& name,
   if (it->second.kind != kind)
     throw std::runtime_error(fmt::format("{}: checkpoint section '{}' has the wrong type", path_, name));
   if (expected != SIZE_MAX && it->second.count != expected)
-    throw std::runtime_error(fmt::format("{}: checkpoint {} has {} values, this case needs {}", path_, name,
-                                         it->second.count, expected));
+    throw std::runtime_error(
+        fmt::format("{}: checkpoint {} has {} values, this case needs {}", path_, name, it->second.count, expected));
   return it->second;
 }
 

@@ -1,11 +1,11 @@
 #include "io/Output.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdio>
-#include <sstream>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace aeromol::io {
@@ -22,7 +22,8 @@ void writeVtkStructuredGrid(const std::string& path, const mesh::StructuredBlock
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
   const int ni = block.ni(), nj = block.nj(), nk = block.nk();
   const std::string extent = fmt::format("0 {} 0 {} 0 {}", ni - 1, nj - 1, nk - 1);
-  fmt::print(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+  fmt::print(
+      f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
   fmt::print(f, "<StructuredGrid WholeExtent=\"{}\">\n<Piece Extent=\"{}\">\n", extent, extent);
   fmt::print(f, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
   for (const auto& p : block.nodes()) fmt::print(f, "{:.15g} {:.15g} {:.15g}\n", p[0], p[1], p[2]);
@@ -52,13 +53,15 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     : path_(path), columns_(header.size()) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  for (std::size_t i = 0; i < header.size(); ++i) fmt::print(file_, "{}{}", header[i], i + 1 < header.size() ? "," : "\n");
+  for (std::size_t i = 0; i < header.size(); ++i)
+    fmt::print(file_, "{}{}", header[i], i + 1 < header.size() ? "," : "\n");
 }
 
 void CsvWriter::row(const std::vector<double>& values) {
   if (values.size() != columns_)
     throw std::logic_error(fmt::format("{}: row has {} values, header {}", path_, values.size(), columns_));
-  for (std::size_t i = 0; i < values.size(); ++i) fmt::print(file_, "{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    fmt::print(file_, "{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
   std::fflush(file_);  // histories of long runs can be watched while they grow
 }
 

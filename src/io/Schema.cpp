@@ -23,9 +23,12 @@ std::string formatNumber(double v, ValueType type) {
 std::string escapeMarkdownCell(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += ' ';
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
   }
   return out;
 }
@@ -60,11 +63,16 @@ bool matchesPattern(const std::string& value, const std::string& pattern) {
 
 std::string typeName(ValueType type) {
   switch (type) {
-    case ValueType::Boolean: return "boolean";
-    case ValueType::Integer: return "integer";
-    case ValueType::Real: return "real";
-    case ValueType::String: return "string";
-    case ValueType::RealList: return "list of reals";
+    case ValueType::Boolean:
+      return "boolean";
+    case ValueType::Integer:
+      return "integer";
+    case ValueType::Real:
+      return "real";
+    case ValueType::String:
+      return "string";
+    case ValueType::RealList:
+      return "list of reals";
   }
   return "?";
 }
@@ -94,16 +102,32 @@ std::string formatValue(const Value& v) {
       for (char c : s) {
         const auto u = static_cast<unsigned char>(c);
         switch (c) {
-          case '"': out += "\\\""; break;
-          case '\\': out += "\\\\"; break;
-          case '\b': out += "\\b"; break;
-          case '\t': out += "\\t"; break;
-          case '\n': out += "\\n"; break;
-          case '\f': out += "\\f"; break;
-          case '\r': out += "\\r"; break;
+          case '"':
+            out += "\\\"";
+            break;
+          case '\\':
+            out += "\\\\";
+            break;
+          case '\b':
+            out += "\\b";
+            break;
+          case '\t':
+            out += "\\t";
+            break;
+          case '\n':
+            out += "\\n";
+            break;
+          case '\f':
+            out += "\\f";
+            break;
+          case '\r':
+            out += "\\r";
+            break;
           default:
-            if (u < 0x20 || u == 0x7f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
-            else out += c;
+            if (u < 0x20 || u == 0x7f)
+              out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+            else
+              out += c;
         }
       }
       out += '"';
@@ -129,16 +153,18 @@ std::string rangeText(const KeyDef& def) {
 std::string caseReferenceMarkdown(const Schema& schema) {
   std::string md;
   md += "# Case file reference\n\n";
-  md += "<!-- Generated from src/analysis/CaseKeys.cpp (aeromol::io::caseReferenceMarkdown); do not "
-        "edit by hand. -->\n\n";
-  md += "A case file is a TOML file with one table per section and `name = value` pairs inside "
-        "each (`[flow]` then `mach = 0.8`); deeper nesting is not allowed. Keys that are not given "
-        "take the default below. Any key can be overridden on the command line with "
-        "`--set section.name=value`, e.g. `--set flow.mach=0.5`. An integer may be given for a "
-        "real key, but not a real for an integer key; reals must be finite. A list of reals is a "
-        "TOML array of numbers (`reduced_frequencies = [0, 0.125, 0.5]`); on the command line it "
-        "is written as comma-separated numbers, with or without brackets "
-        "(`--set motion.reduced_frequencies=0,0.25,0.5` or `--set \"motion.reduced_frequencies=[0, 0.25, 0.5]\"`).\n";
+  md +=
+      "<!-- Generated from src/analysis/CaseKeys.cpp (aeromol::io::caseReferenceMarkdown); do not "
+      "edit by hand. -->\n\n";
+  md +=
+      "A case file is a TOML file with one table per section and `name = value` pairs inside "
+      "each (`[flow]` then `mach = 0.8`); deeper nesting is not allowed. Keys that are not given "
+      "take the default below. Any key can be overridden on the command line with "
+      "`--set section.name=value`, e.g. `--set flow.mach=0.5`. An integer may be given for a "
+      "real key, but not a real for an integer key; reals must be finite. A list of reals is a "
+      "TOML array of numbers (`reduced_frequencies = [0, 0.125, 0.5]`); on the command line it "
+      "is written as comma-separated numbers, with or without brackets "
+      "(`--set motion.reduced_frequencies=0,0.25,0.5` or `--set \"motion.reduced_frequencies=[0, 0.25, 0.5]\"`).\n";
 
   std::string section;
   for (const KeyDef& d : schema) {
@@ -175,9 +201,8 @@ std::string caseReferenceMarkdown(const Schema& schema) {
     std::string allowed_text;
     for (const auto& a : allowed) allowed_text += (allowed_text.empty() ? "" : "; ") + a;
     if (allowed_text.empty()) allowed_text = "any";
-    md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", name, typeName(d.type),
-                      formatValue(d.default_value), escapeMarkdownCell(allowed_text),
-                      escapeMarkdownCell(d.description));
+    md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", name, typeName(d.type), formatValue(d.default_value),
+                      escapeMarkdownCell(allowed_text), escapeMarkdownCell(d.description));
   }
   return md;
 }

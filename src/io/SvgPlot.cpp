@@ -26,9 +26,10 @@ void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels) 
   const double W = 420, H = 320, ml = 70, mr = 15, mt = 30, mb = 50;
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot write plot");
-  f << fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' "
-                   "font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n",
-                   W * panels.size(), H);
+  f << fmt::format(
+      "<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' "
+      "font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n",
+      W * panels.size(), H);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const auto& pn = panels[p];
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
@@ -57,18 +58,24 @@ void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels) 
       for (double v = std::ceil(lo / st) * st; v <= hi + 1e-9 * st; v += st) {
         const std::string label = fmt::format("{:g}", std::fabs(v) < 1e-9 * st ? 0.0 : v);
         if (axis == 0)
-          f << fmt::format("<line x1='{0}' x2='{0}' y1='{1}' y2='{2}' stroke='#ddd'/><text x='{0}' y='{3}' "
-                           "text-anchor='middle'>{4}</text>\n",
-                           X(v), mt, H - mb, H - mb + 16, label);
+          f << fmt::format(
+              "<line x1='{0}' x2='{0}' y1='{1}' y2='{2}' stroke='#ddd'/><text x='{0}' y='{3}' "
+              "text-anchor='middle'>{4}</text>\n",
+              X(v), mt, H - mb, H - mb + 16, label);
         else
-          f << fmt::format("<line x1='{0}' x2='{1}' y1='{2}' y2='{2}' stroke='#ddd'/><text x='{3}' y='{4}' "
-                           "text-anchor='end'>{5}</text>\n",
-                           ox + ml, ox + W - mr, Y(v), ox + ml - 4, Y(v) + 4, label);
+          f << fmt::format(
+              "<line x1='{0}' x2='{1}' y1='{2}' y2='{2}' stroke='#ddd'/><text x='{3}' y='{4}' "
+              "text-anchor='end'>{5}</text>\n",
+              ox + ml, ox + W - mr, Y(v), ox + ml - 4, Y(v) + 4, label);
       }
     }
-    if (pn.zero_line) f << fmt::format("<line x1='{0}' x2='{1}' y1='{2}' y2='{2}' stroke='black' stroke-dasharray='4,3'/>\n", ox + ml, ox + W - mr, Y(0.0));
-    f << fmt::format("<text x='{}' y='18' text-anchor='middle' font-weight='bold'>{}</text>\n", ox + W / 2, esc(pn.title));
-    f << fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", ox + ml + (W - ml - mr) / 2, H - 12, esc(pn.xlabel));
+    if (pn.zero_line)
+      f << fmt::format("<line x1='{0}' x2='{1}' y1='{2}' y2='{2}' stroke='black' stroke-dasharray='4,3'/>\n", ox + ml,
+                       ox + W - mr, Y(0.0));
+    f << fmt::format("<text x='{}' y='18' text-anchor='middle' font-weight='bold'>{}</text>\n", ox + W / 2,
+                     esc(pn.title));
+    f << fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", ox + ml + (W - ml - mr) / 2, H - 12,
+                     esc(pn.xlabel));
     f << fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n", ox + 16,
                      mt + (H - mt - mb) / 2, esc(pn.ylabel));
     double ly = mt + 14;

@@ -1,8 +1,8 @@
 #include "mesh/Airfoil.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -23,11 +23,13 @@ Airfoil Airfoil::byName(const std::string& name, const std::string& data_dir) {
     return a;
   }
   std::string file;
-  if (name == "naca64a010") file = "naca64a010.csv";
-  else if (name == "naca65a004") file = "naca65a004_tn3047.csv";
+  if (name == "naca64a010")
+    file = "naca64a010.csv";
+  else if (name == "naca65a004")
+    file = "naca65a004_tn3047.csv";
   else
-    throw std::runtime_error(fmt::format(
-        "mesh.airfoil = \"{}\": expected naca + 4 digits (e.g. naca0012), naca64a010 or naca65a004", name));
+    throw std::runtime_error(
+        fmt::format("mesh.airfoil = \"{}\": expected naca + 4 digits (e.g. naca0012), naca64a010 or naca65a004", name));
   const std::string path = data_dir + "/" + file;
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open airfoil ordinate table", path));
@@ -40,8 +42,7 @@ Airfoil Airfoil::byName(const std::string& name, const std::string& data_dir) {
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ls(line);
     double xv, yv;
-    if (!(ls >> xv >> yv))
-      throw std::runtime_error(fmt::format("{}:{}: expected two numbers x/c, y/c", path, lineno));
+    if (!(ls >> xv >> yv)) throw std::runtime_error(fmt::format("{}:{}: expected two numbers x/c, y/c", path, lineno));
     x.push_back(xv);
     y.push_back(yv);
   }
@@ -69,7 +70,8 @@ Airfoil Airfoil::fromTable(const std::string& name, const std::vector<double>& x
     const double sig = (a.s_[i] - a.s_[i - 1]) / (a.s_[i + 1] - a.s_[i - 1]);
     const double p = sig * a.y2_[i - 1] + 2.0;
     a.y2_[i] = (sig - 1.0) / p;
-    const double d = (a.y_[i + 1] - a.y_[i]) / (a.s_[i + 1] - a.s_[i]) - (a.y_[i] - a.y_[i - 1]) / (a.s_[i] - a.s_[i - 1]);
+    const double d =
+        (a.y_[i + 1] - a.y_[i]) / (a.s_[i + 1] - a.s_[i]) - (a.y_[i] - a.y_[i - 1]) / (a.s_[i] - a.s_[i - 1]);
     u[i] = (6.0 * d / (a.s_[i + 1] - a.s_[i - 1]) - sig * u[i - 1]) / p;
   }
   for (std::size_t k = n - 1; k-- > 0;) a.y2_[k] = a.y2_[k] * a.y2_[k + 1] + u[k];
@@ -79,7 +81,8 @@ Airfoil Airfoil::fromTable(const std::string& name, const std::vector<double>& x
 double Airfoil::thickness(double x) const {
   x = std::clamp(x, 0.0, 1.0);
   if (s_.empty())
-    return 5.0 * t_ * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+    return 5.0 * t_ *
+           (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
   const double s = std::sqrt(x);
   const auto it = std::upper_bound(s_.begin(), s_.end(), s);
   std::size_t hi = std::clamp<std::size_t>(static_cast<std::size_t>(it - s_.begin()), 1, s_.size() - 1);

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -14,7 +14,8 @@ namespace {
 
 // Ratio r of a geometric series with first step h and n steps summing to L.
 double geometricRatio(double h, int n, double L) {
-  if (h * n >= L) throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
+  if (h * n >= L)
+    throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
   double lo = 1.0 + 1e-12, hi = 2.0;
   auto sum = [&](double r) { return h * (std::pow(r, n) - 1.0) / (r - 1.0); };
   while (sum(hi) < L) hi *= 1.5;
@@ -30,11 +31,13 @@ double geometricRatio(double h, int n, double L) {
 StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
   const int ni = spec.ni, nj = spec.nj, naf = spec.airfoil_points;
   if (ni % 2 == 0 || naf % 2 == 0 || naf >= ni || naf < 11 || nj < 3)
-    throw std::runtime_error(fmt::format("mesh: need odd ni > airfoil_points >= 11 (odd) and nj >= 3, got ni={}, "
-                                         "airfoil_points={}, nj={}", ni, naf, nj));
-  const int ite = (ni - naf) / 2;          // lower trailing-edge node
-  const int imid = (ni - 1) / 2;           // leading-edge node
-  const int nhalf = (naf - 1) / 2;         // intervals per surface
+    throw std::runtime_error(
+        fmt::format("mesh: need odd ni > airfoil_points >= 11 (odd) and nj >= 3, got ni={}, "
+                    "airfoil_points={}, nj={}",
+                    ni, naf, nj));
+  const int ite = (ni - naf) / 2;   // lower trailing-edge node
+  const int imid = (ni - 1) / 2;    // leading-edge node
+  const int nhalf = (naf - 1) / 2;  // intervals per surface
   const double R = spec.far_field;
   StructuredBlock b(ni, nj);
 
@@ -87,8 +90,14 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
   // Wall-normal directions at j = 0 (for the wake: -/+y; at the trailing edge, the bisector).
   std::vector<Vec3> normal(ni);
   for (int i = 0; i < ni; ++i) {
-    if (i < ite) { normal[i] = {0.0, -1.0, 0.0}; continue; }
-    if (i > ni - 1 - ite) { normal[i] = {0.0, 1.0, 0.0}; continue; }
+    if (i < ite) {
+      normal[i] = {0.0, -1.0, 0.0};
+      continue;
+    }
+    if (i > ni - 1 - ite) {
+      normal[i] = {0.0, 1.0, 0.0};
+      continue;
+    }
     const Vec3& a = b.at(std::max(i - 1, 0), 0);
     const Vec3& c = b.at(std::min(i + 1, ni - 1), 0);
     double tx = c[0] - a[0], ty = c[1] - a[1];
@@ -165,10 +174,10 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
           const double yen = 0.25 * (X(i + 1, j + 1)[1] - X(i - 1, j + 1)[1] - X(i + 1, j - 1)[1] + X(i - 1, j - 1)[1]);
           const double al = xn * xn + yn * yn, be = xe * xn + ye * yn, ga = xe * xe + ye * ye;
           const double denom = 2.0 * (al + ga);
-          const double xnew = (al * (X(i + 1, j)[0] + X(i - 1, j)[0]) + ga * (X(i, j + 1)[0] + X(i, j - 1)[0]) -
-                               2 * be * xen) / denom;
-          const double ynew = (al * (X(i + 1, j)[1] + X(i - 1, j)[1]) + ga * (X(i, j + 1)[1] + X(i, j - 1)[1]) -
-                               2 * be * yen) / denom;
+          const double xnew =
+              (al * (X(i + 1, j)[0] + X(i - 1, j)[0]) + ga * (X(i, j + 1)[0] + X(i, j - 1)[0]) - 2 * be * xen) / denom;
+          const double ynew =
+              (al * (X(i + 1, j)[1] + X(i - 1, j)[1]) + ga * (X(i, j + 1)[1] + X(i, j - 1)[1]) - 2 * be * yen) / denom;
           x[0] = X(i, j)[0] + weight[j] * (xnew - X(i, j)[0]);
           x[1] = X(i, j)[1] + weight[j] * (ynew - X(i, j)[1]);
         }

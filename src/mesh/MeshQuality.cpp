@@ -1,8 +1,8 @@
 #include "mesh/MeshQuality.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
 
@@ -34,9 +34,9 @@ MeshQualityReport assessMesh(const StructuredBlock& block, const BlockMetrics& m
   const std::array<int, 3> cells{block.ni() - 1, block.nj() - 1, dim == 2 ? 1 : block.nk() - 1};
   if (block.nodeCount() == 0 || m.dim != dim || m.cells != cells || m.volume.size() != m.cellCount() ||
       m.cellCount() == 0)
-    throw std::invalid_argument(fmt::format(
-        "assessMesh: metrics ({}-D, {}x{}x{} cells, {} volumes) do not belong to the {}x{}x{} block", m.dim, m.cells[0],
-        m.cells[1], m.cells[2], m.volume.size(), block.ni(), block.nj(), block.nk()));
+    throw std::invalid_argument(
+        fmt::format("assessMesh: metrics ({}-D, {}x{}x{} cells, {} volumes) do not belong to the {}x{}x{} block", m.dim,
+                    m.cells[0], m.cells[1], m.cells[2], m.volume.size(), block.ni(), block.nj(), block.nk()));
 
   MeshQualityReport r;
   r.dim = dim;

@@ -1,7 +1,7 @@
 #include "mesh/Metrics.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 
 namespace aeromol::mesh {
@@ -78,12 +78,10 @@ void compute3D(const StructuredBlock& b, const std::vector<Vec3>* vel, BlockMetr
           const Vec3 s = cross(sub(X[q2], X[q0]), sub(X[q3], X[q1]));
           const std::size_t f = m.face(d, i, j, k);
           m.face_area[d][f] = {0.5 * s[0], 0.5 * s[1], 0.5 * s[2]};
-          for (int c = 0; c < 3; ++c)
-            m.face_center[d][f][c] = 0.25 * (X[q0][c] + X[q1][c] + X[q2][c] + X[q3][c]);
+          for (int c = 0; c < 3; ++c) m.face_center[d][f][c] = 0.25 * (X[q0][c] + X[q1][c] + X[q2][c] + X[q3][c]);
           if (vel) {
             Vec3 vm{0, 0, 0};
-            for (int c = 0; c < 3; ++c)
-              vm[c] = 0.25 * ((*vel)[q0][c] + (*vel)[q1][c] + (*vel)[q2][c] + (*vel)[q3][c]);
+            for (int c = 0; c < 3; ++c) vm[c] = 0.25 * ((*vel)[q0][c] + (*vel)[q1][c] + (*vel)[q2][c] + (*vel)[q3][c]);
             m.face_grid_flux[d][f] = dot(vm, m.face_area[d][f]);
           }
         }

@@ -24,18 +24,17 @@ public:
   int dim = 2;
   std::array<int, 3> cells{0, 0, 1};
 
-  std::vector<double> volume;                    // per cell
-  std::vector<Vec3> cell_center;                 // per cell
-  std::array<std::vector<Vec3>, 3> face_area;    // per face of each direction
-  std::array<std::vector<Vec3>, 3> face_center;  // per face of each direction
+  std::vector<double> volume;                         // per cell
+  std::vector<Vec3> cell_center;                      // per cell
+  std::array<std::vector<Vec3>, 3> face_area;         // per face of each direction
+  std::array<std::vector<Vec3>, 3> face_center;       // per face of each direction
   std::array<std::vector<double>, 3> face_grid_flux;  // ∫ x_t·n dS per face (0 on a fixed mesh)
 
-  std::size_t cellCount() const {
-    return static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
-  }
+  std::size_t cellCount() const { return static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]; }
   std::size_t cell(int i, int j, int k = 0) const {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(cells[0]) *
-           (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(cells[0]) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
   }
   CellIndex cellIjk(std::size_t c) const;
   // Number of faces along each index direction for faces normal to direction d.
@@ -46,8 +45,9 @@ public:
   }
   std::size_t face(int d, int i, int j, int k = 0) const {
     const auto n = faceDims(d);
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) *
-           (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(n[0]) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k));
   }
 };
 

@@ -1,5 +1,6 @@
 #include "mesh/Plot3D.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -8,7 +9,6 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -43,10 +43,8 @@ const char* coordNames(int dimc) { return dimc == 2 ? "(x, y)" : "(x, y, z)"; }
 std::string readWholeFile(const std::string& path) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st))
-    fail(path, "cannot open Plot3D grid file: no such file");
-  if (std::filesystem::is_directory(st))
-    fail(path, "cannot read Plot3D grid file: it is a directory, expected a file");
+  if (ec || !std::filesystem::exists(st)) fail(path, "cannot open Plot3D grid file: no such file");
+  if (std::filesystem::is_directory(st)) fail(path, "cannot read Plot3D grid file: it is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, fmt::format("cannot open Plot3D grid file for reading ({})", std::strerror(errno)));
   in.seekg(0, std::ios::end);
@@ -131,8 +129,7 @@ constexpr std::pair<bool, int> kShapes[4] = {{true, 3}, {false, 3}, {true, 2}, {
 
 // item(i) returns the i-th integer of the file (clamped to a range that cannot overflow);
 // count is how many leading items may belong to the header.
-template <class Item>
-Trial parseHeader(bool multi, int dimc, std::size_t count, const Item& item) {
+template <class Item> Trial parseHeader(bool multi, int dimc, std::size_t count, const Item& item) {
   Trial t;
   t.layout.multi = multi;
   t.layout.dimc = dimc;
@@ -150,12 +147,14 @@ Trial parseHeader(bool multi, int dimc, std::size_t count, const Item& item) {
       return t;
     }
     if (static_cast<unsigned long long>(nb) > (count - 1) / static_cast<std::size_t>(dimc)) {
-      t.error = fmt::format("the header announces {} blocks, which need {} grid dimensions, but only {} integers follow",
-                            nb, static_cast<unsigned long long>(nb) * static_cast<unsigned>(dimc), count - 1);
+      t.error =
+          fmt::format("the header announces {} blocks, which need {} grid dimensions, but only {} integers follow", nb,
+                      static_cast<unsigned long long>(nb) * static_cast<unsigned>(dimc), count - 1);
       return t;
     }
   } else if (count < static_cast<std::size_t>(dimc)) {
-    t.error = fmt::format("expected the grid dimensions ({}) at the start of the file", dimc == 2 ? "ni nj" : "ni nj nk");
+    t.error =
+        fmt::format("expected the grid dimensions ({}) at the start of the file", dimc == 2 ? "ni nj" : "ni nj nk");
     return t;
   }
   t.stage = 1;
@@ -169,9 +168,10 @@ Trial parseHeader(bool multi, int dimc, std::size_t count, const Item& item) {
       ok = ok && raw[a] >= 1 && raw[a] <= INT_MAX;
     }
     if (!ok) {
-      t.error = dimc == 2 ? fmt::format("block {} has dimensions {}x{}; expected positive integers", b + 1, raw[0], raw[1])
-                          : fmt::format("block {} has dimensions {}x{}x{}; expected positive integers", b + 1, raw[0],
-                                        raw[1], raw[2]);
+      t.error = dimc == 2
+                    ? fmt::format("block {} has dimensions {}x{}; expected positive integers", b + 1, raw[0], raw[1])
+                    : fmt::format("block {} has dimensions {}x{}x{}; expected positive integers", b + 1, raw[0], raw[1],
+                                  raw[2]);
       return t;
     }
     t.layout.dims.push_back({static_cast<int>(raw[0]), static_cast<int>(raw[1]), static_cast<int>(raw[2])});
@@ -196,7 +196,8 @@ std::vector<StructuredBlock> buildBlocks(const std::string& path, const Layout& 
   for (std::size_t b = 0; b < l.dims.size(); ++b) {
     const Dims& d = l.dims[b];
     if (d[0] < 2 || d[1] < 2)
-      fail(path, fmt::format("block {} has dimensions {}; aeromol needs ni >= 2 and nj >= 2", b + 1, dimsText(d, l.dimc)));
+      fail(path,
+           fmt::format("block {} has dimensions {}; aeromol needs ni >= 2 and nj >= 2", b + 1, dimsText(d, l.dimc)));
     StructuredBlock blk(d[0], d[1], d[2]);
     auto& X = blk.nodes();
     for (int c = 0; c < l.dimc; ++c)
@@ -204,9 +205,10 @@ std::vector<StructuredBlock> buildBlocks(const std::string& path, const Layout& 
         const double v = get(b, c, p);
         if (!std::isfinite(v)) {
           const std::size_t i = p % d[0], j = (p / d[0]) % d[1], k = p / (static_cast<std::size_t>(d[0]) * d[1]);
-          fail(path, fmt::format("block {}: {} coordinate of node (i={}, j={}, k={}) (1-based) is {}; expected a finite "
-                                 "number",
-                                 b + 1, "xyz"[c], i + 1, j + 1, k + 1, v));
+          fail(path,
+               fmt::format("block {}: {} coordinate of node (i={}, j={}, k={}) (1-based) is {}; expected a finite "
+                           "number",
+                           b + 1, "xyz"[c], i + 1, j + 1, k + 1, v));
         }
         X[p][c] = v;
       }
@@ -340,7 +342,8 @@ std::vector<StructuredBlock> readFormatted(const std::string& path, const std::s
         }
       } else if (avail < with_ib) {
         t.error = fmt::format(
-            "inconsistent Plot3D file: found {} values after the header, more than the {} coordinates {} of {} block(s) "
+            "inconsistent Plot3D file: found {} values after the header, more than the {} coordinates {} of {} "
+            "block(s) "
             "but fewer than the {} needed with iblank (truncated?)",
             avail, plain, coordNames(dimc), l.dims.size(), with_ib);
       } else {
@@ -388,7 +391,7 @@ std::vector<StructuredBlock> readFormatted(const std::string& path, const std::s
 
 struct RecordScan {
   std::vector<std::pair<std::size_t, std::size_t>> records;  // (payload offset, length)
-  bool complete = false;   // the records tile the whole file
+  bool complete = false;                                     // the records tile the whole file
   bool truncated = false;  // the record after the last good one runs past the end of the file
   std::size_t truncated_claim = 0, truncated_avail = 0;
   std::string problem;  // a corrupt marker, if any
@@ -464,17 +467,18 @@ std::vector<StructuredBlock> readUnformatted(const std::string& path, const Byte
     l.dimc = static_cast<int>(l0 / 4);
     first_block_record = 1;
   } else {
-    fail(path, fmt::format("first Fortran record has {} bytes; expected 4 (number of blocks), 8 (ni nj) or 12 (ni nj nk)",
-                           l0));
+    fail(path, fmt::format(
+                   "first Fortran record has {} bytes; expected 4 (number of blocks), 8 (ni nj) or 12 (ni nj nk)", l0));
   }
   const std::size_t dims_off = R[first_block_record - 1].first;
   for (long long b = 0; b < nb; ++b) {
     std::array<long long, 3> raw{1, 1, 1};
     for (int a = 0; a < l.dimc; ++a) raw[a] = by.i32(dims_off + 4 * (static_cast<std::size_t>(b) * l.dimc + a));
     if (raw[0] < 1 || raw[1] < 1 || raw[2] < 1)
-      fail(path, l.dimc == 2 ? fmt::format("block {} has dimensions {}x{}; expected positive integers", b + 1, raw[0], raw[1])
-                             : fmt::format("block {} has dimensions {}x{}x{}; expected positive integers", b + 1, raw[0],
-                                           raw[1], raw[2]));
+      fail(path, l.dimc == 2
+                     ? fmt::format("block {} has dimensions {}x{}; expected positive integers", b + 1, raw[0], raw[1])
+                     : fmt::format("block {} has dimensions {}x{}x{}; expected positive integers", b + 1, raw[0],
+                                   raw[1], raw[2]));
     l.dims.push_back({static_cast<int>(raw[0]), static_cast<int>(raw[1]), static_cast<int>(raw[2])});
   }
 
@@ -495,10 +499,10 @@ std::vector<StructuredBlock> readUnformatted(const std::string& path, const Byte
         int p = 8;
         for (int c = 0; c < 4; ++c)
           if (s.truncated_claim == cand[c]) p = (c % 2 == 0) ? 8 : 4;
-        fail(path, fmt::format("truncated Plot3D file: {}, found only {} values (Fortran record of {} bytes cut off "
-                               "after {})",
-                               what, s.truncated_avail / static_cast<std::size_t>(p), s.truncated_claim,
-                               s.truncated_avail));
+        fail(path,
+             fmt::format("truncated Plot3D file: {}, found only {} values (Fortran record of {} bytes cut off "
+                         "after {})",
+                         what, s.truncated_avail / static_cast<std::size_t>(p), s.truncated_claim, s.truncated_avail));
       }
       if (r == R.size() && !s.problem.empty()) fail(path, "corrupt Fortran unformatted Plot3D file: " + s.problem);
       fail(path, fmt::format("truncated Plot3D file: {}, found only 0 values (the file ends before its record)", what));
@@ -519,8 +523,9 @@ std::vector<StructuredBlock> readUnformatted(const std::string& path, const Byte
   const std::size_t used = first_block_record + l.dims.size();
   if (R.size() > used || !s.complete) {
     if (R.size() > used)
-      fail(path, fmt::format("inconsistent Plot3D file: {} unexpected Fortran record(s) after the last block (block {})",
-                             R.size() - used, l.dims.size()));
+      fail(path,
+           fmt::format("inconsistent Plot3D file: {} unexpected Fortran record(s) after the last block (block {})",
+                       R.size() - used, l.dims.size()));
     fail(path, s.problem.empty()
                    ? fmt::format("inconsistent Plot3D file: {} unexpected bytes after the last block (block {})",
                                  by.n - (R.back().first + R.back().second + 4), l.dims.size())
@@ -573,9 +578,10 @@ Trial tryBinary(const Bytes& by) {
       // 64 times the file size (even as 4-byte reals) is not taken as a header at all.
       if (t4 / 64 > by.n) {
         t.stage = 1;
-        t.error = fmt::format("the leading integers would describe {} block(s) of {} grid points, far more than the {} "
-                              "bytes of the file hold",
-                              l.dims.size(), totalSize(l, 1), by.n);
+        t.error = fmt::format(
+            "the leading integers would describe {} block(s) of {} grid points, far more than the {} "
+            "bytes of the file hold",
+            l.dims.size(), totalSize(l, 1), by.n);
         trials.push_back(std::move(t));
         continue;
       }
@@ -594,10 +600,11 @@ Trial tryBinary(const Bytes& by) {
         for (std::size_t b = 0; b < l.dims.size(); ++b) {
           const std::size_t need = satMul(pointCount(l.dims[b]), dc * 8);
           if (data - used < need) {
-            t.error = fmt::format("truncated Plot3D file: block {} needs {} points {}, found only {} values (binary "
-                                  "file of {} data bytes, assuming 8-byte reals; complete: {} bytes, or {} with 4-byte "
-                                  "reals)",
-                                  b + 1, dimsText(l.dims[b], dimc), coordNames(dimc), (data - used) / 8, data, t8, t4);
+            t.error = fmt::format(
+                "truncated Plot3D file: block {} needs {} points {}, found only {} values (binary "
+                "file of {} data bytes, assuming 8-byte reals; complete: {} bytes, or {} with 4-byte "
+                "reals)",
+                b + 1, dimsText(l.dims[b], dimc), coordNames(dimc), (data - used) / 8, data, t8, t4);
             break;
           }
           used += need;
@@ -644,8 +651,8 @@ void checkBlocks(const std::string& path, const std::vector<StructuredBlock>& bl
       fail(path, fmt::format("cannot write block {}: dimensions {}x{}x{} do not match its {} nodes", b + 1, d[0], d[1],
                              d[2], blk.nodeCount()));
     if (two_d && d[2] != 1)
-      fail(path, fmt::format("cannot write block {} ({}x{}x{}) as a 2-D Plot3D file: expected nk == 1", b + 1, d[0], d[1],
-                             d[2]));
+      fail(path, fmt::format("cannot write block {} ({}x{}x{}) as a 2-D Plot3D file: expected nk == 1", b + 1, d[0],
+                             d[1], d[2]));
     for (std::size_t p = 0; p < blk.nodeCount(); ++p)
       for (int c = 0; c < 3; ++c)
         if (!std::isfinite(blk.nodes()[p][c]))
@@ -699,8 +706,7 @@ std::vector<StructuredBlock> readPlot3D(const std::string& path, Plot3DFileInfo&
   fail(path, bin.error);
 }
 
-void writePlot3D(const std::string& path, const std::vector<StructuredBlock>& blocks, Plot3DFormat format,
-                 bool two_d) {
+void writePlot3D(const std::string& path, const std::vector<StructuredBlock>& blocks, Plot3DFormat format, bool two_d) {
   checkBlocks(path, blocks, two_d);
   const int dimc = two_d ? 2 : 3;
   std::string out;
@@ -762,7 +768,8 @@ StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b) {
   const auto& d = b.dims();
   const std::string name = fmt::format("planarSliceFromCfl3d2D: block {}x{}x{}", d[0], d[1], d[2]);
   const char* dirname = "ijk";
-  if (b.nodeCount() == 0 || b.nodeCount() != pointCount(d)) throw std::runtime_error(name + " is empty or inconsistent");
+  if (b.nodeCount() == 0 || b.nodeCount() != pointCount(d))
+    throw std::runtime_error(name + " is empty or inconsistent");
 
   // Bounding-box size for the tolerance.
   Vec3 lo = b.nodes()[0], hi = lo;
@@ -810,10 +817,11 @@ StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b) {
           const double expect = c == off ? delta : 0.0;
           if (std::abs(diff - expect) > tol) {
             ok = false;
-            why = fmt::format("the two {}-planes differ by ({:.6g}, {:.6g}, {:.6g}) at {}={}, {}={} (1-based) but by "
-                              "{:.6g} in {} only at the first node",
-                              dirname[dir], q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2], dirname[e1], a + 1, dirname[e2],
-                              c2 + 1, delta, "xyz"[off]);
+            why = fmt::format(
+                "the two {}-planes differ by ({:.6g}, {:.6g}, {:.6g}) at {}={}, {}={} (1-based) but by "
+                "{:.6g} in {} only at the first node",
+                dirname[dir], q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2], dirname[e1], a + 1, dirname[e2], c2 + 1,
+                delta, "xyz"[off]);
           }
         }
       }
@@ -828,8 +836,9 @@ StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b) {
     return s;
   }
   if (why.empty())
-    throw std::runtime_error(name + " has no index direction with exactly 2 nodes; expected a CFL3D 2-D grid (two "
-                                    "planes offset in one coordinate)");
+    throw std::runtime_error(name +
+                             " has no index direction with exactly 2 nodes; expected a CFL3D 2-D grid (two "
+                             "planes offset in one coordinate)");
   throw std::runtime_error(name + " is not a CFL3D 2-D grid: " + why +
                            "; expected two planes offset by a constant in one coordinate");
 }

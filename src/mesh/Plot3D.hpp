@@ -31,11 +31,11 @@ enum class Plot3DFormat { Formatted, Unformatted, Binary };
 // What readPlot3D found out about a file.
 struct Plot3DFileInfo {
   Plot3DFormat format = Plot3DFormat::Formatted;
-  bool two_d = false;          // the file holds ni nj and x, y only
-  bool has_block_count = true; // false for the single-block form without the count line
-  bool has_iblank = false;     // an iblank array followed the coordinates (and was ignored)
-  int real_bytes = 8;          // 4 or 8 for Unformatted/Binary; 0 for Formatted
-  bool big_endian = false;     // Unformatted files only
+  bool two_d = false;           // the file holds ni nj and x, y only
+  bool has_block_count = true;  // false for the single-block form without the count line
+  bool has_iblank = false;      // an iblank array followed the coordinates (and was ignored)
+  int real_bytes = 8;           // 4 or 8 for Unformatted/Binary; 0 for Formatted
+  bool big_endian = false;      // Unformatted files only
 };
 
 std::vector<StructuredBlock> readPlot3D(const std::string& path);

@@ -26,8 +26,9 @@ public:
   std::size_t nodeCount() const { return xyz_.size(); }
 
   std::size_t index(int i, int j, int k = 0) const {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(dims_[0]) *
-           (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(dims_[0]) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k));
   }
   Vec3& at(int i, int j, int k = 0) { return xyz_[index(i, j, k)]; }
   const Vec3& at(int i, int j, int k = 0) const { return xyz_[index(i, j, k)]; }

@@ -72,7 +72,8 @@ void PiecewiseLinearMotion::evaluate(double t, std::vector<Vec3>& x, std::vector
   xdot.resize(x0_.size());
   if (!v0_.empty()) {
     // Cubic Hermite basis on s in [0, 1] and its derivatives.
-    const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s, h01 = (3 - 2 * s) * s * s, h11 = (s - 1) * s * s;
+    const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s, h01 = (3 - 2 * s) * s * s,
+                 h11 = (s - 1) * s * s;
     const double d00 = 6 * s * (s - 1), d10 = (3 * s - 4) * s + 1, d01 = 6 * s * (1 - s), d11 = (3 * s - 2) * s;
     for (std::size_t n = 0; n < x0_.size(); ++n)
       for (int q = 0; q < 3; ++q) {

@@ -75,6 +75,7 @@ private:
 // The GCL test motion of a 2-D block: every interior node (boundary nodes fixed) on its own
 // sinusoid of period 2 pi / omega, with a random phase and random x and y amplitudes of up to
 // `fraction` of its shortest edge (drawn from std::mt19937(seed), so the motion is reproducible).
-NodalHarmonicMotion randomInteriorMotion(const mesh::StructuredBlock& block, double fraction, unsigned seed, double omega);
+NodalHarmonicMotion randomInteriorMotion(const mesh::StructuredBlock& block, double fraction, unsigned seed,
+                                         double omega);
 
 }  // namespace aeromol::motion

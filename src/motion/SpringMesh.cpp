@@ -3,9 +3,9 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <set>
 #include <stdexcept>
 
@@ -63,8 +63,10 @@ SpringMesh SpringMesh::forCMesh(const mesh::StructuredBlock& reference, int te_l
   for (int k = 0; k < nk; ++k) {
     for (int i = 0; i < ni; ++i) {
       role[reference.index(i, nj - 1, k)] = NodeRole::Fixed;
-      if (i >= te_lower && i <= te_upper) role[reference.index(i, 0, k)] = NodeRole::Prescribed;
-      else if (i > te_upper) rep[reference.index(i, 0, k)] = reference.index(ni - 1 - i, 0, k);  // wake cut pair
+      if (i >= te_lower && i <= te_upper)
+        role[reference.index(i, 0, k)] = NodeRole::Prescribed;
+      else if (i > te_upper)
+        rep[reference.index(i, 0, k)] = reference.index(ni - 1 - i, 0, k);  // wake cut pair
     }
     for (int j = 0; j < nj; ++j) {
       role[reference.index(0, j, k)] = NodeRole::Fixed;
@@ -117,8 +119,12 @@ Displacements SpringMesh::advance(const Displacements& d_n, const Displacements&
       case NodeRole::Free:
         for (int q = 0; q < 3; ++q) d[c][q] = 2.0 * d_n[c][q] - d_nm1[c][q];  // eq. (3)
         break;
-      case NodeRole::Prescribed: d[c] = prescribed[c]; break;
-      case NodeRole::Fixed: d[c] = Vec3{0, 0, 0}; break;
+      case NodeRole::Prescribed:
+        d[c] = prescribed[c];
+        break;
+      case NodeRole::Fixed:
+        d[c] = Vec3{0, 0, 0};
+        break;
     }
   }
   synchronize(d);
@@ -163,7 +169,8 @@ Displacements SpringMesh::solveEquilibrium(const Displacements& d, const Displac
     double diag = 0.0;
     for (const auto& [other, s] : node_springs_[c]) {
       diag += k[s];
-      if (unknown[other] >= 0) t.emplace_back(unknown[c], unknown[other], -k[s]);
+      if (unknown[other] >= 0)
+        t.emplace_back(unknown[c], unknown[other], -k[s]);
       else
         for (int q = 0; q < 3; ++q) rhs(unknown[c], q) += k[s] * d[other][q];
     }

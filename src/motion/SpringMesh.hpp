@@ -34,8 +34,8 @@ class SpringMesh {
 public:
   // role: per node; representative: per node, the node index that stands for it (itself unless it
   // coincides with another node, e.g. across a wake cut).
-  SpringMesh(const mesh::StructuredBlock& reference, std::vector<NodeRole> role, std::vector<std::size_t> representative,
-             SpringOptions options);
+  SpringMesh(const mesh::StructuredBlock& reference, std::vector<NodeRole> role,
+             std::vector<std::size_t> representative, SpringOptions options);
 
   // C-mesh roles: j = 0 nodes from te_lower to te_upper (inclusive) are the wall (prescribed); the
   // wake-cut nodes are free and paired with their mirror (ni-1-i); j = nj-1 and the i = 0, ni-1

@@ -16,18 +16,18 @@
 namespace aeromol::structure {
 
 struct TypicalSection {
-  double a = -2.0;            // elastic axis position, semichords aft of mid-chord
-  double x_alpha = 1.8;       // centre of mass aft of the elastic axis, semichords
-  double r_alpha = 1.865;     // radius of gyration about the elastic axis, semichords
-  double omega_h = 100.0;     // uncoupled plunge frequency, rad/s
-  double omega_alpha = 100.0; // uncoupled pitch frequency, rad/s
-  double mu = 60.0;           // mass ratio m / (pi rho b^2)
+  double a = -2.0;             // elastic axis position, semichords aft of mid-chord
+  double x_alpha = 1.8;        // centre of mass aft of the elastic axis, semichords
+  double r_alpha = 1.865;      // radius of gyration about the elastic axis, semichords
+  double omega_h = 100.0;      // uncoupled plunge frequency, rad/s
+  double omega_alpha = 100.0;  // uncoupled pitch frequency, rad/s
+  double mu = 60.0;            // mass ratio m / (pi rho b^2)
 };
 
 struct SectionMode {
-  double omega = 0.0;    // wind-off natural frequency, rad/s
-  double h_over_b = 0.0; // plunge component per unit q (positive down)
-  double alpha = 0.0;    // pitch component per unit q (radians, nose up)
+  double omega = 0.0;     // wind-off natural frequency, rad/s
+  double h_over_b = 0.0;  // plunge component per unit q (positive down)
+  double alpha = 0.0;     // pitch component per unit q (radians, nose up)
   // Pivot of the rigid motion (the point that does not move), chords from the leading edge
   // (negative: ahead of it); infinite for pure plunge.
   double pivot_x = 0.0;

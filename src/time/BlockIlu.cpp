@@ -29,7 +29,8 @@ template <int B> BlockIlu0<B>::BlockIlu0(const SparseMatrix& A, std::size_t nblo
     }
     bool has_diag = false;
     for (std::size_t j : blocks) {
-      if (j >= nb_) throw std::invalid_argument("BlockIlu0: column outside the blocked part in block row " + std::to_string(i));
+      if (j >= nb_)
+        throw std::invalid_argument("BlockIlu0: column outside the blocked part in block row " + std::to_string(i));
       if (j == i) {
         diag_[i] = cols_.size();
         has_diag = true;
@@ -87,13 +88,15 @@ template <int B> void BlockIlu0<B>::solve(const double* r, double* z) const {
   // Forward: (unit block lower L) y = r
   for (std::size_t i = 0; i < nb_; ++i) {
     s = Eigen::Map<const Vec>(r + i * B);
-    for (std::size_t p = row_ptr_[i]; p < diag_[i]; ++p) s.noalias() -= block(p) * Eigen::Map<const Vec>(z + cols_[p] * B);
+    for (std::size_t p = row_ptr_[i]; p < diag_[i]; ++p)
+      s.noalias() -= block(p) * Eigen::Map<const Vec>(z + cols_[p] * B);
     Eigen::Map<Vec>(z + i * B) = s;
   }
   // Backward: U z = y
   for (std::size_t i = nb_; i-- > 0;) {
     s = Eigen::Map<const Vec>(z + i * B);
-    for (std::size_t p = diag_[i] + 1; p < row_ptr_[i + 1]; ++p) s.noalias() -= block(p) * Eigen::Map<const Vec>(z + cols_[p] * B);
+    for (std::size_t p = diag_[i] + 1; p < row_ptr_[i + 1]; ++p)
+      s.noalias() -= block(p) * Eigen::Map<const Vec>(z + cols_[p] * B);
     Eigen::Map<Vec>(z + i * B) = block(diag_[i]) * s;
   }
 }

@@ -20,8 +20,10 @@ std::vector<int> greedyColouring(const std::vector<std::vector<std::size_t>>& it
     std::sort(taken.begin(), taken.end());
     std::size_t k = 0;  // the smallest colour not taken
     for (std::size_t t : taken) {
-      if (t == k) ++k;
-      else if (t > k) break;
+      if (t == k)
+        ++k;
+      else if (t > k)
+        break;
     }
     colour[it] = static_cast<int>(k);
     colours = std::max(colours, k + 1);

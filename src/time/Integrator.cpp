@@ -6,11 +6,11 @@
 #include <cvode/cvode.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
-#include <fmt/format.h>
 
 namespace aeromol::time {
 namespace {
@@ -96,7 +96,8 @@ struct StageLinearSolver {
     } else {
       gmres = LinearSolver(SUNLinSol_SPGMR(y.get(), SUN_PREC_RIGHT, o.krylov_dimension, ctx.get()));
       if (!gmres.get()) throw SundialsError("SUNLinSol_SPGMR failed");
-      if (SUNLinSol_SPGMRSetMaxRestarts(gmres.get(), o.krylov_restarts) != 0) throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
+      if (SUNLinSol_SPGMRSetMaxRestarts(gmres.get(), o.krylov_restarts) != 0)
+        throw SundialsError("SUNLinSol_SPGMRSetMaxRestarts failed");
     }
   }
   bool direct() const { return klu != nullptr; }
@@ -217,8 +218,8 @@ public:
     if (flag < 0) {
       long steps = 0;
       Api::getNumSteps(mem_, &steps);
-      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}", evolveName(), Api::flagName(flag),
-                                      tret, steps, failureHint(flag),
+      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}", evolveName(),
+                                      Api::flagName(flag), tret, steps, failureHint(flag),
                                       bridge_.failure.empty() ? std::string() : "; " + bridge_.failure));
     }
     t_ = tret;
@@ -285,7 +286,9 @@ protected:
     }
     checkCommon(Api::setMaxNonlinIters(mem_, ls_->newtonIterations(opt_)), "SetMaxNonlinIters");
   }
-  const char* directDescription() const { return ls_ && ls_->direct() ? ", Newton with KLU on the assembled Jacobian" : ""; }
+  const char* directDescription() const {
+    return ls_ && ls_->direct() ? ", Newton with KLU on the assembled Jacobian" : "";
+  }
 
   IntegratorOptions opt_;
   Context ctx_;
@@ -316,7 +319,8 @@ public:
     if (imex) {
       table_ = o.table.empty() ? "ARKODE_ARK324L2SA_DIRK_4_2_3" : o.table;
       const std::string erk = erkPartner(table_);
-      check(ARKStepSetTableName(mem_, table_.c_str(), erk.c_str()), ("ARKStepSetTableName(" + table_ + ", " + erk + ")").c_str());
+      check(ARKStepSetTableName(mem_, table_.c_str(), erk.c_str()),
+            ("ARKStepSetTableName(" + table_ + ", " + erk + ")").c_str());
     } else {
       table_ = o.table.empty() ? (implicit ? "ARKODE_ESDIRK324L2SA_4_2_3" : "ARKODE_BOGACKI_SHAMPINE_4_2_3") : o.table;
       check(implicit ? ARKStepSetTableName(mem_, table_.c_str(), "ARKODE_ERK_NONE")
@@ -324,8 +328,10 @@ public:
             ("ARKStepSetTableName(" + table_ + ")").c_str());
     }
     setTolerances();
-    if (o.fixed_step) check(ARKStepSetFixedStep(mem_, o.dt), "ARKStepSetFixedStep");
-    else setAdaptiveSteps();
+    if (o.fixed_step)
+      check(ARKStepSetFixedStep(mem_, o.dt), "ARKStepSetFixedStep");
+    else
+      setAdaptiveSteps();
     if (implicit) {
       attachLinearSolver(0.5);
       check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
@@ -338,8 +344,9 @@ public:
     t_ = t;
   }
   std::string description() const override {
-    return fmt::format("ARKODE ARKStep {} ({}{}{})", table_, opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ",
-                       opt_.fixed_step ? opt_.dt : opt_.rtol, directDescription());
+    return fmt::format("ARKODE ARKStep {} ({}{}{})", table_,
+                       opt_.fixed_step ? "fixed dt = " : "adaptive, rtol = ", opt_.fixed_step ? opt_.dt : opt_.rtol,
+                       directDescription());
   }
 
 private:
@@ -370,11 +377,12 @@ public:
   }
 
   void rightHandSideChanged(double t, const double*) override {
-    if (t != t_) throw SundialsError(fmt::format("CVODE: right-hand side changed at t = {} but the solution is at {}", t, t_));
+    if (t != t_)
+      throw SundialsError(fmt::format("CVODE: right-hand side changed at t = {} but the solution is at {}", t, t_));
   }
   std::string description() const override {
-    return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {}{})", opt_.rtol, opt_.max_order > 0 ? opt_.max_order : 5,
-                       directDescription());
+    return fmt::format("CVODE BDF (adaptive, rtol = {}, max order {}{})", opt_.rtol,
+                       opt_.max_order > 0 ? opt_.max_order : 5, directDescription());
   }
 
 private:

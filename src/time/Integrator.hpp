@@ -20,24 +20,24 @@ enum class LinearSolverKind { Gmres, KluDirect };
 
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::ArkodeDirk;
-  std::string table;             // ARKODE Butcher table name; empty = a default per kind. IMEX: the
-                                 // DIRK table of an ARK pair (its ERK partner is found by name)
-  bool fixed_step = true;        // ARKODE only (CVODE is always adaptive)
-  double dt = 0.01;              // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
+  std::string table;       // ARKODE Butcher table name; empty = a default per kind. IMEX: the
+                           // DIRK table of an ARK pair (its ERK partner is found by name)
+  bool fixed_step = true;  // ARKODE only (CVODE is always adaptive)
+  double dt = 0.01;        // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
   double rtol = 1e-6, atol = 1e-9;
-  long max_steps = 100000;       // per advance() call
+  long max_steps = 100000;  // per advance() call
   int krylov_dimension = 30;
-  int krylov_restarts = 2;       // GMRES restarts before a linear solve counts as failed
-  int max_nonlinear_iterations = 8;  // KluDirect: at least 30 (modified Newton, see Integrator.cpp)
+  int krylov_restarts = 2;               // GMRES restarts before a linear solve counts as failed
+  int max_nonlinear_iterations = 8;      // KluDirect: at least 30 (modified Newton, see Integrator.cpp)
   double linear_tolerance_factor = 0.0;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac);
                                          // 0: 0.5 for ARKODE, 0.05 (SUNDIALS' default) for CVODE
-  double max_step = 0.0;         // adaptive: largest step (0: unlimited)
-  int max_order = 0;             // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
+  double max_step = 0.0;                 // adaptive: largest step (0: unlimited)
+  int max_order = 0;                     // CVODE BDF: highest order 1..5 (0: CVODE's default, 5)
   LinearSolverKind linear_solver = LinearSolverKind::Gmres;
   int jacobian_eval_frequency = 0;  // KluDirect: steps between Jacobian evaluations (0: SUNDIALS' 51);
                                     // Newton convergence failures force one earlier
-  int stage_predictor = 0;       // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
-                                 // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
+  int stage_predictor = 0;          // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
+                                    // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
 };
 
 struct IntegratorStatistics {

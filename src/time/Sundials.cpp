@@ -8,27 +8,48 @@ namespace aeromol::time {
 
 const char* linearSolverFlagName(int flag) {
   switch (flag) {
-    case SUNLS_SUCCESS: return "SUNLS_SUCCESS";
-    case SUNLS_MEM_NULL: return "SUNLS_MEM_NULL";
-    case SUNLS_ILL_INPUT: return "SUNLS_ILL_INPUT";
-    case SUNLS_MEM_FAIL: return "SUNLS_MEM_FAIL";
-    case SUNLS_ATIMES_NULL: return "SUNLS_ATIMES_NULL";
-    case SUNLS_ATIMES_FAIL_UNREC: return "SUNLS_ATIMES_FAIL_UNREC";
-    case SUNLS_PSET_FAIL_UNREC: return "SUNLS_PSET_FAIL_UNREC";
-    case SUNLS_PSOLVE_NULL: return "SUNLS_PSOLVE_NULL";
-    case SUNLS_PSOLVE_FAIL_UNREC: return "SUNLS_PSOLVE_FAIL_UNREC";
-    case SUNLS_PACKAGE_FAIL_UNREC: return "SUNLS_PACKAGE_FAIL_UNREC";
-    case SUNLS_GS_FAIL: return "SUNLS_GS_FAIL";
-    case SUNLS_QRSOL_FAIL: return "SUNLS_QRSOL_FAIL";
-    case SUNLS_VECTOROP_ERR: return "SUNLS_VECTOROP_ERR";
-    case SUNLS_RES_REDUCED: return "SUNLS_RES_REDUCED";
-    case SUNLS_CONV_FAIL: return "SUNLS_CONV_FAIL";
-    case SUNLS_ATIMES_FAIL_REC: return "SUNLS_ATIMES_FAIL_REC";
-    case SUNLS_PSET_FAIL_REC: return "SUNLS_PSET_FAIL_REC";
-    case SUNLS_PSOLVE_FAIL_REC: return "SUNLS_PSOLVE_FAIL_REC";
-    case SUNLS_PACKAGE_FAIL_REC: return "SUNLS_PACKAGE_FAIL_REC";
-    case SUNLS_QRFACT_FAIL: return "SUNLS_QRFACT_FAIL";
-    case SUNLS_LUFACT_FAIL: return "SUNLS_LUFACT_FAIL";
+    case SUNLS_SUCCESS:
+      return "SUNLS_SUCCESS";
+    case SUNLS_MEM_NULL:
+      return "SUNLS_MEM_NULL";
+    case SUNLS_ILL_INPUT:
+      return "SUNLS_ILL_INPUT";
+    case SUNLS_MEM_FAIL:
+      return "SUNLS_MEM_FAIL";
+    case SUNLS_ATIMES_NULL:
+      return "SUNLS_ATIMES_NULL";
+    case SUNLS_ATIMES_FAIL_UNREC:
+      return "SUNLS_ATIMES_FAIL_UNREC";
+    case SUNLS_PSET_FAIL_UNREC:
+      return "SUNLS_PSET_FAIL_UNREC";
+    case SUNLS_PSOLVE_NULL:
+      return "SUNLS_PSOLVE_NULL";
+    case SUNLS_PSOLVE_FAIL_UNREC:
+      return "SUNLS_PSOLVE_FAIL_UNREC";
+    case SUNLS_PACKAGE_FAIL_UNREC:
+      return "SUNLS_PACKAGE_FAIL_UNREC";
+    case SUNLS_GS_FAIL:
+      return "SUNLS_GS_FAIL";
+    case SUNLS_QRSOL_FAIL:
+      return "SUNLS_QRSOL_FAIL";
+    case SUNLS_VECTOROP_ERR:
+      return "SUNLS_VECTOROP_ERR";
+    case SUNLS_RES_REDUCED:
+      return "SUNLS_RES_REDUCED";
+    case SUNLS_CONV_FAIL:
+      return "SUNLS_CONV_FAIL";
+    case SUNLS_ATIMES_FAIL_REC:
+      return "SUNLS_ATIMES_FAIL_REC";
+    case SUNLS_PSET_FAIL_REC:
+      return "SUNLS_PSET_FAIL_REC";
+    case SUNLS_PSOLVE_FAIL_REC:
+      return "SUNLS_PSOLVE_FAIL_REC";
+    case SUNLS_PACKAGE_FAIL_REC:
+      return "SUNLS_PACKAGE_FAIL_REC";
+    case SUNLS_QRFACT_FAIL:
+      return "SUNLS_QRFACT_FAIL";
+    case SUNLS_LUFACT_FAIL:
+      return "SUNLS_LUFACT_FAIL";
   }
   return "unknown SUNLinearSolver flag";
 }
@@ -66,8 +87,9 @@ void SparseMatrix::setPattern(SUNMatrix A, const CsrPattern& pattern) {
   static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "CsrPattern assumes 64-bit SUNDIALS indices");
   if (SM_ROWS_S(A) != static_cast<sunindextype>(pattern.rows()) ||
       SM_NNZ_S(A) < static_cast<sunindextype>(pattern.nonzeros()))
-    throw SundialsError(fmt::format("sparse matrix {}x{} with room for {} entries cannot hold a pattern of {} rows and {} entries",
-                                    SM_ROWS_S(A), SM_COLUMNS_S(A), SM_NNZ_S(A), pattern.rows(), pattern.nonzeros()));
+    throw SundialsError(
+        fmt::format("sparse matrix {}x{} with room for {} entries cannot hold a pattern of {} rows and {} entries",
+                    SM_ROWS_S(A), SM_COLUMNS_S(A), SM_NNZ_S(A), pattern.rows(), pattern.nonzeros()));
   std::copy(pattern.row_start.begin(), pattern.row_start.end(), SM_INDEXPTRS_S(A));
   std::copy(pattern.column.begin(), pattern.column.end(), SM_INDEXVALS_S(A));
 }

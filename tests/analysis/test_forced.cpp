@@ -16,8 +16,6 @@
 using namespace aeromol;
 using aeromol::testing::CoarseCase;
 
-
-
 BOOST_FIXTURE_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes, CoarseCase) {
   const auto& r2 = *r2_;
   const auto& r1 = *r1_;
@@ -31,11 +29,12 @@ BOOST_FIXTURE_TEST_CASE(harmonic_plunge_on_rigid_and_deforming_meshes, CoarseCas
   std::complex<double> a11[2];
   for (int m = 0; m < 2; ++m) {
     const auto movement = m == 0 ? analysis::MeshMovement::Rigid : analysis::MeshMovement::Deforming;
-    const auto shape = analysis::modeShape(block, layout, analysis::RigidMode::Plunge, movement, motion::SpringOptions{});
+    const auto shape =
+        analysis::modeShape(block, layout, analysis::RigidMode::Plunge, movement, motion::SpringOptions{});
     const auto r = analysis::runHarmonic(r2, r1, block, shape, analysis::RigidMode::Plunge, steady.state, o);
-    BOOST_TEST_MESSAGE(analysis::toString(movement) << ": A11 = " << r.lift << ", A21 = " << r.moment << " after "
-                                                     << r.cycles << " cycles (change " << r.last_change << "), "
-                                                     << r.wall_seconds << " s");
+    BOOST_TEST_MESSAGE(analysis::toString(movement)
+                       << ": A11 = " << r.lift << ", A21 = " << r.moment << " after " << r.cycles << " cycles (change "
+                       << r.last_change << "), " << r.wall_seconds << " s");
     BOOST_TEST(r.converged);
     a11[m] = r.lift;
   }

@@ -39,7 +39,8 @@ BOOST_AUTO_TEST_CASE(history_errors_on_coinciding_levels) {
 BOOST_AUTO_TEST_CASE(observed_order_and_richardson) {
   const double C = 3.0, p = 2.0, f0 = 0.7;
   auto f = [&](double h) { return f0 + C * std::pow(h, p); };
-  BOOST_TEST(observedOrder(C * std::pow(0.2, p), C * std::pow(0.1, p), 0.2, 0.1) == p, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(observedOrder(C * std::pow(0.2, p), C * std::pow(0.1, p), 0.2, 0.1) == p,
+             boost::test_tools::tolerance(1e-12));
   BOOST_TEST(std::isnan(observedOrder(0.0, 1e-3, 0.2, 0.1)));
   BOOST_TEST(richardson(f(0.2), f(0.1), 0.2, 0.1, p) == f0, boost::test_tools::tolerance(1e-12));
   // With the wrong order the estimate is off: the test can tell.

@@ -6,9 +6,9 @@
 // steady forces and the aeroelastic transients of every scheme kind must equal the 2-D ones to
 // the solver tolerances; a 3-D restart from a checkpoint reproduces the uninterrupted run.
 #include "analysis/AeroelasticAnalysis.hpp"
+#include "analysis/CaseKeys.hpp"
 #include "analysis/Discretization.hpp"
 #include "analysis/SteadyAnalysis.hpp"
-#include "analysis/CaseKeys.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 
@@ -105,7 +105,8 @@ BOOST_AUTO_TEST_CASE(aeroelastic_extruded_equals_2d_for_each_scheme_kind) {
     // Measured (default tolerances): |dq| 1.6e-6 and |dC_Q1| 2.4e-4 of the largest values, mostly
     // from the first step's Newton tolerance. With C_Q not per unit span (a defect this test
     // found) q1 differed by 1 % and C_Q1 by 50 %.
-    BOOST_TEST_MESSAGE(scheme << ": |dq| / max|q1| = " << worst / scale << ", |dC_Q1| / max|C_Q1| = " << worst_load / load_scale);
+    BOOST_TEST_MESSAGE(scheme << ": |dq| / max|q1| = " << worst / scale
+                              << ", |dC_Q1| / max|C_Q1| = " << worst_load / load_scale);
     BOOST_TEST(scale > 1e-3);
     BOOST_TEST(worst < 1e-5 * scale, scheme << ": q differs by " << worst << " (largest q1 " << scale << ")");
     BOOST_TEST(worst_load < 1e-3 * load_scale, scheme << ": C_Q1 differs by " << worst_load);

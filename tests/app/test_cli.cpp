@@ -46,8 +46,10 @@ const std::vector<std::string> kSmallMesh = {"mesh.ni=41", "mesh.nj=13", "mesh.a
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -204,7 +206,8 @@ BOOST_AUTO_TEST_CASE(truncated_plot3d_file_is_named) {
   aeromol::mesh::writePlot3D(grid.string(), {smallMesh()}, aeromol::mesh::Plot3DFormat::Unformatted, true);
   const auto size = fs::file_size(grid);
   fs::resize_file(grid, size / 2);
-  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
+  const auto r =
+      run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
   checkOneLineError(r);
   BOOST_TEST(r.err.find(grid.string()) != std::string::npos, r.err);
 
@@ -215,7 +218,8 @@ BOOST_AUTO_TEST_CASE(truncated_plot3d_file_is_named) {
   content.resize(content.size() / 2);
   content = content.substr(0, content.find_last_of(" \n"));  // do not leave half a number
   std::ofstream(text, std::ios::binary | std::ios::trunc) << content << "\n";
-  const auto r2 = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + text.string()}));
+  const auto r2 =
+      run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + text.string()}));
   checkOneLineError(r2);
   BOOST_TEST(r2.err.find(text.string()) != std::string::npos, r2.err);
 }
@@ -265,7 +269,8 @@ BOOST_AUTO_TEST_CASE(folded_cell_is_named) {
   BOOST_REQUIRE(*std::min_element(m.volume.begin(), m.volume.end()) < 0.0);
   const fs::path grid = tmp.path / "folded.x";
   aeromol::mesh::writePlot3D(grid.string(), {b}, aeromol::mesh::Plot3DFormat::Unformatted, true);
-  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
+  const auto r =
+      run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()}, {"mesh.file=" + grid.string()}));
   checkOneLineError(r);
   BOOST_TEST(r.err.find("(i=") != std::string::npos, r.err);
   BOOST_TEST(r.err.find(grid.string()) != std::string::npos, r.err);
@@ -341,7 +346,8 @@ BOOST_AUTO_TEST_CASE(aeroelastic_signal_checkpoint_and_restart) {
   const long at = stopped["steps"].get<long>();
   BOOST_TEST_MESSAGE("stopped at step " << at);
   const std::string duration = "aeroelastic.duration=" + std::to_string(0.2 * (at + 10));
-  const auto cont = run(dir, withSets({"run", isogai, "--out", cut_dir, "--restart", cut_dir, "-q", "--set", duration}, sets));
+  const auto cont =
+      run(dir, withSets({"run", isogai, "--out", cut_dir, "--restart", cut_dir, "-q", "--set", duration}, sets));
   BOOST_TEST(cont.code == 0);
   const auto ref_dir = (dir.path / "ref").string();
   const auto ref = run(dir, withSets({"run", isogai, "--out", ref_dir, "-q", "--set", duration}, sets));
@@ -378,7 +384,8 @@ BOOST_AUTO_TEST_CASE(coupled_jacobian_solvers_need_a_monolithic_scheme) {
   TempDir dir;
   const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
   for (const char* set : {"time.linear_solver=klu", "time.preconditioner=coupled-klu"}) {
-    const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "o").string()}, {set, "coupling.scheme=stm"}));
+    const auto r =
+        run(dir, withSets({"run", isogai, "--out", (dir.path / "o").string()}, {set, "coupling.scheme=stm"}));
     checkOneLineError(r);
     BOOST_TEST(r.err.find(std::string(set).substr(0, std::string(set).find('='))) != std::string::npos, r.err);
     BOOST_TEST(r.err.find("monolithic") != std::string::npos, r.err);
@@ -399,7 +406,8 @@ BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
   const auto bad_dt = run(dir, {"convergence", isogai, "--dt", "0.1,x", "--out", (dir.path / "u").string()});
   BOOST_TEST(bad_dt.code == 1);
   BOOST_TEST(bad_dt.err.find("--dt") != std::string::npos);
-  const auto bad_ref = run(dir, {"convergence", isogai, "--dt", "0.1", "--reference-dt", "0.03", "--out", (dir.path / "u").string()});
+  const auto bad_ref =
+      run(dir, {"convergence", isogai, "--dt", "0.1", "--reference-dt", "0.03", "--out", (dir.path / "u").string()});
   BOOST_TEST(bad_ref.code == 1);
   BOOST_TEST(bad_ref.err.find("--reference-dt") != std::string::npos);
 

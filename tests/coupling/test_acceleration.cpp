@@ -97,13 +97,15 @@ void requireIdentical(const Run& a, const Run& b) {
   BOOST_REQUIRE_EQUAL(a.iterates.size(), b.iterates.size());
   for (std::size_t i = 0; i < a.iterates.size(); ++i) {
     BOOST_REQUIRE_EQUAL(a.iterates[i].size(), b.iterates[i].size());
-    BOOST_TEST((a.iterates[i] == b.iterates[i]), "iterate " << i << " differs: " << (a.iterates[i] - b.iterates[i]).norm());
+    BOOST_TEST((a.iterates[i] == b.iterates[i]),
+               "iterate " << i << " differs: " << (a.iterates[i] - b.iterates[i]).norm());
   }
 }
 
 // H(q) = A q + b + eps sin(q): a contraction with a mild nonlinearity.
 Map nonlinearMap(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double eps) {
-  return [A, b, eps](const Eigen::VectorXd& q) -> Eigen::VectorXd { return A * q + b + eps * q.array().sin().matrix(); };
+  return
+      [A, b, eps](const Eigen::VectorXd& q) -> Eigen::VectorXd { return A * q + b + eps * q.array().sin().matrix(); };
 }
 
 Map linearMap(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
@@ -160,8 +162,8 @@ void checkTwoStepsAgainstReference(InterfaceAcceleration& acceleration, Interfac
       const Run got2 = acceleratedStep(acceleration, p.step2, predictor, kTolerance, kMaxSubiterations);
       BOOST_TEST(ref2.converged);
       requireIdentical(got2, ref2);
-      BOOST_TEST_MESSAGE(p.label << ", " << toString(kind) << (m_override ? " (1 column)" : "")
-                                 << ": subiterations " << ref1.accelerated() << ", " << ref2.accelerated());
+      BOOST_TEST_MESSAGE(p.label << ", " << toString(kind) << (m_override ? " (1 column)" : "") << ": subiterations "
+                                 << ref1.accelerated() << ", " << ref2.accelerated());
     }
   }
 }
@@ -201,7 +203,7 @@ BOOST_AUTO_TEST_CASE(iqn_ils_solves_linear_maps_in_n_plus_1_subiterations) {
   for (int n = 1; n <= 4; ++n) {
     Eigen::VectorXd contracting(n), expanding(n), q_star(n);
     for (int i = 0; i < n; ++i) {
-      contracting(i) = 0.8 - 0.35 * i;  // 0.8, 0.45, 0.1, -0.25
+      contracting(i) = 0.8 - 0.35 * i;              // 0.8, 0.45, 0.1, -0.25
       expanding(i) = i == 0 ? 1.5 : 0.9 - 0.6 * i;  // 1.5, 0.3, -0.3, -0.9: plain iteration diverges
       q_star(i) = 1.0 + 0.5 * i - 0.2 * i * i;
     }
@@ -228,8 +230,9 @@ BOOST_AUTO_TEST_CASE(aitken_solves_scalar_linear_maps_in_2_subiterations) {
     BOOST_TEST_CONTEXT("H(q) = " << a << " q + b") {
       const double q_star = 2.0, b = q_star - a * q_star;
       AitkenRelaxation aitken;
-      const Run run = acceleratedStep(aitken, linearMap(Eigen::MatrixXd::Constant(1, 1, a), Eigen::VectorXd::Constant(1, b)),
-                                      Eigen::VectorXd::Zero(1), 1e-13, 50);
+      const Run run =
+          acceleratedStep(aitken, linearMap(Eigen::MatrixXd::Constant(1, 1, a), Eigen::VectorXd::Constant(1, b)),
+                          Eigen::VectorXd::Zero(1), 1e-13, 50);
       BOOST_TEST(run.converged);
       BOOST_TEST(run.accelerated() == 2);
       BOOST_TEST(std::fabs(run.iterates.back()(0) - q_star) <= 1e-14 * q_star);
@@ -247,7 +250,9 @@ BOOST_AUTO_TEST_CASE(plain_iteration_diverges_where_aitken_and_iqn_ils_converge)
   q_star << 1.0, -2.0, 0.5;
   const Eigen::MatrixXd A = withEigenvalues(lambda);
   const Map vector3 = linearMap(A, q_star - A * q_star);
-  const auto residual = [](const Map& H, const Eigen::VectorXd& q) { return RelativeConvergence{0.0}.residual(q, H(q)); };
+  const auto residual = [](const Map& H, const Eigen::VectorXd& q) {
+    return RelativeConvergence{0.0}.residual(q, H(q));
+  };
 
   for (const auto& [label, H, q0] : {std::tuple{"scalar", scalar, Eigen::VectorXd::Constant(1, 0.0).eval()},
                                      std::tuple{"3-D", vector3, Eigen::VectorXd::Zero(3).eval()}}) {
@@ -283,7 +288,8 @@ BOOST_AUTO_TEST_CASE(start_step_forgets_the_previous_step) {
   BOOST_TEST(aitken.omega() == 0.5);
 
   // Every method: a step after another behaves exactly as a fresh object's first step.
-  for (const auto kind : {InterfaceAccelerationKind::None, InterfaceAccelerationKind::Aitken, InterfaceAccelerationKind::IqnIls}) {
+  for (const auto kind :
+       {InterfaceAccelerationKind::None, InterfaceAccelerationKind::Aitken, InterfaceAccelerationKind::IqnIls}) {
     BOOST_TEST_CONTEXT(toString(kind)) {
       const auto used = makeInterfaceAcceleration(kind), fresh = makeInterfaceAcceleration(kind);
       const Run step1 = acceleratedStep(*used, p.step1, p.q0, kTolerance, kMaxSubiterations);
@@ -349,8 +355,10 @@ BOOST_AUTO_TEST_CASE(names_round_trip) {
   BOOST_TEST(std::string(makeInterfaceAcceleration(InterfaceAccelerationKind::Aitken)->name()) == "aitken");
   BOOST_TEST(std::string(makeInterfaceAcceleration(InterfaceAccelerationKind::IqnIls)->name()) == "iqn-ils");
   for (const std::string bad : {"IQN-ILS", "iqn", "", "none "}) {
-    BOOST_CHECK_EXCEPTION(interfaceAccelerationFromString(bad), std::invalid_argument, [&](const std::invalid_argument& e) {
-      return std::string(e.what()) == "unknown interface acceleration '" + bad + "' (expected none, aitken or iqn-ils)";
-    });
+    BOOST_CHECK_EXCEPTION(interfaceAccelerationFromString(bad), std::invalid_argument,
+                          [&](const std::invalid_argument& e) {
+                            return std::string(e.what()) ==
+                                   "unknown interface acceleration '" + bad + "' (expected none, aitken or iqn-ils)";
+                          });
   }
 }

@@ -64,8 +64,8 @@ std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flo
     for (std::size_t c = 0; c < sys.cellCount(); ++c)
       volume_change = std::max(volume_change, std::fabs(g.volume[c] - f.metrics.volume[c]) / f.metrics.volume[c]);
   }
-  BOOST_TEST_MESSAGE(integrator->description() << ": max |U - U_inf| = " << worst << ", steps "
-                                               << integrator->statistics().steps);
+  BOOST_TEST_MESSAGE(integrator->description()
+                     << ": max |U - U_inf| = " << worst << ", steps " << integrator->statistics().steps);
   return {worst, volume_change};
 }
 

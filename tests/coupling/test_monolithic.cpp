@@ -8,8 +8,8 @@
 // converges to the same interface state whatever the acceleration.
 #include "CoarseCase.hpp"
 #include "analysis/SectionAeroelastic.hpp"
-#include "coupling/MonolithicScheme.hpp"
 #include "coupling/MonolithicAeroelasticSystem.hpp"
+#include "coupling/MonolithicScheme.hpp"
 #include "flow/Surface.hpp"
 #include "motion/SpringMesh.hpp"
 
@@ -100,8 +100,11 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
   std::vector<double> J(p.nonzeros());
   sys.jacobianMatrix(0.0, y.data(), J.data());
   const std::size_t so = sys.structureOffset(), m = sys.modeCount();
-  const std::vector<std::pair<std::size_t, std::size_t>> blocks{
-      {0, sys.volumeOffset()}, {sys.volumeOffset(), sys.meshOffset()}, {sys.meshOffset(), so}, {so, so + m}, {so + m, n}};
+  const std::vector<std::pair<std::size_t, std::size_t>> blocks{{0, sys.volumeOffset()},
+                                                                {sys.volumeOffset(), sys.meshOffset()},
+                                                                {sys.meshOffset(), so},
+                                                                {so, so + m},
+                                                                {so + m, n}};
   const char* names[] = {"W", "V", "d", "q", "q'"};
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -142,7 +145,8 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
     }
     BOOST_TEST_REQUIRE(scale > 0.0);
     for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
-      BOOST_TEST_MESSAGE(label << ": rows " << names[rb] << ", columns " << names[b] << ": |J v - FD| / |FD| = " << best[rb]);
+      BOOST_TEST_MESSAGE(label << ": rows " << names[rb] << ", columns " << names[b]
+                               << ": |J v - FD| / |FD| = " << best[rb]);
       BOOST_TEST(best[rb] <= 1e-6, label << ", rows " << names[rb] << ", columns " << names[b] << ": " << best[rb]);
     }
   }
@@ -205,7 +209,8 @@ BOOST_FIXTURE_TEST_CASE(assembled_jacobian_3d_extruded, CoarseCase) {
   ss.B.bottomRows(2).setIdentity();
   coupling::MonolithicOptions mo;
   mo.split = coupling::MonolithicSplit::FullyImplicit;
-  coupling::MonolithicAeroelasticSystem<3> sys(r3, r3first, springs, structure::ModeShapes(wall), structure::ModeShapes(faces), ss, 0.1, mo);
+  coupling::MonolithicAeroelasticSystem<3> sys(r3, r3first, springs, structure::ModeShapes(wall),
+                                               structure::ModeShapes(faces), ss, 0.1, mo);
   Eigen::VectorXd x(4);
   x << 0.01, -0.02, 0.03, 0.01;
   std::vector<double> y = sys.initialState(U, x);
@@ -247,8 +252,9 @@ BOOST_FIXTURE_TEST_CASE(direct_klu_and_coupled_preconditioner_reproduce_gmres, C
 
 BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
   auto implicit = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state,
-                                      options(coupling::CouplingSchemeKind::MonolithicImplicit));
-  auto imex = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, options(coupling::CouplingSchemeKind::MonolithicImex));
+                                                 options(coupling::CouplingSchemeKind::MonolithicImplicit));
+  auto imex = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state,
+                                             options(coupling::CouplingSchemeKind::MonolithicImex));
   for (int n = 0; n < 8; ++n) {
     implicit->step();
     imex->step();
@@ -262,8 +268,8 @@ BOOST_FIXTURE_TEST_CASE(mesh_stays_on_the_spring_equilibrium, CoarseCase) {
     for (int c = 0; c < 2; ++c)
       scale = std::max(scale, std::fabs(a->staticShape(0)[k][c] * q[0] + a->staticShape(1)[k][c] * q[1]));
   BOOST_TEST(scale > 1e-5);
-  BOOST_TEST_MESSAGE("mesh defect: implicit " << a->meshEquilibriumDefect(implicit->state().data()) / scale
-                                              << ", imex " << b->meshEquilibriumDefect(imex->state().data()) / scale);
+  BOOST_TEST_MESSAGE("mesh defect: implicit " << a->meshEquilibriumDefect(implicit->state().data()) / scale << ", imex "
+                                              << b->meshEquilibriumDefect(imex->state().data()) / scale);
   // Fully implicit: d and q advance with the same Runge-Kutta weights, so d - S q = 0 is kept exactly.
   BOOST_TEST(a->meshEquilibriumDefect(implicit->state().data()) <= 1e-12 * scale);
   // IMEX: the mesh rows (implicit) and q (explicit) use different stage weights; the defect is
@@ -328,7 +334,7 @@ BOOST_FIXTURE_TEST_CASE(subiterations_converge_whatever_the_acceleration, Coarse
     flow_steps.push_back(m->flowSteps());
   }
   BOOST_TEST_MESSAGE("flow steps for 10 time steps: none " << flow_steps[0] << ", aitken " << flow_steps[1]
-                                                          << ", iqn-ils " << flow_steps[2]);
+                                                           << ", iqn-ils " << flow_steps[2]);
   for (long f : flow_steps) BOOST_TEST(f > 10);  // the tolerance asks for more than one pass
   BOOST_TEST(std::fabs(q1[1] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
   BOOST_TEST(std::fabs(q1[2] - q1[0]) <= 1e-6 * std::fabs(q1[0]));
@@ -363,7 +369,8 @@ BOOST_FIXTURE_TEST_CASE(observed_orders_on_a_smooth_start, CoarseCase) {
   auto hermite = stm;
   hermite.partitioned.hermite_mesh_motion = true;
   const double p_imex = order(imex, 0.1), p_stm = order(stm, 0.05), p_hermite = order(hermite, 0.05);
-  BOOST_TEST_MESSAGE("observed orders: monolithic-imex " << p_imex << ", stm " << p_stm << ", stm-hermite " << p_hermite);
+  BOOST_TEST_MESSAGE("observed orders: monolithic-imex " << p_imex << ", stm " << p_stm << ", stm-hermite "
+                                                         << p_hermite);
   BOOST_TEST(std::fabs(p_imex - 3.0) < 0.3);  // the criterion: design order +- 0.3
   BOOST_TEST(std::fabs(p_hermite - 2.0) < 0.3);
   BOOST_TEST(p_stm < 1.6);

@@ -187,7 +187,8 @@ BOOST_AUTO_TEST_CASE(consistency_componentwise_roe_exact) {
     const auto f = FaceGeometry<2>::make(S.data(), randomGridFlux(rng, std::hypot(S[0], S[1])));
     const auto F = flux<2>(FluxScheme::Roe, w, w, f);
     const auto P = physical<2>(w, f);
-    for (int v = 0; v < 4; ++v) BOOST_TEST(std::fabs(F[v] - P[v] * f.area) <= 4e-16 * std::fabs(P[v] * f.area) + 1e-300);
+    for (int v = 0; v < 4; ++v)
+      BOOST_TEST(std::fabs(F[v] - P[v] * f.area) <= 4e-16 * std::fabs(P[v] * f.area) + 1e-300);
   }
 }
 
@@ -197,7 +198,7 @@ template <int Dim> void checkSplitSum(unsigned seed) {
   std::mt19937 rng(seed);
   // Relative Mach numbers (set through the grid speed): subsonic, supersonic both ways, |M| = 1
   // exactly and just either side of it.
-  const double machs[] = {0.0,  0.3,   -0.7,         0.999,     -0.999,    1.0,      -1.0,  1.0 - 1e-12,
+  const double machs[] = {0.0,         0.3,          -0.7,         0.999, -0.999, 1.0, -1.0, 1.0 - 1e-12,
                           1.0 + 1e-12, -1.0 + 1e-12, -1.0 - 1e-12, 1.001, -1.001, 1.7, -2.5, 4.0};
   for (int trial = 0; trial < 200; ++trial) {
     const auto w = randomState<Dim>(rng);
@@ -363,7 +364,8 @@ template <int Dim> void checkComplexStep(unsigned seed) {
     f.vn = 0.5 * (unl + unr) - mach(rng) * std::min(al, ar);
     if (trial % 5 == 4) f.vn = std::min(unl - 1.2 * al, unr - 1.2 * ar);
     const double Ml = (unl - f.vn) / al, Mr = (unr - f.vn) / ar;
-    const bool smooth = (std::fabs(Ml) < 0.95 || std::fabs(Ml) > 1.05) && (std::fabs(Mr) < 0.95 || std::fabs(Mr) > 1.05);
+    const bool smooth =
+        (std::fabs(Ml) < 0.95 || std::fabs(Ml) > 1.05) && (std::fabs(Mr) < 0.95 || std::fabs(Mr) > 1.05);
     if (!smooth) continue;
     for (int side = 0; side < 2; ++side)
       for (int k = 0; k < Nv; ++k) {

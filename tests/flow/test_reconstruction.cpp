@@ -33,9 +33,12 @@ const double kKappas[] = {-1.0, 0.0, 1.0 / 3.0, 0.5};
 
 const char* name(Limiter l) {
   switch (l) {
-    case Limiter::None: return "none";
-    case Limiter::MinMod: return "minmod";
-    case Limiter::VanAlbada: return "van-albada";
+    case Limiter::None:
+      return "none";
+    case Limiter::MinMod:
+      return "minmod";
+    case Limiter::VanAlbada:
+      return "van-albada";
   }
   return "?";
 }
@@ -172,8 +175,8 @@ BOOST_AUTO_TEST_CASE(first_order_returns_the_cell_value) {
       for (double kappa : kKappas) {
         const auto rec = make(1, kappa, lim);
         BOOST_TEST(rec.face(qm, q0, qp) == q0);
-        const std::complex<double> z = rec.face(std::complex<double>(qm, 1.0), std::complex<double>(q0, 2.0),
-                                                std::complex<double>(qp, 3.0));
+        const std::complex<double> z =
+            rec.face(std::complex<double>(qm, 1.0), std::complex<double>(q0, 2.0), std::complex<double>(qp, 3.0));
         BOOST_TEST(z.real() == q0);
         BOOST_TEST(z.imag() == 2.0);
         BOOST_TEST(rec.stencilRadius() == 1);
@@ -219,7 +222,9 @@ BOOST_AUTO_TEST_CASE(van_albada_complex_step_matches_finite_differences) {
       qp[k] += h;
       qm[k] -= h;
       const double fd = (rec.face(qp[0], qp[1], qp[2]) - rec.face(qm[0], qm[1], qm[2])) / (2 * h);
-      BOOST_TEST_CONTEXT("trial " << trial << " k " << k) { BOOST_TEST(std::fabs(cs - fd) <= 1e-6 * std::max(1.0, std::fabs(cs))); }
+      BOOST_TEST_CONTEXT("trial " << trial << " k " << k) {
+        BOOST_TEST(std::fabs(cs - fd) <= 1e-6 * std::max(1.0, std::fabs(cs)));
+      }
     }
   }
 }

@@ -214,7 +214,8 @@ BOOST_AUTO_TEST_CASE(free_stream_preserved_on_perturbed_curved_mesh) {
     const auto base = smallMesh();
     double moved = 0.0;
     for (std::size_t n = 0; n < block.nodeCount(); ++n)
-      moved = std::max(moved, std::hypot(block.nodes()[n][0] - base.nodes()[n][0], block.nodes()[n][1] - base.nodes()[n][1]));
+      moved = std::max(moved,
+                       std::hypot(block.nodes()[n][0] - base.nodes()[n][0], block.nodes()[n][1] - base.nodes()[n][1]));
     BOOST_TEST(moved > 1e-3);
     const auto layout = withoutWall(flow::detectCMesh(block, "perturbed C-mesh"));
     const double area = maxFaceArea(geom);
@@ -247,8 +248,8 @@ BOOST_AUTO_TEST_CASE(free_stream_with_wall_disturbs_only_the_cells_next_to_the_w
     for (std::size_t cell = 0; cell < res.cellCount(); ++cell) {
       const auto ijk = geom.cellIjk(cell);
       const bool reached = ijk.i >= te && ijk.i < nci - te && ijk.j < c.order;
-      const double r = std::max({std::fabs(R[cell * 4]), std::fabs(R[cell * 4 + 1]), std::fabs(R[cell * 4 + 2]),
-                                 std::fabs(R[cell * 4 + 3])});
+      const double r = std::max(
+          {std::fabs(R[cell * 4]), std::fabs(R[cell * 4 + 1]), std::fabs(R[cell * 4 + 2]), std::fabs(R[cell * 4 + 3])});
       (reached ? inside : outside) = std::max(reached ? inside : outside, r);
     }
     BOOST_TEST_CONTEXT(describe(c)) {
@@ -332,8 +333,8 @@ BOOST_AUTO_TEST_CASE(mirrored_state_gives_mirrored_residual) {
       for (int i = 0; i < nci; ++i) {
         const double* a = &R[geom.cell(i, j) * 4];
         const double* b = &R[geom.cell(nci - 1 - i, j) * 4];
-        err = std::max({err, std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] + b[2]),
-                        std::fabs(a[3] - b[3])});
+        err = std::max(
+            {err, std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] + b[2]), std::fabs(a[3] - b[3])});
       }
     BOOST_TEST_CONTEXT(describe(c)) {
       BOOST_TEST(maxAbs(R) > 1e-3 * scale);  // not trivially zero
@@ -441,7 +442,8 @@ BOOST_AUTO_TEST_CASE(grid_fluxes_of_a_translation) {
   for (int d = 0; d < 2; ++d)
     for (std::size_t f = 0; f < geom.face_area[d].size(); ++f) {
       const auto& S = geom.face_area[d][f];
-      BOOST_TEST(std::fabs(geom.face_grid_flux[d][f] - (V[0] * S[0] + V[1] * S[1])) <= 1e-15 * (std::fabs(S[0]) + std::fabs(S[1])) * 4);
+      BOOST_TEST(std::fabs(geom.face_grid_flux[d][f] - (V[0] * S[0] + V[1] * S[1])) <=
+                 1e-15 * (std::fabs(S[0]) + std::fabs(S[1])) * 4);
     }
 }
 
@@ -460,7 +462,9 @@ BOOST_AUTO_TEST_CASE(translating_mesh_in_a_stream_moving_with_it_has_zero_residu
       const auto U = res.freeStreamState();
       std::vector<double> R(res.size());
       res.evaluate(geom, U.data(), R.data());
-      BOOST_TEST_CONTEXT((mesh_kind ? "perturbed " : "generated ") << describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+      BOOST_TEST_CONTEXT((mesh_kind ? "perturbed " : "generated ") << describe(c)) {
+        BOOST_TEST(maxAbs(R) / area < 1e-12);
+      }
     }
   }
 }

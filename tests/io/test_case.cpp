@@ -122,7 +122,7 @@ limiter = 'minmod'
 [output]
 vtk = false
 )",
-                                  "case.toml");
+                                                   "case.toml");
   BOOST_TEST(c.text("mesh.airfoil") == "naca2412");
   BOOST_TEST(c.integer("mesh.ni") == 201);
   BOOST_TEST(c.integer("mesh.airfoil_points") == 121);
@@ -137,12 +137,15 @@ vtk = false
   BOOST_TEST(c.real("flow.gamma") == 1.4);
 
   // The other accepted airfoil names, and dotted keys at the top level.
-  BOOST_TEST(aeromol::analysis::readCaseString("mesh.airfoil = \"naca64a010\"", "c").text("mesh.airfoil") == "naca64a010");
-  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nairfoil = \"naca65a004\"", "c").text("mesh.airfoil") == "naca65a004");
+  BOOST_TEST(aeromol::analysis::readCaseString("mesh.airfoil = \"naca64a010\"", "c").text("mesh.airfoil") ==
+             "naca64a010");
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nairfoil = \"naca65a004\"", "c").text("mesh.airfoil") ==
+             "naca65a004");
 }
 
 BOOST_AUTO_TEST_CASE(integer_for_real) {
-  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 1\nalpha_deg = -3\n[steady]\ncfl_max = 1000000\n", "case.toml");
+  const Case c =
+      aeromol::analysis::readCaseString("[flow]\nmach = 1\nalpha_deg = -3\n[steady]\ncfl_max = 1000000\n", "case.toml");
   BOOST_TEST(c.real("flow.mach") == 1.0);
   BOOST_TEST(c.real("flow.alpha_deg") == -3.0);
   BOOST_TEST(c.real("steady.cfl_max") == 1.0e6);
@@ -158,8 +161,9 @@ BOOST_AUTO_TEST_CASE(integer_for_real) {
 }
 
 BOOST_AUTO_TEST_CASE(overrides) {
-  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 0.8\n", "case.toml",
-                                  {"flow.mach=0.5", "flow.alpha_deg=1.25", "mesh.airfoil_points=61", "mesh.ni=97"});
+  const Case c = aeromol::analysis::readCaseString(
+      "[flow]\nmach = 0.8\n", "case.toml",
+      {"flow.mach=0.5", "flow.alpha_deg=1.25", "mesh.airfoil_points=61", "mesh.ni=97"});
   BOOST_TEST(c.real("flow.mach") == 0.5);
   BOOST_TEST(c.real("flow.alpha_deg") == 1.25);
   BOOST_TEST(c.integer("mesh.ni") == 97);
@@ -168,9 +172,10 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(c.isSet("mesh.ni"));
 
   // Integers are fine for reals, later overrides win, whitespace and quotes are stripped.
-  const Case d = aeromol::analysis::readCaseString("", "case.toml",
-                                  {"flow.mach=1", "flow.mach = 0.6", "scheme.flux=\"roe\"", "scheme.limiter='none'",
-                                   "steady.cfl_max=1e8", "mesh.file=grids/my grid.x", "steady.max_iterations=+50"});
+  const Case d = aeromol::analysis::readCaseString(
+      "", "case.toml",
+      {"flow.mach=1", "flow.mach = 0.6", "scheme.flux=\"roe\"", "scheme.limiter='none'", "steady.cfl_max=1e8",
+       "mesh.file=grids/my grid.x", "steady.max_iterations=+50"});
   BOOST_TEST(d.real("flow.mach") == 0.6);
   BOOST_TEST(d.text("scheme.flux") == "roe");
   BOOST_TEST(d.text("scheme.limiter") == "none");
@@ -179,7 +184,9 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(d.integer("steady.max_iterations") == 50);
 
   for (const std::string yes : {"true", "1", "yes", "True", "YES"}) {
-    BOOST_TEST(aeromol::analysis::readCaseString("[output]\nvtk = false", "c", {"output.vtk=" + yes}).flag("output.vtk") == true);
+    BOOST_TEST(
+        aeromol::analysis::readCaseString("[output]\nvtk = false", "c", {"output.vtk=" + yes}).flag("output.vtk") ==
+        true);
   }
   for (const std::string no : {"false", "0", "no", "FALSE"}) {
     BOOST_TEST(aeromol::analysis::readCaseString("", "c", {"output.vtk=" + no}).flag("output.vtk") == false);
@@ -208,7 +215,8 @@ BOOST_AUTO_TEST_CASE(overrides) {
 }
 
 BOOST_AUTO_TEST_CASE(unknown_key) {
-  BOOST_TEST(errorFromString("[flow]\nmahc = 0.8\n") == "case.toml: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
+  BOOST_TEST(errorFromString("[flow]\nmahc = 0.8\n") ==
+             "case.toml: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
   // Same name in another section: the section was mixed up.
   BOOST_TEST(errorFromString("[flow]\nkappa = 0.5\n") ==
              "case.toml: unknown key 'flow.kappa' (did you mean 'scheme.kappa'?)");
@@ -216,8 +224,10 @@ BOOST_AUTO_TEST_CASE(unknown_key) {
   // Nothing close: no suggestion.
   BOOST_TEST(errorFromString("[flow]\nreynolds_number = 1e6\n") == "case.toml: unknown key 'flow.reynolds_number'");
   // Keys must be inside a section, and sections are not nested.
-  BOOST_TEST(errorFromString("mach = 0.8\n") == "case.toml: key 'mach' must be inside a section (did you mean 'flow.mach'?)");
-  BOOST_TEST(contains(errorFromString("[flow.inlet]\nmach = 0.8\n"), "case.toml: nested table [flow.inlet] is not allowed"));
+  BOOST_TEST(errorFromString("mach = 0.8\n") ==
+             "case.toml: key 'mach' must be inside a section (did you mean 'flow.mach'?)");
+  BOOST_TEST(
+      contains(errorFromString("[flow.inlet]\nmach = 0.8\n"), "case.toml: nested table [flow.inlet] is not allowed"));
   BOOST_TEST(contains(errorFromString("flow = 3\n"), "case.toml: 'flow' must be a section [flow]"));
   BOOST_TEST(contains(errorFromString("[[flow]]\nmach = 0.8\n"), "case.toml: [[flow]] is not allowed"));
 }
@@ -249,7 +259,8 @@ BOOST_AUTO_TEST_CASE(out_of_range) {
   BOOST_TEST(errorFromString("[scheme]\norder = 3\n") ==
              "case.toml: scheme.order = 3 is out of range (expected >= 1 and <= 2)");
   // Boundaries that are inclusive are accepted.
-  const Case c = aeromol::analysis::readCaseString("[flow]\nalpha_deg = -30\n[scheme]\nkappa = -1\nentropy_fix = 0\n", "case.toml");
+  const Case c = aeromol::analysis::readCaseString("[flow]\nalpha_deg = -30\n[scheme]\nkappa = -1\nentropy_fix = 0\n",
+                                                   "case.toml");
   BOOST_TEST(c.real("flow.alpha_deg") == -30.0);
   BOOST_TEST(c.real("scheme.kappa") == -1.0);
   BOOST_TEST(c.real("scheme.entropy_fix") == 0.0);
@@ -300,8 +311,9 @@ BOOST_AUTO_TEST_CASE(parse_error) {
 }
 
 BOOST_AUTO_TEST_CASE(json_and_toml_round_trip) {
-  const Case c = aeromol::analysis::readCaseString("[flow]\nmach = 0.7\nalpha_deg = 1\n[mesh]\nfile = \"a \\\"quoted\\\" name.x\"\n",
-                                  "case.toml", {"mesh.nj=65", "output.vtk=no", "scheme.flux=roe"});
+  const Case c = aeromol::analysis::readCaseString(
+      "[flow]\nmach = 0.7\nalpha_deg = 1\n[mesh]\nfile = \"a \\\"quoted\\\" name.x\"\n", "case.toml",
+      {"mesh.nj=65", "output.vtk=no", "scheme.flux=roe"});
   const nlohmann::json j = c.toJson();
 
   std::size_t count = 0;
@@ -375,7 +387,7 @@ steps_per_cycle = 4
 max_cycles = 2
 rtol = 1e-5
 )",
-                                  "case.toml");
+                                                   "case.toml");
   BOOST_TEST(c.text("analysis.type") == "forced");
   BOOST_TEST(c.text("motion.mode") == "pitch");
   BOOST_TEST(c.text("motion.mesh") == "rigid");
@@ -410,24 +422,25 @@ rtol = 1e-5
 
 BOOST_AUTO_TEST_CASE(real_list_from_toml) {
   using List = std::vector<double>;
-  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.125, 0.5]\n", "c").reals(
-                 "motion.reduced_frequencies") == (List{0.0, 0.125, 0.5}),
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.125, 0.5]\n", "c")
+                     .reals("motion.reduced_frequencies") == (List{0.0, 0.125, 0.5}),
              boost::test_tools::per_element());
   // Integers only, reals only, a single element, several lines with a trailing comma, a dotted key.
-  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [1, 2, 3]\n", "c").reals(
-                 "motion.reduced_frequencies") == (List{1.0, 2.0, 3.0}),
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [1, 2, 3]\n", "c")
+                     .reals("motion.reduced_frequencies") == (List{1.0, 2.0, 3.0}),
              boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.25, 1e-3]\n", "c").reals(
-                 "motion.reduced_frequencies") == (List{0.25, 1e-3}),
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.25, 1e-3]\n", "c")
+                     .reals("motion.reduced_frequencies") == (List{0.25, 1e-3}),
              boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.75]\n", "c").reals(
-                 "motion.reduced_frequencies") == (List{0.75}),
+  BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0.75]\n", "c")
+                     .reals("motion.reduced_frequencies") == (List{0.75}),
              boost::test_tools::per_element());
-  const Case c = aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [\n  0.0,  # steady\n  0.5,\n  2,\n]\n", "c");
+  const Case c =
+      aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [\n  0.0,  # steady\n  0.5,\n  2,\n]\n", "c");
   BOOST_TEST(c.reals("motion.reduced_frequencies") == (List{0.0, 0.5, 2.0}), boost::test_tools::per_element());
   BOOST_TEST(c.isSet("motion.reduced_frequencies"));
-  BOOST_TEST(aeromol::analysis::readCaseString("motion.reduced_frequencies = [0.1]", "c").reals("motion.reduced_frequencies") ==
-                 (List{0.1}),
+  BOOST_TEST(aeromol::analysis::readCaseString("motion.reduced_frequencies = [0.1]", "c")
+                     .reals("motion.reduced_frequencies") == (List{0.1}),
              boost::test_tools::per_element());
   // Ten elements is the limit.
   BOOST_TEST(aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n", "c")
@@ -442,14 +455,19 @@ BOOST_AUTO_TEST_CASE(real_list_from_set) {
              boost::test_tools::per_element());
   BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=[0, 0.25, 0.5]"}).reals(key) == (List{0.0, 0.25, 0.5}),
              boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + " = [ 0 ,0.25 , 0.5 ] "}).reals(key) == (List{0.0, 0.25, 0.5}),
+  BOOST_TEST(
+      aeromol::analysis::readCaseString("", "c", {key + " = [ 0 ,0.25 , 0.5 ] "}).reals(key) == (List{0.0, 0.25, 0.5}),
+      boost::test_tools::per_element());
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0, 0.25, 1e-2, +2"}).reals(key) ==
+                 (List{0.0, 0.25, 0.01, 2.0}),
              boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0, 0.25, 1e-2, +2"}).reals(key) == (List{0.0, 0.25, 0.01, 2.0}),
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0.5"}).reals(key) == (List{0.5}),
              boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=0.5"}).reals(key) == (List{0.5}), boost::test_tools::per_element());
-  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=[1]"}).reals(key) == (List{1.0}), boost::test_tools::per_element());
+  BOOST_TEST(aeromol::analysis::readCaseString("", "c", {key + "=[1]"}).reals(key) == (List{1.0}),
+             boost::test_tools::per_element());
   // An override replaces the list of the file as a whole.
-  const Case c = aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.1, 0.2]\n", "c", {key + "=0.3"});
+  const Case c =
+      aeromol::analysis::readCaseString("[motion]\nreduced_frequencies = [0, 0.1, 0.2]\n", "c", {key + "=0.3"});
   BOOST_TEST(c.reals(key) == (List{0.3}), boost::test_tools::per_element());
   BOOST_TEST(c.isSet(key));
 }
@@ -517,10 +535,12 @@ BOOST_AUTO_TEST_CASE(real_list_empty_rejected) {
 BOOST_AUTO_TEST_CASE(real_list_set_and_accessors) {
   Case c = aeromol::analysis::readCaseString("", "c");
   c.set("motion.reduced_frequencies", std::vector<double>{0.0, 0.5});
-  BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.5}), boost::test_tools::per_element());
+  BOOST_TEST(c.reals("motion.reduced_frequencies") == (std::vector<double>{0.0, 0.5}),
+             boost::test_tools::per_element());
   BOOST_TEST(c.isSet("motion.reduced_frequencies"));
-  BOOST_TEST(errorOf([&] { c.set("motion.reduced_frequencies", std::vector<double>{0.0, -1.0}); }) ==
-             "Case::set: motion.reduced_frequencies = [0.0, -1.0]: element -1.0 is out of range (expected >= 0)");
+  BOOST_TEST(errorOf([&] {
+               c.set("motion.reduced_frequencies", std::vector<double>{0.0, -1.0});
+             }) == "Case::set: motion.reduced_frequencies = [0.0, -1.0]: element -1.0 is out of range (expected >= 0)");
   BOOST_TEST(c.reals("motion.reduced_frequencies").size() == 2u);  // unchanged
 
   BOOST_CHECK_THROW(c.set("motion.reduced_frequencies", 0.5), std::logic_error);
@@ -582,8 +602,10 @@ BOOST_AUTO_TEST_CASE(files_and_paths) {
 
   // Errors from a file name the path as given.
   const std::string bad = dir.write("bad.toml", "[flow]\nmach = -2\n");
-  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(bad); }) == bad + ": flow.mach = -2 is out of range (expected > 0)");
-  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(dir.path.string()); }) == dir.path.string() + ": cannot open case file");
+  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(bad); }) ==
+             bad + ": flow.mach = -2 is out of range (expected > 0)");
+  BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(dir.path.string()); }) ==
+             dir.path.string() + ": cannot open case file");
 }
 
 BOOST_AUTO_TEST_CASE(programmatic_set) {
@@ -601,9 +623,12 @@ BOOST_AUTO_TEST_CASE(programmatic_set) {
   BOOST_TEST(!c.flag("output.vtk"));
   BOOST_TEST(c.isSet("flow.mach"));
 
-  BOOST_TEST(errorOf([&] { c.set("flow.mach", -1.0); }) == "Case::set: flow.mach = -1.0 is out of range (expected > 0)");
-  BOOST_TEST(errorOf([&] { c.set("mesh.ni", std::int64_t{80}); }) == "Case::set: mesh.ni = 80: expected an odd integer");
-  BOOST_TEST(errorOf([&] { c.set("flow.mach", std::nan("")); }) == "Case::set: flow.mach = nan: expected a finite real number");
+  BOOST_TEST(errorOf([&] { c.set("flow.mach", -1.0); }) ==
+             "Case::set: flow.mach = -1.0 is out of range (expected > 0)");
+  BOOST_TEST(errorOf([&] { c.set("mesh.ni", std::int64_t{80}); }) ==
+             "Case::set: mesh.ni = 80: expected an odd integer");
+  BOOST_TEST(errorOf([&] { c.set("flow.mach", std::nan("")); }) ==
+             "Case::set: flow.mach = nan: expected a finite real number");
   // A cross-key violation leaves the case unchanged.
   BOOST_TEST(contains(errorOf([&] { c.set("mesh.ni", std::int64_t{51}); }), "mesh.airfoil_points = 51"));
   BOOST_TEST(c.integer("mesh.ni") == 81);
@@ -704,8 +729,9 @@ BOOST_AUTO_TEST_CASE(reference_markdown) {
   BOOST_TEST(contains(md, "| `mach` | real | `0.8` | > 0 | Free-stream Mach number. |"));
   BOOST_TEST(contains(md, "| `ni` | integer | `159` | odd; >= 21 |"));
   BOOST_TEST(contains(md, "`van-leer`, `roe`"));
-  BOOST_TEST(contains(md, "| `reduced_frequencies` | list of reals | `[0.0, 0.125, 0.25, 0.5, 0.75, 1.0]` | "
-                          "each >= 0; 1 to 10 values |"));
+  BOOST_TEST(contains(md,
+                      "| `reduced_frequencies` | list of reals | `[0.0, 0.125, 0.25, 0.5, 0.75, 1.0]` | "
+                      "each >= 0; 1 to 10 values |"));
   BOOST_TEST(contains(md, "| `type` | string | `\"steady\"` | `steady`, `forced`, `pulse`, `aeroelastic` |"));
 }
 

@@ -192,7 +192,8 @@ BOOST_AUTO_TEST_CASE(first_cell_height_is_the_requested_wall_spacing) {
       hmin = std::min(hmin, h);
       hmax = std::max(hmax, h);
     }
-    BOOST_TEST_CONTEXT(name << ": first cell heights " << hmin << " .. " << hmax << ", requested " << spec.wall_spacing) {
+    BOOST_TEST_CONTEXT(name << ": first cell heights " << hmin << " .. " << hmax << ", requested "
+                            << spec.wall_spacing) {
       BOOST_TEST(hmin >= 0.5 * spec.wall_spacing);
       BOOST_TEST(hmax <= 2.0 * spec.wall_spacing);
     }

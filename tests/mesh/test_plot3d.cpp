@@ -3,13 +3,13 @@
 
 #include "mesh/Plot3D.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 using namespace aeromol::mesh;
@@ -444,8 +444,7 @@ BOOST_AUTO_TEST_CASE(cfl3d_two_d_slice) {
     return std::string(e.what()).find("not a CFL3D 2-D grid") != std::string::npos;
   });
   // No index direction with two nodes.
-  BOOST_CHECK_EXCEPTION(planarSliceFromCfl3d2D(StructuredBlock(3, 3, 3)), std::runtime_error,
-                        [](const std::runtime_error& e) {
-                          return std::string(e.what()).find("exactly 2 nodes") != std::string::npos;
-                        });
+  BOOST_CHECK_EXCEPTION(
+      planarSliceFromCfl3d2D(StructuredBlock(3, 3, 3)), std::runtime_error,
+      [](const std::runtime_error& e) { return std::string(e.what()).find("exactly 2 nodes") != std::string::npos; });
 }

@@ -67,9 +67,9 @@ BOOST_AUTO_TEST_CASE(jacobi_sweep_matches_hand_computation) {
   motion::SpringOptions o;
   const auto sm = boxWithFreeInterior(b, o);
   Displacements d(9, {0, 0, 0});
-  d[b.index(1, 0)] = {0.3, 0.0, 0};   // edge neighbours
+  d[b.index(1, 0)] = {0.3, 0.0, 0};  // edge neighbours
   d[b.index(2, 1)] = {0.0, 0.6, 0};
-  d[b.index(0, 0)] = {1.2, 0.0, 0};   // diagonal neighbours
+  d[b.index(0, 0)] = {1.2, 0.0, 0};  // diagonal neighbours
   d[b.index(2, 2)] = {0.0, -0.6, 0};
   const auto k = sm.stiffness(Displacements(9, {0, 0, 0}));
   const auto out = sm.jacobiSweep(d, k);

@@ -64,8 +64,8 @@ struct NotAStdException {};
 // made-up failures on request.
 struct Oscillator final : time::OdeSystem {
   double fail_after = std::numeric_limits<double>::infinity();  // rhs throws for t > fail_after
-  bool fail_unknown = false;        // ... something that is not a std::exception
-  int psetup_failures = 0;          // the first preconditioner setups throw
+  bool fail_unknown = false;                                    // ... something that is not a std::exception
+  int psetup_failures = 0;                                      // the first preconditioner setups throw
   int psetup_calls = 0;
   bool jacobian_fails = false;
   double gamma = 0.0;
@@ -112,9 +112,11 @@ time::IntegratorOptions options(time::IntegratorKind kind, time::LinearSolverKin
 
 const std::vector<time::IntegratorOptions>& everyIntegrator() {
   static const std::vector<time::IntegratorOptions> all = {
-      options(time::IntegratorKind::ArkodeErk), options(time::IntegratorKind::ArkodeDirk),
+      options(time::IntegratorKind::ArkodeErk),
+      options(time::IntegratorKind::ArkodeDirk),
       options(time::IntegratorKind::ArkodeDirk, time::LinearSolverKind::KluDirect),
-      options(time::IntegratorKind::ArkodeImex), options(time::IntegratorKind::CvodeBdf),
+      options(time::IntegratorKind::ArkodeImex),
+      options(time::IntegratorKind::CvodeBdf),
       options(time::IntegratorKind::CvodeBdf, time::LinearSolverKind::KluDirect)};
   return all;
 }
@@ -208,7 +210,8 @@ BOOST_AUTO_TEST_CASE(unknown_exception_and_jacobian_failure) {
   {
     Oscillator sys;
     sys.jacobian_fails = true;
-    auto integ = time::makeIntegrator(sys, 0.0, y0, options(time::IntegratorKind::CvodeBdf, time::LinearSolverKind::KluDirect));
+    auto integ =
+        time::makeIntegrator(sys, 0.0, y0, options(time::IntegratorKind::CvodeBdf, time::LinearSolverKind::KluDirect));
     const std::string msg = failureOf([&] { integ->advance(1.0, y); });
     BOOST_TEST(contains(msg, "the Jacobian threw: made-up Jacobian failure"), msg);
   }

@@ -6,9 +6,9 @@
 #include "analysis/SteadySolver.hpp"
 #include "mesh/CMeshGenerator.hpp"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "BenchCase.hpp"
 
@@ -42,11 +42,14 @@ int main(int argc, char** argv) {
       {"stm-hermite", coupling::CouplingSchemeKind::Stm, time::IntegratorKind::ArkodeDirk, true},
       {"subiterated-iqn-ils", coupling::CouplingSchemeKind::Subiterated, time::IntegratorKind::ArkodeDirk, false},
       {"monolithic-imex", coupling::CouplingSchemeKind::MonolithicImex, time::IntegratorKind::ArkodeImex, false},
-      {"monolithic-implicit", coupling::CouplingSchemeKind::MonolithicImplicit, time::IntegratorKind::ArkodeDirk, false},
+      {"monolithic-implicit", coupling::CouplingSchemeKind::MonolithicImplicit, time::IntegratorKind::ArkodeDirk,
+       false},
       {"monolithic-bdf", coupling::CouplingSchemeKind::MonolithicImplicit, time::IntegratorKind::CvodeBdf, false},
   };
-  fmt::print("159x49, Isogai A, Qbar 0.5, dt {} c/a_inf, {} steps per scheme (ESDIRK3 / ARK3 / BDF rtol 1e-6), "
-             "linear tolerance factor {}\n", dt, steps, eplifac);
+  fmt::print(
+      "159x49, Isogai A, Qbar 0.5, dt {} c/a_inf, {} steps per scheme (ESDIRK3 / ARK3 / BDF rtol 1e-6), "
+      "linear tolerance factor {}\n",
+      dt, steps, eplifac);
   fmt::print("{:<22} {:>10} {:>10} {:>10} {:>11}\n", "scheme", "s/step", "Newton/st", "GMRES/st", "flow steps");
   for (const auto& v : variants) {
     analysis::SectionAeroelasticOptions o;
@@ -63,8 +66,8 @@ int main(int argc, char** argv) {
     for (int n = 0; n < steps; ++n) march->step();
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto st = march->statistics();
-    fmt::print("{:<22} {:>10.3f} {:>10.2f} {:>10.1f} {:>11}\n", v.name, wall / steps, double(st.nonlinear_iterations) / steps,
-               double(st.linear_iterations) / steps, march->flowSteps());
+    fmt::print("{:<22} {:>10.3f} {:>10.2f} {:>10.1f} {:>11}\n", v.name, wall / steps,
+               double(st.nonlinear_iterations) / steps, double(st.linear_iterations) / steps, march->flowSteps());
   }
   return 0;
 }

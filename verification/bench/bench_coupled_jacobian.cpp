@@ -7,15 +7,15 @@
 //      block Gauss-Seidel GMRES (default), coupled-KLU-preconditioned GMRES and KLU direct.
 // usage: aeromol_bench_coupled_jacobian [ni=81] [nj=25] [steps=10] [dt=0.1] [direct=1]
 #include "analysis/SectionAeroelastic.hpp"
-#include "coupling/MonolithicScheme.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "coupling/CoupledJacobian.hpp"
+#include "coupling/MonolithicScheme.hpp"
 
 #include <sunlinsol/sunlinsol_klu.h>
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "BenchCase.hpp"
 
@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
     const double wall = seconds(t0);
     const auto st = march->statistics();
     fmt::print("{:<32} {:>9.3f} {:>10.2f} {:>9.1f} {:>10}\n", v.name, wall / steps,
-               double(st.nonlinear_iterations) / steps, double(st.linear_iterations) / steps, march->jacobianEvaluations());
+               double(st.nonlinear_iterations) / steps, double(st.linear_iterations) / steps,
+               march->jacobianEvaluations());
   }
   return 0;
 }

@@ -9,10 +9,10 @@
 #include "motion/SpringMesh.hpp"
 #include "time/Integrator.hpp"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "BenchCase.hpp"
 
@@ -49,9 +49,10 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   for (int r = 0; r < reps; ++r) r2.evaluate(geom, U.data(), R.data());
   const double t_res = since(t0) / reps;
-  fmt::print("spring mesh update (predictor + {} Jacobi sweeps): {:.3f} ms = {:.2f} residual evaluations "
-             "({:.3f} ms); metrics of the new mesh {:.3f} ms\n",
-             so.jacobi_sweeps, t_mesh * 1e3, t_mesh / t_res, t_res * 1e3, t_metrics * 1e3);
+  fmt::print(
+      "spring mesh update (predictor + {} Jacobi sweeps): {:.3f} ms = {:.2f} residual evaluations "
+      "({:.3f} ms); metrics of the new mesh {:.3f} ms\n",
+      so.jacobi_sweeps, t_mesh * 1e3, t_mesh / t_res, t_res * 1e3, t_metrics * 1e3);
 
   // Steady start.
   const auto steady = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
@@ -84,24 +85,27 @@ int main(int argc, char** argv) {
     runs.push_back({"CVODE BDF (max step dt)", b});
   }
   for (auto& run : runs)
-  for (auto pk : {coupling::PreconditionerKind::BlockIlu0Muscl, coupling::PreconditionerKind::BlockIlu0, coupling::PreconditionerKind::Klu}) {
-    coupling::AleFlowSystem<2> sys(r2, r1, plunge, pk);
-    auto y = sys.initialState(0.0, steady.state);
-    auto integ = time::makeIntegrator(sys, 0.0, y.data(), run.opt);
-    t0 = Clock::now();
-    try {
-      integ->advance(steps * dt, y.data());
-    } catch (const std::exception& e) {
-      fmt::print("{:<38} {:<10} failed: {}\n", run.name, coupling::toString(pk), e.what());
-      continue;
+    for (auto pk : {coupling::PreconditionerKind::BlockIlu0Muscl, coupling::PreconditionerKind::BlockIlu0,
+                    coupling::PreconditionerKind::Klu}) {
+      coupling::AleFlowSystem<2> sys(r2, r1, plunge, pk);
+      auto y = sys.initialState(0.0, steady.state);
+      auto integ = time::makeIntegrator(sys, 0.0, y.data(), run.opt);
+      t0 = Clock::now();
+      try {
+        integ->advance(steps * dt, y.data());
+      } catch (const std::exception& e) {
+        fmt::print("{:<38} {:<10} failed: {}\n", run.name, coupling::toString(pk), e.what());
+        continue;
+      }
+      const double wall_time = since(t0);
+      const auto st = integ->statistics();
+      fmt::print(
+          "{:<38} {:<10} dt = T/64 = {:.4f}: {:.2f} s per step ({} steps: {} Newton, {} GMRES, {} preconditioner "
+          "setups, "
+          "{} Jv) -> {:.0f} s per cycle\n",
+          run.name, coupling::toString(pk), dt, wall_time / std::max<long>(st.steps, 1), st.steps,
+          st.nonlinear_iterations, st.linear_iterations, st.preconditioner_setups, st.jacobian_times,
+          wall_time / (steps * dt) * period);
     }
-    const double wall_time = since(t0);
-    const auto st = integ->statistics();
-    fmt::print("{:<38} {:<10} dt = T/64 = {:.4f}: {:.2f} s per step ({} steps: {} Newton, {} GMRES, {} preconditioner setups, "
-               "{} Jv) -> {:.0f} s per cycle\n",
-               run.name, coupling::toString(pk), dt, wall_time / std::max<long>(st.steps, 1), st.steps, st.nonlinear_iterations,
-               st.linear_iterations, st.preconditioner_setups, st.jacobian_times,
-               wall_time / (steps * dt) * period);
-  }
   return 0;
 }

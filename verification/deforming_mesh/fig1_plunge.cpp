@@ -8,11 +8,11 @@
 #include "mesh/Metrics.hpp"
 #include "motion/SpringMesh.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 #include <string>
 
 #ifndef AEROMOL_DEFAULT_DATA_DIR
@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
     // Exact equilibrium for the same wall position, stiffness from the previous level (as advance).
     const auto exact = sm.solveEquilibrium(d, d_n);
     double diff = 0.0;
-    for (std::size_t c = 0; c < d.size(); ++c) diff = std::max(diff, std::hypot(d[c][0] - exact[c][0], d[c][1] - exact[c][1]));
+    for (std::size_t c = 0; c < d.size(); ++c)
+      diff = std::max(diff, std::hypot(d[c][0] - exact[c][0], d[c][1] - exact[c][1]));
     fmt::print(h, "{},{:.6f},{:.6f},{:.6f},{:.6e}\n", n, t, y, ratio, diff);
     worst_ratio = std::min(worst_ratio, ratio);
     worst_exact = std::max(worst_exact, diff);
@@ -87,8 +88,9 @@ int main(int argc, char** argv) {
     d_n = d;
   }
   std::fclose(h);
-  fmt::print("43x11 C-mesh plunged +/-{} chord, {} steps per cycle, p = {}, {} Jacobi sweeps: smallest cell area "
-             "{:.3f} of its initial value; largest node distance from the exact spring equilibrium {:.3e} chords\n",
-             amplitude, steps, opt.stiffness_power, opt.jacobi_sweeps, worst_ratio, worst_exact);
+  fmt::print(
+      "43x11 C-mesh plunged +/-{} chord, {} steps per cycle, p = {}, {} Jacobi sweeps: smallest cell area "
+      "{:.3f} of its initial value; largest node distance from the exact spring equilibrium {:.3e} chords\n",
+      amplitude, steps, opt.stiffness_power, opt.jacobi_sweeps, worst_ratio, worst_exact);
   return worst_ratio > 0.0 ? 0 : 1;
 }
