@@ -97,6 +97,9 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   if (!f) throw std::runtime_error(path + ": cannot open checkpoint");
   std::string header(kHeaderBytes, '\0');
   f.read(header.data(), static_cast<std::streamsize>(header.size()));
+  if (f.gcount() >= 16 && std::string(header.data()) == "aeromol-ckpt-1")
+    throw std::runtime_error(fmt::format("{}: checkpoint format version 1 (an older aeromol); this aeromol reads "
+                                         "version {}: rerun the case from its start", path, kVersion));
   if (f.gcount() < 16 || std::string(header.data()) != kMagic)
     throw std::runtime_error(path + ": not an aeromol checkpoint");
   if (!f) throw std::runtime_error(path + ": checkpoint is truncated (header)");
