@@ -65,9 +65,11 @@ std::string erkPartner(const std::string& dirk) {
 
 int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* data, N_Vector) {
   auto* b = static_cast<Bridge*>(data);
-  b->system->jacobianTimes(t, N_VGetArrayPointer(y), fy ? N_VGetArrayPointer(fy) : nullptr, N_VGetArrayPointer(v),
-                           N_VGetArrayPointer(Jv));
-  return 0;
+  // No exception may cross SUNDIALS' C code: a failure is unrecoverable, with its text kept.
+  return guarded(*b, "the Jacobian-vector product", -1, [&] {
+    b->system->jacobianTimes(t, N_VGetArrayPointer(y), fy ? N_VGetArrayPointer(fy) : nullptr, N_VGetArrayPointer(v),
+                             N_VGetArrayPointer(Jv));
+  });
 }
 
 // Sparse Jacobian callback (ARKODE and CVODE share the signature): pattern and values of df_I/dy.
@@ -122,9 +124,10 @@ int psetupFn(double t, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype*
 
 int psolveFn(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double, int, void* data) {
   auto* b = static_cast<Bridge*>(data);
-  b->system->preconditionerSolve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
-  b->preconditioner_solves++;
-  return 0;
+  const int rc = guarded(*b, "the preconditioner solve", -1,
+                         [&] { b->system->preconditionerSolve(N_VGetArrayPointer(r), N_VGetArrayPointer(z)); });
+  if (rc == 0) b->preconditioner_solves++;
+  return rc;
 }
 
 // The calls ARKStep and CVODE both have, by package: the base class below makes them in the

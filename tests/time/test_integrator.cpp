@@ -68,6 +68,7 @@ struct Oscillator final : time::OdeSystem {
   int psetup_failures = 0;                                      // the first preconditioner setups throw
   int psetup_calls = 0;
   bool jacobian_fails = false;
+  bool jtimes_fails = false, psolve_fails = false;  // the Jacobian-vector product / preconditioner solve throw
   double gamma = 0.0;
   time::CsrPattern pattern{{0, 2, 4}, {0, 1, 0, 1}};
 
@@ -81,6 +82,7 @@ struct Oscillator final : time::OdeSystem {
     ydot[1] = -y[0];
   }
   void jacobianTimes(double, const double*, const double*, const double* v, double* Jv) override {
+    if (jtimes_fails) throw std::runtime_error("made-up Jv failure");
     Jv[0] = v[1];
     Jv[1] = -v[0];
   }
@@ -91,6 +93,7 @@ struct Oscillator final : time::OdeSystem {
   }
   // Exact: (I - gamma J)^{-1} r.
   void preconditionerSolve(const double* r, double* z) override {
+    if (psolve_fails) throw std::runtime_error("made-up psolve failure");
     const double det = 1.0 + gamma * gamma;
     z[0] = (r[0] + gamma * r[1]) / det;
     z[1] = (r[1] - gamma * r[0]) / det;
@@ -215,6 +218,23 @@ BOOST_AUTO_TEST_CASE(unknown_exception_and_jacobian_failure) {
     const std::string msg = failureOf([&] { integ->advance(1.0, y); });
     BOOST_TEST(contains(msg, "the Jacobian threw: made-up Jacobian failure"), msg);
   }
+}
+
+BOOST_AUTO_TEST_CASE(krylov_callbacks_keep_their_reason) {
+  // An exception in J v or in the preconditioner solve must not cross SUNDIALS' C code: it ends
+  // the integration with its text in the message (before, it was undefined behaviour).
+  const double y0[2] = {0.0, 1.0};
+  double y[2];
+  for (int which = 0; which < 2; ++which)
+    for (auto kind : {time::IntegratorKind::ArkodeDirk, time::IntegratorKind::CvodeBdf}) {
+      Oscillator sys;
+      (which == 0 ? sys.jtimes_fails : sys.psolve_fails) = true;
+      auto integ = time::makeIntegrator(sys, 0.0, y0, options(kind));
+      const std::string msg = failureOf([&] { integ->advance(1.0, y); });
+      BOOST_TEST(contains(msg, which == 0 ? "the Jacobian-vector product threw: made-up Jv failure"
+                                          : "the preconditioner solve threw: made-up psolve failure"),
+                 msg);
+    }
 }
 
 BOOST_AUTO_TEST_CASE(preconditioner_failure_reason) {
