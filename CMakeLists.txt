@@ -59,7 +59,15 @@ aeromol_layer(motion aeromol_mesh Eigen3::Eigen)
 aeromol_layer(io aeromol_mesh PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt)
 aeromol_layer(coupling aeromol_flow aeromol_motion aeromol_io aeromol_structure)
 aeromol_layer(analysis aeromol_coupling PkgConfig::FFTW)
-target_compile_definitions(aeromol_analysis PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils")
+# The code version that checkpoints record: the project version and, in a git checkout, the commit.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE AEROMOL_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set(AEROMOL_VERSION_TEXT "${PROJECT_VERSION}")
+if(AEROMOL_COMMIT)
+  set(AEROMOL_VERSION_TEXT "${PROJECT_VERSION}-${AEROMOL_COMMIT}")
+endif()
+target_compile_definitions(aeromol_analysis PRIVATE AEROMOL_DEFAULT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/airfoils"
+                           AEROMOL_VERSION="${AEROMOL_VERSION_TEXT}")
 add_library(aeromol_lib INTERFACE)
 target_link_libraries(aeromol_lib INTERFACE aeromol_analysis)
 

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 
 namespace aeromol::analysis {
 
@@ -59,6 +61,73 @@ void writeHistory(const std::string& path, const std::vector<coupling::Aeroelast
   w.close();
 }
 
+#ifndef AEROMOL_VERSION
+#define AEROMOL_VERSION "unknown"
+#endif
+
+// Keys a continuation may change: how long to run, how often to checkpoint, what to write and how
+// to identify the result. The steady start is redone on restart only for the mesh and the mode
+// shapes' face positions, which its keys do not change. Every other key binds a checkpoint.
+bool continuationMayChange(const std::string& key) {
+  for (const char* k : {"aeroelastic.duration", "aeroelastic.checkpoint_every", "aeroelastic.fit_start",
+                        "aeroelastic.identify_modes"})
+    if (key == k) return true;
+  return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
+}
+
+// "section.name = value" per line for every key that binds a checkpoint, in schema order.
+std::string boundCaseValues(const io::Case& c) {
+  const auto j = c.toJson();
+  std::string s;
+  for (const auto& d : c.schema()) {
+    if (continuationMayChange(d.key)) continue;
+    const auto dot = d.key.find('.');
+    s += d.key + " = " + j[d.key.substr(0, dot)][d.key.substr(dot + 1)].dump() + "\n";
+  }
+  return s;
+}
+
+std::map<std::string, std::string> parseBound(const std::string& text) {
+  std::map<std::string, std::string> m;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const auto end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 3);
+    at = end + 1;
+  }
+  return m;
+}
+
+// The checkpoint must continue this case: the first bound key whose value differs is named. A
+// key the checkpoint does not know (added to aeromol since) must hold its default.
+void requireSameCase(const io::CheckpointReader& r, const io::Case& c) {
+  if (!r.has("case_values"))
+    throw std::runtime_error(r.path() + ": checkpoint does not record its case (written by an older aeromol)");
+  const auto then = parseBound(r.text("case_values")), now = parseBound(boundCaseValues(c));
+  for (const auto& [key, value] : now) {
+    const auto it = then.find(key);
+    if (it == then.end()) {
+      if (!c.isSet(key)) continue;
+      throw std::runtime_error(fmt::format("{}: checkpoint was written before {} existed; the case sets it to {}: "
+                                           "a restart continues the same case",
+                                           r.path(), key, value));
+    }
+    if (it->second != value)
+      throw std::runtime_error(fmt::format("{}: checkpoint was written with {} = {}, {} has {}: a restart continues the "
+                                           "same case (only aeroelastic.duration, checkpoint_every, fit_start, "
+                                           "identify_modes and the [output] and [steady] keys may change)",
+                                           r.path(), key, it->second, c.source(), value));
+  }
+}
+
+// FNV-1a of the mesh's node coordinates: a grid file changed under the same name is caught too.
+std::int64_t meshHash(const mesh::StructuredBlock& b) {
+  std::string bytes(reinterpret_cast<const char*>(b.nodes().data()), b.nodes().size() * sizeof(mesh::Vec3));
+  return static_cast<std::int64_t>(io::fnv1a64(bytes));
+}
+
 // [structure], [aeroelastic], [coupling], [motion] and [time] of the case.
 SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   SectionAeroelasticOptions o;
@@ -100,11 +169,20 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
 
 template <int Dim>
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
-                                  bool verbose, const AeroelasticRunControl& control) {
+                                  bool verbose, const RunControl& control) {
   const auto t_start = std::chrono::steady_clock::now();
-  // A missing checkpoint is refused before the steady start, not after it.
-  if (!control.restart_dir.empty() && !std::filesystem::exists(control.restart_dir + "/checkpoint.bin"))
-    throw std::runtime_error(control.restart_dir + "/checkpoint.bin: cannot open checkpoint");
+  // A checkpoint that is missing, damaged or of another case is refused before the steady start.
+  std::unique_ptr<io::CheckpointReader> restart;
+  if (!control.restart_dir.empty()) {
+    restart = std::make_unique<io::CheckpointReader>(control.restart_dir + "/checkpoint.bin");
+    requireSameCase(*restart, c);
+    if (restart->integer("mesh_hash") != meshHash(disc.mesh.block))
+      throw std::runtime_error(restart->path() + ": checkpoint was written on another mesh (the node coordinates "
+                               "differ; mesh.file changed?)");
+    if (restart->has("aeromol_version") && restart->text("aeromol_version") != AEROMOL_VERSION)
+      fmt::print(stderr, "aeromol: warning: {} was written by aeromol {}, this is {}\n", restart->path(),
+                 restart->text("aeromol_version"), AEROMOL_VERSION);
+  }
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
   const SectionAeroelasticOptions o = sectionOptionsFromCase(c);
@@ -112,16 +190,34 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   const long steps = std::lround(t_end / o.march.dt);
   const long checkpoint_every = c.integer("aeroelastic.checkpoint_every");
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
+  SteadyOptions steady_options = steadyOptionsFromCase(c);
+  steady_options.stop = control.stop;
   const auto steady = solveSteady<Dim>(disc.residual, disc.first_order, m.metrics, disc.residual.freeStreamState(),
-                                       steadyOptionsFromCase(c));
-  if (!steady.converged) return {2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
+                                       steady_options);
+  if (!steady.converged)
+    return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   const SectionModes sm = sectionModes(o.section, o.qbar, disc.free_stream.mach);
-  auto march = makeSectionScheme<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
+  std::unique_ptr<coupling::AeroelasticScheme<Dim>> march;
+  try {
+    march = makeSectionScheme<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
+  } catch (const std::runtime_error& e) {
+    // The start itself failed (e.g. the first mesh of the initial velocity folds): a failure of
+    // the run, not of the input; the last good state is the steady one.
+    writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
+    nlohmann::json s{{"analysis", "aeroelastic"}, {"failure", e.what()}, {"steps", 0},
+                     {"steady", {{"iterations", steady.history.back().iteration},
+                                 {"residual_drop_orders", steady.drop_orders}}},
+                     {"mesh", m.toJson()}, {"case", c.toJson()}};
+    io::writeJson(out_dir + "/summary.json", s);
+    return {2, fmt::format("{}: aeroelastic start failed (the steady state is in {}/state.bin): {}", c.source(),
+                           out_dir, e.what())};
+  }
   const std::string checkpoint = out_dir + "/checkpoint.bin";
-  if (!control.restart_dir.empty()) {
-    march->readState(io::CheckpointReader(control.restart_dir + "/checkpoint.bin"));
+  if (restart) {
+    march->readState(*restart);
+    restart.reset();
     if (verbose)
       fmt::print("restarted from {}/checkpoint.bin at step {} (t = {})\n", control.restart_dir, march->stepIndex(),
                  march->time());
@@ -138,6 +234,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   callbacks.add(std::make_unique<StopFlagCallback>(control.stop));
   callbacks.add(std::make_unique<CheckpointCallback>(checkpoint_every, [&] {
     io::CheckpointWriter w;
+    w.text("aeromol_version", AEROMOL_VERSION);
+    w.text("case_values", boundCaseValues(c));
+    w.integer("mesh_hash", meshHash(m.block));
     march->writeState(w);
     w.write(checkpoint);
   }));
@@ -238,8 +337,10 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
     return {2, fmt::format("{}: aeroelastic march failed at step {} (last good state in {}): {}", c.source(),
                            march->stepIndex() + 1, checkpoint, failure)};
   if (stopped)
-    return {130, fmt::format("{}: stopped by a signal at step {}; continue with `aeromol run {} --restart {}`",
-                             c.source(), march->stepIndex(), c.source(), out_dir)};
+    return {130, fmt::format("{}: stopped by a signal at step {}; continue with `{}`", c.source(), march->stepIndex(),
+                             control.continue_command.empty()
+                                 ? fmt::format("aeromol run {} --out {} --restart {}", c.source(), out_dir, out_dir)
+                                 : control.continue_command)};
   std::string line = fmt::format("aeroelastic Qbar = {}: {} steps in {:.1f} s", o.qbar, march->stepIndex(), loop_wall);
   for (std::size_t i = 0; i < sm.modes.size(); ++i) {
     const auto& js = ident[fmt::format("q{}", i + 1)];
@@ -253,8 +354,8 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
 }
 
 template RunOutcome runAeroelasticAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
-                                              const AeroelasticRunControl&);
+                                              const RunControl&);
 template RunOutcome runAeroelasticAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,
-                                              const AeroelasticRunControl&);
+                                              const RunControl&);
 
 }  // namespace aeromol::analysis

@@ -16,15 +16,10 @@
 
 namespace aeromol::analysis {
 
-struct AeroelasticRunControl {
-  std::string restart_dir;                 // continue from restart_dir/checkpoint.bin (empty: start anew)
-  const std::atomic<int>* stop = nullptr;  // nonzero: checkpoint and stop (set by a signal handler)
-  bool progress = false;                   // progress bar with ETA on stderr
-};
 
 template <int Dim>
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
-                                  bool verbose, const AeroelasticRunControl& control);
+                                  bool verbose, const RunControl& control);
 
 // Identification of q(t) sampled at t (flow time) with time measured in 1/omega_alpha
 // (tau = omega_alpha_flow t), so that sigma and omega come out as sigma/omega_alpha and

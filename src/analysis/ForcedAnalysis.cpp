@@ -21,8 +21,10 @@ namespace {
 
 // VTK snapshots every output.snapshot_every steps into dir, listed in dir/flow.pvd.
 template <int Dim>
-std::unique_ptr<StepCallbacks> snapshots(const io::Case& c, const std::string& dir, const flow::FreeStream& fs) {
+std::unique_ptr<StepCallbacks> snapshots(const io::Case& c, const std::string& dir, const flow::FreeStream& fs,
+                                         const std::atomic<int>* stop) {
   auto callbacks = std::make_unique<StepCallbacks>();
+  callbacks->add(std::make_unique<StopFlagCallback>(stop));
   callbacks->add(std::make_unique<SnapshotCallback>(
       dir, c.integer("output.snapshot_every"), 0.0,
       [fs](const std::vector<double>& U) { return flowFields<Dim>(U, fs, U.size() / (Dim + 2)); }));
@@ -56,7 +58,7 @@ Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape,
 
 template <int Dim>
 RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
-                             bool verbose) {
+                             bool verbose, const RunControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
@@ -64,14 +66,12 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   const flow::SpatialScheme& scheme = disc.scheme;
   const auto& r2 = disc.residual;
   const auto& r1 = disc.first_order;
-  const SteadyOptions sopt = steadyOptionsFromCase(c);
+  SteadyOptions sopt = steadyOptionsFromCase(c);
+  sopt.stop = control.stop;
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
   const auto steady = solveSteady<Dim>(r2, r1, m.metrics, r2.freeStreamState(), sopt);
   if (!steady.converged) {
-    RunOutcome o;
-    o.exit_code = 2;
-    o.message = fmt::format("{}: steady start: {}", c.source(), steady.failure);
-    return o;
+    return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
   }
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
   // Displaced-mesh solutions restart from the steady state and are measured against its initial
@@ -102,14 +102,15 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   nlohmann::json runs = nlohmann::json::array();
   io::CsvWriter table(out_dir + "/gaf.csv",
                       {"k", "mode", "A1j_re", "A1j_im", "A2j_re", "A2j_im", "cycles", "converged"});
-  bool all_converged = true;
+  bool all_converged = true, stopped = false;
   for (RigidMode mode : modes) {
+    if (stopped) break;
     const int j = mode == RigidMode::Plunge ? 1 : 2;
     const double amplitude = mode == RigidMode::Plunge ? c.real("motion.plunge_amplitude")
                                                        : c.real("motion.pitch_amplitude_deg") * M_PI / 180.0;
     const auto shape = modeShape(m.block, m.layout, mode, movement, springs);
     PulseResult pulse;
-    for (std::size_t ik = 0; ik < ks.size(); ++ik) {
+    for (std::size_t ik = 0; ik < ks.size() && !stopped; ++ik) {
       const double k = ks[ik];
       std::complex<double> lift, moment;
       nlohmann::json run{{"mode", toString(mode)}, {"k", k}};
@@ -125,7 +126,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
             po.preconditioner = preconditionerFromCase(c);
             po.exact_jacobian_products = exactJacobianProductsFromCase(c);
             po.force_reference_area = forceReferenceArea(m.block);
-            const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs);
+            const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs, control.stop);
             po.callbacks = callbacks.get();
             pulse = runPulse<Dim>(r2, r1, m.block, shape, mode, steady.state, po);
             io::CsvWriter h(fmt::format("{}/history_{}_pulse.csv", out_dir, toString(mode)),
@@ -164,7 +165,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
           ho.preconditioner = preconditionerFromCase(c);
           ho.exact_jacobian_products = exactJacobianProductsFromCase(c);
           ho.force_reference_area = forceReferenceArea(m.block);
-          const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs);
+          const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs, control.stop);
           ho.callbacks = callbacks.get();
           const auto r = runHarmonic<Dim>(r2, r1, m.block, shape, mode, steady.state, ho);
           lift = r.lift;
@@ -190,6 +191,11 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
           table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), double(r.cycles),
                      r.converged ? 1.0 : 0.0});
         }
+      } catch (const StopRequested& e) {
+        // A signal: the runs so far are written, the others are not started.
+        stopped = true;
+        run["failure"] = e.what();
+        lift = moment = std::complex<double>(nan, nan);
       } catch (const std::exception& e) {
         // One failed run (e.g. a SUNDIALS convergence failure) is reported; the others go on.
         run["failure"] = e.what();
@@ -220,8 +226,10 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   s["wall_seconds"] = wall;
   s["mesh"] = m.toJson();
   s["case"] = c.toJson();
+  if (stopped) s["stopped"] = "signal";
   io::writeJson(out_dir + "/summary.json", s);
   RunOutcome o;
+  if (stopped) return {130, fmt::format("{}: stopped by a signal; the results so far are in {}", c.source(), out_dir)};
   o.exit_code = all_converged ? 0 : 2;
   o.message = all_converged
                   ? fmt::format("{}: {} results in {:.1f} s; results in {}", pulse_mode ? "pulse" : "forced",
@@ -234,7 +242,9 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   return o;
 }
 
-template RunOutcome runForcedAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool);
-template RunOutcome runForcedAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool);
+template RunOutcome runForcedAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
+                                         const RunControl&);
+template RunOutcome runForcedAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,
+                                         const RunControl&);
 
 }  // namespace aeromol::analysis

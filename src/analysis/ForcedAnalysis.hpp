@@ -9,6 +9,6 @@ namespace aeromol::analysis {
 
 template <int Dim>
 RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
-                             bool verbose);
+                             bool verbose, const RunControl& control = {});
 
 }  // namespace aeromol::analysis

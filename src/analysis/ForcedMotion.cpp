@@ -95,7 +95,10 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
       const double t = ((cycle - 1) * o.steps_per_cycle + n) * dt;
       integrator->advance(t, y.data());
       sample(t);
-      if (o.callbacks) o.callbacks->afterStep(forcedView<Dim>((cycle - 1) * o.steps_per_cycle + n, last, t, system, y));
+      if (o.callbacks) {
+        o.callbacks->afterStep(forcedView<Dim>((cycle - 1) * o.steps_per_cycle + n, last, t, system, y));
+        if (o.callbacks->stopRequested()) throw StopRequested();
+      }
     }
     std::vector<double> cl(o.steps_per_cycle + 1), cm(o.steps_per_cycle + 1);
     const std::size_t first = r.history.size() - o.steps_per_cycle - 1;
@@ -157,7 +160,10 @@ PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::Euler
   for (int n = 1; n <= steps; ++n) {
     integrator->advance(n * o.dt, y.data());
     sample(n * o.dt);
-    if (o.callbacks) o.callbacks->afterStep(forcedView<Dim>(n, steps, n * o.dt, system, y));
+    if (o.callbacks) {
+      o.callbacks->afterStep(forcedView<Dim>(n, steps, n * o.dt, system, y));
+      if (o.callbacks->stopRequested()) throw StopRequested();
+    }
   }
   if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(steps, steps, steps * o.dt, system, y));
   std::vector<double> a(r.history.size()), cl(a.size()), cm(a.size());

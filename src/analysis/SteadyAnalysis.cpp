@@ -11,18 +11,12 @@
 #include <fstream>
 
 namespace aeromol::analysis {
-namespace {
-
-void writeState(const std::string& path, const std::vector<double>& U, std::size_t cells, int nv) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+void writeFlowState(const std::string& path, const std::vector<double>& U, std::size_t cells, int nv) {
   const std::uint64_t header[2] = {cells, static_cast<std::uint64_t>(nv)};
-  out.write(reinterpret_cast<const char*>(header), sizeof header);
-  out.write(reinterpret_cast<const char*>(U.data()), static_cast<std::streamsize>(U.size() * sizeof(double)));
-  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+  std::string bytes(reinterpret_cast<const char*>(header), sizeof header);
+  bytes.append(reinterpret_cast<const char*>(U.data()), U.size() * sizeof(double));
+  io::writeFileAtomically(path, bytes);
 }
-
-}  // namespace
 
 template <int Dim>
 std::vector<io::CellField> flowFields(const std::vector<double>& U, const flow::FreeStream& fs, std::size_t cells) {
@@ -47,7 +41,7 @@ template std::vector<io::CellField> flowFields<3>(const std::vector<double>&, co
 
 template <int Dim>
 RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
-                             bool verbose) {
+                             bool verbose, const RunControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
@@ -68,8 +62,10 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
       fmt::print("iter {:4d}  residual {:.4e}  drop {:6.2f}  cfl {:9.3e}  gmres {:3d}  t {:7.2f} s\n", r.iteration,
                  r.residual, r.drop_orders, r.cfl, r.linear_iterations, r.wall_seconds);
   };
-  const SteadyResult result = solveSteady<Dim>(residual, disc.first_order, m.metrics, residual.freeStreamState(),
-                                               steadyOptionsFromCase(c), progress);
+  SteadyOptions options = steadyOptionsFromCase(c);
+  options.stop = control.stop;
+  const SteadyResult result =
+      solveSteady<Dim>(residual, disc.first_order, m.metrics, residual.freeStreamState(), options, progress);
   history.close();
 
   const auto surface = flow::surfacePressure<Dim>(residual, m.metrics, result.state.data());
@@ -79,7 +75,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
     for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp, sp.cp_extrapolated});
     csv.close();
   }
-  writeState(out_dir + "/state.bin", result.state, residual.cellCount(), Dim + 2);
+  writeFlowState(out_dir + "/state.bin", result.state, residual.cellCount(), Dim + 2);
   if (c.flag("output.vtk"))
     io::writeVtkStructuredGrid(out_dir + "/flow.vts", m.block, flowFields<Dim>(result.state, fs, residual.cellCount()));
 
@@ -118,14 +114,16 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
         fmt::format("converged: {:.2f} orders in {} iterations, {:.2f} s; cl {:.6f} cd {:.6f} cm {:.6f}; results in {}",
                     result.drop_orders, s["iterations"].get<int>(), wall, forces.cl, forces.cd, forces.cm, out_dir);
   } else {
-    o.exit_code = 2;
+    o.exit_code = result.stopped ? 130 : 2;
     o.message = fmt::format("{}: {}; last good state written to {}/state.bin{}", c.source(), result.failure, out_dir,
                             c.flag("output.vtk") ? fmt::format(" and {}/flow.vts", out_dir) : std::string());
   }
   return o;
 }
 
-template RunOutcome runSteadyAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool);
-template RunOutcome runSteadyAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool);
+template RunOutcome runSteadyAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
+                                         const RunControl&);
+template RunOutcome runSteadyAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,
+                                         const RunControl&);
 
 }  // namespace aeromol::analysis

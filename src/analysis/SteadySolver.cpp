@@ -167,6 +167,14 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
                                 rec.drop_orders, opt.residual_drop, it);
       break;
     }
+    if (opt.stop && opt.stop->load() != 0) {
+      rec.wall_seconds = since(t_start);
+      out.history.push_back(rec);
+      if (progress) progress(rec);
+      out.stopped = true;
+      out.failure = fmt::format("stopped by a signal at iteration {} ({:.2f} orders)", it, rec.drop_orders);
+      break;
+    }
     residual.spectralRadius(geom, U.data(), lambda);
     for (std::size_t c = 0; c < ncell; ++c) diag[c] = lambda[c] / cfl;
 

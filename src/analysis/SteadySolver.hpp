@@ -12,6 +12,7 @@
 #include "base/NameTable.hpp"
 #include "flow/EulerResidual.hpp"
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -45,6 +46,8 @@ struct SteadyOptions {
   // Residual the drop is measured against (0: the initial residual). A restart from a nearly
   // converged state (e.g. on a slightly displaced mesh) passes the original run's initial residual.
   double reference_residual = 0.0;
+  // Nonzero (set by a SIGINT/SIGTERM handler): stop after the current iteration, keeping the state.
+  const std::atomic<int>* stop = nullptr;
 };
 
 struct SteadyIteration {
@@ -76,6 +79,7 @@ struct SteadyResult {
   SteadyStatistics stats;
   bool converged = false;
   std::string failure;  // empty, or why the run stopped early (non-finite state, ...)
+  bool stopped = false;  // by the stop flag (SteadyOptions::stop)
   double drop_orders = 0.0;
   double wall_seconds = 0.0;
 };

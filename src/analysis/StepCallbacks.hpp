@@ -11,10 +11,17 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace aeromol::analysis {
+
+// Thrown by a run whose callbacks requested a stop (a signal): the analysis writes what it has and
+// exits with 130.
+struct StopRequested : std::runtime_error {
+  StopRequested() : std::runtime_error("stopped by a signal") {}
+};
 
 // What a callback sees of the run.
 struct StepView {

@@ -35,6 +35,16 @@ const CLI::Validator kModalSignal(
     },
     "q<mode>");
 
+// A word for a POSIX shell: as is when it is plain, else in single quotes.
+std::string shellQuote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:@%") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
 std::string defaultOutDir(const std::string& case_path) {
   return "results/" + std::filesystem::path(case_path).stem().string();
 }
@@ -152,7 +162,12 @@ int main(int argc, char** argv) {
                                   "Print every case key with its type, default, allowed values and meaning "
                                   "(Markdown).");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the message (or the help); a command-line mistake is bad input: exit 1.
+    return app.exit(e) == 0 ? 0 : 1;
+  }
   try {
     if (keys->parsed()) {
       std::cout << io::caseReferenceMarkdown(aeromol::analysis::caseSchema());
@@ -228,24 +243,27 @@ int main(int argc, char** argv) {
     if (!restart_dir.empty() && type != AnalysisType::Aeroelastic)
       throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
                                   c.text("analysis.type") + "\"");
-    if (type == AnalysisType::Aeroelastic) {
-      std::signal(SIGINT, onStopSignal);
-      std::signal(SIGTERM, onStopSignal);
-    }
+    // Every run stops cleanly on SIGINT/SIGTERM: it writes what it has and exits with 130.
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+    analysis::RunControl control;
+    control.restart_dir = restart_dir;
+    control.stop = &g_stop_signal;
+    control.progress = !quiet;
+    control.continue_command = "aeromol run " + shellQuote(case_path) + " --out " + shellQuote(out_dir);
+    for (const auto& o : overrides) control.continue_command += " --set " + shellQuote(o);
+    control.continue_command += " --restart " + shellQuote(out_dir);
     const analysis::RunOutcome outcome = analysis::withDiscretization(c, [&](const auto& disc) {
       if (type == AnalysisType::Forced || type == AnalysisType::Pulse)
-        return analysis::runForcedAnalysis(c, disc, out_dir, !quiet);
-      if (type == AnalysisType::Aeroelastic) {
-        analysis::AeroelasticRunControl control;
-        control.restart_dir = restart_dir;
-        control.stop = &g_stop_signal;
-        control.progress = !quiet;
-        return analysis::runAeroelasticAnalysis(c, disc, out_dir, !quiet, control);
-      }
-      return analysis::runSteadyAnalysis(c, disc, out_dir, !quiet);
+        return analysis::runForcedAnalysis(c, disc, out_dir, !quiet, control);
+      if (type == AnalysisType::Aeroelastic) return analysis::runAeroelasticAnalysis(c, disc, out_dir, !quiet, control);
+      return analysis::runSteadyAnalysis(c, disc, out_dir, !quiet, control);
     });
     fmt::print("{}\n", outcome.message);
     return outcome.exit_code;
+  } catch (const io::IoError& e) {
+    fmt::print(stderr, "aeromol: {}\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "aeromol: {}\n", e.what());
     return 1;

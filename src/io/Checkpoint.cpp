@@ -1,5 +1,7 @@
 #include "io/Checkpoint.hpp"
 
+#include "io/Output.hpp"
+
 #include <fmt/format.h>
 
 #include <fcntl.h>
@@ -16,7 +18,8 @@ namespace aeromol::io {
 namespace {
 
 constexpr char kMagic[16] = "aeromol-ckpt";
-constexpr std::uint8_t kIntegers = 1, kReals = 2;
+constexpr std::uint8_t kIntegers = 1, kReals = 2, kText = 3;
+std::size_t widthOf(std::uint8_t kind) { return kind == kText ? 1 : 8; }
 constexpr std::size_t kHeaderBytes = 16 + 4 + 4 + 8 + 8;
 
 template <class T> void append(std::string& s, const T& v) { s.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
@@ -37,19 +40,23 @@ std::uint64_t fnv1a64(const std::string& bytes) {
   return h;
 }
 
-void CheckpointWriter::section(const std::string& name, std::uint8_t kind, const void* data, std::uint64_t count) {
+void CheckpointWriter::section(const std::string& name, std::uint8_t kind, const void* data, std::uint64_t count,
+                               std::size_t width) {
   append<std::uint32_t>(payload_, static_cast<std::uint32_t>(name.size()));
   payload_ += name;
   append<std::uint8_t>(payload_, kind);
   append<std::uint64_t>(payload_, count);
-  payload_.append(static_cast<const char*>(data), count * 8);
+  payload_.append(static_cast<const char*>(data), count * width);
 }
 
 void CheckpointWriter::integers(const std::string& name, const std::vector<std::int64_t>& v) {
-  section(name, kIntegers, v.data(), v.size());
+  section(name, kIntegers, v.data(), v.size(), 8);
 }
+void CheckpointWriter::text(const std::string& name, const std::string& v) { section(name, kText, v.data(), v.size(), 1); }
 void CheckpointWriter::reals(const std::string& name, const std::vector<double>& v) { reals(name, v.data(), v.size()); }
-void CheckpointWriter::reals(const std::string& name, const double* v, std::size_t n) { section(name, kReals, v, n); }
+void CheckpointWriter::reals(const std::string& name, const double* v, std::size_t n) {
+  section(name, kReals, v, n, 8);
+}
 
 void CheckpointWriter::write(const std::string& path) const {
   std::string header(kMagic, sizeof(kMagic));
@@ -57,39 +64,7 @@ void CheckpointWriter::write(const std::string& path) const {
   append<std::uint32_t>(header, 0);
   append<std::uint64_t>(header, payload_.size());
   append<std::uint64_t>(header, fnv1a64(payload_));
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot write checkpoint ({})", tmp, std::strerror(errno)));
-  auto fail = [&](const char* what) {
-    const int e = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: {} the checkpoint failed ({})", tmp, what, std::strerror(e)));
-  };
-  for (const std::string* part : std::initializer_list<const std::string*>{&header, &payload_}) {
-    const char* p = part->data();
-    std::size_t left = part->size();
-    while (left > 0) {
-      const ssize_t n = ::write(fd, p, left);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        fail("writing");
-      }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
-  if (::fsync(fd) != 0) fail("flushing");
-  if (::close(fd) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: closing the checkpoint failed ({})", tmp, std::strerror(e)));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: cannot replace the checkpoint ({})", path, std::strerror(e)));
-  }
+  writeFileAtomically(path, header + payload_, true);
 }
 
 CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
@@ -135,13 +110,13 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
     s.kind = take<std::uint8_t>(data_, at);
     s.count = take<std::uint64_t>(data_, at + 1);
     at += 9;
-    if (s.kind != kIntegers && s.kind != kReals)
+    if (s.kind != kIntegers && s.kind != kReals && s.kind != kText)
       throw std::runtime_error(fmt::format("{}: checkpoint section '{}' has an unknown kind", path, name));
-    if (s.count > (data_.size() - at) / 8)
+    if (s.count > (data_.size() - at) / widthOf(s.kind))
       throw std::runtime_error(
           fmt::format("{}: checkpoint section '{}' claims {} values, more than the file holds", path, name, s.count));
     s.offset = at;
-    at += s.count * 8;
+    at += s.count * widthOf(s.kind);
     if (!sections_.emplace(name, s).second)
       throw std::runtime_error(fmt::format("{}: checkpoint section '{}' appears twice", path, name));
   }
@@ -164,6 +139,11 @@ std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, st
   std::vector<std::int64_t> v(s.count);
   if (s.count) std::memcpy(v.data(), data_.data() + s.offset, s.count * 8);
   return v;
+}
+
+std::string CheckpointReader::text(const std::string& name) const {
+  const auto& s = find(name, kText, SIZE_MAX);
+  return data_.substr(s.offset, s.count);
 }
 
 std::vector<double> CheckpointReader::reals(const std::string& name, std::size_t expected) const {

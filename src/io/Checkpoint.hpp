@@ -7,7 +7,8 @@
 //
 // Layout (little-endian, as the machine writes it):
 //   magic "aeromol-ckpt" (16 bytes) | version u32 | reserved u32 | payload bytes u64 | FNV-1a u64
-//   payload: sections, each  name length u32 | name | kind u8 (1 integers, 2 reals) | count u64 | values
+//   payload: sections, each  name length u32 | name | kind u8 | count u64 | values
+//   kinds: 1 integers (i64), 2 reals (f64), 3 text (count bytes)
 #include <cstdint>
 #include <map>
 #include <string>
@@ -22,11 +23,12 @@ public:
   void reals(const std::string& name, const std::vector<double>& v);
   void reals(const std::string& name, const double* v, std::size_t n);
   void real(const std::string& name, double v) { reals(name, {v}); }
+  void text(const std::string& name, const std::string& v);
   // Writes path atomically (temporary file, fsync, rename); throws naming the file on any failure.
   void write(const std::string& path) const;
 
 private:
-  void section(const std::string& name, std::uint8_t kind, const void* data, std::uint64_t count);
+  void section(const std::string& name, std::uint8_t kind, const void* data, std::uint64_t count, std::size_t width);
   std::string payload_;
 };
 
@@ -42,6 +44,7 @@ public:
   std::int64_t integer(const std::string& name) const { return integers(name, 1)[0]; }
   std::vector<double> reals(const std::string& name, std::size_t expected = SIZE_MAX) const;
   double real(const std::string& name) const { return reals(name, 1)[0]; }
+  std::string text(const std::string& name) const;
   const std::string& path() const { return path_; }
 
 private:

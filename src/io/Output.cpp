@@ -1,7 +1,13 @@
 #include "io/Output.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <iterator>
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,66 +22,115 @@ void ensureDirectory(const std::string& path) {
   if (ec) throw std::runtime_error(fmt::format("{}: cannot create output directory ({})", path, ec.message()));
 }
 
+namespace {
+
+std::string reason() { return std::strerror(errno); }
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& content, bool sync) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw IoError(fmt::format("{}: cannot open for writing ({})", path, reason()));
+  auto fail = [&](const char* what) {
+    const std::string why = reason();
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: {} failed ({})", path, what, why));
+  };
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("writing");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (sync && ::fsync(fd) != 0) fail("flushing");
+  if (::close(fd) != 0) {
+    const std::string why = reason();
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: closing failed ({})", path, why));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = reason();
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: cannot replace the file ({})", path, why));
+  }
+}
+
 void writeVtkStructuredGrid(const std::string& path, const mesh::StructuredBlock& block,
                             const std::vector<CellField>& fields) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  fmt::memory_buffer f;
   const int ni = block.ni(), nj = block.nj(), nk = block.nk();
   const std::string extent = fmt::format("0 {} 0 {} 0 {}", ni - 1, nj - 1, nk - 1);
-  fmt::print(
-      f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
-  fmt::print(f, "<StructuredGrid WholeExtent=\"{}\">\n<Piece Extent=\"{}\">\n", extent, extent);
-  fmt::print(f, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-  for (const auto& p : block.nodes()) fmt::print(f, "{:.15g} {:.15g} {:.15g}\n", p[0], p[1], p[2]);
-  fmt::print(f, "</DataArray>\n</Points>\n<CellData>\n");
+  fmt::format_to(std::back_inserter(f),
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+  fmt::format_to(std::back_inserter(f), "<StructuredGrid WholeExtent=\"{}\">\n<Piece Extent=\"{}\">\n", extent, extent);
+  fmt::format_to(std::back_inserter(f), "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  for (const auto& p : block.nodes()) fmt::format_to(std::back_inserter(f), "{:.15g} {:.15g} {:.15g}\n", p[0], p[1], p[2]);
+  fmt::format_to(std::back_inserter(f), "</DataArray>\n</Points>\n<CellData>\n");
   for (const auto& fld : fields) {
-    fmt::print(f, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", fld.name,
-               fld.components);
+    fmt::format_to(std::back_inserter(f), "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n",
+                   fld.name, fld.components);
     for (std::size_t i = 0; i < fld.values.size(); ++i)
-      fmt::print(f, "{:.12g}{}", fld.values[i], (i + 1) % fld.components == 0 ? "\n" : " ");
-    fmt::print(f, "</DataArray>\n");
+      fmt::format_to(std::back_inserter(f), "{:.12g}{}", fld.values[i], (i + 1) % fld.components == 0 ? "\n" : " ");
+    fmt::format_to(std::back_inserter(f), "</DataArray>\n");
   }
-  fmt::print(f, "</CellData>\n</Piece>\n</StructuredGrid>\n</VTKFile>\n");
-  if (std::fclose(f) != 0) throw std::runtime_error(fmt::format("{}: write failed", path));
+  fmt::format_to(std::back_inserter(f), "</CellData>\n</Piece>\n</StructuredGrid>\n</VTKFile>\n");
+  writeFileAtomically(path, fmt::to_string(f));
 }
 
 void writePvdCollection(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& [t, file] : entries)
-    out << fmt::format("<DataSet timestep=\"{:.12g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
-  out << "</Collection>\n</VTKFile>\n";
-  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+    out += fmt::format("<DataSet timestep=\"{:.12g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+  out += "</Collection>\n</VTKFile>\n";
+  writeFileAtomically(path, out);
 }
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), columns_(header.size()) {
   file_ = std::fopen(path.c_str(), "w");
-  if (!file_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  for (std::size_t i = 0; i < header.size(); ++i)
-    fmt::print(file_, "{}{}", header[i], i + 1 < header.size() ? "," : "\n");
+  if (!file_) throw IoError(fmt::format("{}: cannot open for writing ({})", path, reason()));
+  std::string line;
+  for (std::size_t i = 0; i < header.size(); ++i) line += header[i] + (i + 1 < header.size() ? "," : "\n");
+  put(line);
+}
+
+void CsvWriter::put(const std::string& line) {
+  if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0 || std::ferror(file_)) {
+    const std::string why = reason();
+    std::fclose(file_);
+    file_ = nullptr;
+    throw IoError(fmt::format("{}: writing failed ({})", path_, why));
+  }
 }
 
 void CsvWriter::row(const std::vector<double>& values) {
   if (values.size() != columns_)
     throw std::logic_error(fmt::format("{}: row has {} values, header {}", path_, values.size(), columns_));
+  std::string line;
   for (std::size_t i = 0; i < values.size(); ++i)
-    fmt::print(file_, "{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
-  std::fflush(file_);  // histories of long runs can be watched while they grow
+    line += fmt::format("{:.12g}{}", values[i], i + 1 < values.size() ? "," : "\n");
+  put(line);  // flushed: histories of long runs can be watched while they grow
 }
 
 void CsvWriter::row(const std::vector<std::string>& cells) {
   if (cells.size() != columns_)
     throw std::logic_error(fmt::format("{}: row has {} cells, header {}", path_, cells.size(), columns_));
-  for (std::size_t i = 0; i < cells.size(); ++i) fmt::print(file_, "{}{}", cells[i], i + 1 < cells.size() ? "," : "\n");
-  std::fflush(file_);
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += cells[i] + (i + 1 < cells.size() ? "," : "\n");
+  put(line);
 }
 
 void CsvWriter::close() {
   if (file_ && std::fclose(file_) != 0) {
     file_ = nullptr;
-    throw std::runtime_error(fmt::format("{}: write failed", path_));
+    throw IoError(fmt::format("{}: closing failed ({})", path_, reason()));
   }
   file_ = nullptr;
 }
@@ -85,10 +140,7 @@ CsvWriter::~CsvWriter() {
 }
 
 void writeJson(const std::string& path, const nlohmann::json& document) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  out << document.dump(2) << "\n";
-  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+  writeFileAtomically(path, document.dump(2) + "\n");
 }
 
 std::vector<std::vector<double>> readCsvColumns(const std::string& path, const std::vector<std::string>& columns) {

@@ -4,6 +4,7 @@
 #include "mesh/StructuredBlock.hpp"
 
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +28,19 @@ void writePvdCollection(const std::string& path, const std::vector<std::pair<dou
 // and the column or line, if a column is missing or a value is not a number.
 std::vector<std::vector<double>> readCsvColumns(const std::string& path, const std::vector<std::string>& columns);
 
+// An output that could not be written (disk full, no permission, ...): the message names the file
+// and the system's reason. The command line exits with 3 on it (README).
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Writes `content` to path.tmp, checks every write and the close, then renames it to path: a file
+// is whole or absent. `sync`: also flush it to disk before the rename (checkpoints). Throws IoError.
+void writeFileAtomically(const std::string& path, const std::string& content, bool sync = false);
+
+// A table written row by row to its final name (long histories can be watched while they grow);
+// every row is flushed and checked, so a full disk is an IoError naming the file, not an empty
+// file and exit 0.
 class CsvWriter {
 public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
@@ -36,6 +50,7 @@ public:
   ~CsvWriter();
 
 private:
+  void put(const std::string& line);
   std::string path_;
   std::FILE* file_ = nullptr;
   std::size_t columns_ = 0;

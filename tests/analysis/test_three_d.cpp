@@ -49,7 +49,7 @@ int run(const std::string& model, const std::vector<std::string>& overrides, con
     constexpr int Dim = std::decay_t<decltype(disc.residual)>::Nv - 2;
     BOOST_TEST(Dim == expected_dim);
     if (c.text("analysis.type") == "steady") return analysis::runSteadyAnalysis(c, disc, dir, false).exit_code;
-    analysis::AeroelasticRunControl control;
+    analysis::RunControl control;
     control.restart_dir = restart;
     return analysis::runAeroelasticAnalysis(c, disc, dir, false, control).exit_code;
   });

@@ -431,3 +431,102 @@ BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
   BOOST_TEST(fs::exists(fs::path(out) / "coupling.csv"));
   BOOST_TEST(fs::exists(fs::path(out) / "coupling.svg"));
 }
+
+// A checkpoint is bound to its case: a restart with any key that the continuation depends on
+// changed is refused in one line naming the key, before the steady start (no summary is written);
+// the keys a continuation may change (the duration) are accepted, and a damaged file is refused.
+BOOST_AUTO_TEST_CASE(restart_of_another_case_is_refused_naming_the_key) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::string> small{"mesh.ni=41", "mesh.nj=13"};
+  const std::string a = (dir.path / "a").string(), b = (dir.path / "b").string();
+  auto sets = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), small.begin(), small.end());
+    return extra;
+  };
+  BOOST_REQUIRE(run(dir, withSets({"run", isogai, "--out", a, "-q"}, sets({"aeroelastic.duration=0.3"}))).code == 0);
+  const std::vector<std::pair<std::string, std::string>> changes{
+      {"aeroelastic.qbar=0.8", "aeroelastic.qbar = 0.5"}, {"flow.mach=0.7", "flow.mach = 0.8"},
+      {"mesh.airfoil=naca0010", "mesh.airfoil = \"naca0012\""}, {"scheme.flux=roe", "scheme.flux = \"van-leer\""},
+      {"structure.mu=50", "structure.mu = 60.0"}, {"coupling.scheme=staggered", "coupling.scheme = \"stm\""},
+      {"time.integrator=cvode-bdf", "time.integrator = \"arkode-dirk\""}};
+  for (const auto& [set, named] : changes) {
+    const auto r = run(dir, withSets({"run", isogai, "--restart", a, "--out", b, "-q"},
+                                     sets({"aeroelastic.duration=0.4", set})));
+    checkOneLineError(r);
+    BOOST_TEST(r.err.find(named) != std::string::npos, set << ": " << r.err);
+    BOOST_TEST(!fs::exists(fs::path(b) / "summary.json"));
+  }
+  const auto ok = run(dir, withSets({"run", isogai, "--restart", a, "--out", b, "-q"}, sets({"aeroelastic.duration=0.5"})));
+  BOOST_TEST(ok.code == 0, ok.err);
+  BOOST_TEST(readJson(fs::path(b) / "summary.json")["steps"].get<int>() == 5);
+  // One flipped byte anywhere is caught by the checksum.
+  std::string bytes = slurp(fs::path(a) / "checkpoint.bin");
+  bytes[bytes.size() / 2] ^= 0x01;
+  {
+    std::ofstream f(fs::path(a) / "checkpoint.bin", std::ios::binary | std::ios::trunc);
+    f << bytes;
+  }
+  const auto bad = run(dir, withSets({"run", isogai, "--restart", a, "--out", b, "-q"}, sets({"aeroelastic.duration=0.5"})));
+  checkOneLineError(bad);
+  BOOST_TEST(bad.err.find("checksum") != std::string::npos, bad.err);
+}
+
+// The documented exit codes: a command-line mistake is bad input (1, not CLI11's own 106/109); a
+// signal stops any run with 130 after writing what it has; a fold at the very first step is a
+// failure of the run (2) that keeps the steady state, not bad input.
+BOOST_AUTO_TEST_CASE(exit_codes_are_the_documented_ones) {
+  TempDir dir;
+  BOOST_TEST(run(dir, {"run"}).code == 1);
+  BOOST_TEST(run(dir, {"no-such-command"}).code == 1);
+  BOOST_TEST(run(dir, {"run", caseFile(), "--no-such-flag"}).code == 1);
+  BOOST_TEST(run(dir, {"--help"}).code == 0);
+
+  // SIGTERM during a steady solve on the default 159x49 mesh (about 7 s): exit 130, state kept.
+  const fs::path out = dir.path / "stopped";
+  const std::string cmd = "sh -c " + quote(quote(aeromolBin()) + " run " + quote(caseFile()) + " --out " +
+                                           quote(out.string()) + " -q >/dev/null 2>&1 & p=$!; sleep 2; kill -TERM $p; "
+                                           "wait $p");
+  const int status = std::system(cmd.c_str());
+  BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  BOOST_TEST(fs::exists(out / "state.bin"));
+  BOOST_TEST(readJson(out / "summary.json")["converged"].get<bool>() == false);
+
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const fs::path fold = dir.path / "fold";
+  const auto r = run(dir, withSets({"run", isogai, "--out", fold.string(), "-q"},
+                                   {"mesh.ni=41", "mesh.nj=13", "aeroelastic.initial_velocity=400,0.01"}));
+  BOOST_TEST(r.code == 2, r.out << r.err);
+  BOOST_TEST(fs::exists(fold / "state.bin"));
+  BOOST_TEST(readJson(fold / "summary.json")["failure"].get<std::string>().find("non-positive volume") !=
+             std::string::npos);
+}
+
+// The hint printed after a signal is the whole command (case, --out, every --set, --restart), and
+// running it continues the run.
+BOOST_AUTO_TEST_CASE(restart_hint_is_the_full_command) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const fs::path out = dir.path / "hint";
+  const fs::path log = dir.path / "hint.log";
+  const std::string cmd = "sh -c " + quote(quote(aeromolBin()) + " run " + quote(isogai) + " --out " +
+                                           quote(out.string()) + " --set mesh.ni=81 --set mesh.nj=25 -q >" +
+                                           quote(log.string()) + " 2>&1 & p=$!; sleep 4; kill -INT $p; wait $p");
+  const int status = std::system(cmd.c_str());
+  BOOST_REQUIRE((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  const std::string text = slurp(log);
+  const auto a = text.find('`'), b = text.rfind('`');
+  BOOST_REQUIRE(a != std::string::npos && b > a);
+  std::string hint = text.substr(a + 1, b - a - 1);
+  BOOST_TEST(hint.find("--set mesh.ni=81 --set mesh.nj=25") != std::string::npos, hint);
+  BOOST_TEST(hint.find("--out " + out.string()) != std::string::npos, hint);
+  // Run it for 5 more steps (the duration is a key a continuation may change).
+  const auto at = text.find("at step ");
+  BOOST_REQUIRE(at != std::string::npos);
+  const int stopped_at = std::stoi(text.substr(at + 8));
+  hint.replace(0, std::string("aeromol").size(), quote(aeromolBin()));
+  const std::string more = " --set aeroelastic.duration=" + std::to_string(0.1 * (stopped_at + 5));
+  const int rerun = std::system((hint + more + " -q >/dev/null 2>&1").c_str());
+  BOOST_TEST((WIFEXITED(rerun) ? WEXITSTATUS(rerun) : -1) == 0);
+  BOOST_TEST(readJson(out / "summary.json")["steps"].get<int>() == stopped_at + 5);
+}

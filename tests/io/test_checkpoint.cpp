@@ -5,6 +5,7 @@
 // byte, a truncated file, a foreign or older file, a wrong or absurd length and a missing section
 // are each refused with one line naming the file and what is wrong; a failed write leaves nothing.
 #include "io/Checkpoint.hpp"
+#include "io/Output.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -110,6 +111,21 @@ BOOST_AUTO_TEST_CASE(failed_write_leaves_nothing) {
   w.integer("step", 1);
   const std::string path = tmp("aeromol_no_such_dir/x/checkpoint.bin");
   const std::string e = errorOf([&] { w.write(path); });
-  BOOST_TEST(e.find("cannot write checkpoint") != std::string::npos, e);
+  BOOST_TEST(e.find(path + ": cannot open for writing") == 0u, e);
   BOOST_TEST(!fs::exists(path + ".tmp"));
+}
+
+// Outputs on a full disk (/dev/full) are an IoError naming the file, not an empty file and exit 0.
+BOOST_AUTO_TEST_CASE(full_disk_is_an_error_naming_the_file) {
+  if (!fs::exists("/dev/full")) return;
+  const std::string link = tmp("aeromol_full.csv");
+  fs::remove(link);
+  fs::create_symlink("/dev/full", link);
+  const std::string e = errorOf([&] {
+    aeromol::io::CsvWriter w(link, {"a", "b"});
+    w.row(std::vector<double>{1.0, 2.0});
+    w.close();
+  });
+  fs::remove(link);
+  BOOST_TEST(e.find(link + ": writing failed") == 0u, e);
 }
