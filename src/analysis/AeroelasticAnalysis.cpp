@@ -194,8 +194,16 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   steady_options.stop = control.stop;
   const auto steady = solveSteady<Dim>(disc.residual, disc.first_order, m.metrics, disc.residual.freeStreamState(),
                                        steady_options);
-  if (!steady.converged)
-    return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
+  if (!steady.converged) {
+    // Nothing lost: the steady start's last state and a summary saying why it ended.
+    writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
+    nlohmann::json s{{"analysis", "aeroelastic"}, {"failure", "steady start: " + steady.failure}, {"steps", 0},
+                     {"mesh", m.toJson()}, {"case", c.toJson()}};
+    if (steady.stopped) s["stopped"] = "signal";
+    io::writeJson(out_dir + "/summary.json", s);
+    return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {} (its last state is in {}/state.bin)", c.source(),
+                                                  steady.failure, out_dir)};
+  }
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   const SectionModes sm = sectionModes(o.section, o.qbar, disc.free_stream.mach);

@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <map>
 #include <stdexcept>
@@ -36,18 +38,27 @@ pid_t launchRun(const std::string& executable, const std::string& case_path, con
   return pid;
 }
 
-void runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs,
-                 int jobs, const std::function<void(std::size_t, int)>& on_done) {
+bool runChildren(const std::string& executable, const std::string& case_path, const std::vector<ChildRun>& runs,
+                 int jobs, const std::function<void(std::size_t, int)>& on_done, const std::atomic<int>* stop) {
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
-  while (next < runs.size() || !running.empty()) {
-    while (next < runs.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
+  bool forwarded = false;
+  auto stopping = [&] { return stop && stop->load() != 0; };
+  while ((next < runs.size() && !stopping()) || !running.empty()) {
+    while (!stopping() && next < runs.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       running[launchRun(executable, case_path, runs[next])] = next;
       ++next;
     }
+    if (stopping() && !forwarded) {
+      for (const auto& [child, index] : running) kill(child, stop->load());
+      forwarded = true;
+    }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("waitpid failed while waiting for child runs");
+    if (pid < 0) {
+      if (errno == EINTR) continue;  // a signal: forwarded at the top of the loop
+      throw std::runtime_error(fmt::format("waitpid failed while waiting for child runs ({})", std::strerror(errno)));
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -55,6 +66,7 @@ void runChildren(const std::string& executable, const std::string& case_path, co
     running.erase(it);
     on_done(index, code);
   }
+  return stopping();
 }
 
 int coreCount() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }

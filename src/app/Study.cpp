@@ -194,12 +194,21 @@ int runStudy(const StudyRequest& req) {
   }
   fmt::print("{}: {} runs ({} to do), reference dt = {}\n", req.kind, runs.size(), todo.size(), dt_ref);
   std::fflush(stdout);
-  runChildren(req.executable, req.case_path, todo, req.jobs > 0 ? req.jobs : coreCount(), [&](std::size_t i, int code) {
-    auto& r = runs[todo_index[i]];
-    r.exit_code = code;
-    fmt::print("{}: {} dt = {} done (exit {})\n", req.kind, r.method, r.dt, code);
-    std::fflush(stdout);
-  });
+  const bool stopped = runChildren(
+      req.executable, req.case_path, todo, req.jobs > 0 ? req.jobs : coreCount(),
+      [&](std::size_t i, int code) {
+        auto& r = runs[todo_index[i]];
+        r.exit_code = code;
+        fmt::print("{}: {} dt = {} done (exit {})\n", req.kind, r.method, r.dt, code);
+        std::fflush(stdout);
+      },
+      req.stop);
+  if (stopped) {
+    // The finished runs stay in their directories; rerun the study with --reuse to go on.
+    fmt::print(stderr, "{}: stopped by a signal; finished runs are kept in {} (rerun with --reuse)\n", req.kind,
+               req.out_dir);
+    return 130;
+  }
   for (auto& r : runs) load(r, req);
   const RunResult& ref = runs.front();
   if (!ref.failure.empty() || ref.exit_code != 0)

@@ -9,6 +9,7 @@
 // and omega/omega_alpha of both modes; observed orders between successive steps, Richardson
 // estimates of sigma and omega from the two finest steps; CSV, JSON and SVG plots
 // (error vs step, error vs wall time).
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct StudyRequest {
   std::string signal = "q2";
   int fit_modes = 2;
   double fit_start = 5.0;
+  const std::atomic<int>* stop = nullptr;  // a signal: forwarded to the running runs, exit 130
 };
 
 // Known methods and the case keys that select them: staggered, stm, stm-hermite (the STM scheme

@@ -19,6 +19,10 @@
 
 namespace aeromol::app {
 
+namespace {
+constexpr std::size_t kMaxListLength = 1000;
+}  // namespace
+
 std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
   auto number = [&](const std::string& s) {
     std::size_t used = 0;
@@ -40,12 +44,19 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
     if (parts.size() != 3) throw std::invalid_argument(option + " '" + text + "': a range is FIRST:LAST:STEP");
     const double a = number(parts[0]), b = number(parts[1]), st = number(parts[2]);
     if (b < a) throw std::invalid_argument(option + " '" + text + "': LAST must not be below FIRST");
+    // Counted before anything is allocated: 0.0001:1000:0.0001 would be 10^7 runs.
+    if ((b - a) / st + 1 > kMaxListLength)
+      throw std::invalid_argument(fmt::format("{} '{}': {:.0f} values, more than the {} a list may have", option, text,
+                                              std::floor((b - a) / st + 1), kMaxListLength));
     for (int k = 0; a + k * st <= b + 1e-9 * st; ++k) out.push_back(std::round((a + k * st) * 1e9) / 1e9);
   } else {
     std::stringstream ss(text);
     for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p));
   }
   if (out.empty()) throw std::invalid_argument(option + " '" + text + "': no values");
+  if (out.size() > kMaxListLength)
+    throw std::invalid_argument(fmt::format("{} '{}': {} values, more than the {} a list may have", option, text,
+                                            out.size(), kMaxListLength));
   return out;
 }
 
@@ -80,8 +91,13 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
     return p;
   }
   try {
-    const auto s = nlohmann::json::parse(f);
+    const auto s = nlohmann::json::parse(f, nullptr, false);
+    if (s.is_discarded() || !s.is_object()) {
+      p.failure = path + ": not a valid summary (damaged JSON)";
+      return p;
+    }
     if (s.contains("failure")) p.failure = s["failure"].get<std::string>();
+    if (s.contains("stopped")) p.failure = "stopped by a signal";
     p.wall_seconds = s.value("march_wall_seconds", NAN);
     // Identified here from history.csv with the sweep's window, so that every point uses the same
     // one and --collect can re-identify without rerunning.
@@ -93,43 +109,57 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
     }
     p.fit_residual = fit.relative_residual;
   } catch (const std::exception& e) {
-    p.failure = path + ": " + e.what();
+    // The run's own failure (e.g. ARK_CONV_FAILURE) says more than the fit of its short history.
+    if (p.failure.empty()) p.failure = path + ": " + e.what();
   }
   return p;
 }
 
-// Runs the given points, at most `jobs` at a time.
-void runPoints(const SweepRequest& r, const std::vector<double>& qs, int jobs, std::map<double, PointResult>& results) {
+// Runs the given points, at most `jobs` at a time; false if a signal stopped them.
+bool runPoints(const SweepRequest& r, const std::vector<double>& qs, int jobs, std::map<double, PointResult>& results) {
   std::vector<ChildRun> runs;
   for (double q : qs) {
     fmt::print("sweep: Qbar = {} queued\n", q);
     runs.push_back(pointRun(r, q));
   }
   std::fflush(stdout);
-  runChildren(r.executable, r.case_path, runs, jobs, [&](std::size_t i, int code) {
+  return !runChildren(r.executable, r.case_path, runs, jobs, [&](std::size_t i, int code) {
     PointResult p = collect(r, qs[i], code);
     fmt::print("sweep: Qbar = {} done (exit {}){}\n", qs[i], code,
                p.sigma.empty() ? "" : fmt::format(": sigma/w_a = {:+.4f}, w/w_a = {:.4f}", p.sigma[0], p.omega[0]));
     std::fflush(stdout);
     results[qs[i]] = std::move(p);
-  });
+  }, r.stop);
 }
 
 }  // namespace
 
 int runSweep(const SweepRequest& r) {
   const int jobs = r.jobs > 0 ? r.jobs : coreCount();
+  // Every point has a directory of its own (named to 4 decimals): equal or too close points are
+  // refused before anything runs.
+  std::map<std::string, double> dirs;
+  for (double q : r.qbar) {
+    const auto [it, fresh] = dirs.emplace(pointDir(r, q), q);
+    if (!fresh)
+      throw std::invalid_argument(fmt::format("--qbar: {} and {} would share the directory {} (points must differ by "
+                                              "at least 1e-4)", it->second, q, it->first));
+  }
   io::ensureDirectory(r.out_dir);
+  bool stopped = false;
   std::map<double, PointResult> results;
   if (r.collect_only) {
     for (double q : r.qbar) {
       std::ifstream sj(pointDir(r, q) + "/summary.json");
       int code = 1;
-      if (sj) code = nlohmann::json::parse(sj).contains("failure") ? 2 : 0;
+      if (sj) {
+        const auto j = nlohmann::json::parse(sj, nullptr, false);
+        code = !j.is_object() ? 1 : j.contains("failure") ? 2 : 0;
+      }
       results[q] = collect(r, q, code);
     }
   } else {
-    runPoints(r, r.qbar, jobs, results);
+    stopped = !runPoints(r, r.qbar, jobs, results);
   }
   auto series = [&](int mode, bool sigma) {
     std::vector<double> q, v;
@@ -140,15 +170,20 @@ int runSweep(const SweepRequest& r) {
     }
     return std::pair{q, v};
   };
-  if (r.auto_refine && !r.collect_only) {
+  if (r.auto_refine && !r.collect_only && !stopped) {
     while (static_cast<int>(results.size()) < r.max_points) {
       const auto [q, s] = series(0, true);
       const auto nxt = analysis::nextSweepPoint(q, s, r.resolution);
       if (!nxt) break;
       const double next_q = std::round(*nxt * 1e6) / 1e6;  // 0.4, not 0.39999999999999997
       if (results.count(next_q)) break;
+      if (dirs.count(pointDir(r, next_q))) break;  // closer than the directory names resolve
+      dirs.emplace(pointDir(r, next_q), next_q);
       fmt::print("sweep: adding Qbar = {} to bracket/refine the crossing\n", next_q);
-      runPoints(r, {next_q}, 1, results);
+      if (!runPoints(r, {next_q}, 1, results)) {
+        stopped = true;
+        break;
+      }
     }
   }
   const auto [q, s1] = series(0, true);
@@ -178,6 +213,7 @@ int runSweep(const SweepRequest& r) {
                      {"fit_start_tau", r.fit_start},
                      {"fit_modes", r.fit_modes},
                      {"points", points}};
+  if (stopped) out["stopped"] = "signal";
   if (flutter)
     out["flutter"] = {{"qbar", flutter->qbar},
                       {"bracket", {flutter->lo, flutter->hi}},
@@ -200,6 +236,10 @@ int runSweep(const SweepRequest& r) {
   else
     fmt::print("sweep: no stable-to-unstable crossing of the mode-1 damping in the points computed; results in {}\n",
                r.out_dir);
+  if (stopped) {
+    fmt::print(stderr, "sweep: stopped by a signal; the points that finished are in {}/sweep.csv\n", r.out_dir);
+    return 130;
+  }
   return all_ok ? 0 : 2;
 }
 

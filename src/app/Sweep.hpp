@@ -3,6 +3,7 @@
 // processes of this executable (one per core; each isolated, each with its own checkpoint), then
 // damping and frequency vs Qbar (sweep.csv, sweep.json, sweep.svg) and the flutter Qbar by
 // quadratic interpolation of the dominant mode's damping through zero.
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct SweepRequest {
   int fit_modes = 2;
   double fit_start = 5.0;     // identification window start, tau = omega_alpha t
   bool collect_only = false;  // do not run: re-identify the histories already in out_dir
+  const std::atomic<int>* stop = nullptr;  // a signal: forwarded to the running points, exit 130
 };
 
 // "0.2,0.3,0.5" or "0.2:0.8:0.1" (inclusive range). Throws std::invalid_argument naming the text.

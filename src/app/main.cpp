@@ -26,6 +26,17 @@ namespace {
 std::atomic<int> g_stop_signal{0};
 extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
 
+// SIGINT and SIGTERM set the flag. Without SA_RESTART, so that a sweep's or study's waitpid returns
+// and can forward the signal to its children.
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 // A generalized-displacement column of history.csv: q1, q2, ... (as many as the case has modes).
 const CLI::Validator kModalSignal(
     [](std::string& v) {
@@ -201,6 +212,8 @@ int main(int argc, char** argv) {
       sweep_request.fit_start = c.real("aeroelastic.fit_start");
       sweep_request.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       sweep_request.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+      sweep_request.stop = &g_stop_signal;
+      installStopHandlers();
       return app::runSweep(sweep_request);
     }
     if (convergence->parsed() || couplingcmd->parsed()) {
@@ -222,6 +235,8 @@ int main(int argc, char** argv) {
       study.fit_start = c.real("aeroelastic.fit_start");
       study.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       study.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+      study.stop = &g_stop_signal;
+      installStopHandlers();
       return app::runStudy(study);
     }
     if (meshcmd->parsed()) {
@@ -244,8 +259,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
                                   c.text("analysis.type") + "\"");
     // Every run stops cleanly on SIGINT/SIGTERM: it writes what it has and exits with 130.
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
+    installStopHandlers();
     analysis::RunControl control;
     control.restart_dir = restart_dir;
     control.stop = &g_stop_signal;

@@ -530,3 +530,31 @@ BOOST_AUTO_TEST_CASE(restart_hint_is_the_full_command) {
   BOOST_TEST((WIFEXITED(rerun) ? WEXITSTATUS(rerun) : -1) == 0);
   BOOST_TEST(readJson(out / "summary.json")["steps"].get<int>() == stopped_at + 5);
 }
+
+// A sweep stops cleanly: SIGTERM is forwarded to its running points (each writes its checkpoint
+// and summary), sweep.csv/json are written for what finished, exit 130. Points that would share a
+// directory and lists longer than 1000 values are refused before anything runs.
+BOOST_AUTO_TEST_CASE(sweeps_stop_cleanly_and_refuse_bad_lists) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const fs::path out = dir.path / "sweep";
+  const std::string cmd = "sh -c " + quote(quote(aeromolBin()) + " sweep " + quote(isogai) +
+                                           " --qbar 0.3,0.5 --jobs 2 --set mesh.ni=81 --set mesh.nj=25 --out " +
+                                           quote(out.string()) + " >/dev/null 2>&1 & p=$!; sleep 4; kill -TERM $p; "
+                                           "wait $p");
+  const int status = std::system(cmd.c_str());
+  BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  BOOST_TEST(fs::exists(out / "sweep.csv"));
+  BOOST_TEST(readJson(out / "sweep.json")["stopped"].get<std::string>() == "signal");
+  for (const char* point : {"qbar_0.3000", "qbar_0.5000"}) {
+    const auto s = readJson(out / point / "summary.json");
+    BOOST_TEST(s["stopped"].get<std::string>() == "signal", point);
+    // Stopped in the march (the usual case): its checkpoint; in the steady start: its state.
+    BOOST_TEST((fs::exists(out / point / "checkpoint.bin") || fs::exists(out / point / "state.bin")), point);
+  }
+  for (const char* bad : {"0.30001,0.30004", "0.3,0.3", "0.0001:1000:0.0001"}) {
+    const auto r = run(dir, {"sweep", isogai, "--qbar", bad, "--out", (dir.path / "bad").string()});
+    checkOneLineError(r);
+    BOOST_TEST(r.err.find("--qbar") != std::string::npos, r.err);
+  }
+}
