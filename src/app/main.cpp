@@ -213,6 +213,8 @@ int main(int argc, char** argv) {
       sweep_request.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       sweep_request.executable = std::filesystem::read_symlink("/proc/self/exe").string();
       sweep_request.stop = &g_stop_signal;
+      io::ensureDirectory(sweep_request.out_dir);
+      const io::OutputLock lock(sweep_request.out_dir);
       installStopHandlers();
       return app::runSweep(sweep_request);
     }
@@ -236,6 +238,8 @@ int main(int argc, char** argv) {
       study.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       study.executable = std::filesystem::read_symlink("/proc/self/exe").string();
       study.stop = &g_stop_signal;
+      io::ensureDirectory(study.out_dir);
+      const io::OutputLock lock(study.out_dir);
       installStopHandlers();
       return app::runStudy(study);
     }
@@ -258,6 +262,9 @@ int main(int argc, char** argv) {
     if (!restart_dir.empty() && type != AnalysisType::Aeroelastic)
       throw std::invalid_argument(c.source() + ": --restart applies to analysis.type = \"aeroelastic\" only, not \"" +
                                   c.text("analysis.type") + "\"");
+    // One run per output folder (io::OutputLock).
+    io::ensureDirectory(out_dir);
+    const io::OutputLock lock(out_dir);
     // Every run stops cleanly on SIGINT/SIGTERM: it writes what it has and exits with 130.
     installStopHandlers();
     analysis::RunControl control;

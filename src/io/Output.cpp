@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <iterator>
 #include <unistd.h>
 #include <cstdio>
@@ -60,6 +61,29 @@ void writeFileAtomically(const std::string& path, const std::string& content, bo
     ::unlink(tmp.c_str());
     throw IoError(fmt::format("{}: cannot replace the file ({})", path, why));
   }
+}
+
+OutputLock::OutputLock(const std::string& dir) {
+  const std::string path = dir + "/.aeromol.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(fmt::format("{}: cannot create the output lock ({})", path, reason()));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    std::string who = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
+    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+    throw std::invalid_argument(fmt::format("{}: the output folder is in use by another aeromol run (PID {}); "
+                                            "give this run another --out", dir, who));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
+    throw IoError(fmt::format("{}: cannot write the output lock ({})", path, reason()));
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
 void writeVtkStructuredGrid(const std::string& path, const mesh::StructuredBlock& block,

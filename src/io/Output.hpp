@@ -38,6 +38,20 @@ struct IoError : std::runtime_error {
 // is whole or absent. `sync`: also flush it to disk before the rename (checkpoints). Throws IoError.
 void writeFileAtomically(const std::string& path, const std::string& content, bool sync = false);
 
+// One run per output folder: an exclusive lock (flock) on DIR/.aeromol.lock, which holds the PID of
+// the run that has it. A second run into the same folder is refused (CaseError-like one line, exit
+// 1) while the first lives; the lock ends with the process, also when it is killed.
+class OutputLock {
+public:
+  explicit OutputLock(const std::string& dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+private:
+  int fd_ = -1;
+};
+
 // A table written row by row to its final name (long histories can be watched while they grow);
 // every row is flushed and checked, so a full disk is an IoError naming the file, not an empty
 // file and exit 0.

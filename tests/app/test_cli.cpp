@@ -558,3 +558,21 @@ BOOST_AUTO_TEST_CASE(sweeps_stop_cleanly_and_refuse_bad_lists) {
     BOOST_TEST(r.err.find("--qbar") != std::string::npos, r.err);
   }
 }
+
+// One run per output folder: a second run into a folder that a live run uses is refused in one
+// line naming the folder and the PID; once the first has ended the folder is free again.
+BOOST_AUTO_TEST_CASE(second_run_into_one_folder_is_refused) {
+  TempDir dir;
+  const fs::path out = dir.path / "shared";
+  const fs::path log = dir.path / "second.log";
+  const std::string first = quote(aeromolBin()) + " run " + quote(caseFile()) + " --out " + quote(out.string()) + " -q";
+  const std::string cmd =
+      "sh -c " + quote(first + " >/dev/null 2>&1 & p=$!; sleep 1; " + first + " >/dev/null 2>" + quote(log.string()) +
+                       "; echo $? >> " + quote(log.string()) + "; kill -TERM $p; wait $p");
+  std::system(cmd.c_str());
+  const std::string text = slurp(log);
+  BOOST_TEST(text.find("in use by another aeromol run (PID") != std::string::npos, text);
+  BOOST_TEST(text.find("\n1\n") != std::string::npos, text);
+  const auto r = run(dir, withSets({"run", caseFile(), "--out", out.string(), "-q"}, kSmallMesh));
+  BOOST_TEST(r.code == 0, r.err);
+}

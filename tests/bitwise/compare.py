@@ -71,7 +71,7 @@ def main(ref, new):
             bad += 1
     for p in sorted(new.rglob("*")):
         rel = p.relative_to(new)
-        if p.is_file() and p.suffix != ".log" and not (ref / rel).exists():
+        if p.is_file() and p.suffix != ".log" and not p.name.startswith(".") and not (ref / rel).exists():
             print(f"new file (not in the reference): {rel}")
     print(f"bitwise: {len(files) - bad} passed, {bad} failed")
     return 1 if bad else 0
