@@ -207,6 +207,15 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   const SectionModes sm = sectionModes(o.section, o.qbar, disc.free_stream.mach);
+  {
+    // Fewer than 20 steps per period of the highest wind-off mode cannot resolve it.
+    double w_max = 0.0;
+    for (const auto& md : sm.modes) w_max = std::max(w_max, md.omega * sm.seconds_per_flow_time);
+    const double steps_per_period = 2.0 * M_PI / w_max / o.march.dt;
+    if (steps_per_period < 20)
+      fmt::print(stderr, "aeromol: warning: {}: aeroelastic.dt = {} gives {:.1f} steps per period of the highest "
+                         "wind-off mode (at least 20 resolve it)\n", c.source(), o.march.dt, steps_per_period);
+  }
   std::unique_ptr<coupling::AeroelasticScheme<Dim>> march;
   try {
     march = makeSectionScheme<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);

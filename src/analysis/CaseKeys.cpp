@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,6 +52,14 @@ void crossKeyRules(const io::Case& c) {
   if (airfoil_points != 0 && (airfoil_points % 2 == 0 || airfoil_points < 11))
     throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
                                     src, airfoil_points, c.describeOrigin("mesh.airfoil_points")));
+  // A memory bound before anything is allocated.
+  const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer("mesh.span_planes"));
+  if (points > 2e7)
+    throw io::CaseError(fmt::format("{}: mesh.ni x mesh.nj x mesh.span_planes = {} x {} x {} = {:.3g} grid points{}: "
+                                    "expected at most 2e7 (the sparse Jacobians of a larger mesh do not fit in "
+                                    "memory: 159x49 already needs 4.65 M LU non-zeros for its 7584 cells)",
+                                    src, ni, c.integer("mesh.nj"), c.integer("mesh.span_planes"), points,
+                                    c.describeOrigin("mesh.ni")));
   if (airfoil_points >= ni)
     throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{} must be less than mesh.ni = {}{}", src,
                                     airfoil_points, c.describeOrigin("mesh.airfoil_points"), ni,
@@ -112,10 +121,12 @@ io::Schema buildSchema() {
           "Number of grid points in the wrap-around direction of the C-mesh (along the wake cut, "
           "around the airfoil and back).")
           .atLeast(21)
+          .atMost(20001)
           .odd());
   add(Def("mesh.nj", kInt, I{49},
           "Number of grid points in the normal direction, from the airfoil to the outer boundary.")
-          .atLeast(5));
+          .atLeast(5)
+          .atMost(20001));
   add(Def("mesh.airfoil_points", kInt, I{0},
           "Number of the wrap-around points that lie on the airfoil surface (odd, at least 11, less "
           "than mesh.ni); 0 chooses 2 floor(0.35 mesh.ni) + 1 (111 for 159).")
@@ -143,7 +154,10 @@ io::Schema buildSchema() {
           .above(0));
 
   // [flow]
-  add(Def("flow.mach", kReal, 0.8, "Free-stream Mach number.").above(0));
+  add(Def("flow.mach", kReal, 0.8,
+          "Free-stream Mach number (validated 0.5 to 1.2; outside that a warning is printed).")
+          .above(0)
+          .atMost(10));
   add(Def("flow.alpha_deg", kReal, 0.0, "Angle of attack, in degrees.").atLeast(-30).atMost(30));
   add(Def("flow.gamma", kReal, 1.4, "Ratio of specific heats of the gas.").above(1));
 
@@ -314,13 +328,19 @@ io::Schema buildSchema() {
           .sizeBetween(2, 2));
 
   // [aeroelastic]
-  add(Def("aeroelastic.qbar", kReal, 0.5, "Nondimensional dynamic pressure Qbar = (U / (b omega_alpha sqrt(mu)))^2.")
-          .above(0));
+  add(Def("aeroelastic.qbar", kReal, 0.5,
+          "Nondimensional dynamic pressure Qbar = (U / (b omega_alpha sqrt(mu)))^2 (validated up to 2; above, a "
+          "warning).")
+          .above(0)
+          .atMost(100));
   add(Def("aeroelastic.initial_velocity", kList, List{2.0, 0.01},
           "Initial generalized velocities dq_i/dt of the coupled modes, in 1/s (the paper's "
           "2.0 and 0.01; modes of unit generalized mass, see docs/aeroelastic.md).")
           .sizeBetween(2, 2));
-  add(Def("aeroelastic.dt", kReal, 0.1, "Time step, c/a_inf.").above(0));
+  add(Def("aeroelastic.dt", kReal, 0.1,
+          "Time step, c/a_inf (a warning is printed when it gives fewer than 20 steps per period of the "
+          "highest wind-off mode).")
+          .above(0));
   add(Def("aeroelastic.duration", kReal, 100.0, "Simulated time, c/a_inf.").above(0));
   add(Def("aeroelastic.identify_modes", kInt, I{2},
           "Number of damped sinusoids in the modal identification fit (eq. 9).")
@@ -407,6 +427,20 @@ io::Schema buildSchema() {
 }
 
 }  // namespace
+
+std::vector<std::string> caseWarnings(const io::Case& c) {
+  std::vector<std::string> w;
+  const double mach = c.real("flow.mach"), alpha = c.real("flow.alpha_deg"), qbar = c.real("aeroelastic.qbar");
+  if (mach < 0.5 || mach > 1.2)
+    w.push_back(fmt::format("{}: flow.mach = {} is outside the validated range 0.5 to 1.2 (the steady and unsteady "
+                            "verification cases, docs/verification.md)", c.source(), mach));
+  if (std::abs(alpha) > 10)
+    w.push_back(fmt::format("{}: flow.alpha_deg = {}: beyond 10 degrees the inviscid (Euler) answer is rarely "
+                            "physical", c.source(), alpha));
+  if (c.text("analysis.type") == "aeroelastic" && qbar > 2)
+    w.push_back(fmt::format("{}: aeroelastic.qbar = {} is above the validated range (up to 2)", c.source(), qbar));
+  return w;
+}
 
 const io::Schema& caseSchema() {
   static const io::Schema schema = [] {

@@ -8,6 +8,8 @@
 namespace aeromol::analysis {
 
 const io::Schema& caseSchema();
+// Values that are allowed but outside what has been validated: one line each, for stderr.
+std::vector<std::string> caseWarnings(const io::Case& c);
 io::Case readCase(const std::string& path, const std::vector<std::string>& overrides = {});
 io::Case readCaseString(const std::string& toml_text, const std::string& source_name,
                         const std::vector<std::string>& overrides = {});

@@ -98,7 +98,13 @@ MeshSetup buildMesh(const io::Case& c) {
     spec.far_field = c.real("mesh.far_field_chords");
     spec.wall_spacing = c.real("mesh.wall_spacing");
     spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
-    m.block = mesh::generateCMesh(airfoil, spec);
+    try {
+      m.block = mesh::generateCMesh(airfoil, spec);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("{}: mesh.ni = {}, mesh.nj = {}, mesh.wall_spacing = {}, "
+                                           "mesh.far_field_chords = {}: {}", c.source(), spec.ni, spec.nj,
+                                           spec.wall_spacing, spec.far_field, e.what()));
+    }
     m.origin = fmt::format("generated {} {}x{}", airfoil.name(), spec.ni, spec.nj);
   }
   const int coarsening = static_cast<int>(c.integer("mesh.coarsening"));

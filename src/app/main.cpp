@@ -202,6 +202,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const io::Case c = aeromol::analysis::readCase(case_path, overrides);
+    for (const auto& w : analysis::caseWarnings(c)) fmt::print(stderr, "aeromol: warning: {}\n", w);
     if (sweep->parsed()) {
       if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
         throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a sweep");

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace aeromol::coupling {
@@ -143,10 +144,15 @@ template <int Dim> void AeroelasticScheme<Dim>::readState(const io::CheckpointRe
     throw std::runtime_error(fmt::format("{}: checkpoint has {} modes, this case {}", r.path(), r.integer("modes"), m));
   const auto n = r.integer("step");
   const auto samples = r.integer("history_samples");
-  if (n < 0 || samples != n + 1)
-    throw std::runtime_error(
-        fmt::format("{}: checkpoint step {} and history of {} samples disagree", r.path(), n, samples));
+  // The history's length comes from its section (bounded by the file), not from a count field.
+  const auto scalars = r.reals("history_scalars");
+  if (n < 0 || samples != n + 1 || scalars.size() != 4 * static_cast<std::size_t>(samples))
+    throw std::runtime_error(fmt::format("{}: checkpoint step {} and history of {} samples ({} values) disagree",
+                                         r.path(), n, samples, scalars.size()));
   auto y = r.reals("flow_state", y_.size());
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (!std::isfinite(y[i]))
+      throw std::runtime_error(fmt::format("{}: checkpoint flow state has a non-finite value (entry {})", r.path(), i));
   const auto x = r.reals("structure_state", 2 * m), un = r.reals("loads", m), unm1 = r.reals("previous_loads", m);
   typename FlowPreconditioner<Dim>::State ps;
   ps.have_jacobian = r.integer("jacobian_present") != 0;
@@ -154,7 +160,7 @@ template <int Dim> void AeroelasticScheme<Dim>::readState(const io::CheckpointRe
   ps.volume = r.reals("jacobian_volumes");
   ps.state = r.reals("jacobian_state");
   const auto count = static_cast<std::size_t>(samples);
-  const auto scalars = r.reals("history_scalars", 4 * count), q = r.reals("history_q", m * count),
+  const auto q = r.reals("history_q", m * count),
              qdot = r.reals("history_qdot", m * count), load = r.reals("history_load", m * count);
   std::vector<AeroelasticSample> hist(count);
   for (std::size_t k = 0; k < count; ++k) {

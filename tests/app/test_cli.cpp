@@ -576,3 +576,27 @@ BOOST_AUTO_TEST_CASE(second_run_into_one_folder_is_refused) {
   const auto r = run(dir, withSets({"run", caseFile(), "--out", out.string(), "-q"}, kSmallMesh));
   BOOST_TEST(r.code == 0, r.err);
 }
+
+// Sizes and values are bounded before anything is allocated, each violation naming the key;
+// values that are allowed but unvalidated give a warning, not an error.
+BOOST_AUTO_TEST_CASE(bounded_inputs_name_the_key) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
+      {{"mesh.ni=100001", "mesh.nj=100000"}, "mesh.ni"},
+      {{"mesh.ni=2147483649"}, "mesh.ni"},
+      {{"mesh.ni=9001", "mesh.nj=9001"}, "mesh.ni x mesh.nj"},
+      {{"mesh.nj=2001"}, "mesh.nj = 2001"},
+      {{"flow.mach=1e300"}, "flow.mach"},
+      {{"aeroelastic.qbar=1000"}, "aeroelastic.qbar"}};
+  for (const auto& [sets, key] : bad) {
+    const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "b").string()}, sets));
+    checkOneLineError(r);
+    BOOST_TEST(r.code == 1);
+    BOOST_TEST(r.err.find(key) != std::string::npos, r.err);
+  }
+  const auto w = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "w").string(), "-q"},
+                                   {"mesh.ni=41", "mesh.nj=13", "flow.mach=3"}));
+  BOOST_TEST(w.err.find("warning") != std::string::npos, w.err);
+  BOOST_TEST(w.err.find("flow.mach = 3") != std::string::npos, w.err);
+}

@@ -202,7 +202,7 @@ BOOST_AUTO_TEST_CASE(overrides) {
   BOOST_TEST(errorFromString("", {"mesh.ni"}) == "--set mesh.ni: expected key=value");
   BOOST_TEST(errorFromString("", {"=3"}) == "--set =3: expected key=value");
   BOOST_TEST(contains(errorFromString("", {"output.vtk=maybe"}), "--set output.vtk=maybe: expected a boolean"));
-  BOOST_TEST(errorFromString("", {"flow.mach=-0.5"}) == "--set flow.mach=-0.5 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("", {"flow.mach=-0.5"}) == "--set flow.mach=-0.5 is out of range (expected > 0 and <= 10)");
   BOOST_TEST(errorFromString("", {"scheme.flux=upwind"}) == "--set scheme.flux=upwind is not one of: van-leer, roe");
   BOOST_TEST(errorFromString("", {"flow.mahc=0.5"}) ==
              "--set flow.mahc=0.5: unknown key 'flow.mahc' (did you mean 'flow.mach'?)");
@@ -246,16 +246,16 @@ BOOST_AUTO_TEST_CASE(first_error_in_file_order) {
 }
 
 BOOST_AUTO_TEST_CASE(out_of_range) {
-  BOOST_TEST(errorFromString("[flow]\nmach = -1\n") == "case.toml: flow.mach = -1 is out of range (expected > 0)");
-  BOOST_TEST(errorFromString("[flow]\nmach = 0\n") == "case.toml: flow.mach = 0 is out of range (expected > 0)");
-  BOOST_TEST(errorFromString("[flow]\nmach = 0.0\n") == "case.toml: flow.mach = 0.0 is out of range (expected > 0)");
-  BOOST_TEST(errorFromString("[flow]\nmach = -0.5\n") == "case.toml: flow.mach = -0.5 is out of range (expected > 0)");
+  BOOST_TEST(errorFromString("[flow]\nmach = -1\n") == "case.toml: flow.mach = -1 is out of range (expected > 0 and <= 10)");
+  BOOST_TEST(errorFromString("[flow]\nmach = 0\n") == "case.toml: flow.mach = 0 is out of range (expected > 0 and <= 10)");
+  BOOST_TEST(errorFromString("[flow]\nmach = 0.0\n") == "case.toml: flow.mach = 0.0 is out of range (expected > 0 and <= 10)");
+  BOOST_TEST(errorFromString("[flow]\nmach = -0.5\n") == "case.toml: flow.mach = -0.5 is out of range (expected > 0 and <= 10)");
   BOOST_TEST(errorFromString("[flow]\nmach = nan\n") == "case.toml: flow.mach = nan: expected a finite real number");
   BOOST_TEST(errorFromString("[flow]\nalpha_deg = 30.5\n") ==
              "case.toml: flow.alpha_deg = 30.5 is out of range (expected >= -30 and <= 30)");
   BOOST_TEST(errorFromString("[mesh]\nwall_spacing = 0.1\n") ==
              "case.toml: mesh.wall_spacing = 0.1 is out of range (expected > 0 and < 0.1)");
-  BOOST_TEST(errorFromString("[mesh]\nni = 19\n") == "case.toml: mesh.ni = 19 is out of range (expected >= 21)");
+  BOOST_TEST(errorFromString("[mesh]\nni = 19\n") == "case.toml: mesh.ni = 19 is out of range (expected >= 21 and <= 20001)");
   BOOST_TEST(errorFromString("[scheme]\norder = 3\n") ==
              "case.toml: scheme.order = 3 is out of range (expected >= 1 and <= 2)");
   // Boundaries that are inclusive are accepted.
@@ -603,7 +603,7 @@ BOOST_AUTO_TEST_CASE(files_and_paths) {
   // Errors from a file name the path as given.
   const std::string bad = dir.write("bad.toml", "[flow]\nmach = -2\n");
   BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(bad); }) ==
-             bad + ": flow.mach = -2 is out of range (expected > 0)");
+             bad + ": flow.mach = -2 is out of range (expected > 0 and <= 10)");
   BOOST_TEST(errorOf([&] { aeromol::analysis::readCase(dir.path.string()); }) ==
              dir.path.string() + ": cannot open case file");
 }
@@ -624,7 +624,7 @@ BOOST_AUTO_TEST_CASE(programmatic_set) {
   BOOST_TEST(c.isSet("flow.mach"));
 
   BOOST_TEST(errorOf([&] { c.set("flow.mach", -1.0); }) ==
-             "Case::set: flow.mach = -1.0 is out of range (expected > 0)");
+             "Case::set: flow.mach = -1.0 is out of range (expected > 0 and <= 10)");
   BOOST_TEST(errorOf([&] { c.set("mesh.ni", std::int64_t{80}); }) ==
              "Case::set: mesh.ni = 80: expected an odd integer");
   BOOST_TEST(errorOf([&] { c.set("flow.mach", std::nan("")); }) ==
@@ -726,8 +726,8 @@ BOOST_AUTO_TEST_CASE(reference_markdown) {
       BOOST_TEST(contains(md, d.description));
     }
   }
-  BOOST_TEST(contains(md, "| `mach` | real | `0.8` | > 0 | Free-stream Mach number. |"));
-  BOOST_TEST(contains(md, "| `ni` | integer | `159` | odd; >= 21 |"));
+  BOOST_TEST(contains(md, "| `mach` | real | `0.8` | > 0 and <= 10 | Free-stream Mach number (validated 0.5 to 1.2; outside that a warning is printed). |"));
+  BOOST_TEST(contains(md, "| `ni` | integer | `159` | odd; >= 21 and <= 20001 |"));
   BOOST_TEST(contains(md, "`van-leer`, `roe`"));
   BOOST_TEST(contains(md,
                       "| `reduced_frequencies` | list of reals | `[0.0, 0.125, 0.25, 0.5, 0.75, 1.0]` | "
