@@ -21,7 +21,29 @@ struct Bridge {
   // Why a callback failed (its exception's text): SUNDIALS only sees the return code, and
   // advance() appends this to its error message.
   std::string failure;
+  // SUNDIALS' own text of its last error: kept for the one-line message instead of printed.
+  std::string sundials_message;
 };
+
+// Newlines and runs of spaces folded: SUNDIALS' texts span lines.
+std::string oneLine(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    const char c = ch == '\n' || ch == '\t' ? ' ' : ch;
+    if (c == ' ' && !o.empty() && o.back() == ' ') continue;
+    o += c;
+  }
+  while (!o.empty() && o.back() == ' ') o.pop_back();
+  return o;
+}
+
+// SUNDIALS' error handler (ARKODE and CVODE share the signature): errors are kept for the
+// exception's message; warnings (positive codes) are dropped, as they do not stop the run.
+void keepSundialsMessage(int code, const char* module, const char* function, char* msg, void* data) {
+  if (code >= 0) return;
+  (void)function;
+  static_cast<Bridge*>(data)->sundials_message = fmt::format("{}: {}", module, msg);
+}
 
 // Runs a callback's body for SUNDIALS: an exception becomes `code` (negative: unrecoverable,
 // positive: recoverable, as SUNDIALS reads it) and its text is kept in the bridge. A recoverable
@@ -148,6 +170,7 @@ struct ArkStepApi {
   }
   static constexpr auto destroy = &ARKStepFree;
   static constexpr auto setUserData = &ARKStepSetUserData;
+  static constexpr auto setErrHandlerFn = &ARKStepSetErrHandlerFn;
   static constexpr auto sStolerances = &ARKStepSStolerances;
   static constexpr auto setMaxNumSteps = &ARKStepSetMaxNumSteps;
   static constexpr auto setInitStep = &ARKStepSetInitStep;
@@ -183,6 +206,7 @@ struct CvodeApi {
   static void rhsEvaluations(void* mem, IntegratorStatistics& s) { CVodeGetNumRhsEvals(mem, &s.rhs_implicit); }
   static constexpr auto destroy = &CVodeFree;
   static constexpr auto setUserData = &CVodeSetUserData;
+  static constexpr auto setErrHandlerFn = &CVodeSetErrHandlerFn;
   static constexpr auto sStolerances = &CVodeSStolerances;
   static constexpr auto setMaxNumSteps = &CVodeSetMaxNumSteps;
   static constexpr auto setInitStep = &CVodeSetInitStep;
@@ -215,15 +239,18 @@ public:
 
   void advance(double t_out, double* y) final {
     bridge_.failure.clear();
+    bridge_.sundials_message.clear();
     checkCommon(Api::setStopTime(mem_, t_out), "SetStopTime");
     double tret = t_;
     const int flag = Api::evolve(mem_, t_out, y_.get(), &tret);
     if (flag < 0) {
       long steps = 0;
       Api::getNumSteps(mem_, &steps);
-      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}", evolveName(),
+      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}{}", evolveName(),
                                       Api::flagName(flag), tret, steps, failureHint(flag),
-                                      bridge_.failure.empty() ? std::string() : "; " + bridge_.failure));
+                                      bridge_.failure.empty() ? std::string() : "; " + bridge_.failure,
+                                      bridge_.sundials_message.empty() ? std::string()
+                                                                       : " (" + oneLine(bridge_.sundials_message) + ")"));
     }
     t_ = tret;
     std::copy(y_.data(), y_.data() + y_.size(), y);
@@ -263,7 +290,10 @@ protected:
     if (flag < 0) throw SundialsError(fmt::format("{}{} failed: {}", Api::prefix, suffix, Api::flagName(flag)));
   }
 
-  void setUserData() { checkCommon(Api::setUserData(mem_, &bridge_), "SetUserData"); }
+  void setUserData() {
+    checkCommon(Api::setUserData(mem_, &bridge_), "SetUserData");
+    checkCommon(Api::setErrHandlerFn(mem_, keepSundialsMessage, &bridge_), "SetErrHandlerFn");
+  }
   void setTolerances() {
     checkCommon(Api::sStolerances(mem_, opt_.rtol, opt_.atol), "SStolerances");
     checkCommon(Api::setMaxNumSteps(mem_, opt_.max_steps), "SetMaxNumSteps");

@@ -195,6 +195,9 @@ BOOST_AUTO_TEST_CASE(rhs_exception_text_reaches_the_message) {
       // RHSFUNC_FAIL, or CONV_FAILURE where ARKODE's fixed step cannot be cut.
       BOOST_TEST(contains(msg, "failed: "), msg);
       BOOST_TEST(contains(msg, "threw: made-up failure"), msg);
+      // SUNDIALS' own text is in the one line (its error handler keeps it instead of printing it).
+      BOOST_TEST((contains(msg, " (ARKODE: ") || contains(msg, " (CVODE: ")), msg);
+      BOOST_TEST(!contains(msg, "\n"), msg);
     }
   }
 }
