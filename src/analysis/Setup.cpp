@@ -121,6 +121,7 @@ MeshSetup buildMesh(const io::Case& c) {
     m.origin += fmt::format(" extruded to {} planes over {} chords", planes, c.real("mesh.span"));
   }
   const std::string what = file.empty() ? m.origin : file;
+  mesh::requireDistinctNeighbours(m.block, what);
   m.metrics = mesh::computeMetrics(m.block);
   // A grid read from a file may be left-handed (e.g. a CFL3D 2-D slice): reversing i keeps the
   // C-mesh topology and makes every volume positive.

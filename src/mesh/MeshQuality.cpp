@@ -119,4 +119,21 @@ std::string MeshQualityReport::toText() const {
   return s;
 }
 
+void requireDistinctNeighbours(const StructuredBlock& block, const std::string& what) {
+  const int ni = block.ni(), nj = block.nj(), nk = block.nk();
+  const int steps[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i)
+        for (const auto& d : steps) {
+          const int i2 = i + d[0], j2 = j + d[1], k2 = k + d[2];
+          if (i2 >= ni || j2 >= nj || k2 >= nk) continue;
+          if (block.at(i, j, k) == block.at(i2, j2, k2))
+            throw std::runtime_error(fmt::format("{}: nodes (i={}, j={}, k={}) and (i={}, j={}, k={}) coincide at ({}, "
+                                                 "{}, {}): a grid edge of zero length (expected distinct neighbours)",
+                                                 what, i, j, k, i2, j2, k2, block.at(i, j, k)[0], block.at(i, j, k)[1],
+                                                 block.at(i, j, k)[2]));
+        }
+}
+
 }  // namespace aeromol::mesh

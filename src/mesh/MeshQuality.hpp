@@ -36,4 +36,9 @@ struct MeshQualityReport {
 // Throws std::invalid_argument if the metrics do not belong to the block.
 MeshQualityReport assessMesh(const StructuredBlock& block, const BlockMetrics& metrics);
 
+// Refuses (one line naming `what` and both nodes) a grid edge of zero length: two neighbouring
+// nodes at the same place make a face of zero area, whose normal is undefined (the residual would
+// be non-finite later, far from the cause).
+void requireDistinctNeighbours(const StructuredBlock& block, const std::string& what);
+
 }  // namespace aeromol::mesh

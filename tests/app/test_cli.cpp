@@ -600,3 +600,20 @@ BOOST_AUTO_TEST_CASE(bounded_inputs_name_the_key) {
   BOOST_TEST(w.err.find("warning") != std::string::npos, w.err);
   BOOST_TEST(w.err.find("flow.mach = 3") != std::string::npos, w.err);
 }
+
+// Two neighbouring nodes at one place (a zero-length edge) are refused by `mesh` and `run`,
+// naming both nodes, instead of a non-finite residual later.
+BOOST_AUTO_TEST_CASE(coincident_neighbours_are_refused_naming_the_nodes) {
+  TempDir dir;
+  StructuredBlock b = smallMesh();
+  b.at(20, 5) = b.at(20, 6);
+  const fs::path grid = dir.path / "coincident.x";
+  aeromol::mesh::writePlot3D(grid.string(), {b}, aeromol::mesh::Plot3DFormat::Unformatted, true);
+  for (const std::string cmd : {"mesh", "run"}) {
+    std::vector<std::string> args{cmd, caseFile()};
+    if (cmd == "run") args.insert(args.end(), {"--out", (dir.path / "o").string()});
+    const auto r = run(dir, withSets(args, {"mesh.file=" + grid.string()}));
+    checkOneLineError(r);
+    BOOST_TEST(r.err.find("(i=20, j=5, k=0) and (i=20, j=6, k=0) coincide") != std::string::npos, cmd << ": " << r.err);
+  }
+}
