@@ -82,6 +82,7 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   if (version != kVersion)
     throw std::runtime_error(
         fmt::format("{}: checkpoint format version {}, this aeromol reads version {}", path, version, kVersion));
+  if (take<std::uint32_t>(header, 20) != 0) throw std::runtime_error(path + ": checkpoint header is corrupt");
   const auto bytes = take<std::uint64_t>(header, 24), checksum = take<std::uint64_t>(header, 32);
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || static_cast<std::uint64_t>(st.st_size) != kHeaderBytes + bytes)
