@@ -511,7 +511,7 @@ BOOST_AUTO_TEST_CASE(restart_hint_is_the_full_command) {
   const fs::path log = dir.path / "hint.log";
   const std::string cmd = "sh -c " + quote(quote(aeromolBin()) + " run " + quote(isogai) + " --out " +
                                            quote(out.string()) + " --set mesh.ni=81 --set mesh.nj=25 -q >" +
-                                           quote(log.string()) + " 2>&1 & p=$!; sleep 4; kill -INT $p; wait $p");
+                                           quote(log.string()) + " 2>&1 & p=$!; sleep 6; kill -INT $p; wait $p");
   const int status = std::system(cmd.c_str());
   BOOST_REQUIRE((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
   const std::string text = slurp(log);
