@@ -122,6 +122,7 @@ struct Trial {
   std::string error;
   bool usable = false;            // Binary: every block has ni >= 2 and nj >= 2
   bool reals_look_right = false;  // Binary: the first values after the header look like coordinates
+  std::size_t mismatch = SIZE_MAX;  // Formatted: how many values the file is off from this shape's sizes
 };
 
 // Candidate header shapes in order of preference when several fit.
@@ -326,6 +327,8 @@ std::vector<StructuredBlock> readFormatted(const std::string& path, const std::s
       const Layout& l = t.layout;
       const std::size_t avail = tv.v.size() - l.header_items;
       const std::size_t plain = totalSize(l, dimc), with_ib = totalSize(l, dimc + 1);
+      auto distance = [](std::size_t a, std::size_t b) { return a > b ? a - b : b - a; };
+      t.mismatch = std::min(distance(avail, plain), distance(avail, with_ib));
       if (avail == plain || avail == with_ib) {
         t.layout.iblank = (avail != plain);
         t.stage = 3;
@@ -341,11 +344,16 @@ std::vector<StructuredBlock> readFormatted(const std::string& path, const std::s
           used += need;
         }
       } else if (avail < with_ib) {
-        t.error = fmt::format(
-            "inconsistent Plot3D file: found {} values after the header, more than the {} coordinates {} of {} "
-            "block(s) "
-            "but fewer than the {} needed with iblank (truncated?)",
-            avail, plain, coordNames(dimc), l.dims.size(), with_ib);
+        // Between the two sizes: name both readings, the nearer first (one stray value is far more
+        // likely than an iblank array cut short).
+        const std::size_t extra = avail - plain, missing = with_ib - avail;
+        t.error = extra <= missing
+                      ? fmt::format("inconsistent Plot3D file: found {} values after the header, {} more than the {} "
+                                    "coordinates {} of {} block(s) (or {} short of the {} with iblank)",
+                                    avail, extra, plain, coordNames(dimc), l.dims.size(), missing, with_ib)
+                      : fmt::format("truncated Plot3D file: found {} values after the header, {} short of the {} "
+                                    "coordinates and iblank of {} block(s) (or {} more than the {} coordinates {})",
+                                    avail, missing, with_ib, l.dims.size(), extra, plain, coordNames(dimc));
       } else {
         t.error = fmt::format(
             "inconsistent Plot3D file: found {} values after the header, expected {} coordinates {} for {} block(s) "
@@ -360,9 +368,11 @@ std::vector<StructuredBlock> readFormatted(const std::string& path, const std::s
   // as broken rather than read in an absurd way). Ties go to the earlier shape in kShapes.
   auto structural = [&](const Trial& t) { return t.stage >= 1 && t.layout.header_items == tv.leading_ints; };
   auto score = [&](const Trial& t) { return (structural(t) ? 10 : 0) + t.stage; };
+  // Equal evidence: the shape the value count misses by the least explains a broken file best
+  // (one stray value after a 2-D grid is not a truncated 3-D one).
   const Trial* best = &trials[0];
   for (const Trial& t : trials)
-    if (score(t) > score(*best)) best = &t;
+    if (score(t) > score(*best) || (score(t) == score(*best) && t.mismatch < best->mismatch)) best = &t;
   if (best->stage != 3) fail(path, best->error);
   if (!tv.cut_token.empty())
     fail(path, fmt::format("line {}: malformed number '{}' at the end of the formatted Plot3D file; expected a number",

@@ -448,3 +448,21 @@ BOOST_AUTO_TEST_CASE(cfl3d_two_d_slice) {
       planarSliceFromCfl3d2D(StructuredBlock(3, 3, 3)), std::runtime_error,
       [](const std::runtime_error& e) { return std::string(e.what()).find("exactly 2 nodes") != std::string::npos; });
 }
+
+// One stray value after the coordinates of a formatted grid is named as such, not as truncation;
+// a file cut inside an iblank array is still "truncated".
+BOOST_AUTO_TEST_CASE(formatted_extra_value_is_named_as_extra) {
+  TempDir t;
+  const std::string path = t.file("extra.x");
+  writePlot3D(path, {makeBlock(5, 4, 1, 0.3, true)}, Plot3DFormat::Formatted, true);
+  { std::ofstream(path, std::ios::app) << " 0.5\n"; }
+  std::string message;
+  try {
+    readPlot3D(path);
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  BOOST_TEST(message.find(path) == 0u, message);
+  BOOST_TEST(message.find("1 more than the 40 coordinates") != std::string::npos, message);
+  BOOST_TEST(message.find("truncated") == std::string::npos, message);
+}
