@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AEROMOL_NATIVE "Compile with -march=native" OFF)
+option(AEROMOL_OPENMP "Share the residual and vector operations among threads (OpenMP)" ON)
 option(AEROMOL_SANITIZE "Build with AddressSanitizer and UBSan (for tests)" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -29,6 +30,10 @@ pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+if(AEROMOL_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  set(AEROMOL_OPENMP_TARGET OpenMP::OpenMP_CXX)
+endif()
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
 
@@ -52,7 +57,7 @@ aeromol_layer(structure Eigen3::Eigen)
 aeromol_layer(time Eigen3::Eigen fmt::fmt
   SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::ida_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
-  SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared ${KLU_LIBRARY})
+  SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared ${KLU_LIBRARY} ${AEROMOL_OPENMP_TARGET})
 target_include_directories(aeromol_time PUBLIC ${KLU_INCLUDE_DIR})
 aeromol_layer(flow aeromol_mesh aeromol_time)
 aeromol_layer(motion aeromol_mesh Eigen3::Eigen)

@@ -8,8 +8,9 @@ function(aeromol_test src)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${name} PRIVATE BOOST_TEST_DYN_LINK)
   add_test(NAME ${name} COMMAND test_${name})
+  # One thread per test: ctest -j2 already runs two tests on the two cores.
   set_tests_properties(${name} PROPERTIES LABELS fast
-    ENVIRONMENT "AEROMOL_BIN=$<TARGET_FILE:aeromol>;AEROMOL_SOURCE=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "AEROMOL_BIN=$<TARGET_FILE:aeromol>;AEROMOL_SOURCE=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1")
 endfunction()
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
@@ -26,4 +27,4 @@ set_tests_properties(docs_case_reference PROPERTIES LABELS fast)
 # Bit-for-bit guard of refactors (tests/bitwise/README.md): reference outputs of every analysis.
 add_test(NAME bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bitwise/check.sh $<TARGET_FILE:aeromol>
          ${CMAKE_CURRENT_BINARY_DIR}/bitwise_out)
-set_tests_properties(bitwise PROPERTIES LABELS fast TIMEOUT 900)
+set_tests_properties(bitwise PROPERTIES LABELS fast TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -70,7 +70,7 @@ void writeHistory(const std::string& path, const std::vector<coupling::Aeroelast
 // shapes' face positions, which its keys do not change. Every other key binds a checkpoint.
 bool continuationMayChange(const std::string& key) {
   for (const char* k : {"aeroelastic.duration", "aeroelastic.checkpoint_every", "aeroelastic.fit_start",
-                        "aeroelastic.identify_modes"})
+                        "aeroelastic.identify_modes", "analysis.threads"})
     if (key == k) return true;
   return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
 }
@@ -117,7 +117,8 @@ void requireSameCase(const io::CheckpointReader& r, const io::Case& c) {
     if (it->second != value)
       throw std::runtime_error(fmt::format("{}: checkpoint was written with {} = {}, {} has {}: a restart continues the "
                                            "same case (only aeroelastic.duration, checkpoint_every, fit_start, "
-                                           "identify_modes and the [output] and [steady] keys may change)",
+                                           "identify_modes, analysis.threads and the [output] and [steady] keys "
+                                           "may change)",
                                            r.path(), key, it->second, c.source(), value));
   }
 }

@@ -108,6 +108,12 @@ io::Schema buildSchema() {
           "aeroelastic marches the typical section of [structure] in time with the flow from that "
           "steady solution and identifies its modal damping and frequencies ([aeroelastic], [coupling]).")
           .oneOf(analysisTypeNames().names()));
+  add(Def("analysis.threads", kInt, I{0},
+          "Threads of this run for the residual and the vector operations (0: OMP_NUM_THREADS if set, else "
+          "every core; the children of a sweep or study get the cores divided among them). Results are "
+          "bitwise the same for any count.")
+          .atLeast(0)
+          .atMost(1024));
 
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
@@ -202,8 +208,8 @@ io::Schema buildSchema() {
           "first and R the current residual norm (0 keeps the CFL fixed).")
           .atLeast(0));
   add(Def("steady.linear_solver", kText, std::string("newton-krylov"),
-          "Linear solver of each Newton step: newton-krylov runs GMRES on the exact "
-          "Jacobian-vector product with a KLU-factored first-order preconditioner, klu-direct "
+          "Linear solver of each Newton step: newton-krylov runs GMRES preconditioned by the "
+          "first-order Jacobian (steady.preconditioner, steady.jacobian_product), klu-direct "
           "factors the full second-order Jacobian with KLU, defect-correction factors only the "
           "first-order Jacobian with KLU.")
           .oneOf(steadyLinearSolverNames().names()));
@@ -221,6 +227,15 @@ io::Schema buildSchema() {
           "Number of Newton iterations between refactorizations of the preconditioner (1 "
           "refactors it every iteration).")
           .atLeast(1));
+  add(Def("steady.preconditioner", kText, std::string("ilu0"),
+          "Preconditioner of newton-krylov: ilu0 factors the first-order Jacobian system incompletely by "
+          "block ILU(0) (cost linear in the cells; 4x faster than klu on 159x49), klu exactly (fill grows "
+          "faster than the mesh). The other linear solvers always use KLU.")
+          .oneOf(steadyPreconditionerNames().names()));
+  add(Def("steady.jacobian_product", kText, std::string("finite-difference"),
+          "Jacobian-vector products of newton-krylov: finite-difference (one residual evaluation) or "
+          "complex-step (exact, about 5 residual evaluations).")
+          .oneOf(coupling::exactJacobianProductNames().names()));
 
   // [motion]
   add(Def("motion.mode", kText, std::string("both"),

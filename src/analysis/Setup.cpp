@@ -172,6 +172,9 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   o.eisenstat_walker = krylovForcingNames().parse(c.text("steady.krylov_forcing"), "steady.krylov_forcing");
   o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
   o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
+  o.preconditioner = steadyPreconditionerNames().parse(c.text("steady.preconditioner"), "steady.preconditioner");
+  o.exact_jacobian_products =
+      coupling::exactJacobianProductNames().parse(c.text("steady.jacobian_product"), "steady.jacobian_product");
   return o;
 }
 

@@ -1,6 +1,8 @@
 #include "analysis/SteadySolver.hpp"
 
 #include "flow/Jacobian.hpp"
+#include "time/BlockIlu.hpp"
+#include "time/FiniteDifference.hpp"
 #include "time/KluSolver.hpp"
 #include "time/Sundials.hpp"
 
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 namespace aeromol::analysis {
 namespace {
@@ -24,18 +27,29 @@ template <int Dim> struct NewtonSystem {
   const mesh::BlockMetrics& geom;
   const std::vector<double>& U;
   const std::vector<double>& diag;  // V/dt per cell
+  const std::vector<double>& R;     // R(U), for finite-difference products
+  bool exact_products = true;
   time::KluSolver* klu = nullptr;
+  time::BlockIlu0<Nv>* ilu = nullptr;
   time::SparseMatrix* precond = nullptr;
   time::Vector* scratch = nullptr;
   SteadyStatistics* stats = nullptr;
+  std::vector<double> work_state, work_residual;
 
   static int atimes(void* data, N_Vector v, N_Vector z) {
     auto* s = static_cast<NewtonSystem*>(data);
     const double* vv = N_VGetArrayPointer(v);
     double* zz = N_VGetArrayPointer(z);
     const auto t0 = Clock::now();
-    s->exact.multiply(s->geom, s->U.data(), vv, zz);
     const std::size_t n = s->residual.cellCount();
+    if (s->exact_products) {
+      s->exact.multiply(s->geom, s->U.data(), vv, zz);
+    } else {
+      time::finiteDifferenceProduct(
+          n * Nv, s->U.data(), s->R.data(), vv, zz,
+          [s](const double* y, double* f) { s->residual.evaluate(s->geom, y, f); }, s->work_state, s->work_residual);
+      s->stats->residual_evaluations++;
+    }
     for (std::size_t c = 0; c < n; ++c)
       for (int a = 0; a < Nv; ++a) zz[c * Nv + a] += s->diag[c] * vv[c * Nv + a];
     s->stats->jacobian_vector_products++;
@@ -48,7 +62,12 @@ template <int Dim> struct NewtonSystem {
     // A failed solve is recoverable for GMRES, so no exception may cross its C frames.
     int flag = -1;
     try {
-      flag = s->klu->solve(*s->precond, z, r);
+      if (s->ilu) {
+        s->ilu->solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+        flag = SUNLS_SUCCESS;
+      } else {
+        flag = s->klu->solve(*s->precond, z, r);
+      }
     } catch (const std::exception&) {
     }
     s->stats->preconditioner_solves++;
@@ -103,10 +122,19 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   time::Vector x(static_cast<sunindextype>(N), ctx), b(static_cast<sunindextype>(N), ctx);
   // AMD instead of SUNDIALS' default COLAMD: the Jacobian is structurally symmetric, and AMD
   // gives far less fill on it.
-  time::KluSolver klu(*M, x, "steady KLU", time::KluOrdering::Amd);
+  // KLU only where it factors: every solver but Newton-Krylov with ILU(0) (no super-linear fill).
+  const bool use_ilu = opt.linear_solver == SteadyLinearSolver::NewtonKrylov &&
+                       opt.preconditioner == SteadyPreconditioner::BlockIlu0;
+  std::unique_ptr<time::KluSolver> klu;
+  std::unique_ptr<time::BlockIlu0<Nv>> ilu;
+  if (use_ilu)
+    ilu = std::make_unique<time::BlockIlu0<Nv>>(*M, ncell);
+  else
+    klu = std::make_unique<time::KluSolver>(*M, x, "steady KLU", time::KluOrdering::Amd);
 
   std::vector<double> diag(ncell), lambda, R(N), Unew(N);
-  NewtonSystem<Dim> sys{residual, exact, geom, U, diag, &klu, M.get(), &x, &out.stats};
+  NewtonSystem<Dim> sys{residual, exact, geom, U, diag, R, opt.exact_jacobian_products, klu.get(), ilu.get(),
+                        M.get(), &x, &out.stats, {}, {}};
   time::LinearSolver gmres;
   if (opt.linear_solver == SteadyLinearSolver::NewtonKrylov) {
     gmres = time::LinearSolver(SUNLinSol_SPGMR(x.get(), SUN_PREC_RIGHT, opt.krylov_max_iterations, ctx.get()));
@@ -191,9 +219,14 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       out.stats.jacobian_assemblies++;
       out.stats.seconds_assembly += since(t0);
       t0 = Clock::now();
-      klu.factor(*M);
+      if (ilu) {
+        ilu->factorize(*M);
+        out.stats.lu_nonzeros = static_cast<long>(ilu->blockNonzeros()) * Nv * Nv;
+      } else {
+        klu->factor(*M);
+        out.stats.lu_nonzeros = klu->luNonzeros();
+      }
       out.stats.factorizations++;
-      out.stats.lu_nonzeros = klu.luNonzeros();
       out.stats.seconds_factor += since(t0);
       since_factor = 0;
       cfl_at_factor = cfl_eff;
@@ -222,7 +255,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       time::checkLinearSolver(flag, "SUNLinSolSolve(SPGMR)");
       rec.linear_iterations = SUNLinSolNumIters(gmres.get());
     } else {
-      klu.solve(*M, x, b);
+      klu->solve(*M, x, b);
       rec.linear_iterations = 1;
     }
     out.stats.linear_iterations += rec.linear_iterations;

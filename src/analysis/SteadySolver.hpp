@@ -3,10 +3,10 @@
 // relaxation (SER) of the CFL number, each pseudo-step a Newton step on
 //     (V/dt + dR/dU) dU = -R(U)
 // solved by one of
-//   newton-krylov      GMRES (SUNDIALS SPGMR) on the exact Jacobian-vector product (complex step),
-//                      right-preconditioned by a KLU factorization of the first-order Jacobian,
-//                      refactorized only every `preconditioner_lag` iterations (KLU reuses the
-//                      symbolic analysis and refactorizes numerically);
+//   newton-krylov      GMRES (SUNDIALS SPGMR) on the Jacobian-vector product (finite difference by
+//                      default, or exact by complex step), right-preconditioned by block ILU(0)
+//                      (default: cost linear in the cells) or KLU of the first-order Jacobian,
+//                      refactorized only every `preconditioner_lag` iterations;
 //   klu-direct         KLU on the full second-order Jacobian (exact Newton; costly refactorizations);
 //   defect-correction  KLU on the first-order Jacobian alone.
 #include "base/NameTable.hpp"
@@ -26,6 +26,15 @@ inline const NameTable<SteadyLinearSolver>& steadyLinearSolverNames() {
                                                {SteadyLinearSolver::DefectCorrection, "defect-correction"}};
   return t;
 }
+// Preconditioner of the Newton-Krylov solver: the first-order Jacobian system factored exactly by
+// KLU (fill grows super-linearly with the mesh: 4.65 M non-zeros on 159 x 49, out of reach in 3-D)
+// or incompletely by block ILU(0) (storage and cost linear in the cells).
+enum class SteadyPreconditioner { Klu, BlockIlu0 };
+inline const NameTable<SteadyPreconditioner>& steadyPreconditionerNames() {
+  static const NameTable<SteadyPreconditioner> t{{SteadyPreconditioner::Klu, "klu"},
+                                                 {SteadyPreconditioner::BlockIlu0, "ilu0"}};
+  return t;
+}
 // steady.krylov_forcing: SteadyOptions::eisenstat_walker.
 inline const NameTable<bool>& krylovForcingNames() {
   static const NameTable<bool> t{{false, "constant"}, {true, "eisenstat-walker"}};
@@ -43,6 +52,10 @@ struct SteadyOptions {
   bool eisenstat_walker = true;  // adaptive linear tolerance (krylov_tolerance/10 ... 0.5)
   int krylov_max_iterations = 60;
   int preconditioner_lag = 5;
+  SteadyPreconditioner preconditioner = SteadyPreconditioner::BlockIlu0;
+  // Jacobian-vector products of GMRES: exact by complex step (about 5 residual evaluations each)
+  // or by a one-sided finite difference (one residual evaluation).
+  bool exact_jacobian_products = false;
   // Residual the drop is measured against (0: the initial residual). A restart from a nearly
   // converged state (e.g. on a slightly displaced mesh) passes the original run's initial residual.
   double reference_residual = 0.0;

@@ -1,6 +1,7 @@
 #include "app/ChildRuns.hpp"
 
 #include "io/Output.hpp"
+#include "time/Threads.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -19,7 +20,7 @@ extern char** environ;
 
 namespace aeromol::app {
 
-pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run) {
+pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run, int threads) {
   std::vector<std::string> args{executable, "run", case_path, "--out", run.out_dir, "-q"};
   for (const auto& o : run.overrides) args.insert(args.end(), {"--set", o});
   std::vector<char*> argv;
@@ -32,7 +33,14 @@ pid_t launchRun(const std::string& executable, const std::string& case_path, con
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, executable.c_str(), &fa, nullptr, argv.data(), environ);
+  // The environment, with this run's thread count in place of the parent's.
+  std::vector<std::string> env_text{"OMP_NUM_THREADS=" + std::to_string(std::max(1, threads))};
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env_text.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const int rc = posix_spawn(&pid, executable.c_str(), &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", executable, std::strerror(rc)));
   return pid;
@@ -46,7 +54,7 @@ bool runChildren(const std::string& executable, const std::string& case_path, co
   auto stopping = [&] { return stop && stop->load() != 0; };
   while ((next < runs.size() && !stopping()) || !running.empty()) {
     while (!stopping() && next < runs.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
-      running[launchRun(executable, case_path, runs[next])] = next;
+      running[launchRun(executable, case_path, runs[next], time::threadCount() / std::max(1, jobs))] = next;
       ++next;
     }
     if (stopping() && !forwarded) {

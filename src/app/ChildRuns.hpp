@@ -15,10 +15,12 @@ struct ChildRun {
   std::vector<std::string> overrides;  // KEY=VALUE, in order (later ones win)
 };
 
-// Starts one run (stdout and stderr to out_dir/log.txt); throws if it cannot be started.
-pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run);
+// Starts one run (stdout and stderr to out_dir/log.txt) with OMP_NUM_THREADS = threads in its
+// environment; throws if it cannot be started.
+pid_t launchRun(const std::string& executable, const std::string& case_path, const ChildRun& run, int threads = 1);
 
-// Runs them all, at most `jobs` at a time; on_done(index, exit_code) as each finishes. When *stop
+// Runs them all, at most `jobs` at a time, each with this process's threads divided among the
+// jobs (at least one each; a case's analysis.threads still overrides); on_done(index, exit_code) as each finishes. When *stop
 // becomes nonzero (a signal; the handler must not restart waitpid), it is forwarded to the running
 // children (which write their checkpoints and exit 130), no further run starts, and runChildren
 // returns once they have exited; returns whether it stopped so.

@@ -10,6 +10,7 @@
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 #include "mesh/Plot3D.hpp"
+#include "time/Threads.hpp"
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -203,6 +204,13 @@ int main(int argc, char** argv) {
     }
     const io::Case c = aeromol::analysis::readCase(case_path, overrides);
     for (const auto& w : analysis::caseWarnings(c)) fmt::print(stderr, "aeromol: warning: {}\n", w);
+    // analysis.threads, else OMP_NUM_THREADS (read by the OpenMP runtime), else every core.
+    if (const long threads = c.integer("analysis.threads"); threads > 0) {
+      if (!time::threadsAvailable() && threads > 1)
+        throw std::invalid_argument(c.source() + ": analysis.threads = " + std::to_string(threads) +
+                                    ": this build has no OpenMP (AEROMOL_OPENMP=OFF), only 1 thread is available");
+      time::setThreadCount(static_cast<int>(threads));
+    }
     if (sweep->parsed()) {
       if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
         throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a sweep");

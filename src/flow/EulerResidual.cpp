@@ -99,7 +99,11 @@ template <int Dim> template <class T> void EulerResidual<Dim>::fillGhosts(const 
   const double gamma = free_stream_.gamma;
   const auto winf = free_stream_.template primitive<Dim>();
   const double ainf = 1.0;
-  for (const Ghost& g : ghosts_) {
+  // Ghosts are distinct cells that read only interior donors: independent of each other.
+  const long nghosts = static_cast<long>(ghosts_.size());
+#pragma omp parallel for schedule(static)
+  for (long gi = 0; gi < nghosts; ++gi) {
+    const Ghost& g = ghosts_[static_cast<std::size_t>(gi)];
     const T* Wd = W + interior_padded_[g.donor] * Nv;
     T* Wg = W + g.padded * Nv;
     if (g.kind == BoundaryKind::CMeshCut) {
@@ -205,8 +209,9 @@ const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, con
                                              ResidualWorkspace<T>& ws) const {
   ws.primitive.assign(npadded_ * Nv, T(1.0));
   T* W = ws.primitive.data();
-  for (std::size_t c = 0; c < ncells_; ++c)
-    consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
+  const long n = static_cast<long>(ncells_);
+#pragma omp parallel for schedule(static)
+  for (long c = 0; c < n; ++c) consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
   fillGhosts(geom, W);
   return W;
 }
@@ -216,27 +221,37 @@ template <class T>
 void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const {
   const T* W = paddedPrimitive(geom, U, ws);
   std::fill(R, R + ncells_ * Nv, T(0.0));
-  T F[Nv];
+  // Faces of direction d are visited line by line along d, the lines shared among the threads: a
+  // line's faces touch only that line's cells, and each cell receives its fluxes in the same order
+  // as a serial sweep, so the residual is bitwise the same for any number of threads.
   for (int d = 0; d < Dim; ++d) {
     const auto fd = geom.faceDims(d);
-    for (int k = 0; k < fd[2]; ++k)
-      for (int j = 0; j < fd[1]; ++j)
-        for (int i = 0; i < fd[0]; ++i) {
-          std::array<int, 3> left{i, j, k};
-          left[d] -= 1;
-          const std::size_t f = geom.face(d, i, j, k);
-          faceFlux(geom, W, d, f, padded(left[0], left[1], left[2]), F);
-          if (left[d] >= 0) {
-            T* r = R + geom.cell(left[0], left[1], left[2]) * Nv;
-            for (int v = 0; v < Nv; ++v) r[v] += F[v];
-          }
-          if (left[d] + 1 < cells_[d]) {
-            std::array<int, 3> right = left;
-            right[d] += 1;
-            T* r = R + geom.cell(right[0], right[1], right[2]) * Nv;
-            for (int v = 0; v < Nv; ++v) r[v] -= F[v];
-          }
+    const int a = (d + 1) % 3, b = (d + 2) % 3;
+    const long nlines = static_cast<long>(fd[a]) * fd[b];
+#pragma omp parallel for schedule(static)
+    for (long line = 0; line < nlines; ++line) {
+      std::array<int, 3> idx{0, 0, 0};
+      idx[a] = static_cast<int>(line % fd[a]);
+      idx[b] = static_cast<int>(line / fd[a]);
+      T F[Nv];
+      for (int m = 0; m < fd[d]; ++m) {
+        idx[d] = m;
+        std::array<int, 3> left = idx;
+        left[d] -= 1;
+        const std::size_t f = geom.face(d, idx[0], idx[1], idx[2]);
+        faceFlux(geom, W, d, f, padded(left[0], left[1], left[2]), F);
+        if (left[d] >= 0) {
+          T* r = R + geom.cell(left[0], left[1], left[2]) * Nv;
+          for (int v = 0; v < Nv; ++v) r[v] += F[v];
         }
+        if (left[d] + 1 < cells_[d]) {
+          std::array<int, 3> right = left;
+          right[d] += 1;
+          T* r = R + geom.cell(right[0], right[1], right[2]) * Nv;
+          for (int v = 0; v < Nv; ++v) r[v] -= F[v];
+        }
+      }
+    }
   }
 }
 

@@ -1,5 +1,7 @@
 #include "time/Sundials.hpp"
 
+#include "time/VectorKernels.hpp"
+
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -67,6 +69,7 @@ Context::~Context() {
 
 Vector::Vector(sunindextype n, const Context& ctx) : v_(N_VNew_Serial(n, ctx.get())) {
   if (!v_) throw SundialsError(fmt::format("N_VNew_Serial({}) failed", n));
+  installVectorKernels(v_);
 }
 Vector::~Vector() {
   if (v_) N_VDestroy(v_);

@@ -482,10 +482,13 @@ BOOST_AUTO_TEST_CASE(exit_codes_are_the_documented_ones) {
   BOOST_TEST(run(dir, {"run", caseFile(), "--no-such-flag"}).code == 1);
   BOOST_TEST(run(dir, {"--help"}).code == 0);
 
-  // SIGTERM during a steady solve on the default 159x49 mesh (about 7 s): exit 130, state kept.
+  // SIGTERM during a steady solve on the default 159x49 mesh, asked for a drop it cannot reach (it
+  // runs until stopped): exit 130, state kept.
   const fs::path out = dir.path / "stopped";
   const std::string cmd = "sh -c " + quote(quote(aeromolBin()) + " run " + quote(caseFile()) + " --out " +
-                                           quote(out.string()) + " -q >/dev/null 2>&1 & p=$!; sleep 2; kill -TERM $p; "
+                                           quote(out.string()) +
+                                           " --set steady.residual_drop=30 --set steady.max_iterations=1000000"
+                                           " -q >/dev/null 2>&1 & p=$!; sleep 2; kill -TERM $p; "
                                            "wait $p");
   const int status = std::system(cmd.c_str());
   BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);

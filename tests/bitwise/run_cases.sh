@@ -14,6 +14,8 @@ A="models/isogai_case_a.toml $S81 --set aeroelastic.duration=1.5 --set aeroelast
 cases=(
   "steady|models/naca0012_steady.toml $S81"
   "stm|$A"
+  "stm_threads|$A --set analysis.threads=2"
+  "steady_threads|models/naca0012_steady.toml $S81 --set analysis.threads=2"
   "staggered|$A --set coupling.scheme=staggered"
   "subiterated_iqn|$A --set coupling.scheme=subiterated"
   "subiterated_aitken|$A --set coupling.scheme=subiterated --set coupling.acceleration=aitken"

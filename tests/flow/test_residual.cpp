@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/Setup.hpp"
@@ -20,6 +22,7 @@
 #include "mesh/Airfoil.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
+#include "time/Threads.hpp"
 
 using namespace aeromol;
 using flow::BoundaryKind;
@@ -511,4 +514,65 @@ BOOST_AUTO_TEST_CASE(galilean_invariance_of_the_residual) {
       BOOST_TEST(err <= 1e-12 * scale);
     }
   }
+}
+
+// --------------------------------------------------------------------------------------------
+// (f) threads: the face sweeps are shared among threads line by line, and each cell must receive
+// its fluxes in the serial order, so the residual (real and complex) is bitwise the same for any
+// number of threads, in 2-D and 3-D.
+
+namespace {
+template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(residual_is_bitwise_independent_of_the_thread_count) {
+  if (!time::threadsAvailable()) return;
+  const int saved = time::threadCount();
+  const auto block2 = smallMesh();
+  const auto geom2 = mesh::computeMetrics(block2);
+  const auto block3 = extrude(block2, {0.0, 0.3, 0.7, 1.0});
+  const auto geom3 = mesh::computeMetrics(block3);
+  const auto fs = freeStream(0.8, 1.25);
+  const auto U2 = smoothState(geom2, fs);
+  std::vector<double> U3(geom3.cellCount() * 5);
+  for (int k = 0; k < geom3.cells[2]; ++k)
+    for (int j = 0; j < geom3.cells[1]; ++j)
+      for (int i = 0; i < geom3.cells[0]; ++i) {
+        const double* u = &U2[geom2.cell(i, j) * 4];
+        double* v = &U3[geom3.cell(i, j, k) * 5];
+        v[0] = u[0];
+        v[1] = u[1];
+        v[2] = u[2];
+        v[3] = 0.01 * u[1] * (k + 1);  // a spanwise velocity, so the k faces carry flux
+        v[4] = u[3];
+      }
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, scheme(c.flux, c.order, c.limiter));
+    flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, scheme(c.flux, c.order, c.limiter));
+    std::vector<flow::Complex> U2c(U2.size());
+    for (std::size_t i = 0; i < U2.size(); ++i) U2c[i] = {U2[i], 1e-30 * std::sin(0.1 * i)};
+    auto evaluateAll = [&] {
+      std::vector<double> R2(r2.size()), R3(r3.size());
+      std::vector<flow::Complex> R2c(r2.size());
+      r2.evaluate(geom2, U2.data(), R2.data());
+      r3.evaluate(geom3, U3.data(), R3.data());
+      flow::ResidualWorkspace<flow::Complex> ws;
+      r2.evaluate(geom2, U2c.data(), R2c.data(), ws);
+      return std::make_tuple(R2, R3, R2c);
+    };
+    time::setThreadCount(1);
+    const auto [a2, a3, a2c] = evaluateAll();
+    for (int t : {2, 3}) {
+      time::setThreadCount(t);
+      const auto [b2, b3, b2c] = evaluateAll();
+      BOOST_TEST_CONTEXT(describe(c) << ", " << t << " threads") {
+        BOOST_TEST(sameBits(a2, b2));
+        BOOST_TEST(sameBits(a3, b3));
+        BOOST_TEST(sameBits(a2c, b2c));
+      }
+    }
+  }
+  time::setThreadCount(saved);
 }
