@@ -272,6 +272,10 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
     v.mesh = [&] { return march->currentMesh(); };
     v.conserved = [&] { return march->conserved(); };
     v.status = [&] { return fmt::format("q1 = {:+.3e}", march->history().back().q[0]); };
+    v.solver_iterations = [&] {
+      const auto st = march->statistics();
+      return std::make_pair(st.nonlinear_iterations, st.linear_iterations);
+    };
     return v;
   };
   callbacks.initialize(view());

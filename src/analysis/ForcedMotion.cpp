@@ -43,8 +43,12 @@ namespace {
 // The step callbacks' view of a forced run at step n, time t.
 template <int Dim>
 StepView forcedView(long n, long last, double t, const coupling::AleFlowSystem<Dim>& system,
-                    const std::vector<double>& y) {
+                    const std::vector<double>& y, const time::Integrator& integrator) {
   StepView v;
+  v.solver_iterations = [&integrator] {
+    const auto st = integrator.statistics();
+    return std::make_pair(st.nonlinear_iterations, st.linear_iterations);
+  };
   v.step = n;
   v.last_step = last;
   v.t = t;
@@ -88,7 +92,7 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
   };
   sample(0.0);
   const long last = static_cast<long>(o.max_cycles) * o.steps_per_cycle;
-  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, last, 0.0, system, y));
+  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, last, 0.0, system, y, *integrator));
   const std::complex<double> a_hat(0.0, -A);  // first harmonic of A sin(omega t)
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     for (int n = 1; n <= o.steps_per_cycle; ++n) {
@@ -96,7 +100,7 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
       integrator->advance(t, y.data());
       sample(t);
       if (o.callbacks) {
-        o.callbacks->afterStep(forcedView<Dim>((cycle - 1) * o.steps_per_cycle + n, last, t, system, y));
+        o.callbacks->afterStep(forcedView<Dim>((cycle - 1) * o.steps_per_cycle + n, last, t, system, y, *integrator));
         if (o.callbacks->stopRequested()) throw StopRequested();
       }
     }
@@ -123,7 +127,7 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
     }
   }
   if (o.callbacks)
-    o.callbacks->finalize(forcedView<Dim>(long(r.history.size()) - 1, last, r.history.back().t, system, y));
+    o.callbacks->finalize(forcedView<Dim>(long(r.history.size()) - 1, last, r.history.back().t, system, y, *integrator));
   r.statistics = integrator->statistics();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
@@ -156,16 +160,16 @@ PulseResult runPulse(const flow::EulerResidual<Dim>& residual, const flow::Euler
   };
   sample(0.0);
   const int steps = static_cast<int>(std::ceil(o.duration / o.dt - 1e-9));
-  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, steps, 0.0, system, y));
+  if (o.callbacks) o.callbacks->initialize(forcedView<Dim>(0, steps, 0.0, system, y, *integrator));
   for (int n = 1; n <= steps; ++n) {
     integrator->advance(n * o.dt, y.data());
     sample(n * o.dt);
     if (o.callbacks) {
-      o.callbacks->afterStep(forcedView<Dim>(n, steps, n * o.dt, system, y));
+      o.callbacks->afterStep(forcedView<Dim>(n, steps, n * o.dt, system, y, *integrator));
       if (o.callbacks->stopRequested()) throw StopRequested();
     }
   }
-  if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(steps, steps, steps * o.dt, system, y));
+  if (o.callbacks) o.callbacks->finalize(forcedView<Dim>(steps, steps, steps * o.dt, system, y, *integrator));
   std::vector<double> a(r.history.size()), cl(a.size()), cm(a.size());
   double peak = 0.0;
   for (std::size_t n = 0; n < a.size(); ++n) {

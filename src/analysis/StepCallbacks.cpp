@@ -1,5 +1,7 @@
 #include "analysis/StepCallbacks.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -39,7 +41,8 @@ void SnapshotCallback::write(const StepView& v) {
 ProgressCallback::ProgressCallback(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
 
 void ProgressCallback::initialize(const StepView& v) {
-  first_step_ = v.step;
+  first_step_ = last_step_seen_ = v.step;
+  if (v.solver_iterations) last_iterations_ = v.solver_iterations();
   start_ = std::chrono::steady_clock::now();
 }
 
@@ -48,9 +51,18 @@ void ProgressCallback::afterStep(const StepView& v) {
   const double done = double(v.step - first_step_), total = double(v.last_step - first_step_);
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const int width = 30, fill = static_cast<int>(width * v.step / double(v.last_step));
-  fmt::print(stderr, "\r[{}{}] {:3.0f}% step {}/{} t = {:.2f} {} ETA {}   ", std::string(fill, '#'),
+  std::string solver;
+  if (v.solver_iterations) {
+    const auto now = v.solver_iterations();
+    const double steps = double(std::max(1L, v.step - last_step_seen_));
+    solver = fmt::format(" newton {:.0f} krylov {:.0f}", (now.first - last_iterations_.first) / steps,
+                         (now.second - last_iterations_.second) / steps);
+    last_iterations_ = now;
+  }
+  last_step_seen_ = v.step;
+  fmt::print(stderr, "\r[{}{}] {:3.0f}% step {}/{} t = {:.2f} {}{} ETA {}   ", std::string(fill, '#'),
              std::string(width - fill, ' '), 100.0 * v.step / v.last_step, v.step, v.last_step, v.t,
-             v.status ? v.status() : std::string(), duration(el / done * (total - done)));
+             v.status ? v.status() : std::string(), solver, duration(el / done * (total - done)));
 }
 
 void ProgressCallback::finalize(const StepView&) {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aeromol::analysis {
@@ -31,6 +32,9 @@ struct StepView {
   std::function<mesh::StructuredBlock()> mesh;     // the current mesh (called only when needed)
   std::function<std::vector<double>()> conserved;  // the current conserved state U
   std::function<std::string()> status;             // a short status for the progress line
+  // Newton and Krylov iterations of the stage solves since the start (empty: not shown). The
+  // progress line shows them per step, so a user sees when steps get hard.
+  std::function<std::pair<long, long>()> solver_iterations;
 };
 
 class StepCallback {
@@ -133,6 +137,8 @@ public:
 private:
   bool enabled_;
   long first_step_ = 0;
+  long last_step_seen_ = 0;
+  std::pair<long, long> last_iterations_{0, 0};
   std::chrono::steady_clock::time_point start_;
 };
 

@@ -620,3 +620,22 @@ BOOST_AUTO_TEST_CASE(coincident_neighbours_are_refused_naming_the_nodes) {
     BOOST_TEST(r.err.find("(i=20, j=5, k=0) and (i=20, j=6, k=0) coincide") != std::string::npos, cmd << ": " << r.err);
   }
 }
+
+// On a terminal, the progress line of an unsteady run shows the Newton and Krylov iterations of
+// each step (script(1) provides the terminal).
+BOOST_AUTO_TEST_CASE(progress_line_shows_solver_iterations_per_step) {
+  if (std::system("command -v script > /dev/null 2>&1") != 0) return;  // util-linux missing: nothing to test
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const fs::path log = dir.path / "progress.log";
+  const std::string inner = quote(aeromolBin()) + " run " + quote(isogai) + " --out " + quote((dir.path / "p").string()) +
+                            " --set mesh.ni=41 --set mesh.nj=13 --set aeroelastic.duration=0.3";
+  const std::string cmd = "script -qec " + quote(inner) + " /dev/null > " + quote(log.string()) + " 2>&1";
+  BOOST_REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string text = slurp(log);
+  BOOST_TEST(text.find("step 3/3") != std::string::npos, text);
+  const auto at = text.find("newton ");
+  BOOST_REQUIRE(at != std::string::npos);
+  BOOST_TEST(std::atoi(text.c_str() + at + 7) >= 1);  // at least one Newton iteration per step
+  BOOST_TEST(text.find("krylov ", at) != std::string::npos);
+}
