@@ -346,7 +346,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
                      {"rhs_evaluations", st.rhs_explicit + st.rhs_implicit},
                      {"rhs_explicit", st.rhs_explicit},
                      {"rhs_implicit", st.rhs_implicit},
-                     {"flow_steps", march->flowSteps()}};
+                     {"flow_steps", march->flowSteps()},
+                     {"halved_steps", st.halved_steps},
+                     {"substeps", st.substeps}};
   s["wall_seconds"] = wall;
   s["march_wall_seconds"] = loop_wall;
   s["steady"] = {{"iterations", steady.history.back().iteration}, {"residual_drop_orders", steady.drop_orders}};
@@ -364,6 +366,10 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
                                  ? fmt::format("aeromol run {} --out {} --restart {}", c.source(), out_dir, out_dir)
                                  : control.continue_command)};
   std::string line = fmt::format("aeroelastic Qbar = {}: {} steps in {:.1f} s", o.qbar, march->stepIndex(), loop_wall);
+  if (st.halved_steps > 0)
+    line += fmt::format(" ({} flow steps redone as {} substeps after a stage Newton failure; statistics in "
+                        "summary.json)",
+                        st.halved_steps, st.substeps);
   for (std::size_t i = 0; i < sm.modes.size(); ++i) {
     const auto& js = ident[fmt::format("q{}", i + 1)];
     if (!js.contains("modes")) continue;

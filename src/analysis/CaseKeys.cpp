@@ -312,11 +312,19 @@ io::Schema buildSchema() {
           "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
           "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
           .oneOf(coupling::exactJacobianProductNames().names()));
-  add(Def("time.max_newton_iterations", kInt, I{8},
-          "Newton iterations allowed per implicit stage before the stage counts as a convergence failure "
-          "(tight tolerances such as 1e-10 may need more).")
+  add(Def("time.max_newton_iterations", kInt, I{20},
+          "Newton iterations allowed per implicit stage before the stage counts as a convergence failure. "
+          "Stages usually converge in 2-3; the Roe flux, an impulsive start on a large domain or tight "
+          "tolerances can need 10-20, and a fixed-step run cannot recover from a failed stage (8, the "
+          "old default, stopped the Roe and 100-chord Isogai transients).")
           .atLeast(1)
           .atMost(100));
+  add(Def("time.max_step_halvings", kInt, I{3},
+          "Fixed steps: a step whose implicit-stage Newton fails is redone from its start as 2, 4, ... "
+          "2^n equal substeps, n up to this (0: the run stops at the first failure). The count is "
+          "reported in summary.json (statistics.halved_steps) and the final message.")
+          .atLeast(0)
+          .atMost(6));
   add(Def("time.linear_tolerance_factor", kReal, 0.0,
           "GMRES tolerance of each Newton iteration as a fraction of the Newton tolerance (SUNDIALS' "
           "eplifac). 0 chooses per integrator: 0.5 for ARKODE (30 % less wall time than SUNDIALS' 0.05 "

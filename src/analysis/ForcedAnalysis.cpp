@@ -187,7 +187,9 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
                                {"preconditioner_setups", r.statistics.preconditioner_setups},
                                {"jacobian_times", r.statistics.jacobian_times},
                                {"error_test_failures", r.statistics.error_test_failures},
-                               {"rhs_evaluations", r.statistics.rhs_explicit + r.statistics.rhs_implicit}};
+                               {"rhs_evaluations", r.statistics.rhs_explicit + r.statistics.rhs_implicit},
+                               {"halved_steps", r.statistics.halved_steps},
+                               {"substeps", r.statistics.substeps}};
           table.row({k, double(j), lift.real(), lift.imag(), moment.real(), moment.imag(), double(r.cycles),
                      r.converged ? 1.0 : 0.0});
         }

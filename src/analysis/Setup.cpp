@@ -187,6 +187,7 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.atol = c.real("time.atol");
   o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
+  o.max_step_halvings = static_cast<int>(c.integer("time.max_step_halvings"));
   o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");  // 0: per integrator (Integrator.hpp)
   o.linear_solver = time::linearSolverNames().parse(c.text("time.linear_solver"), "time.linear_solver");
   return o;

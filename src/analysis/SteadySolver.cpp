@@ -191,8 +191,21 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       rec.wall_seconds = since(t_start);
       out.history.push_back(rec);
       if (progress) progress(rec);
-      out.failure = fmt::format("not converged: residual dropped {:.2f} of {:.1f} orders in {} iterations",
-                                rec.drop_orders, opt.residual_drop, it);
+      // Where the residual is largest: a shock, a sonic point or a boundary that keeps it up.
+      std::size_t worst = 0;
+      double worst_norm = -1.0;
+      for (std::size_t c = 0; c < ncell; ++c) {
+        double r2 = 0.0;
+        for (int a = 0; a < Nv; ++a) r2 += R[c * Nv + a] * R[c * Nv + a];
+        const double r = std::sqrt(r2) / geom.volume[c];
+        if (r > worst_norm) {
+          worst_norm = r;
+          worst = c;
+        }
+      }
+      out.failure = fmt::format(
+          "not converged: residual dropped {:.2f} of {:.1f} orders in {} iterations (largest residual in {})",
+          rec.drop_orders, opt.residual_drop, it, cellName(geom, worst));
       break;
     }
     if (opt.stop && opt.stop->load() != 0) {

@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 
@@ -242,7 +241,11 @@ public:
     bridge_.sundials_message.clear();
     checkCommon(Api::setStopTime(mem_, t_out), "SetStopTime");
     double tret = t_;
-    const int flag = Api::evolve(mem_, t_out, y_.get(), &tret);
+    std::vector<double> y_start;
+    if (canRetry()) y_start.assign(y_.data(), y_.data() + y_.size());
+    const double t_start = t_;
+    int flag = Api::evolve(mem_, t_out, y_.get(), &tret);
+    if (flag < 0 && canRetry()) flag = retry(flag, t_start, y_start.data(), t_out, tret);
     if (flag < 0) {
       long steps = 0;
       Api::getNumSteps(mem_, &steps);
@@ -271,6 +274,8 @@ public:
       Api::getNumJacEvals(mem_, &s.jacobian_evaluations);
     }
     s.preconditioner_solves = bridge_.preconditioner_solves;
+    s.halved_steps = halved_steps_;
+    s.substeps = substeps_;
     return s;
   }
 
@@ -323,9 +328,17 @@ protected:
     return ls_ && ls_->direct() ? ", Newton with KLU on the assembled Jacobian" : "";
   }
 
+  // Whether a failed advance() may be redone (fixed-step ARKODE), and redoing it from (t0, y0):
+  // returns the new flag, tret the time reached.
+  virtual bool canRetry() const { return false; }
+  virtual int retry(int flag, double /*t0*/, const double* /*y0*/, double /*t_out*/, double& /*tret*/) {
+    return flag;
+  }
+
   IntegratorOptions opt_;
   Context ctx_;
   Vector y_;
+  long halved_steps_ = 0, substeps_ = 0;
   std::unique_ptr<StageLinearSolver> ls_;
   Bridge bridge_;
   void* mem_ = nullptr;
@@ -383,6 +396,29 @@ public:
   }
 
 private:
+  bool canRetry() const override { return opt_.fixed_step && opt_.max_step_halvings > 0 && ls_ != nullptr; }
+  // A fixed step cannot shrink inside ARKODE, so a stage Newton failure (a fast transient: the
+  // impulsive start, the Roe flux's sharper Jacobian, large outer cells) would end the run. The
+  // step is redone from its start as 2, 4, then 8 equal substeps; the coupling schemes see one
+  // step from t0 to t_out either way (their mesh motion is a function of time).
+  int retry(int flag, double t0, const double* y0, double t_out, double& tret) override {
+    for (int k = 1; k <= opt_.max_step_halvings && flag == ARK_CONV_FAILURE; ++k) {
+      const int pieces = 1 << k;
+      std::copy(y0, y0 + y_.size(), y_.data());
+      check(ARKStepReset(mem_, t0, y_.get()), "ARKStepReset");
+      check(ARKStepSetFixedStep(mem_, std::min(opt_.dt, t_out - t0) / pieces), "ARKStepSetFixedStep");
+      check(ARKStepSetStopTime(mem_, t_out), "ARKStepSetStopTime");
+      bridge_.failure.clear();
+      bridge_.sundials_message.clear();
+      flag = ARKStepEvolve(mem_, t_out, y_.get(), &tret, ARK_NORMAL);
+      if (flag >= 0) {
+        ++halved_steps_;
+        substeps_ += pieces;
+      }
+    }
+    check(ARKStepSetFixedStep(mem_, opt_.dt), "ARKStepSetFixedStep");
+    return flag;
+  }
   std::string evolveName() const override { return "ARKStepEvolve (" + table_ + ")"; }
   std::string failureHint(int flag) const override {
     // A fixed step cannot be cut, and the direct solver's Newton keeps the Jacobian of the step

@@ -28,7 +28,7 @@ struct IntegratorOptions {
   long max_steps = 100000;  // per advance() call
   int krylov_dimension = 30;
   int krylov_restarts = 2;               // GMRES restarts before a linear solve counts as failed
-  int max_nonlinear_iterations = 8;      // KluDirect: at least 30 (modified Newton, see Integrator.cpp)
+  int max_nonlinear_iterations = 20;     // KluDirect: at least 30 (modified Newton, see Integrator.cpp)
   double linear_tolerance_factor = 0.0;  // GMRES tolerance / Newton tolerance (SUNDIALS' eplifac);
                                          // 0: 0.5 for ARKODE, 0.05 (SUNDIALS' default) for CVODE
   double max_step = 0.0;                 // adaptive: largest step (0: unlimited)
@@ -36,6 +36,9 @@ struct IntegratorOptions {
   LinearSolverKind linear_solver = LinearSolverKind::Gmres;
   int jacobian_eval_frequency = 0;  // KluDirect: steps between Jacobian evaluations (0: SUNDIALS' 51);
                                     // Newton convergence failures force one earlier
+  // Fixed-step ARKODE: a step whose stage Newton fails (ARK_CONV_FAILURE) is redone from its start
+  // as 2^k equal substeps, k = 1 .. max_step_halvings (0: fail at once). Reported in the statistics.
+  int max_step_halvings = 3;
   int stage_predictor = 0;          // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
                                     // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
 };
@@ -44,6 +47,9 @@ struct IntegratorStatistics {
   long steps = 0, rhs_explicit = 0, rhs_implicit = 0, nonlinear_iterations = 0, nonlinear_failures = 0;
   long linear_iterations = 0, linear_failures = 0, preconditioner_setups = 0, preconditioner_solves = 0;
   long jacobian_times = 0, jacobian_evaluations = 0, error_test_failures = 0;
+  // Fixed-step ARKODE: steps whose stage Newton failed and that were redone as 2, 4 or 8 equal
+  // substeps (IntegratorOptions::max_step_halvings), and the substeps that took.
+  long halved_steps = 0, substeps = 0;
   // Counts of consecutive integrator objects (e.g. before and after a restart) add up.
   IntegratorStatistics& operator+=(const IntegratorStatistics& o) {
     steps += o.steps;
@@ -56,6 +62,8 @@ struct IntegratorStatistics {
     preconditioner_setups += o.preconditioner_setups;
     preconditioner_solves += o.preconditioner_solves;
     jacobian_times += o.jacobian_times;
+    halved_steps += o.halved_steps;
+    substeps += o.substeps;
     jacobian_evaluations += o.jacobian_evaluations;
     error_test_failures += o.error_test_failures;
     return *this;

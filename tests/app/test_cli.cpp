@@ -639,3 +639,38 @@ BOOST_AUTO_TEST_CASE(progress_line_shows_solver_iterations_per_step) {
   BOOST_TEST(std::atoi(text.c_str() + at + 7) >= 1);  // at least one Newton iteration per step
   BOOST_TEST(text.find("krylov ", at) != std::string::npos);
 }
+
+// Fixed-step transients that a stage Newton failure used to stop at step 1 (issue 13, item 10):
+// the Roe flux and far fields at 20-100 chords from the paper's impulsive start, with the STM and
+// the monolithic IMEX schemes. On 41x13 each still fails with the old policy (8 Newton iterations,
+// no step halving), so the test can fail; with the defaults each runs to the end and says how many
+// steps it had to redo as substeps.
+BOOST_AUTO_TEST_CASE(fixed_step_transients_survive_stage_newton_failures) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::vector<std::string>> cases = {
+      {"coupling.scheme=stm", "scheme.flux=roe", "mesh.far_field_chords=20"},
+      {"coupling.scheme=stm", "scheme.flux=roe", "mesh.far_field_chords=100"},
+      {"coupling.scheme=stm", "scheme.flux=van-leer", "mesh.far_field_chords=100"},
+      {"coupling.scheme=monolithic-imex", "scheme.flux=roe", "mesh.far_field_chords=20"},
+      {"coupling.scheme=monolithic-imex", "scheme.flux=roe", "mesh.far_field_chords=100"},
+      {"coupling.scheme=monolithic-imex", "scheme.flux=van-leer", "mesh.far_field_chords=100"}};
+  int k = 0;
+  for (auto sets : cases) {
+    sets.insert(sets.end(), {"mesh.ni=41", "mesh.nj=13", "aeroelastic.initial_velocity=2,2", "aeroelastic.duration=3"});
+    const std::string label = sets[0] + " " + sets[1] + " " + sets[2];
+    const fs::path old_out = dir.path / ("old" + std::to_string(k)), out = dir.path / ("new" + std::to_string(k));
+    ++k;
+    auto old_sets = sets;
+    old_sets.insert(old_sets.end(), {"time.max_newton_iterations=8", "time.max_step_halvings=0"});
+    const auto old_run = run(dir, withSets({"run", isogai, "--out", old_out.string(), "-q"}, old_sets));
+    BOOST_TEST(old_run.code == 2, label << ": the old policy no longer fails; " << old_run.err);
+    const auto r = run(dir, withSets({"run", isogai, "--out", out.string()}, sets));
+    BOOST_TEST(r.code == 0, label << ": " << r.err);
+    if (r.code != 0) continue;
+    const auto summary = readJson(out / "summary.json");
+    BOOST_TEST(summary["steps"].get<long>() == 30, label);
+    const long halved = summary["statistics"]["halved_steps"].get<long>();
+    if (halved > 0) BOOST_TEST((r.out + r.err).find("redone as") != std::string::npos, label << ": " << r.out);
+  }
+}
