@@ -41,4 +41,8 @@ printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {}
 # A restart: 10 steps, then continue to 15 from the checkpoint (must equal the 15-step run).
 "$aeromol" run $A --set aeroelastic.duration=1.0 --out "$out/restart" -q > "$out/restart.log" 2>&1
 "$aeromol" run $A --restart "$out/restart" --out "$out/restart" -q >> "$out/restart.log" 2>&1 || echo "exit $?" >> "$out/restart.log"
+# The same restart continued on 2 threads (analysis.threads does not bind a checkpoint).
+"$aeromol" run $A --set aeroelastic.duration=1.0 --out "$out/restart_threads" -q > "$out/restart_threads.log" 2>&1
+"$aeromol" run $A --restart "$out/restart_threads" --out "$out/restart_threads" --set analysis.threads=2 -q \
+  >> "$out/restart_threads.log" 2>&1 || echo "exit $?" >> "$out/restart_threads.log"
 rm -f "$out"/*/checkpoint.bin "$out"/*/state.bin
