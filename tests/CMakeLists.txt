@@ -28,3 +28,9 @@ set_tests_properties(docs_case_reference PROPERTIES LABELS fast)
 add_test(NAME bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bitwise/check.sh $<TARGET_FILE:aeromol>
          ${CMAKE_CURRENT_BINARY_DIR}/bitwise_out)
 set_tests_properties(bitwise PROPERTIES LABELS fast TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The fuzz loops 20 times longer on other seeds (label verification; run it in the sanitizer
+# build: ctest --test-dir build-sanitize -R fuzz_long).
+add_test(NAME fuzz_long COMMAND test_fuzz)
+set_tests_properties(fuzz_long PROPERTIES LABELS verification TIMEOUT 3600
+  ENVIRONMENT "AEROMOL_SOURCE=${PROJECT_SOURCE_DIR};AEROMOL_FUZZ_SCALE=20;OMP_NUM_THREADS=1")

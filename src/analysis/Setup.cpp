@@ -85,7 +85,7 @@ MeshSetup buildMesh(const io::Case& c) {
       throw std::runtime_error(
           fmt::format("{}: {} blocks found; aeromol's 2-D cases expect one C-mesh block", file, blocks.size()));
     mesh::StructuredBlock b = std::move(blocks.front());
-    if (b.nk() == 2 || b.ni() == 2 || b.nj() == 2) b = mesh::planarSliceFromCfl3d2D(b);
+    if (b.nk() == 2 || b.ni() == 2 || b.nj() == 2) b = mesh::planarSliceFromCfl3d2D(b, file);
     m.block = std::move(b);
     m.origin = file;
   } else {

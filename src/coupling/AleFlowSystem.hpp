@@ -49,6 +49,7 @@ public:
   ~AleFlowSystem() override;
 
   std::size_t size() const override { return ncells_ * (Nv + 1); }
+  std::string describeUnknown(std::size_t i) const override { return describeFlowUnknown(geom_.cells, Dim, i); }
   std::size_t cellCount() const { return ncells_; }
   void rhs(double t, const double* y, double* ydot) override;
   void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override;

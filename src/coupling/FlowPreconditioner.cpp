@@ -2,6 +2,8 @@
 
 #include "time/KluSolver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -17,6 +19,20 @@ const char* toString(PreconditionerKind k) {
       return "ilu0-muscl";
   }
   return "?";
+}
+
+std::string describeFlowUnknown(const std::array<int, 3>& cells, int dim, std::size_t i) {
+  const std::size_t nv = static_cast<std::size_t>(dim + 2);
+  const std::size_t ncells = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
+  if (i >= ncells * (nv + 1)) return "";
+  const std::size_t c = i < ncells * nv ? i / nv : i - ncells * nv;
+  const std::size_t ci = c % cells[0], cj = (c / cells[0]) % cells[1], ck = c / (std::size_t(cells[0]) * cells[1]);
+  const std::string cell = dim == 2 ? fmt::format("cell (i={}, j={})", ci, cj)
+                                    : fmt::format("cell (i={}, j={}, k={})", ci, cj, ck);
+  if (i >= ncells * nv) return "the volume of " + cell;
+  static const char* names2[] = {"density", "x-momentum", "y-momentum", "energy"};
+  static const char* names3[] = {"density", "x-momentum", "y-momentum", "z-momentum", "energy"};
+  return cell + ", " + (dim == 2 ? names2 : names3)[i % nv];
 }
 
 template <int Dim>

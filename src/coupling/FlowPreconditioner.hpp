@@ -15,7 +15,9 @@
 #include "time/KluSolver.hpp"
 #include "time/Sundials.hpp"
 
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace aeromol::coupling {
@@ -23,6 +25,10 @@ namespace aeromol::coupling {
 // klu: exact LU of the first-order Jacobian system; ilu0: block ILU(0) of the same; ilu0-muscl:
 // block ILU(0) of the full (MUSCL) Jacobian system, closer to the true Jacobian, costlier to assemble.
 enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
+
+// What unknown i of the [W (Nv per cell) | V (1 per cell)] layout is, on a block of `cells` cells:
+// "cell (i=3, j=0), energy", "the volume of cell (i=3, j=0)"; empty beyond the flow unknowns.
+std::string describeFlowUnknown(const std::array<int, 3>& cells, int dim, std::size_t i);
 const char* toString(PreconditionerKind k);
 
 template <int Dim> class FlowPreconditioner {

@@ -3,6 +3,7 @@
 #include "time/FiniteDifference.hpp"
 #include "time/KluSolver.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -348,6 +349,20 @@ typename MonolithicAeroelasticSystem<Dim>::Loads MonolithicAeroelasticSystem<Dim
   l.cl = f.cl;
   l.cm = f.cm;
   return l;
+}
+
+template <int Dim> std::string MonolithicAeroelasticSystem<Dim>::describeUnknown(std::size_t i) const {
+  if (i < meshOffset()) {
+    const std::array<int, 3> cells{reference_.ni() - 1, reference_.nj() - 1, Dim == 3 ? reference_.nk() - 1 : 1};
+    return describeFlowUnknown(cells, Dim, i);
+  }
+  if (i < structure_offset_) {
+    const std::size_t slot = (i - meshOffset()) / Dim;
+    return fmt::format("the displacement of mesh node {} ({})", slot < free_nodes_.size() ? free_nodes_[slot] : slot,
+                       "xyz"[(i - meshOffset()) % Dim]);
+  }
+  const std::size_t k = i - structure_offset_;
+  return k < modes_ ? fmt::format("q{}", k + 1) : fmt::format("q{}'", k - modes_ + 1);
 }
 
 template class MonolithicAeroelasticSystem<2>;

@@ -85,6 +85,7 @@ public:
   ~MonolithicAeroelasticSystem() override;
 
   std::size_t size() const override { return structure_offset_ + 2 * modes_; }
+  std::string describeUnknown(std::size_t i) const override;
   void rhs(double t, const double* y, double* ydot) override;
   void explicitPart(double t, const double* y, double* ydot) override;
   void implicitPart(double t, const double* y, double* ydot) override;

@@ -774,9 +774,10 @@ void writePlot3D(const std::string& path, const std::vector<StructuredBlock>& bl
   if (!f) fail(path, fmt::format("error while writing {} bytes of the Plot3D file", out.size()));
 }
 
-StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b) {
+StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b, const std::string& source) {
   const auto& d = b.dims();
-  const std::string name = fmt::format("planarSliceFromCfl3d2D: block {}x{}x{}", d[0], d[1], d[2]);
+  const std::string name =
+      fmt::format("{}: block {}x{}x{}", source.empty() ? "planarSliceFromCfl3d2D" : source, d[0], d[1], d[2]);
   const char* dirname = "ijk";
   if (b.nodeCount() == 0 || b.nodeCount() != pointCount(d))
     throw std::runtime_error(name + " is empty or inconsistent");

@@ -53,6 +53,7 @@ void writePlot3D(const std::string& path, const std::vector<StructuredBlock>& bl
 // offset one become x and y (in their original order: offset in y gives x->x, z->y). The index
 // orientation is kept as is, so the result may be left-handed (negative areas); check with
 // requirePositiveVolumes. Throws std::runtime_error if b is not such a grid.
-StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b);
+// `source` (the file name) starts every error message.
+StructuredBlock planarSliceFromCfl3d2D(const StructuredBlock& b, const std::string& source = "");
 
 }  // namespace aeromol::mesh

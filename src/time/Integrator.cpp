@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <stdexcept>
 
@@ -22,6 +23,10 @@ struct Bridge {
   std::string failure;
   // SUNDIALS' own text of its last error: kept for the one-line message instead of printed.
   std::string sundials_message;
+  // While a failed step is redone: the last two states the right-hand side was evaluated at (in a
+  // failing Newton iteration, consecutive iterates), to name where it was working hardest.
+  bool track_inputs = false;
+  std::vector<double> last_input, previous_input;
 };
 
 // Newlines and runs of spaces folded: SUNDIALS' texts span lines.
@@ -69,6 +74,10 @@ constexpr char kImplicitName[] = "the implicit part";
 template <void (OdeSystem::*Part)(double, const double*, double*), const char* Who>
 int partFn(double t, N_Vector y, N_Vector ydot, void* data) {
   auto* b = static_cast<Bridge*>(data);
+  if (b->track_inputs) {
+    b->previous_input.swap(b->last_input);
+    b->last_input.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + N_VGetLength(y));
+  }
   // Unrecoverable: SUNDIALS stops and reports it.
   return guarded(*b, Who, -1, [&] { (b->system->*Part)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
 }
@@ -249,8 +258,8 @@ public:
     if (flag < 0) {
       long steps = 0;
       Api::getNumSteps(mem_, &steps);
-      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}{}", evolveName(),
-                                      Api::flagName(flag), tret, steps, failureHint(flag),
+      throw SundialsError(fmt::format("{} failed: {} at t = {:.9g} after step {}{}{}{}{}", evolveName(),
+                                      Api::flagName(flag), tret, steps, failureLocation(flag), failureHint(flag),
                                       bridge_.failure.empty() ? std::string() : "; " + bridge_.failure,
                                       bridge_.sundials_message.empty() ? std::string()
                                                                        : " (" + oneLine(bridge_.sundials_message) + ")"));
@@ -348,6 +357,7 @@ private:
   // The failed call as advance()'s message names it, and a hint appended for some failures.
   virtual std::string evolveName() const = 0;
   virtual std::string failureHint(int /*flag*/) const { return ""; }
+  virtual std::string failureLocation(int /*flag*/) const { return ""; }
 };
 
 class ArkodeIntegrator final : public SundialsIntegrator<ArkStepApi> {
@@ -402,6 +412,9 @@ private:
   // step is redone from its start as 2, 4, then 8 equal substeps; the coupling schemes see one
   // step from t0 to t_out either way (their mesh motion is a function of time).
   int retry(int flag, double t0, const double* y0, double t_out, double& tret) override {
+    bridge_.track_inputs = true;
+    bridge_.last_input.clear();
+    bridge_.previous_input.clear();
     for (int k = 1; k <= opt_.max_step_halvings && flag == ARK_CONV_FAILURE; ++k) {
       const int pieces = 1 << k;
       std::copy(y0, y0 + y_.size(), y_.data());
@@ -416,10 +429,33 @@ private:
         substeps_ += pieces;
       }
     }
+    bridge_.track_inputs = false;
     check(ARKStepSetFixedStep(mem_, opt_.dt), "ARKStepSetFixedStep");
     return flag;
   }
   std::string evolveName() const override { return "ARKStepEvolve (" + table_ + ")"; }
+  // Where the last Newton iteration of a failed, redone step changed the state most (weighted as
+  // ARKODE's tolerances weigh it), from the last two right-hand-side evaluations.
+  std::string failureLocation(int flag) const override {
+    const auto& a = bridge_.last_input;
+    const auto& b = bridge_.previous_input;
+    if (flag != ARK_CONV_FAILURE || a.size() != b.size() || a.empty()) return "";
+    Vector w(y_.size(), ctx_);
+    if (ARKStepGetErrWeights(mem_, w.get()) != ARK_SUCCESS) return "";
+    const double* ww = w.data();
+    std::size_t worst = 0;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double d = std::fabs(a[i] - b[i]) * ww[i];
+      if (d > largest) {
+        largest = d;
+        worst = i;
+      }
+    }
+    if (!(largest > 0.0)) return "";
+    const std::string what = bridge_.system->describeUnknown(worst);
+    return what.empty() ? "" : fmt::format("; the last Newton iteration's largest change: {}", what);
+  }
   std::string failureHint(int flag) const override {
     // A fixed step cannot be cut, and the direct solver's Newton keeps the Jacobian of the step
     // start (modified Newton), which a fast transient such as an impulsive start can defeat.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string>
 
 namespace aeromol::time {
 
@@ -37,6 +38,9 @@ public:
   // in the pattern's order.
   virtual const CsrPattern* jacobianPattern() { return nullptr; }
   virtual void jacobianMatrix(double /*t*/, const double* /*y*/, double* /*values*/) {}
+
+  // What unknown i is, for messages ("cell (i=3, j=0), energy"); empty if the system cannot say.
+  virtual std::string describeUnknown(std::size_t /*i*/) const { return ""; }
 };
 
 }  // namespace aeromol::time

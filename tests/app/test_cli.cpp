@@ -673,4 +673,78 @@ BOOST_AUTO_TEST_CASE(fixed_step_transients_survive_stage_newton_failures) {
     const long halved = summary["statistics"]["halved_steps"].get<long>();
     if (halved > 0) BOOST_TEST((r.out + r.err).find("redone as") != std::string::npos, label << ": " << r.out);
   }
+  // A step that fails even when redone names where its last Newton iteration changed the state most.
+  const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "fail").string(), "-q"},
+                                   {"mesh.ni=41", "mesh.nj=13", "scheme.flux=roe", "mesh.far_field_chords=20",
+                                    "aeroelastic.initial_velocity=2,2", "time.max_newton_iterations=2",
+                                    "time.max_step_halvings=1"}));
+  BOOST_TEST(r.code == 2, r.err);  // exit 2 prints its one line on stdout, as every outcome
+  BOOST_TEST(r.out.find("largest change: cell (i=") != std::string::npos, r.out);
+  BOOST_TEST(lineCount(r.out) == 1u, r.out);
+}
+
+// A grid that is not a CFL3D 2-D grid (a 2x2 block, two planes that are not a constant offset
+// apart) is refused in one line that names the file, with exit 1.
+BOOST_AUTO_TEST_CASE(bad_two_plane_grids_name_the_file) {
+  TempDir dir;
+  auto writeCase = [&](const std::string& grid, const std::string& text) {
+    std::ofstream(dir.path / grid) << text;
+    const fs::path c = dir.path / (grid + ".toml");
+    std::ofstream(c) << "[mesh]\nfile = \"" << grid << "\"\n";
+    return c.string();
+  };
+  // 5 x 4 x 2 nodes: x = 0.1 i, y = 0.1 k (the plane offset), z = 0.1 j; one node of the second
+  // plane is moved, so the planes are no longer a constant offset apart.
+  std::ostringstream planes;
+  planes << "1\n5 4 2\n";
+  for (int c = 0; c < 3; ++c) {
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i) {
+          const double x[3] = {0.1 * i, 0.1 * k + (k == 1 && i == 2 ? 0.05 : 0.0), 0.1 * j};
+          planes << x[c] << " ";
+        }
+    planes << "\n";
+  }
+  for (const auto& [grid, text] : std::vector<std::pair<std::string, std::string>>{
+           {"two_by_two.x", "1\n2 2\n0 1 0 1\n0 0 1 1\n"}, {"planes.x", planes.str()}}) {
+    const auto r = run(dir, {"run", writeCase(grid, text), "--out", (dir.path / ("o_" + grid)).string()});
+    BOOST_TEST(r.code == 1, grid << ": " << r.err);
+    BOOST_TEST(r.err.find(grid + ": block") != std::string::npos, grid << ": " << r.err);
+    BOOST_TEST(r.err.find("not a CFL3D 2-D grid") != std::string::npos, r.err);
+    BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
+  }
+}
+
+// SIGTERM stops a pulse run (forced motion) and a convergence study cleanly: exit 130, what has
+// finished is written (summary.json marked "stopped"), and no child of the study keeps running.
+BOOST_AUTO_TEST_CASE(pulse_runs_and_studies_stop_cleanly) {
+  TempDir dir;
+  const fs::path pulse_out = dir.path / "pulse";
+  const std::string pulse = quote(aeromolBin()) + " run " + quote(sourceDir() + "/models/naca0012_pulse.toml") +
+                            " --set mesh.ni=41 --set mesh.nj=13 --out " + quote(pulse_out.string());
+  int status = std::system(
+      ("sh -c " + quote(pulse + " >/dev/null 2>&1 & p=$!; sleep 3; kill -TERM $p; wait $p")).c_str());
+  BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  BOOST_TEST(readJson(pulse_out / "summary.json")["stopped"].get<std::string>() == "signal");
+
+  const fs::path study_out = dir.path / "study";
+  const std::string study = quote(aeromolBin()) + " convergence " +
+                            quote(sourceDir() + "/models/isogai_case_a.toml") +
+                            " --dt 0.1,0.05 --set mesh.ni=81 --set mesh.nj=25 --out " + quote(study_out.string());
+  status = std::system(("sh -c " + quote(study + " >/dev/null 2>&1 & p=$!; sleep 4; kill -TERM $p; wait $p")).c_str());
+  BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  // The children got the signal and exited before the study did: no aeromol process whose command
+  // line names the study's folder is left.
+  int running = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    std::ifstream f(e.path() / "cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (cmdline.rfind(aeromolBin(), 0) == 0 && cmdline.find(study_out.string()) != std::string::npos) ++running;
+  }
+  BOOST_TEST(running == 0, running << " children of the study are still running");
+  int stopped_children = 0;
+  for (const auto& e : fs::recursive_directory_iterator(study_out))
+    if (e.path().filename() == "summary.json" && readJson(e.path()).contains("stopped")) ++stopped_children;
+  BOOST_TEST(stopped_children >= 1);
 }

@@ -5,6 +5,8 @@
 // file, Plot3D grid and checkpoint are fed to their readers, which must either accept the input
 // or refuse it with an exception whose message is one line naming the file; never crash, hang or
 // allocate without bound (the sanitizer build runs the same loops, docs/verification.md).
+// AEROMOL_FUZZ_SCALE multiplies the trial counts and moves the seeds (CTest fuzz_long, label
+// verification: 20 times as many trials on other inputs, meant for the sanitizer build).
 #include "analysis/CaseKeys.hpp"
 #include "io/Checkpoint.hpp"
 #include "mesh/CMeshGenerator.hpp"
@@ -18,6 +20,17 @@
 #include <string>
 
 using namespace aeromol;
+
+namespace {
+// The trial-count multiplier (>= 1) from AEROMOL_FUZZ_SCALE; the seeds move with it, so a long run
+// tries other mutations than the fast one.
+int fuzzScale() {
+  const char* e = std::getenv("AEROMOL_FUZZ_SCALE");
+  const int s = e ? std::atoi(e) : 1;
+  return s >= 1 ? s : 1;
+}
+unsigned seed(unsigned base) { return base + 7919u * static_cast<unsigned>(fuzzScale() - 1); }
+}  // namespace
 namespace fs = std::filesystem;
 
 namespace {
@@ -68,9 +81,9 @@ BOOST_AUTO_TEST_CASE(case_reader) {
   const char* src = std::getenv("AEROMOL_SOURCE");
   const std::string text = slurp(std::string(src ? src : ".") + "/models/isogai_case_a.toml");
   BOOST_REQUIRE(!text.empty());
-  std::mt19937 rng(20261216);
+  std::mt19937 rng(seed(20261216));
   int refused = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
+  for (int trial = 0; trial < 3000 * fuzzScale(); ++trial) {
     const std::string bad = mutate(text, rng);
     expectCleanOutcome([&] { analysis::readCaseString(bad, "fuzz.toml"); }, "case", refused);
   }
@@ -83,14 +96,14 @@ BOOST_AUTO_TEST_CASE(plot3d_reader) {
   spec.nj = 13;
   spec.airfoil_points = 25;
   const auto block = mesh::generateCMesh(mesh::Airfoil::byName("naca0012", ""), spec);
-  std::mt19937 rng(12);
+  std::mt19937 rng(seed(12));
   int refused = 0;
   for (const auto format : {mesh::Plot3DFormat::Formatted, mesh::Plot3DFormat::Unformatted, mesh::Plot3DFormat::Binary}) {
     const std::string good_path = tmp("aeromol_fuzz_good.x");
     mesh::writePlot3D(good_path, {block}, format, true);
     const std::string good = slurp(good_path);
     const std::string path = tmp("aeromol_fuzz.x");
-    for (int trial = 0; trial < 300; ++trial) {
+    for (int trial = 0; trial < 300 * fuzzScale(); ++trial) {
       put(path, mutate(good, rng));
       expectCleanOutcome([&] { mesh::readPlot3D(path); }, "plot3d", refused);
     }
@@ -106,9 +119,9 @@ BOOST_AUTO_TEST_CASE(checkpoint_reader) {
   const std::string path = tmp("aeromol_fuzz_ckpt.bin");
   w.write(path);
   const std::string good = slurp(path);
-  std::mt19937 rng(7);
+  std::mt19937 rng(seed(7));
   int refused = 0, mutated = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < 2000 * fuzzScale(); ++trial) {
     const std::string bad = mutate(good, rng);
     if (bad == good) continue;  // two flips of one bit
     ++mutated;
