@@ -75,7 +75,9 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   if (f.gcount() >= 16 && std::string(header.data()) == "aeromol-ckpt-1")
     throw std::runtime_error(fmt::format("{}: checkpoint format version 1 (an older aeromol); this aeromol reads "
                                          "version {}: rerun the case from its start", path, kVersion));
-  if (f.gcount() < 16 || std::string(header.data()) != kMagic)
+  // All 16 bytes of the magic, its zero padding included: the padding is outside the checksum, so
+  // a damaged pad byte would otherwise pass unnoticed (found by the long fuzz run).
+  if (f.gcount() < 16 || std::memcmp(header.data(), kMagic, sizeof(kMagic)) != 0)
     throw std::runtime_error(path + ": not an aeromol checkpoint");
   if (!f) throw std::runtime_error(path + ": checkpoint is truncated (header)");
   const auto version = take<std::uint32_t>(header, 16);

@@ -79,6 +79,11 @@ BOOST_AUTO_TEST_CASE(damage_is_refused_naming_the_file) {
   b = good;
   std::memcpy(b.data(), "aeromol-ckpt-1\0\0", 16);  // the format before sections and checksums
   BOOST_TEST(refusal(b).find("format version 1") != std::string::npos);
+  for (int pad = 12; pad < 16; ++pad) {  // the magic's zero padding (outside the checksum)
+    b = good;
+    b[pad] = 'Q';
+    BOOST_TEST(refusal(b).find("not an aeromol checkpoint") != std::string::npos, "byte " << pad);
+  }
   const std::string e = refusal(good.substr(0, 10));
   BOOST_TEST(e.find(path) == 0u, e);
 }
