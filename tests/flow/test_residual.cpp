@@ -92,6 +92,25 @@ mesh::StructuredBlock extrude(const mesh::StructuredBlock& b2, const std::vector
   return b;
 }
 
+// A 2-D state copied to every k-layer of its extruded mesh, with z-momentum
+// spanwise * (x-momentum) * (k + 1) (0: the z-independent state with w = 0).
+std::vector<double> extrudedState(const mesh::BlockMetrics& geom2, const std::vector<double>& U2,
+                                  const mesh::BlockMetrics& geom3, double spanwise) {
+  std::vector<double> U3(geom3.cellCount() * 5);
+  for (int k = 0; k < geom3.cells[2]; ++k)
+    for (int j = 0; j < geom3.cells[1]; ++j)
+      for (int i = 0; i < geom3.cells[0]; ++i) {
+        const double* u = &U2[geom2.cell(i, j) * 4];
+        double* v = &U3[geom3.cell(i, j, k) * 5];
+        v[0] = u[0];
+        v[1] = u[1];
+        v[2] = u[2];
+        v[3] = spanwise == 0.0 ? 0.0 : spanwise * u[1] * (k + 1);
+        v[4] = u[3];
+      }
+  return U3;
+}
+
 // The C-mesh layout with the wall replaced by far field: a uniform free stream is then a solution.
 flow::BoundaryLayout withoutWall(flow::BoundaryLayout L) {
   for (auto& s : L.segments)
@@ -385,18 +404,7 @@ BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
   const auto geom3 = mesh::computeMetrics(block3);
   const auto fs = freeStream(0.75, 2.0);
   const auto U2 = smoothState(geom2, fs);
-  std::vector<double> U3(geom3.cellCount() * 5);
-  for (int k = 0; k < geom3.cells[2]; ++k)
-    for (int j = 0; j < geom3.cells[1]; ++j)
-      for (int i = 0; i < geom3.cells[0]; ++i) {
-        const double* u = &U2[geom2.cell(i, j) * 4];
-        double* v = &U3[geom3.cell(i, j, k) * 5];
-        v[0] = u[0];
-        v[1] = u[1];
-        v[2] = u[2];
-        v[3] = 0.0;
-        v[4] = u[3];
-      }
+  const auto U3 = extrudedState(geom2, U2, geom3, 0.0);
   const double scale = fluxScale(geom2, U2, 2);
   for (const Config& c : allConfigs()) {
     flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, scheme(c.flux, c.order, c.limiter));
@@ -536,18 +544,7 @@ BOOST_AUTO_TEST_CASE(residual_is_bitwise_independent_of_the_thread_count) {
   const auto geom3 = mesh::computeMetrics(block3);
   const auto fs = freeStream(0.8, 1.25);
   const auto U2 = smoothState(geom2, fs);
-  std::vector<double> U3(geom3.cellCount() * 5);
-  for (int k = 0; k < geom3.cells[2]; ++k)
-    for (int j = 0; j < geom3.cells[1]; ++j)
-      for (int i = 0; i < geom3.cells[0]; ++i) {
-        const double* u = &U2[geom2.cell(i, j) * 4];
-        double* v = &U3[geom3.cell(i, j, k) * 5];
-        v[0] = u[0];
-        v[1] = u[1];
-        v[2] = u[2];
-        v[3] = 0.01 * u[1] * (k + 1);  // a spanwise velocity, so the k faces carry flux
-        v[4] = u[3];
-      }
+  const auto U3 = extrudedState(geom2, U2, geom3, 0.01);  // a spanwise velocity: the k faces carry flux
   for (const Config& c : allConfigs()) {
     flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, scheme(c.flux, c.order, c.limiter));
     flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, scheme(c.flux, c.order, c.limiter));
