@@ -351,9 +351,9 @@ int runStudy(const StudyRequest& req) {
   // Plots (log10 axes).
   const std::vector<std::string> colors{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                         "#8c564b", "#e377c2", "#7f7f7f", "#17becf"};
-  io::SvgPanel pq{"Displacement error vs step", "log10 dt", "log10 max |q - q_ref| / max |q_ref|", {}, false};
-  io::SvgPanel ps{"Damping error vs step", "log10 dt", "log10 |sigma1 - sigma1_ref| / omega_alpha", {}, false};
-  io::SvgPanel pw{"Displacement error vs cost", "log10 wall seconds", "log10 displacement error", {}, false};
+  io::SvgPanel pq{"Displacement error vs step", "log10 dt", "log10 max |q - q_ref| / max |q_ref|", {}, false, {}};
+  io::SvgPanel ps{"Damping error vs step", "log10 dt", "log10 |sigma1 - sigma1_ref| / omega_alpha", {}, false, {}};
+  io::SvgPanel pw{"Displacement error vs cost", "log10 wall seconds", "log10 displacement error", {}, false, {}};
   for (std::size_t k = 0; k < req.methods.size(); ++k) {
     io::SvgSeries a{req.methods[k], {}, {}, colors[k % colors.size()]}, b = a, c = a;
     std::vector<const RunResult*> mr;

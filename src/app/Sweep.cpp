@@ -7,6 +7,8 @@
 #include "io/SvgPlot.hpp"
 
 #include <fmt/format.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -225,11 +227,26 @@ int runSweep(const SweepRequest& r) {
   const auto [qo1, o1] = series(0, false);
   const auto [qs2, s2] = series(1, true);
   const auto [qo2, o2] = series(1, false);
+  // Each mode's damping on its own scale (so that its own sign change shows), the flutter crossing
+  // marked, the case and the method in the titles.
+  const std::string name = std::filesystem::path(r.case_path).stem().string() + " (transients, " + r.signal + " fit)";
+  io::SvgPanel d1{name + ": mode 1 damping", "Qbar", "sigma / omega_alpha", {{"mode 1", q, s1, "#1f77b4"}}, true, {}};
+  io::SvgPanel f1{"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false, {}};
+  if (flutter) {
+    // The frequency at the crossing, interpolated linearly between the bracketing points.
+    double w = NAN;
+    for (std::size_t k = 1; k < qo1.size(); ++k)
+      if (qo1[k - 1] <= flutter->qbar && flutter->qbar <= qo1[k])
+        w = o1[k - 1] + (o1[k] - o1[k - 1]) * (flutter->qbar - qo1[k - 1]) / (qo1[k] - qo1[k - 1]);
+    const std::string label = std::isfinite(w) ? fmt::format("flutter Qbar {:.4f}, w/w_a {:.4f}", flutter->qbar, w)
+                                               : fmt::format("flutter Qbar {:.4f}", flutter->qbar);
+    d1.markers.push_back({flutter->qbar, 0.0, label});
+    if (std::isfinite(w)) f1.markers.push_back({flutter->qbar, w, label});
+  }
   io::writeSvgPlot(
       r.out_dir + "/sweep.svg",
-      {{"Damping", "Qbar", "sigma / omega_alpha", {{"mode 1", q, s1, "#1f77b4"}, {"mode 2", qs2, s2, "#d62728"}}, true},
-       {"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false},
-       {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false}});
+      {d1, {"mode 2 damping", "Qbar", "sigma / omega_alpha", {{"mode 2", qs2, s2, "#d62728"}}, true, {}}, f1,
+       {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false, {}}});
   if (flutter)
     fmt::print("sweep: flutter at Qbar = {:.4f} (crossing between {} and {}); results in {}\n", flutter->qbar,
                flutter->lo, flutter->hi, r.out_dir);

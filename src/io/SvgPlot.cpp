@@ -1,5 +1,7 @@
 #include "io/SvgPlot.hpp"
 
+#include "io/Output.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,7 +27,7 @@ std::string esc(const std::string& s) {
 void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels) {
   const double W = 420, H = 320, ml = 70, mr = 15, mt = 30, mb = 50;
   std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot write plot");
+  if (!f) throw IoError(path + ": cannot write plot");
   f << fmt::format(
       "<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' "
       "font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n",
@@ -41,6 +43,13 @@ void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels) 
           y0 = std::min(y0, s.y[k]);
           y1 = std::max(y1, s.y[k]);
         }
+    for (const auto& m : pn.markers)
+      if (std::isfinite(m.x) && std::isfinite(m.y)) {
+        x0 = std::min(x0, m.x);
+        x1 = std::max(x1, m.x);
+        y0 = std::min(y0, m.y);
+        y1 = std::max(y1, m.y);
+      }
     if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
     if (pn.zero_line) y0 = std::min(y0, 0.0), y1 = std::max(y1, 0.0);
     if (x1 - x0 < 1e-12) x0 -= 0.5, x1 += 0.5;
@@ -90,8 +99,20 @@ void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels) 
       f << fmt::format("<text x='{}' y='{}' fill='{}'>{}</text>\n", ox + ml + 8, ly, s.color, esc(s.label));
       ly += 14;
     }
+    for (const auto& m : pn.markers) {
+      if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
+      f << fmt::format("<line x1='{0:.2f}' x2='{0:.2f}' y1='{1}' y2='{2}' stroke='{3}' stroke-dasharray='2,2'/>\n",
+                       X(m.x), mt, H - mb, m.color);
+      f << fmt::format("<circle cx='{:.2f}' cy='{:.2f}' r='6' fill='none' stroke='{}' stroke-width='2'/>\n", X(m.x),
+                       Y(m.y), m.color);
+      const bool right = X(m.x) < ox + W / 2;
+      f << fmt::format("<text x='{:.2f}' y='{:.2f}' fill='{}' text-anchor='{}'>{}</text>\n",
+                       X(m.x) + (right ? 8 : -8), Y(m.y) - 8, m.color, right ? "start" : "end", esc(m.label));
+    }
   }
   f << "</svg>\n";
+  f.close();
+  if (!f) throw IoError(path + ": writing the plot failed (disk full?)");
 }
 
 }  // namespace aeromol::io

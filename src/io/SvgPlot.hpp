@@ -12,10 +12,18 @@ struct SvgSeries {
   std::string color = "#1f77b4";
 };
 
+// A marked point (e.g. a flutter crossing): a ring, a dashed vertical line and a label.
+struct SvgMarker {
+  double x = 0.0, y = 0.0;
+  std::string label;
+  std::string color = "#d62728";
+};
+
 struct SvgPanel {
   std::string title, xlabel, ylabel;
   std::vector<SvgSeries> series;
   bool zero_line = false;  // draw y = 0
+  std::vector<SvgMarker> markers;
 };
 
 void writeSvgPlot(const std::string& path, const std::vector<SvgPanel>& panels);
