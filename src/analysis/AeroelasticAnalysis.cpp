@@ -129,7 +129,8 @@ std::int64_t meshHash(const mesh::StructuredBlock& b) {
   return static_cast<std::int64_t>(io::fnv1a64(bytes));
 }
 
-// [structure], [aeroelastic], [coupling], [motion] and [time] of the case.
+}  // namespace
+
 SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   SectionAeroelasticOptions o;
   o.section.a = c.real("structure.a");
@@ -165,8 +166,6 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   o.monolithic.coupled_preconditioner = coupledPreconditionerFromCase(c);
   return o;
 }
-
-}  // namespace
 
 template <int Dim>
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,

@@ -6,6 +6,7 @@
 // checkpoint.bin (every N steps, on failure and on SIGINT/SIGTERM).
 #include "analysis/Discretization.hpp"
 #include "analysis/ModalIdentification.hpp"
+#include "analysis/SectionAeroelastic.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "io/Case.hpp"
 
@@ -16,6 +17,9 @@
 
 namespace aeromol::analysis {
 
+
+// [structure], [aeroelastic], [coupling], [motion] and [time] of the case.
+SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c);
 
 template <int Dim>
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,

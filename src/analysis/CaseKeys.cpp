@@ -53,6 +53,9 @@ void crossKeyRules(const io::Case& c) {
     throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
                                     src, airfoil_points, c.describeOrigin("mesh.airfoil_points")));
   // A memory bound before anything is allocated.
+  if (c.real("flutter.qbar_last") < c.real("flutter.qbar_first"))
+    throw io::CaseError(fmt::format("{}: flutter.qbar_last = {} is below flutter.qbar_first = {}: expected an "
+                                    "ascending range", src, c.real("flutter.qbar_last"), c.real("flutter.qbar_first")));
   const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer("mesh.span_planes"));
   if (points > 2e7)
     throw io::CaseError(fmt::format("{}: mesh.ni x mesh.nj x mesh.span_planes = {} x {} x {} = {:.3g} grid points{}: "
@@ -437,6 +440,33 @@ io::Schema buildSchema() {
           "Subiterated scheme: maximum subiterations per step (a step that does not converge is an error).")
           .atLeast(1)
           .atMost(1000));
+
+  // [flutter]
+  add(Def("flutter.qbar_first", kReal, 0.1,
+          "aeromol flutter: first Qbar of the root locus (the branches start from the wind-off modes there).")
+          .above(0));
+  add(Def("flutter.qbar_last", kReal, 1.0, "aeromol flutter: last Qbar of the root locus.").above(0));
+  add(Def("flutter.qbar_step", kReal, 0.05,
+          "aeromol flutter: spacing of the root-locus points (each crossing of the imaginary axis is then "
+          "located exactly by Newton on Re lambda(Qbar) = 0).")
+          .above(0));
+  add(Def("flutter.reduced_model", kBool, true,
+          "aeromol flutter: follow the root locus on a reduced aerodynamic model (Galerkin projection of "
+          "the flow block on the responses at a few frequencies: one sparse LU each) and refine every "
+          "crossing with its own frequency until it is that of the full model; false: the full model "
+          "(one sparse LU) at every Newton iteration."));
+  add(Def("flutter.shift_ratio", kReal, 1.5,
+          "aeromol flutter: largest ratio between neighbouring frequencies of the reduced model's shifts.")
+          .above(1.05)
+          .atMost(10));
+  add(Def("flutter.reduced_moments", kInt, I{4},
+          "aeromol flutter: moments matched per shift of the reduced model (Gamma and its derivatives; "
+          "2m solves each with the shift's LU).")
+          .atLeast(1)
+          .atMost(8));
+  add(Def("flutter.arnoldi_check", kBool, true,
+          "aeromol flutter: confirm the flutter eigenvalue by shift-invert Arnoldi on the full coupled "
+          "Jacobian (one more sparse LU of every unknown) and list the eigenvalues nearest to it."));
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));

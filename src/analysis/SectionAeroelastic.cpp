@@ -21,6 +21,22 @@ SectionModes sectionModes(const structure::TypicalSection& section, double qbar,
   return s;
 }
 
+SectionStructure sectionStructure(const structure::TypicalSection& section, const std::vector<double>& damping_ratio,
+                                  double qbar, double mach) {
+  const SectionModes sm = sectionModes(section, qbar, mach);
+  std::vector<double> w, zeta(sm.modes.size(), 0.0);
+  for (std::size_t i = 0; i < sm.modes.size(); ++i) {
+    w.push_back(sm.modes[i].omega * sm.seconds_per_flow_time);
+    if (i < damping_ratio.size()) zeta[i] = damping_ratio[i];
+  }
+  SectionStructure s;
+  s.state_space = structure::stateSpace(structure::ModalModel::uncoupled(w, zeta));
+  // w_alpha^2 (2 Qbar / pi) = 8 M^2 / (pi mu): independent of Qbar.
+  s.load_scale = sm.omega_alpha_flow * sm.omega_alpha_flow * 2.0 * qbar / M_PI;
+  s.omega_alpha_flow = sm.omega_alpha_flow;
+  return s;
+}
+
 template <int Dim>
 coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>& residual,
                                                  const flow::EulerResidual<Dim>& first_order,
@@ -34,12 +50,8 @@ coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>&
   coupling::AeroelasticProblem<Dim> p(motion::SpringMesh::forCMesh(block, layout.te_lower_node, o.springs));
   p.residual = &residual;
   p.first_order = &first_order;
-  std::vector<double> w, zeta(m, 0.0);
-  for (std::size_t i = 0; i < m; ++i) {
-    w.push_back(sm.modes[i].omega * sm.seconds_per_flow_time);
-    if (i < o.damping_ratio.size()) zeta[i] = o.damping_ratio[i];
-  }
-  p.structure = structure::stateSpace(structure::ModalModel::uncoupled(w, zeta));
+  const SectionStructure st = sectionStructure(o.section, o.damping_ratio, o.qbar, residual.freeStream().mach);
+  p.structure = st.state_space;
   const double x_ea = 0.5 * (1.0 + o.section.a);
   std::vector<bool> wall(block.nodeCount());
   for (std::size_t n = 0; n < wall.size(); ++n) wall[n] = p.springs.roles()[n] == motion::NodeRole::Prescribed;
@@ -48,7 +60,7 @@ coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>&
   for (const auto& f : flow::surfacePressure<Dim>(residual, mesh::computeMetrics(block), steady_state.data()))
     faces.push_back(f.x);
   p.face_shapes = structure::sectionModeShapes(faces, sm.modes, x_ea);
-  p.load_scale = sm.omega_alpha_flow * sm.omega_alpha_flow * 2.0 * o.qbar / M_PI;
+  p.load_scale = st.load_scale;
   p.initial_state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * m));
   for (std::size_t i = 0; i < m; ++i)
     p.initial_state(static_cast<Eigen::Index>(m + i)) = o.initial_velocity[i] * sm.seconds_per_flow_time;

@@ -41,6 +41,17 @@ struct SectionModes {
 };
 SectionModes sectionModes(const structure::TypicalSection& section, double qbar, double mach);
 
+// The section's modal equations in flow units at Qbar: x' = A x + B u, u = load_scale C_Q (the
+// structural rows of every coupled system; the only part of the linearized problem that moves
+// with Qbar at a fixed Mach number, analysis/LinearFlutter.hpp).
+struct SectionStructure {
+  structure::StateSpace state_space;
+  double load_scale = 0.0;
+  double omega_alpha_flow = 0.0;  // omega_alpha c / a_inf
+};
+SectionStructure sectionStructure(const structure::TypicalSection& section, const std::vector<double>& damping_ratio,
+                                  double qbar, double mach);
+
 template <int Dim>
 coupling::AeroelasticProblem<Dim> sectionProblem(const flow::EulerResidual<Dim>& residual,
                                                  const flow::EulerResidual<Dim>& first_order,

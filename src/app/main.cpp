@@ -5,6 +5,7 @@
 #include "analysis/ForcedAnalysis.hpp"
 #include "analysis/Setup.hpp"
 #include "analysis/SteadyAnalysis.hpp"
+#include "app/Flutter.hpp"
 #include "app/Study.hpp"
 #include "app/Sweep.hpp"
 #include "io/Case.hpp"
@@ -170,6 +171,18 @@ int main(int argc, char** argv) {
                "(coupling.csv, summary.json, coupling.svg).",
                "staggered,stm,subiterated-aitken,subiterated-iqn-ils,monolithic-imex,monolithic-implicit");
 
+  std::string mach_text;
+  auto* fluttercmd = app.add_subcommand(
+      "flutter",
+      "Linear flutter analysis of an aeroelastic case: steady state, exact coupled Jacobian, root locus of "
+      "every structural branch and the flutter Qbar where one crosses the imaginary axis "
+      "(flutter.json, root_locus.csv, root_locus.svg); with --mach, the boundary over Mach.");
+  fluttercmd->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
+  fluttercmd->add_option("--mach", mach_text, "Mach numbers: 0.7,0.8 or a range FIRST:LAST:STEP");
+  fluttercmd->add_option("--out", out_dir, "Output directory (default results/<case name>_flutter)");
+  fluttercmd->add_option("--set", overrides, "Override a case key (repeatable)")->type_name("KEY=VALUE");
+  fluttercmd->add_flag("-q,--quiet", quiet, "Print only the final line");
+
   auto* keys = app.add_subcommand("keys",
                                   "Print every case key with its type, default, allowed values and meaning "
                                   "(Markdown).");
@@ -226,6 +239,21 @@ int main(int argc, char** argv) {
       const io::OutputLock lock(sweep_request.out_dir);
       installStopHandlers();
       return app::runSweep(sweep_request);
+    }
+    if (fluttercmd->parsed()) {
+      if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)
+        throw std::invalid_argument(case_path + ": analysis.type must be \"aeroelastic\" for a flutter analysis");
+      app::FlutterRequest fr;
+      fr.case_path = case_path;
+      fr.overrides = overrides;
+      if (!mach_text.empty()) fr.mach = app::parseNumberList(mach_text, "--mach");
+      fr.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_flutter" : out_dir;
+      fr.verbose = !quiet;
+      fr.stop = &g_stop_signal;
+      io::ensureDirectory(fr.out_dir);
+      const io::OutputLock lock(fr.out_dir);
+      installStopHandlers();
+      return app::runFlutter(fr);
     }
     if (convergence->parsed() || couplingcmd->parsed()) {
       if (analysis::analysisTypeFromCase(c) != analysis::AnalysisType::Aeroelastic)

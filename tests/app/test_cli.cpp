@@ -748,3 +748,52 @@ BOOST_AUTO_TEST_CASE(pulse_runs_and_studies_stop_cleanly) {
     if (e.path().filename() == "summary.json" && readJson(e.path()).contains("stopped")) ++stopped_children;
   BOOST_TEST(stopped_children >= 1);
 }
+
+// `aeromol flutter`: the linear flutter analysis on the small mesh writes flutter.json with the
+// documented keys and a root locus per mode; with --mach one folder per Mach number and the
+// boundary; a case that is not aeroelastic is refused in one line; SIGTERM stops it with exit 130
+// and what was computed written.
+BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::string> small = {"mesh.ni=41", "mesh.nj=13", "flutter.qbar_step=0.1"};
+  const fs::path out = dir.path / "flutter";
+  const Result r = run(dir, withSets({"flutter", isogai, "-q", "--out", out.string()}, small));
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = readJson(out / "flutter.json");
+  for (const char* k : {"qbar_flutter", "speed_index_flutter", "omega_flutter_over_omega_alpha", "wall_seconds",
+                        "modes", "method", "crossings"})
+    BOOST_TEST(j.contains(k), "flutter.json lacks " << k);
+  BOOST_TEST_REQUIRE(j["modes"].size() == 2u);
+  BOOST_TEST(j["modes"][0]["qbar"].size() == 10u);
+  BOOST_TEST(j["modes"][0]["sigma_over_omega_alpha"].size() == 10u);
+  BOOST_TEST(fs::exists(out / "root_locus.csv"));
+  BOOST_TEST(fs::exists(out / "root_locus.svg"));
+  if (j["qbar_flutter"].is_number()) {
+    BOOST_TEST(std::abs(j["speed_index_flutter"].get<double>() - std::sqrt(j["qbar_flutter"].get<double>())) < 1e-12);
+    // The Arnoldi check on the full Jacobian finds the same eigenvalue.
+    BOOST_TEST(j["arnoldi_check"]["distance_over_omega_alpha"].get<double>() < 1e-8);
+  }
+
+  const fs::path bout = dir.path / "boundary";
+  const Result b = run(dir, withSets({"flutter", isogai, "-q", "--mach", "0.7,0.85", "--out", bout.string()},
+                                     {"mesh.ni=41", "mesh.nj=13", "flutter.qbar_step=0.2", "flutter.arnoldi_check=false"}));
+  BOOST_TEST_REQUIRE(b.code == 0, b.err);
+  const auto jb = readJson(bout / "flutter.json");
+  BOOST_TEST_REQUIRE(jb["points"].size() == 2u);
+  BOOST_TEST(jb["points"][1]["mach"].get<double>() == 0.85);
+  BOOST_TEST(jb["points"][1]["qbar_flutter"].is_number());
+  BOOST_TEST(fs::exists(bout / "mach_0.7000" / "flutter.json"));
+  BOOST_TEST(fs::exists(bout / "boundary.svg"));
+
+  checkOneLineError(run(dir, {"flutter", caseFile(), "--out", (dir.path / "steady").string()}));
+
+  const fs::path sout = dir.path / "stopped";
+  const std::string cmd = quote(aeromolBin()) + " flutter " + quote(isogai) +
+                          " --set mesh.ni=81 --set mesh.nj=25 --set flutter.reduced_model=false --out " +
+                          quote(sout.string());
+  const int status =
+      std::system(("sh -c " + quote(cmd + " >/dev/null 2>&1 & p=$!; sleep 4; kill -TERM $p; wait $p")).c_str());
+  BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
+  BOOST_TEST(readJson(sout / "flutter.json")["stopped"].get<std::string>() == "signal");
+}

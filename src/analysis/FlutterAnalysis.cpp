@@ -1,0 +1,267 @@
+#include "analysis/FlutterAnalysis.hpp"
+
+#include "analysis/AeroelasticAnalysis.hpp"
+#include "analysis/LinearFlutter.hpp"
+#include "analysis/SectionAeroelastic.hpp"
+#include "analysis/SteadySolver.hpp"
+#include "coupling/AeroelasticScheme.hpp"
+#include "io/Output.hpp"
+#include "io/SvgPlot.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <cmath>
+#include <cstdio>
+
+namespace aeromol::analysis {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+StructuralRows rowsOf(const SectionStructure& s) {
+  StructuralRows r;
+  r.A = s.state_space.A;
+  r.L = s.state_space.B * s.load_scale;
+  r.omega_alpha_flow = s.omega_alpha_flow;
+  return r;
+}
+
+std::vector<double> qbarPoints(const io::Case& c) {
+  const double first = c.real("flutter.qbar_first"), last = c.real("flutter.qbar_last"),
+               step = c.real("flutter.qbar_step");
+  const long n = std::lround(std::floor((last - first) / step + 1e-9));
+  if (n > 10000)
+    throw std::invalid_argument(fmt::format("{}: flutter.qbar_first..qbar_last in steps of flutter.qbar_step gives {} "
+                                            "points: expected at most 10000", c.source(), n + 1));
+  std::vector<double> q;
+  for (long k = 0; k <= n; ++k) q.push_back(first + static_cast<double>(k) * step);
+  if (last - q.back() > 1e-9 * step) q.push_back(last);
+  return q;
+}
+
+nlohmann::json crossingJson(const FlutterCrossing& x) {
+  return {{"mode", x.branch + 1},
+          {"qbar", x.qbar},
+          {"speed_index", std::sqrt(x.qbar)},
+          {"omega_over_omega_alpha", x.omega},
+          {"onset", x.onset},
+          {"newton_iterations", x.iterations},
+          {"last_refinement_change", {{"qbar", x.refinement_qbar_change}, {"omega_over_omega_alpha", x.refinement_omega_change}}},
+          {"modal_content", x.modal_content}};
+}
+
+void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const std::string& title) {
+  std::vector<std::string> cols{"qbar"};
+  const std::size_t m = r.branches.size();
+  for (std::size_t b = 1; b <= m; ++b) {
+    cols.push_back(fmt::format("sigma{}_over_omega_alpha", b));
+    cols.push_back(fmt::format("omega{}_over_omega_alpha", b));
+  }
+  io::CsvWriter w(out_dir + "/root_locus.csv", cols);
+  const std::size_t n = m ? r.branches[0].size() : 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<double> row{r.branches[0][k].qbar};
+    for (std::size_t b = 0; b < m; ++b) {
+      const bool have = k < r.branches[b].size();
+      row.push_back(have ? r.branches[b][k].sigma : NAN);
+      row.push_back(have ? r.branches[b][k].omega : NAN);
+    }
+    w.row(row);
+  }
+  w.close();
+  // One damping panel per branch (each on its own scale, so that its sign change is visible), and
+  // the frequencies; every crossing marked with its Qbar and frequency.
+  const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
+  std::vector<io::SvgPanel> panels;
+  io::SvgPanel freq{title + ": frequencies", "Qbar", "omega / omega_alpha", {}, false, {}};
+  for (std::size_t b = 0; b < m; ++b) {
+    io::SvgSeries s{fmt::format("mode {}", b + 1), {}, {}, colors[b % 6]};
+    io::SvgSeries f = s;
+    for (const auto& p : r.branches[b]) {
+      s.x.push_back(p.qbar);
+      s.y.push_back(p.sigma);
+      f.x.push_back(p.qbar);
+      f.y.push_back(p.omega);
+    }
+    io::SvgPanel d{fmt::format("{}: mode {} damping", title, b + 1), "Qbar", "sigma / omega_alpha", {s}, true, {}};
+    for (const auto& x : r.crossings)
+      if (x.branch == b) {
+        const std::string label = fmt::format("{} Qbar {:.4f}, w/w_a {:.4f}", x.onset ? "flutter" : "stable again",
+                                              x.qbar, x.omega);
+        d.markers.push_back({x.qbar, 0.0, label});
+        freq.markers.push_back({x.qbar, x.omega, label});
+      }
+    panels.push_back(d);
+    freq.series.push_back(f);
+  }
+  panels.push_back(freq);
+  io::writeSvgPlot(out_dir + "/root_locus.svg", panels);
+}
+
+}  // namespace
+
+template <int Dim>
+FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                                  bool verbose, const RunControl& control) {
+  const auto t_start = Clock::now();
+  io::ensureDirectory(out_dir);
+  const MeshSetup& m = disc.mesh;
+  const double mach = disc.free_stream.mach;
+  SectionAeroelasticOptions o = sectionOptionsFromCase(c);
+  const std::vector<double> qbar = qbarPoints(c);
+  nlohmann::json s{{"analysis", "flutter"},
+                   {"method", "linearized monolithic Jacobian: Schur complement onto the modal unknowns, Newton "
+                              "on det D(lambda) per branch, Newton on Re lambda(Qbar) = 0 per crossing"},
+                   {"mach", mach},
+                   {"qbar_flutter", nullptr},
+                   {"speed_index_flutter", nullptr},
+                   {"omega_flutter_over_omega_alpha", nullptr}};
+  auto finish = [&](int code, const std::string& line) {
+    s["wall_seconds"] = since(t_start);
+    s["mesh"] = m.toJson();
+    s["case"] = c.toJson();
+    io::writeJson(out_dir + "/flutter.json", s);
+    return FlutterOutcome{{code, line}, s};
+  };
+  if (verbose) fmt::print("mesh: {} ({} cells); steady state at M {} ...\n", m.origin, m.metrics.cellCount(), mach);
+  SteadyOptions steady_options = steadyOptionsFromCase(c);
+  steady_options.stop = control.stop;
+  const auto steady = solveSteady<Dim>(disc.residual, disc.first_order, m.metrics, disc.residual.freeStreamState(),
+                                       steady_options);
+  s["steady"] = {{"iterations", steady.history.empty() ? 0 : steady.history.back().iteration},
+                 {"residual_drop_orders", steady.drop_orders},
+                 {"wall_seconds", steady.wall_seconds}};
+  if (!steady.converged) {
+    writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
+    s["failure"] = "steady state: " + steady.failure;
+    if (steady.stopped) s["stopped"] = "signal";
+    return finish(steady.stopped ? 130 : 2, fmt::format("{}: M {}: steady state: {} (its last state is in "
+                                                        "{}/state.bin)", c.source(), mach, steady.failure, out_dir));
+  }
+  if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
+
+  // The exact Jacobian of the fully implicit monolithic system at the steady state (q = q' = 0).
+  const auto t_jac = Clock::now();
+  o.excitation_amplitude.clear();
+  auto problem = sectionProblem<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
+  coupling::MonolithicOptions mo = o.monolithic;
+  mo.split = coupling::MonolithicSplit::FullyImplicit;
+  mo.force_reference_area = problem.force_reference_area;
+  coupling::MonolithicAeroelasticSystem<Dim> system(*problem.residual, *problem.first_order, problem.springs,
+                                                    problem.node_shapes, problem.face_shapes, problem.structure,
+                                                    problem.load_scale, mo);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * problem.modeCount()));
+  const std::vector<double> y0 = system.initialState(steady.state, x0);
+  const time::CsrPattern pattern = *system.jacobianPattern();
+  std::vector<double> values(pattern.nonzeros());
+  system.jacobianMatrix(0.0, y0.data(), values.data());
+  const StructuralRows assembled = rowsOf(sectionStructure(o.section, o.damping_ratio, o.qbar, mach));
+  LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled);
+  const double jacobian_seconds = since(t_jac);
+  if (verbose)
+    fmt::print("coupled Jacobian: {} unknowns, {} non-zeros in {:.2f} s; root locus over {} Qbar points ...\n",
+               pattern.rows(), pattern.nonzeros(), jacobian_seconds, qbar.size());
+
+  const StructuralFamily family = [&](double q) {
+    return rowsOf(sectionStructure(o.section, o.damping_ratio, q, mach));
+  };
+  LinearFlutterOptions lo;
+  lo.qbar = qbar;
+  lo.reduced_model = c.flag("flutter.reduced_model");
+  lo.shift_ratio = c.real("flutter.shift_ratio");
+  lo.moments = static_cast<int>(c.integer("flutter.reduced_moments"));
+  lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
+  const auto t_locus = Clock::now();
+  const LinearFlutterResult r = linearFlutter(linear, family, lo, [&](const std::string& line) {
+    if (verbose) {
+      fmt::print("  {}\n", line);
+      std::fflush(stdout);  // a progress line per point, also when stdout is a file
+    }
+  });
+  const double locus_seconds = since(t_locus);
+  nlohmann::json modes = nlohmann::json::array();
+  for (const auto& br : r.branches) {
+    nlohmann::json jm{{"qbar", nlohmann::json::array()},
+                      {"sigma_over_omega_alpha", nlohmann::json::array()},
+                      {"omega_over_omega_alpha", nlohmann::json::array()},
+                      {"modal_content", nlohmann::json::array()}};
+    for (const auto& p : br) {
+      jm["qbar"].push_back(p.qbar);
+      jm["sigma_over_omega_alpha"].push_back(p.sigma);
+      jm["omega_over_omega_alpha"].push_back(p.omega);
+      jm["modal_content"].push_back(p.modal_content);
+    }
+    modes.push_back(jm);
+  }
+  s["modes"] = modes;
+  s["crossings"] = nlohmann::json::array();
+  for (const auto& x : r.crossings) s["crossings"].push_back(crossingJson(x));
+  if (r.flutter) {
+    s["qbar_flutter"] = r.flutter->qbar;
+    s["speed_index_flutter"] = std::sqrt(r.flutter->qbar);
+    s["omega_flutter_over_omega_alpha"] = r.flutter->omega;
+    s["flutter_mode"] = r.flutter->branch + 1;
+  }
+  s["statistics"] = {{"unknowns", pattern.rows()},
+                     {"jacobian_nonzeros", pattern.nonzeros()},
+                     {"jacobian_seconds", jacobian_seconds},
+                     {"root_locus_seconds", locus_seconds},
+                     {"factorizations", r.factorizations},
+                     {"reduced_basis", r.reduced_basis},
+                     {"reduced_shifts", [&] {
+                        std::vector<double> w;
+                        for (const auto& z : r.shifts) w.push_back(z.imag());
+                        return w;
+                      }()},
+                     {"lu_nonzeros", linear.luNonzeros()}};
+  const std::string title = fmt::format("{} M {}", c.source(), mach);
+  writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach));
+  if (r.stopped) {
+    s["stopped"] = "signal";
+    return finish(130, fmt::format("{}: M {}: stopped by a signal (the root locus so far is in {})", c.source(), mach,
+                                   out_dir));
+  }
+  if (!r.failure.empty()) {
+    s["failure"] = r.failure;
+    return finish(2, fmt::format("{}: M {}: {} (the root locus so far is in {})", c.source(), mach, r.failure,
+                                 out_dir));
+  }
+  // Independent check: the eigenvalues of the full coupled Jacobian nearest the flutter eigenvalue.
+  if (r.flutter && c.flag("flutter.arnoldi_check")) {
+    const auto t_arnoldi = Clock::now();
+    const StructuralRows rf = family(r.flutter->qbar);
+    const auto ritz = linear.nearestEigenvalues(rf, r.flutter->lambda, 6);
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& v : ritz)
+      a.push_back({{"sigma_over_omega_alpha", v.lambda.real() / rf.omega_alpha_flow},
+                   {"omega_over_omega_alpha", v.lambda.imag() / rf.omega_alpha_flow},
+                   {"relative_residual", v.residual},
+                   {"modal_fraction", v.modal_fraction}});
+    const double distance = ritz.empty() ? NAN : std::abs(ritz.front().lambda - r.flutter->lambda) / rf.omega_alpha_flow;
+    s["arnoldi_check"] = {{"nearest", a}, {"distance_over_omega_alpha", distance}, {"seconds", since(t_arnoldi)}};
+    if (verbose)
+      fmt::print("Arnoldi on the full Jacobian at Qbar {:.5f}: nearest eigenvalue {:+.3e}{:+.6f}i (per omega_alpha), "
+                 "{:.2e} from the Schur-complement one\n",
+                 r.flutter->qbar, ritz.front().lambda.real() / rf.omega_alpha_flow,
+                 ritz.front().lambda.imag() / rf.omega_alpha_flow, distance);
+  }
+  std::string line = fmt::format("{}: M {}: ", c.source(), mach);
+  if (r.flutter)
+    line += fmt::format("flutter at Qbar = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}",
+                        r.flutter->qbar, std::sqrt(r.flutter->qbar), r.flutter->omega, r.flutter->branch + 1);
+  else
+    line += fmt::format("no flutter onset for Qbar {} to {}", qbar.front(), qbar.back());
+  line += fmt::format(" ({:.1f} s, {} factorizations); results in {}", since(t_start), r.factorizations, out_dir);
+  return finish(0, line);
+}
+
+template FlutterOutcome runFlutterAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
+                                              const RunControl&);
+template FlutterOutcome runFlutterAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,
+                                              const RunControl&);
+
+}  // namespace aeromol::analysis

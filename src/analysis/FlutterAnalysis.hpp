@@ -1,0 +1,25 @@
+#pragma once
+// `aeromol flutter CASE`: the flutter point of an aeroelastic case without time marching. One
+// steady solve, the exact Jacobian of the monolithic system at that state (once per Mach number),
+// then the root locus of every structural branch and its crossings of the imaginary axis from the
+// Schur complement D(lambda) (analysis/LinearFlutter.hpp; docs/linear-flutter.md). Writes
+// DIR/flutter.json, root_locus.csv and root_locus.svg.
+#include "analysis/Discretization.hpp"
+#include "analysis/SteadyAnalysis.hpp"
+#include "io/Case.hpp"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace aeromol::analysis {
+
+struct FlutterOutcome {
+  RunOutcome run;
+  nlohmann::json summary;  // the contents of flutter.json
+};
+
+template <int Dim>
+FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
+                                  bool verbose, const RunControl& control);
+
+}  // namespace aeromol::analysis

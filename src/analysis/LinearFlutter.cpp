@@ -1,0 +1,560 @@
+#include "analysis/LinearFlutter.hpp"
+
+#include "time/Threads.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+namespace aeromol::analysis {
+
+namespace {
+
+// Rows of a CSR matrix as (column, value) lists, and back (columns sorted, diagonal ensured).
+using SparseRows = std::vector<std::vector<std::pair<std::int64_t, double>>>;
+
+time::CsrPattern toPattern(const SparseRows& rows, std::vector<double>& values, std::vector<std::size_t>& diagonal) {
+  time::CsrPattern p;
+  p.row_start.push_back(0);
+  values.clear();
+  diagonal.assign(rows.size(), 0);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    auto r = rows[i];
+    if (std::none_of(r.begin(), r.end(), [&](const auto& e) { return e.first == static_cast<std::int64_t>(i); }))
+      r.emplace_back(static_cast<std::int64_t>(i), 0.0);
+    std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [c, v] : r) {
+      if (c == static_cast<std::int64_t>(i)) diagonal[i] = p.column.size();
+      p.column.push_back(c);
+      values.push_back(v);
+    }
+    p.row_start.push_back(static_cast<std::int64_t>(p.column.size()));
+  }
+  return p;
+}
+
+// G = L_q'^-1 (J_q' - A_q'): the q' rows of L (m x m) must be invertible.
+Eigen::MatrixXd loadRowsInverse(const StructuralRows& r, std::size_t m) {
+  const Eigen::MatrixXd Lq = r.L.bottomRows(static_cast<Eigen::Index>(m));
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(Lq);
+  if (!lu.isInvertible()) throw std::invalid_argument("linear flutter: the load rows of the structure are singular");
+  return lu.inverse();
+}
+
+
+std::vector<double> modalContent(const Eigen::VectorXcd& s, std::size_t m) {
+  std::vector<double> c(m);
+  double big = 0.0;
+  for (std::size_t i = 0; i < m; ++i) big = std::max(big, c[i] = std::abs(s(static_cast<Eigen::Index>(i))));
+  for (double& x : c) x = big > 0 ? x / big : 0.0;
+  return c;
+}
+
+}  // namespace
+
+LinearizedAeroelasticSystem::LinearizedAeroelasticSystem(const time::CsrPattern& pattern,
+                                                         const std::vector<double>& values,
+                                                         std::size_t structure_offset,
+                                                         const StructuralRows& assembled_with)
+    : nf_(structure_offset), modes_(static_cast<std::size_t>(assembled_with.L.cols())) {
+  const std::size_t n = pattern.rows(), m = modes_;
+  if (n != nf_ + 2 * m || values.size() != pattern.nonzeros() ||
+      assembled_with.A.rows() != static_cast<Eigen::Index>(2 * m))
+    throw std::invalid_argument("linear flutter: Jacobian and structural rows do not fit together");
+  const auto M = static_cast<Eigen::Index>(m);
+  SparseRows ff(nf_);
+  jfs_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nf_), 2 * M);
+  Eigen::MatrixXd js = Eigen::MatrixXd::Zero(2 * M, static_cast<Eigen::Index>(n));  // structural rows of J
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = pattern.row_start[i]; k < pattern.row_start[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(pattern.column[static_cast<std::size_t>(k)]);
+      const double v = values[static_cast<std::size_t>(k)];
+      if (i < nf_ && j < nf_)
+        ff[i].emplace_back(static_cast<std::int64_t>(j), v);
+      else if (i < nf_)
+        jfs_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j - nf_)) = v;
+      else
+        js(static_cast<Eigen::Index>(i - nf_), static_cast<Eigen::Index>(j)) = v;
+    }
+  // The q rows are q' exactly (no load); the q' rows are A + L G.
+  const Eigen::MatrixXd sub = js.rightCols(2 * M) - assembled_with.A;
+  if (js.topRows(M).leftCols(static_cast<Eigen::Index>(nf_)).cwiseAbs().maxCoeff() != 0.0 ||
+      sub.topRows(M).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + assembled_with.A.cwiseAbs().maxCoeff()))
+    throw std::logic_error("linear flutter: the q rows of the Jacobian are not dq/dt = q'");
+  const Eigen::MatrixXd Linv = loadRowsInverse(assembled_with, m);
+  gf_ = Linv * js.bottomRows(M).leftCols(static_cast<Eigen::Index>(nf_));
+  gs_ = Linv * sub.bottomRows(M);
+  jff_pattern_ = toPattern(ff, jff_, jff_diagonal_);
+}
+
+LinearizedAeroelasticSystem::~LinearizedAeroelasticSystem() = default;
+
+std::vector<Eigen::MatrixXcd> LinearizedAeroelasticSystem::responses(Complex lambda, int moments) const {
+  std::vector<Complex> a(jff_.size());
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = -jff_[k];
+  for (std::size_t i = 0; i < nf_; ++i) a[jff_diagonal_[i]] += lambda;
+  time::ComplexKluSolver lu(jff_pattern_, fmt::format("linear flutter: lambda I - J_ff at lambda = {:.6g}{:+.6g}i",
+                                                      lambda.real(), lambda.imag()));
+  lu.factor(a);
+  ++factorizations_;
+  lu_nonzeros_ = lu.luNonzeros();
+  std::vector<Eigen::MatrixXcd> out;
+  Eigen::MatrixXcd X = jfs_.cast<Complex>();  // column-major: the 2m right-hand sides one after the other
+  for (int k = 0; k < moments; ++k) {
+    lu.solve(X.data(), static_cast<std::size_t>(X.cols()));
+    out.push_back(X);
+  }
+  return out;
+}
+
+Transfer LinearizedAeroelasticSystem::evaluate(Complex lambda, bool derivative) {
+  const auto X = responses(lambda, derivative ? 2 : 1);
+  const Eigen::MatrixXcd gf = gf_.cast<Complex>();
+  Transfer t;
+  t.gamma = gs_.cast<Complex>() + gf * X[0];
+  if (derivative) t.dgamma = -gf * X[1];
+  return t;
+}
+
+Eigen::MatrixXcd LinearizedAeroelasticSystem::multiplyFlow(const Eigen::MatrixXcd& x) const {
+  Eigen::MatrixXcd y = Eigen::MatrixXcd::Zero(x.rows(), x.cols());
+  for (Eigen::Index c = 0; c < x.cols(); ++c)
+    for (std::size_t i = 0; i < nf_; ++i) {
+      Complex sum = 0.0;
+      for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k)
+        sum += jff_[static_cast<std::size_t>(k)] * x(jff_pattern_.column[static_cast<std::size_t>(k)], c);
+      y(static_cast<Eigen::Index>(i), c) = sum;
+    }
+  return y;
+}
+
+Eigen::MatrixXcd LinearizedAeroelasticSystem::multiplyFlowTransposed(const Eigen::MatrixXcd& x) const {
+  Eigen::MatrixXcd y = Eigen::MatrixXcd::Zero(x.rows(), x.cols());
+  for (Eigen::Index c = 0; c < x.cols(); ++c)
+    for (std::size_t i = 0; i < nf_; ++i) {
+      const Complex xi = x(static_cast<Eigen::Index>(i), c);
+      for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k)
+        y(jff_pattern_.column[static_cast<std::size_t>(k)], c) += jff_[static_cast<std::size_t>(k)] * xi;
+    }
+  return y;
+}
+
+Eigen::MatrixXcd LinearizedAeroelasticSystem::forceTransfer(Complex lambda) {
+  const auto M = static_cast<Eigen::Index>(modes_);
+  const Eigen::MatrixXcd g = evaluate(lambda, false).gamma;
+  return g.leftCols(M) + lambda * g.rightCols(M);
+}
+
+void ReducedAeroTransfer::addShifts(const std::vector<Complex>& shifts) {
+  const int n = static_cast<int>(shifts.size());
+  std::vector<std::vector<Eigen::MatrixXcd>> X(shifts.size());
+  std::vector<std::string> error(shifts.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
+  for (int k = 0; k < n; ++k) {
+    try {
+      X[static_cast<std::size_t>(k)] = full_.responses(shifts[static_cast<std::size_t>(k)], moments_);
+    } catch (const std::exception& e) {
+      error[static_cast<std::size_t>(k)] = e.what();
+    }
+  }
+  for (const auto& e : error)
+    if (!e.empty()) throw std::runtime_error(e);
+  for (std::size_t k = 0; k < shifts.size(); ++k) {
+    shifts_.push_back(shifts[k]);
+    // Orthonormal extension of the basis (Gram-Schmidt twice per column; dependent columns dropped).
+    std::vector<Eigen::VectorXcd> kept;
+    for (const auto& Xk : X[k])
+      for (Eigen::Index c = 0; c < Xk.cols(); ++c) {
+        Eigen::VectorXcd w = Xk.col(c);
+        const double norm0 = w.norm();
+        for (int pass = 0; pass < 2; ++pass) {
+          if (V_.cols() > 0) w -= V_ * (V_.adjoint() * w);
+          for (const auto& q : kept) w -= q * q.dot(w);
+        }
+        const double nw = w.norm();
+        if (nw > 1e-10 * norm0) kept.push_back(w / nw);
+      }
+    const Eigen::Index r0 = V_.cols(), r1 = r0 + static_cast<Eigen::Index>(kept.size());
+    Eigen::MatrixXcd Vn(full_.flowSize(), r1 - r0);
+    for (std::size_t c = 0; c < kept.size(); ++c) Vn.col(static_cast<Eigen::Index>(c)) = kept[c];
+    // J_r = V^H J V grown by the new columns only: [[J_r, V^H J Vn], [(J^T Vn)^H V, Vn^H J Vn]].
+    const Eigen::MatrixXcd JVn = full_.multiplyFlow(Vn);
+    Eigen::MatrixXcd Jr(r1, r1);
+    if (r0 > 0) {
+      Jr.topLeftCorner(r0, r0) = Jr_;
+      Jr.topRightCorner(r0, r1 - r0) = V_.adjoint() * JVn;
+      Jr.bottomLeftCorner(r1 - r0, r0) = full_.multiplyFlowTransposed(Vn).adjoint() * V_;
+    }
+    Jr.bottomRightCorner(r1 - r0, r1 - r0) = Vn.adjoint() * JVn;
+    Jr_ = std::move(Jr);
+    Eigen::MatrixXcd V(full_.flowSize(), r1);
+    V << V_, Vn;
+    V_ = std::move(V);
+  }
+  br_ = V_.adjoint() * full_.flowToStructure().cast<Complex>();
+  cr_ = full_.forceOfFlow().cast<Complex>() * V_;
+}
+
+Transfer ReducedAeroTransfer::evaluate(Complex lambda, bool derivative) {
+  if (V_.cols() == 0) throw std::logic_error("reduced aerodynamic model without shifts");
+  const auto r = V_.cols();
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_);
+  const Eigen::MatrixXcd X = lu.solve(br_);
+  Transfer t;
+  t.gamma = full_.forceOfStructure().cast<Complex>() + cr_ * X;
+  if (derivative) t.dgamma = -cr_ * lu.solve(X);
+  return t;
+}
+
+std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem::nearestEigenvalues(
+    const StructuralRows& rows, Complex shift, int count, int krylov) {
+  const std::size_t n = nf_ + 2 * modes_, m = modes_;
+  const auto M = static_cast<Eigen::Index>(m);
+  // The full J with these structural rows, in CSR.
+  const Eigen::MatrixXd js_f = rows.L * gf_, js_s = rows.A + rows.L * gs_;
+  SparseRows all(n);
+  for (std::size_t i = 0; i < nf_; ++i) {
+    for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k)
+      all[i].emplace_back(jff_pattern_.column[static_cast<std::size_t>(k)], jff_[static_cast<std::size_t>(k)]);
+    for (Eigen::Index j = 0; j < 2 * M; ++j)
+      if (jfs_(static_cast<Eigen::Index>(i), j) != 0.0)
+        all[i].emplace_back(static_cast<std::int64_t>(nf_) + j, jfs_(static_cast<Eigen::Index>(i), j));
+  }
+  for (Eigen::Index r = 0; r < 2 * M; ++r) {
+    auto& row = all[nf_ + static_cast<std::size_t>(r)];
+    for (std::size_t j = 0; j < nf_; ++j)
+      if (js_f(r, static_cast<Eigen::Index>(j)) != 0.0) row.emplace_back(static_cast<std::int64_t>(j), js_f(r, static_cast<Eigen::Index>(j)));
+    for (Eigen::Index j = 0; j < 2 * M; ++j) row.emplace_back(static_cast<std::int64_t>(nf_) + j, js_s(r, j));
+  }
+  std::vector<double> values;
+  std::vector<std::size_t> diagonal;
+  const time::CsrPattern p = toPattern(all, values, diagonal);
+  std::vector<Complex> a(values.begin(), values.end());
+  for (std::size_t i = 0; i < n; ++i) a[diagonal[i]] -= shift;
+  time::ComplexKluSolver lu(p, "linear flutter: J - shift I (Arnoldi check)");
+  lu.factor(a);
+  ++factorizations_;
+  auto multiply = [&](const Eigen::VectorXcd& x) {
+    Eigen::VectorXcd y = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k)
+        y(static_cast<Eigen::Index>(i)) += values[static_cast<std::size_t>(k)] * x(p.column[static_cast<std::size_t>(k)]);
+    return y;
+  };
+  // Arnoldi on (J - shift I)^-1 with full reorthogonalization (classical Gram-Schmidt, twice).
+  const int k = std::min<int>(krylov, static_cast<int>(n) - 1);
+  Eigen::MatrixXcd V(static_cast<Eigen::Index>(n), k + 1);
+  Eigen::MatrixXcd H = Eigen::MatrixXcd::Zero(k + 1, k);
+  std::mt19937_64 rng(12345);
+  std::normal_distribution<double> gauss;
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(n); ++i) V(i, 0) = Complex(gauss(rng), gauss(rng));
+  V.col(0).normalize();
+  int used = k;
+  for (int j = 0; j < k; ++j) {
+    Eigen::VectorXcd w = V.col(j);
+    lu.solve(w.data());
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXcd h = V.leftCols(j + 1).adjoint() * w;
+      w -= V.leftCols(j + 1) * h;
+      H.col(j).head(j + 1) += h;
+    }
+    H(j + 1, j) = w.norm();
+    if (std::abs(H(j + 1, j)) < 1e-14 * H.col(j).norm()) {
+      used = j + 1;
+      break;
+    }
+    V.col(j + 1) = w / H(j + 1, j);
+  }
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(H.topLeftCorner(used, used));
+  std::vector<RitzValue> out;
+  std::vector<std::pair<double, Eigen::Index>> order;
+  for (Eigen::Index i = 0; i < used; ++i) order.emplace_back(-std::abs(es.eigenvalues()(i)), i);
+  std::sort(order.begin(), order.end());
+  // Scale of the structural unknowns against the flow's: mean magnitude per unknown.
+  for (int r = 0; r < std::min(count, used); ++r) {
+    const Eigen::Index i = order[static_cast<std::size_t>(r)].second;
+    const Complex theta = es.eigenvalues()(i);
+    RitzValue rv;
+    rv.lambda = shift + 1.0 / theta;
+    const Eigen::VectorXcd x = V.leftCols(used) * es.eigenvectors().col(i);
+    const Eigen::VectorXcd Jx = multiply(x);  // J x (values are J's, unshifted)
+    rv.residual = (Jx - rv.lambda * x).norm() / x.norm() / std::max(std::abs(rv.lambda), 1e-300);
+    const double xs = x.tail(2 * M).norm() / std::sqrt(2.0 * static_cast<double>(m));
+    const double xf = x.head(static_cast<Eigen::Index>(nf_)).norm() / std::sqrt(static_cast<double>(nf_));
+    rv.modal_fraction = xs / (xs + xf);
+    out.push_back(rv);
+  }
+  return out;
+}
+
+AeroelasticEigenvalue solveAeroelasticEigenvalue(AeroTransfer& system, const StructuralRows& rows,
+                                                 Complex guess, const EigenOptions& options) {
+  // Newton on mu(lambda) = lambda, mu the eigenvalue of T(lambda) = A + L Gamma(lambda) that follows
+  // the branch (nearest the guess, then the iterate): at the root T r = lambda r, i.e. D(lambda) r = 0.
+  // Choosing the eigenvalue by nearness keeps the iteration on its branch, where Newton on det D
+  // can be drawn to another branch or towards a pole of det D at a fluid eigenvalue.
+  AeroelasticEigenvalue e;
+  e.lambda = guess;
+  const auto n = rows.A.rows();
+  const Eigen::MatrixXcd L = rows.L.cast<Complex>();
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    const auto t = system.evaluate(e.lambda, true);
+    const Eigen::MatrixXcd T = rows.A.cast<Complex>() + L * t.gamma;
+    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> right(T), left(T.adjoint());
+    Eigen::Index j = 0, k = 0;
+    for (Eigen::Index i = 1; i < n; ++i)
+      if (std::abs(right.eigenvalues()(i) - e.lambda) < std::abs(right.eigenvalues()(j) - e.lambda)) j = i;
+    const Complex mu = right.eigenvalues()(j);
+    for (Eigen::Index i = 1; i < n; ++i)
+      if (std::abs(left.eigenvalues()(i) - std::conj(mu)) < std::abs(left.eigenvalues()(k) - std::conj(mu))) k = i;
+    e.right = right.eigenvectors().col(j).normalized();
+    e.left = left.eigenvectors().col(k).normalized();
+    e.gamma = t.gamma;
+    e.dD = Eigen::MatrixXcd::Identity(n, n) - L * t.dgamma;
+    e.iterations = it;
+    const Complex lr = (e.left.adjoint() * e.right)(0, 0);
+    const Complex dmu = (e.left.adjoint() * L * t.dgamma * e.right)(0, 0) / lr;
+    const Complex step = (mu - e.lambda) / (1.0 - dmu);
+    if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) break;
+    e.lambda += step;
+    if (std::abs(step) <= options.tolerance * rows.omega_alpha_flow) {
+      e.converged = true;
+      break;
+    }
+  }
+  return e;
+}
+
+Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL) {
+  const Eigen::MatrixXcd dP = dA.cast<Complex>() + dL.cast<Complex>() * e.gamma;
+  return (e.left.adjoint() * dP * e.right)(0, 0) / (e.left.adjoint() * e.dD * e.right)(0, 0);
+}
+
+namespace {
+
+// dA/dQbar, dL/dQbar by central differences of the (cheap, analytic) structural family.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> structuralDerivative(const StructuralFamily& family, double qbar) {
+  const double h = 1e-6 * qbar;
+  const auto p = family(qbar + h), m = family(qbar - h);
+  return {(p.A - m.A) / (2 * h), (p.L - m.L) / (2 * h)};
+}
+
+RootLocusPoint locusPoint(double qbar, const AeroelasticEigenvalue& e, double w_alpha, std::size_t m) {
+  RootLocusPoint p;
+  p.qbar = qbar;
+  p.lambda = e.lambda;
+  p.sigma = e.lambda.real() / w_alpha;
+  p.omega = e.lambda.imag() / w_alpha;
+  p.modal_content = modalContent(e.right, m);
+  p.iterations = e.iterations;
+  return p;
+}
+
+}  // namespace
+
+namespace {
+
+struct Stopped {};  // thrown when LinearFlutterOptions::stop_requested says so
+
+// The model with a stop check before each evaluation.
+class StoppableTransfer final : public AeroTransfer {
+public:
+  StoppableTransfer(AeroTransfer& inner, const std::function<bool()>& stop) : inner_(inner), stop_(stop) {}
+  Transfer evaluate(Complex lambda, bool derivative) override {
+    if (stop_ && stop_()) throw Stopped{};
+    return inner_.evaluate(lambda, derivative);
+  }
+
+private:
+  AeroTransfer& inner_;
+  const std::function<bool()>& stop_;
+};
+
+// Newton on Re lambda(Qbar) = 0 in [lo, hi] (sigma changes sign there), from Qbar q and the
+// normalized eigenvalue z; d lambda/d Qbar from the eigenvectors. Keeps inside the bracket.
+FlutterCrossing locateCrossing(AeroTransfer& model, const StructuralFamily& family, std::size_t branch, double lo,
+                               double hi, bool onset, double q, Complex z, const LinearFlutterOptions& o,
+                               std::size_t m) {
+  FlutterCrossing c;
+  c.branch = branch;
+  c.onset = onset;
+  for (int it = 1; it <= 40; ++it) {
+    const StructuralRows s = family(q);
+    const auto e = solveAeroelasticEigenvalue(model, s, z * s.omega_alpha_flow, o.eigen);
+    if (!e.converged)
+      throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branch {} did not converge while locating its "
+                                           "crossing", q, branch + 1));
+    const double sigma = e.lambda.real() / s.omega_alpha_flow;
+    c.iterations = it;
+    c.qbar = q;
+    c.lambda = e.lambda;
+    c.omega = e.lambda.imag() / s.omega_alpha_flow;
+    c.modal_content = modalContent(e.right, m);
+    if (std::abs(sigma) <= o.crossing_tolerance) return c;
+    if ((sigma > 0) == onset) hi = q; else lo = q;
+    const auto [dA, dL] = structuralDerivative(family, q);
+    const Complex dl = eigenvalueSensitivity(e, dA, dL);
+    // d/dQbar of the normalized eigenvalue lambda / w_alpha, w_alpha ∝ Qbar^-1/2.
+    const double dsigma = dl.real() / s.omega_alpha_flow + sigma / (2.0 * q);
+    const double domega = dl.imag() / s.omega_alpha_flow + c.omega / (2.0 * q);
+    double next = q - sigma / dsigma;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    z = Complex(sigma + (next - q) * dsigma, c.omega + (next - q) * domega);
+    q = next;
+  }
+  throw std::runtime_error(fmt::format("linear flutter: branch {}: the crossing between Qbar {} and {} did not converge",
+                                       branch + 1, lo, hi));
+}
+
+// Shifts on the imaginary axis covering each branch's frequency (flow units) between the first and
+// the last Qbar, with margins for the aerodynamic frequency shift, at most `ratio` apart.
+std::vector<Complex> coveringShifts(const std::vector<Complex>& first, const std::vector<Complex>& last,
+                                    double ratio) {
+  std::vector<double> w;
+  for (std::size_t b = 0; b < first.size(); ++b) {
+    const double lo = 0.7 * std::min(first[b].imag(), last[b].imag());
+    const double hi = 1.3 * std::max(first[b].imag(), last[b].imag());
+    const int n = std::max(1, static_cast<int>(std::ceil(std::log(hi / lo) / std::log(ratio) - 1e-9)));
+    for (int k = 0; k <= n; ++k) w.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / n));
+  }
+  std::sort(w.begin(), w.end());
+  // Shifts of neighbouring branches closer than sqrt(ratio) are merged.
+  std::vector<Complex> out;
+  for (double x : w)
+    if (out.empty() || x > std::sqrt(ratio) * out.back().imag()) out.emplace_back(0.0, x);
+  return out;
+}
+
+std::vector<Complex> windOff(const Eigen::MatrixXd& A) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<Complex> w;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
+    if (es.eigenvalues()(i).imag() > 0) w.push_back(es.eigenvalues()(i));
+  std::sort(w.begin(), w.end(), [](Complex a, Complex b) { return a.imag() < b.imag(); });
+  return w;
+}
+
+}  // namespace
+
+LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const StructuralFamily& family,
+                                  const LinearFlutterOptions& o,
+                                  const std::function<void(const std::string&)>& progress) {
+  if (o.qbar.empty()) throw std::invalid_argument("linear flutter: no Qbar points");
+  if (!std::is_sorted(o.qbar.begin(), o.qbar.end()) || !(o.qbar.front() > 0))
+    throw std::invalid_argument("linear flutter: the Qbar points must be positive and ascending");
+  const std::size_t m = system.modeCount();
+  const long f0 = system.factorizations();
+  LinearFlutterResult r;
+  const std::vector<Complex> start = windOff(family(o.qbar.front()).A);
+  if (start.size() != m)
+    throw std::invalid_argument(fmt::format("linear flutter: {} oscillatory wind-off modes for {} modes "
+                                            "(overdamped modes are not followed)", start.size(), m));
+  ReducedAeroTransfer reduced(system, o.moments);
+  StoppableTransfer model(o.reduced_model ? static_cast<AeroTransfer&>(reduced) : system, o.stop_requested);
+  auto checkStop = [&] {
+    if (o.stop_requested && o.stop_requested()) throw Stopped{};
+  };
+  r.branches.assign(m, {});
+  try {
+    if (o.reduced_model) {
+      const auto shifts = coveringShifts(start, windOff(family(o.qbar.back()).A), o.shift_ratio);
+      // In groups of the thread count, so that a stop request is seen between groups.
+      const std::size_t group = static_cast<std::size_t>(std::max(1, time::threadCount()));
+      for (std::size_t k = 0; k < shifts.size(); k += group) {
+        checkStop();
+        const std::vector<Complex> g(shifts.begin() + static_cast<std::ptrdiff_t>(k),
+                                     shifts.begin() + static_cast<std::ptrdiff_t>(std::min(shifts.size(), k + group)));
+        reduced.addShifts(g);
+        std::string w;
+        for (const auto& z : g) w += fmt::format(" {:.5f}i", z.imag());
+        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}", w, reduced.basisSize()));
+      }
+    }
+    for (std::size_t k = 0; k < o.qbar.size(); ++k) {
+      const double qbar = o.qbar[k];
+      const StructuralRows s = family(qbar);
+      std::string line = fmt::format("Qbar {:.5g}:", qbar);
+      for (std::size_t b = 0; b < m; ++b) {
+        auto& br = r.branches[b];
+        // Guess: the previous points' normalized eigenvalue, extrapolated linearly in Qbar.
+        Complex guess;
+        if (br.empty())
+          guess = start[b];
+        else if (br.size() == 1)
+          guess = Complex(br.back().sigma, br.back().omega) * s.omega_alpha_flow;
+        else {
+          const auto& p1 = br[br.size() - 1];
+          const auto& p0 = br[br.size() - 2];
+          const Complex z1(p1.sigma, p1.omega), z0(p0.sigma, p0.omega);
+          guess = (z1 + (z1 - z0) * (qbar - p1.qbar) / (p1.qbar - p0.qbar)) * s.omega_alpha_flow;
+        }
+        const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
+        if (!e.converged)
+          throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branch {} did not converge in {} Newton "
+                                               "iterations (last lambda/omega_alpha = {:.6g}{:+.6g}i)",
+                                               qbar, b + 1, e.iterations, e.lambda.real() / s.omega_alpha_flow,
+                                               e.lambda.imag() / s.omega_alpha_flow));
+        br.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
+        line += fmt::format(" mode {} sigma/w_a {:+.5f} w/w_a {:.5f};", b + 1, br.back().sigma, br.back().omega);
+      }
+      for (std::size_t b = 1; b < m; ++b)
+        for (std::size_t c = 0; c < b; ++c)
+          if (std::abs(r.branches[b].back().lambda - r.branches[c].back().lambda) < 1e-6 * s.omega_alpha_flow)
+            throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
+                                                 "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1));
+      if (progress) progress(line);
+    }
+    // Crossings: located on the model; with the reduced model, refined by adding the crossing's own
+    // frequency as a shift (Gamma and Gamma' then exact there) until it no longer moves.
+    for (std::size_t b = 0; b < m; ++b) {
+      const auto& br = r.branches[b];
+      for (std::size_t k = 1; k < br.size(); ++k) {
+        if ((br[k - 1].sigma < 0) == (br[k].sigma < 0)) continue;
+        const double lo = br[k - 1].qbar, hi = br[k].qbar;
+        const bool onset = br[k].sigma > 0;
+        const double q0 = lo - br[k - 1].sigma * (hi - lo) / (br[k].sigma - br[k - 1].sigma);
+        const Complex z0(0.0, br[k - 1].omega + (br[k].omega - br[k - 1].omega) * (q0 - lo) / (hi - lo));
+        FlutterCrossing c = locateCrossing(model, family, b, lo, hi, onset, q0, z0, o, m);
+        if (o.reduced_model) {
+          for (int pass = 0; pass < 6; ++pass) {
+            checkStop();
+            reduced.addShift(Complex(0.0, c.lambda.imag()));
+            const FlutterCrossing next =
+                locateCrossing(model, family, b, lo, hi, onset, c.qbar, Complex(0.0, c.omega), o, m);
+            const std::pair<double, double> change{std::abs(next.qbar - c.qbar), std::abs(next.omega - c.omega)};
+            c = next;
+            c.refinement_qbar_change = change.first;
+            c.refinement_omega_change = change.second;
+            if (progress)
+              progress(fmt::format("mode {} crossing with shift {:.6f}i: Qbar {:.7f}, w/w_a {:.7f} (moved {:.1e}, "
+                                   "{:.1e})", b + 1, reduced.shifts().back().imag(), c.qbar, c.omega, change.first,
+                                   change.second));
+            if (change.first <= 1e-7 * c.qbar && change.second <= 1e-7) break;
+          }
+        }
+        r.crossings.push_back(c);
+      }
+    }
+  } catch (const std::runtime_error& e) {
+    r.failure = e.what();  // everything computed so far is kept
+  } catch (const Stopped&) {
+    r.stopped = true;
+  }
+  std::sort(r.crossings.begin(), r.crossings.end(),
+            [](const FlutterCrossing& a, const FlutterCrossing& b) { return a.qbar < b.qbar; });
+  for (const auto& c : r.crossings)
+    if (c.onset) {
+      r.flutter = c;
+      break;
+    }
+  r.factorizations = system.factorizations() - f0;
+  r.reduced_basis = o.reduced_model ? reduced.basisSize() : 0;
+  r.shifts = reduced.shifts();
+  return r;
+}
+
+}  // namespace aeromol::analysis

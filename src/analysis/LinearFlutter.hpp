@@ -1,0 +1,211 @@
+#pragma once
+// Flutter from the aeroelastic system linearized at its steady state, without time marching
+// (docs/linear-flutter.md).
+//
+// The monolithic system y' = f(y) (coupling/MonolithicAeroelasticSystem, fully implicit) has the
+// exact sparse Jacobian J = df/dy (coupling/CoupledJacobian, every block checked against finite
+// differences). At the steady state y0 (q = q' = 0, mesh at rest) partition y = [f | s], f = the
+// fluid W, the cell volumes V and the mesh d, s = [q; q'] (2m unknowns):
+//   J = [ J_ff    J_fs      ]     J_ff, J_fs: the flow, volume and mesh rows,
+//       [ L G_f   A + L G_s ]     A, L = B load_scale: the modal equations (eqs. 6-7), G = dC_Q/dy.
+// In the section's nondimensionalization at a fixed Mach number only A depends on Qbar (the
+// wind-off frequencies in flow units, w_i = omega_i c/a_inf ∝ 1/sqrt(Qbar)); load_scale =
+// w_alpha^2 2 Qbar/pi = 8 M^2/(pi mu) does not. J_ff, J_fs and G are therefore computed once per
+// Mach number and every Qbar costs only small dense algebra plus the shifted solves below.
+//
+// Small motions y = y0 + v e^{lambda t} exist where (Schur complement onto the modal unknowns)
+//   D(lambda) s = 0,   D(lambda) = lambda I - A - L Gamma(lambda),
+//   Gamma(lambda) = G_s + G_f (lambda I - J_ff)^{-1} J_fs        (m x 2m, independent of Qbar):
+// Gamma is the linear frequency-domain generalized-force matrix, C_Q per unit (q, q') of the
+// motion e^{lambda t}. One evaluation = one complex sparse LU (KLU) of lambda I - J_ff and 2m solves
+// (4m with the derivative Gamma').
+#include "structure/ModalModel.hpp"
+#include "time/ComplexKluSolver.hpp"
+#include "time/CsrPattern.hpp"
+
+#include <Eigen/Dense>
+
+#include <atomic>
+#include <complex>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aeromol::analysis {
+
+using Complex = std::complex<double>;
+
+// The structural rows at one Qbar: x' = A x + L u with u = C_Q (L = B load_scale), and the time
+// scale that makes eigenvalues per omega_alpha.
+struct StructuralRows {
+  Eigen::MatrixXd A;  // 2m x 2m
+  Eigen::MatrixXd L;  // 2m x m
+  double omega_alpha_flow = 1.0;  // omega_alpha in flow units (c/a_inf)^-1
+};
+using StructuralFamily = std::function<StructuralRows(double qbar)>;
+
+// Gamma(lambda) and Gamma'(lambda), exact or from a reduced model.
+struct Transfer {
+  Eigen::MatrixXcd gamma;   // m x 2m
+  Eigen::MatrixXcd dgamma;  // d gamma / d lambda (empty unless asked for)
+};
+class AeroTransfer {
+public:
+  virtual ~AeroTransfer() = default;
+  virtual Transfer evaluate(Complex lambda, bool derivative) = 0;
+};
+
+class LinearizedAeroelasticSystem final : public AeroTransfer {
+public:
+  // J in CSR (pattern, values) at the steady state, the offset of the structural unknowns and the
+  // structural rows that J was assembled with (to separate A from L G).
+  LinearizedAeroelasticSystem(const time::CsrPattern& pattern, const std::vector<double>& values,
+                              std::size_t structure_offset, const StructuralRows& assembled_with);
+  ~LinearizedAeroelasticSystem();
+
+  std::size_t modeCount() const { return modes_; }
+  std::size_t flowSize() const { return nf_; }  // fluid + volume + mesh unknowns
+
+  // Gamma(lambda) (and Gamma'(lambda)): one complex LU of lambda I - J_ff.
+  Transfer evaluate(Complex lambda, bool derivative) override;
+  // (lambda I - J_ff)^-k J_fs for k = 1..moments (nf x 2m each): the moments a reduced model
+  // matches at lambda. One complex LU (its own, so that several shifts can be factored at once on
+  // several threads).
+  std::vector<Eigen::MatrixXcd> responses(Complex lambda, int moments) const;
+  // J_ff x and J_ff^T x (real sparse times complex dense).
+  Eigen::MatrixXcd multiplyFlow(const Eigen::MatrixXcd& x) const;
+  Eigen::MatrixXcd multiplyFlowTransposed(const Eigen::MatrixXcd& x) const;
+  const Eigen::MatrixXd& flowToStructure() const { return jfs_; }  // J_fs
+  const Eigen::MatrixXd& forceOfFlow() const { return gf_; }        // G_f
+  const Eigen::MatrixXd& forceOfStructure() const { return gs_; }   // G_s
+  // The generalized-force matrix per unit q of the harmonic motion q e^{lambda t}, q' = lambda q:
+  // C_Q = H(lambda) q, H = Gamma_q + lambda Gamma_q' (m x m).
+  Eigen::MatrixXcd forceTransfer(Complex lambda);
+
+  // Eigenvalues of the full Jacobian J(rows) (all n unknowns, the structural rows replaced by
+  // `rows`) nearest `shift`, by shift-invert Arnoldi (complex KLU of J - shift I, `krylov`
+  // vectors): an independent check of the Schur-complement eigenvalues that also shows fluid
+  // eigenvalues near the axis. Sorted by distance to the shift.
+  struct RitzValue {
+    Complex lambda;
+    double residual = 0.0;       // |J x - lambda x| / |x| / |lambda| (x the Ritz vector)
+    double modal_fraction = 0.0;  // |x_s| / |x| over the structural unknowns (scaled to the flow's size)
+  };
+  std::vector<RitzValue> nearestEigenvalues(const StructuralRows& rows, Complex shift, int count, int krylov = 40);
+
+  long factorizations() const { return factorizations_; }
+  long luNonzeros() const { return lu_nonzeros_; }  // of the last LU of lambda I - J_ff
+
+private:
+  std::size_t nf_ = 0, modes_ = 0;
+  time::CsrPattern jff_pattern_;
+  std::vector<double> jff_;                // J_ff values in jff_pattern_ (diagonal always present)
+  std::vector<std::size_t> jff_diagonal_;  // position of each row's diagonal
+  Eigen::MatrixXd jfs_;                    // nf x 2m
+  Eigen::MatrixXd gf_;                     // m x nf
+  Eigen::MatrixXd gs_;                     // m x 2m
+  mutable std::atomic<long> factorizations_{0}, lu_nonzeros_{0};
+};
+
+// Galerkin projection of the flow block onto a rational Krylov basis: V spans
+// (s_j I - J_ff)^-1 J_fs and (s_j I - J_ff)^-2 J_fs at the shifts s_j, and
+//   Gamma_r(lambda) = G_s + (G_f V) (lambda I - V^H J_ff V)^-1 V^H J_fs
+// matches Gamma and Gamma' at every shift (two moments each). One complex LU per shift; every
+// evaluation after that is dense algebra of the basis size (4m per shift).
+class ReducedAeroTransfer final : public AeroTransfer {
+public:
+  ReducedAeroTransfer(LinearizedAeroelasticSystem& full, int moments) : full_(full), moments_(moments) {}
+  void addShift(Complex s) { addShifts({s}); }
+  // The shifts' LUs run concurrently on the run's threads (time::threadCount()); the basis is
+  // extended in the order given, so the model does not depend on the thread count.
+  void addShifts(const std::vector<Complex>& s);
+  const std::vector<Complex>& shifts() const { return shifts_; }
+  std::size_t basisSize() const { return static_cast<std::size_t>(V_.cols()); }
+  Transfer evaluate(Complex lambda, bool derivative) override;
+
+private:
+  LinearizedAeroelasticSystem& full_;
+  int moments_;
+  std::vector<Complex> shifts_;
+  Eigen::MatrixXcd V_, Jr_, br_, cr_;
+};
+
+struct EigenOptions {
+  double tolerance = 1e-11;  // |Newton step| <= tolerance * omega_alpha_flow
+  int max_iterations = 30;
+};
+
+struct AeroelasticEigenvalue {
+  Complex lambda;           // flow units
+  Eigen::VectorXcd right;   // D(lambda) right = 0, |right| = 1
+  Eigen::VectorXcd left;    // left^H D(lambda) = 0
+  Eigen::MatrixXcd gamma;   // Gamma at the last evaluation
+  Eigen::MatrixXcd dD;      // D'(lambda)
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Newton's method on det D(lambda) = 0 from `guess`: lambda <- lambda - 1 / tr(D^-1 D').
+AeroelasticEigenvalue solveAeroelasticEigenvalue(AeroTransfer& system, const StructuralRows& rows,
+                                                 Complex guess, const EigenOptions& options = {});
+
+// d lambda / d p of a converged eigenvalue, given dA/dp and dL/dp (left and right eigenvectors).
+Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL);
+
+struct RootLocusPoint {
+  double qbar = 0.0;
+  Complex lambda;                    // flow units
+  double sigma = 0.0, omega = 0.0;   // per omega_alpha
+  std::vector<double> modal_content;  // |q_i| / max_j |q_j| of the eigenvector
+  int iterations = 0;
+};
+
+struct FlutterCrossing {
+  std::size_t branch = 0;
+  double qbar = 0.0;
+  double omega = 0.0;  // per omega_alpha
+  Complex lambda;
+  bool onset = true;  // true: stable -> unstable with increasing Qbar
+  int iterations = 0;
+  std::vector<double> modal_content;
+  // Reduced model: how far the last enrichment moved the crossing (Qbar; omega per omega_alpha).
+  double refinement_qbar_change = 0.0, refinement_omega_change = 0.0;
+};
+
+struct LinearFlutterOptions {
+  std::vector<double> qbar;  // root-locus points, ascending
+  EigenOptions eigen;
+  double crossing_tolerance = 1e-9;  // |sigma| / omega_alpha at the crossing
+  // The root locus on a reduced model (ReducedAeroTransfer) with shifts on the imaginary axis
+  // covering every branch's frequency range at most this ratio apart; each crossing then refined by
+  // adding its own frequency as a shift until it moves less than the tolerances (so that the
+  // crossing is that of the exact Gamma). false: the exact Gamma at every Newton iteration.
+  bool reduced_model = true;
+  double shift_ratio = 1.5;
+  int moments = 4;  // per shift: Gamma and its first moments-1 derivatives are matched there
+  // Polled before every sparse LU and every Qbar point: true ends the analysis (`stopped`).
+  std::function<bool()> stop_requested;
+};
+
+struct LinearFlutterResult {
+  std::vector<std::vector<RootLocusPoint>> branches;  // per structural branch, along opts.qbar
+  std::vector<FlutterCrossing> crossings;             // every sign change of sigma, by Qbar
+  std::optional<FlutterCrossing> flutter;             // the first onset
+  long factorizations = 0;
+  std::size_t reduced_basis = 0;             // 0: exact Gamma throughout
+  std::vector<Complex> shifts;               // of the reduced model, in the order added
+  std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
+  bool stopped = false;  // by stop_requested
+};
+
+// Root locus of every structural branch (started from the wind-off eigenvalues of A at the first
+// Qbar, continued in Qbar) and each crossing of the imaginary axis by Newton on Re lambda(Qbar) = 0
+// with d lambda/d Qbar from the eigenvectors. `progress` gets one line per Qbar point. A point that
+// does not converge ends the locus: `failure` names its Qbar and branch, what was done is kept.
+LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const StructuralFamily& family,
+                                  const LinearFlutterOptions& options,
+                                  const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace aeromol::analysis
