@@ -212,38 +212,39 @@ Transfer ReducedAeroTransfer::evaluate(Complex lambda, bool derivative) {
 
 std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem::nearestEigenvalues(
     const StructuralRows& rows, Complex shift, int count, int krylov) {
-  const std::size_t n = nf_ + 2 * modes_, m = modes_;
-  const auto M = static_cast<Eigen::Index>(m);
-  // The full J with these structural rows, in CSR.
-  const Eigen::MatrixXd js_f = rows.L * gf_, js_s = rows.A + rows.L * gs_;
-  SparseRows all(n);
-  for (std::size_t i = 0; i < nf_; ++i) {
-    for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k)
-      all[i].emplace_back(jff_pattern_.column[static_cast<std::size_t>(k)], jff_[static_cast<std::size_t>(k)]);
-    for (Eigen::Index j = 0; j < 2 * M; ++j)
-      if (jfs_(static_cast<Eigen::Index>(i), j) != 0.0)
-        all[i].emplace_back(static_cast<std::int64_t>(nf_) + j, jfs_(static_cast<Eigen::Index>(i), j));
-  }
-  for (Eigen::Index r = 0; r < 2 * M; ++r) {
-    auto& row = all[nf_ + static_cast<std::size_t>(r)];
-    for (std::size_t j = 0; j < nf_; ++j)
-      if (js_f(r, static_cast<Eigen::Index>(j)) != 0.0) row.emplace_back(static_cast<std::int64_t>(j), js_f(r, static_cast<Eigen::Index>(j)));
-    for (Eigen::Index j = 0; j < 2 * M; ++j) row.emplace_back(static_cast<std::int64_t>(nf_) + j, js_s(r, j));
-  }
-  std::vector<double> values;
-  std::vector<std::size_t> diagonal;
-  const time::CsrPattern p = toPattern(all, values, diagonal);
-  std::vector<Complex> a(values.begin(), values.end());
-  for (std::size_t i = 0; i < n; ++i) a[diagonal[i]] -= shift;
-  time::ComplexKluSolver lu(p, "linear flutter: J - shift I (Arnoldi check)");
+  const std::size_t n = nf_ + 2 * modes_;
+  const auto M2 = static_cast<Eigen::Index>(2 * modes_);
+  const auto NF = static_cast<Eigen::Index>(nf_);
+  // The full J = [[J_ff, J_fs], [L G_f, A + L G_s]] with these structural rows.
+  const Eigen::MatrixXcd jsf = (rows.L * gf_).cast<Complex>();
+  const Eigen::MatrixXcd jss = (rows.A + rows.L * gs_).cast<Complex>();
+  const Eigen::MatrixXcd jfs = jfs_.cast<Complex>();
+  auto multiply = [&](const Eigen::VectorXcd& x) {
+    Eigen::VectorXcd y(static_cast<Eigen::Index>(n));
+    y.head(NF) = multiplyFlow(x.head(NF)) + jfs * x.tail(M2);
+    y.tail(M2) = jsf * x.head(NF) + jss * x.tail(M2);
+    return y;
+  };
+  // (J - shift I)^-1 by block elimination on the flow block's LU (the dense modal columns would
+  // fill an LU of the whole matrix): with F = J_ff - shift I, Y = F^-1 J_fs and the modal Schur
+  // complement S = J_ss - shift I - J_sf Y,
+  //   x_s = S^-1 (r_s - J_sf F^-1 r_f),  x_f = F^-1 r_f - Y x_s.
+  std::vector<Complex> a(jff_.size());
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = jff_[k];
+  for (std::size_t i = 0; i < nf_; ++i) a[jff_diagonal_[i]] -= shift;
+  time::ComplexKluSolver lu(jff_pattern_, "linear flutter: J_ff - shift I (Arnoldi check)");
   lu.factor(a);
   ++factorizations_;
-  auto multiply = [&](const Eigen::VectorXcd& x) {
-    Eigen::VectorXcd y = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i)
-      for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k)
-        y(static_cast<Eigen::Index>(i)) += values[static_cast<std::size_t>(k)] * x(p.column[static_cast<std::size_t>(k)]);
-    return y;
+  Eigen::MatrixXcd Y = jfs;
+  lu.solve(Y.data(), static_cast<std::size_t>(Y.cols()));
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> S(jss - shift * Eigen::MatrixXcd::Identity(M2, M2) - jsf * Y);
+  auto shiftInvert = [&](const Eigen::VectorXcd& r) {
+    Eigen::VectorXcd z = r.head(NF);
+    lu.solve(z.data());
+    Eigen::VectorXcd x(static_cast<Eigen::Index>(n));
+    x.tail(M2) = S.solve(r.tail(M2) - jsf * z);
+    x.head(NF) = z - Y * x.tail(M2);
+    return x;
   };
   // Arnoldi on (J - shift I)^-1 with full reorthogonalization (classical Gram-Schmidt, twice).
   const int k = std::min<int>(krylov, static_cast<int>(n) - 1);
@@ -255,8 +256,7 @@ std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem:
   V.col(0).normalize();
   int used = k;
   for (int j = 0; j < k; ++j) {
-    Eigen::VectorXcd w = V.col(j);
-    lu.solve(w.data());
+    Eigen::VectorXcd w = shiftInvert(V.col(j));
     for (int pass = 0; pass < 2; ++pass) {
       const Eigen::VectorXcd h = V.leftCols(j + 1).adjoint() * w;
       w -= V.leftCols(j + 1) * h;
@@ -270,21 +270,19 @@ std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem:
     V.col(j + 1) = w / H(j + 1, j);
   }
   Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(H.topLeftCorner(used, used));
-  std::vector<RitzValue> out;
   std::vector<std::pair<double, Eigen::Index>> order;
   for (Eigen::Index i = 0; i < used; ++i) order.emplace_back(-std::abs(es.eigenvalues()(i)), i);
   std::sort(order.begin(), order.end());
-  // Scale of the structural unknowns against the flow's: mean magnitude per unknown.
+  std::vector<RitzValue> out;
   for (int r = 0; r < std::min(count, used); ++r) {
     const Eigen::Index i = order[static_cast<std::size_t>(r)].second;
-    const Complex theta = es.eigenvalues()(i);
     RitzValue rv;
-    rv.lambda = shift + 1.0 / theta;
+    rv.lambda = shift + 1.0 / es.eigenvalues()(i);
     const Eigen::VectorXcd x = V.leftCols(used) * es.eigenvectors().col(i);
-    const Eigen::VectorXcd Jx = multiply(x);  // J x (values are J's, unshifted)
-    rv.residual = (Jx - rv.lambda * x).norm() / x.norm() / std::max(std::abs(rv.lambda), 1e-300);
-    const double xs = x.tail(2 * M).norm() / std::sqrt(2.0 * static_cast<double>(m));
-    const double xf = x.head(static_cast<Eigen::Index>(nf_)).norm() / std::sqrt(static_cast<double>(nf_));
+    rv.residual = (multiply(x) - rv.lambda * x).norm() / x.norm() / std::max(std::abs(rv.lambda), 1e-300);
+    // Scale of the structural unknowns against the flow's: mean magnitude per unknown.
+    const double xs = x.tail(M2).norm() / std::sqrt(static_cast<double>(M2));
+    const double xf = x.head(NF).norm() / std::sqrt(static_cast<double>(nf_));
     rv.modal_fraction = xs / (xs + xf);
     out.push_back(rv);
   }
