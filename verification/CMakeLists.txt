@@ -41,3 +41,9 @@ add_test(NAME verification_coupled_convergence
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupled/run.py $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR}
           ${VOUT}/coupled_convergence)
 set_tests_properties(verification_coupled_convergence PROPERTIES LABELS verification TIMEOUT 7200)
+
+# Linear flutter against small-amplitude time marching (docs/linear-flutter.md).
+add_test(NAME verification_linear_flutter
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/run.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter)
+set_tests_properties(verification_linear_flutter PROPERTIES LABELS verification TIMEOUT 5400)
