@@ -254,7 +254,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     line += fmt::format("flutter at Qbar = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}",
                         r.flutter->qbar, std::sqrt(r.flutter->qbar), r.flutter->omega, r.flutter->branch + 1);
   else
-    line += fmt::format("no flutter onset for Qbar {} to {}", qbar.front(), qbar.back());
+    line += fmt::format("no flutter onset for Qbar {:.6g} to {:.6g}", qbar.front(), qbar.back());
   line += fmt::format(" ({:.1f} s, {} factorizations); results in {}", since(t_start), r.factorizations, out_dir);
   return finish(0, line);
 }
