@@ -38,7 +38,8 @@ std::vector<double> qbarPoints(const io::Case& c) {
     throw std::invalid_argument(fmt::format("{}: flutter.qbar_first..qbar_last in steps of flutter.qbar_step gives {} "
                                             "points: expected at most 10000", c.source(), n + 1));
   std::vector<double> q;
-  for (long k = 0; k <= n; ++k) q.push_back(first + static_cast<double>(k) * step);
+  // Rounded to 1e-9 as the command-line lists are, so that 0.1 + 13 x 0.1 prints as 1.4.
+  for (long k = 0; k <= n; ++k) q.push_back(std::round((first + static_cast<double>(k) * step) * 1e9) / 1e9);
   if (last - q.back() > 1e-9 * step) q.push_back(last);
   return q;
 }
