@@ -22,14 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-StructuralRows rowsOf(const SectionStructure& s) {
-  StructuralRows r;
-  r.A = s.state_space.A;
-  r.L = s.state_space.B * s.load_scale;
-  r.omega_alpha_flow = s.omega_alpha_flow;
-  return r;
-}
-
 std::vector<double> qbarPoints(const io::Case& c) {
   const double first = c.real("flutter.qbar_first"), last = c.real("flutter.qbar_last"),
                step = c.real("flutter.qbar_step");
@@ -105,6 +97,14 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
 
 }  // namespace
 
+StructuralRows structuralRows(const SectionStructure& s) {
+  StructuralRows r;
+  r.A = s.state_space.A;
+  r.L = s.state_space.B * s.load_scale;
+  r.omega_alpha_flow = s.omega_alpha_flow;
+  return r;
+}
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control) {
@@ -116,7 +116,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const std::vector<double> qbar = qbarPoints(c);
   nlohmann::json s{{"analysis", "flutter"},
                    {"method", "linearized monolithic Jacobian: Schur complement onto the modal unknowns, Newton "
-                              "on det D(lambda) per branch, Newton on Re lambda(Qbar) = 0 per crossing"},
+                              "per branch and Qbar, Newton on Re lambda(Qbar) = 0 per crossing"},
                    {"mach", mach},
                    {"qbar_flutter", nullptr},
                    {"speed_index_flutter", nullptr},
@@ -160,7 +160,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const time::CsrPattern pattern = *system.jacobianPattern();
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
-  const StructuralRows assembled = rowsOf(sectionStructure(o.section, o.damping_ratio, o.qbar, mach));
+  const StructuralRows assembled = structuralRows(sectionStructure(o.section, o.damping_ratio, o.qbar, mach));
   LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled);
   const double jacobian_seconds = since(t_jac);
   if (verbose)
@@ -168,7 +168,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                pattern.rows(), pattern.nonzeros(), jacobian_seconds, qbar.size());
 
   const StructuralFamily family = [&](double q) {
-    return rowsOf(sectionStructure(o.section, o.damping_ratio, q, mach));
+    return structuralRows(sectionStructure(o.section, o.damping_ratio, q, mach));
   };
   LinearFlutterOptions lo;
   lo.qbar = qbar;
@@ -219,7 +219,6 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                         return w;
                       }()},
                      {"lu_nonzeros", linear.luNonzeros()}};
-  const std::string title = fmt::format("{} M {}", c.source(), mach);
   writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach));
   if (r.stopped) {
     s["stopped"] = "signal";

@@ -5,6 +5,8 @@
 // Schur complement D(lambda) (analysis/LinearFlutter.hpp; docs/linear-flutter.md). Writes
 // DIR/flutter.json, root_locus.csv and root_locus.svg.
 #include "analysis/Discretization.hpp"
+#include "analysis/LinearFlutter.hpp"
+#include "analysis/SectionAeroelastic.hpp"
 #include "analysis/SteadyAnalysis.hpp"
 #include "io/Case.hpp"
 
@@ -17,6 +19,9 @@ struct FlutterOutcome {
   RunOutcome run;
   nlohmann::json summary;  // the contents of flutter.json
 };
+
+// The section's modal equations as the structural rows of the linearized system (L = B load_scale).
+StructuralRows structuralRows(const SectionStructure& s);
 
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,

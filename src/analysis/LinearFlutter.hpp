@@ -85,8 +85,8 @@ public:
   Eigen::MatrixXcd forceTransfer(Complex lambda);
 
   // Eigenvalues of the full Jacobian J(rows) (all n unknowns, the structural rows replaced by
-  // `rows`) nearest `shift`, by shift-invert Arnoldi (complex KLU of J - shift I, `krylov`
-  // vectors): an independent check of the Schur-complement eigenvalues that also shows fluid
+  // `rows`) nearest `shift`, by shift-invert Arnoldi (`krylov` vectors; (J - shift I)^-1 by block
+  // elimination on the LU of J_ff - shift I): an independent check of the Schur-complement eigenvalues that also shows fluid
   // eigenvalues near the axis. Sorted by distance to the shift.
   struct RitzValue {
     Complex lambda;
@@ -147,7 +147,8 @@ struct AeroelasticEigenvalue {
   bool converged = false;
 };
 
-// Newton's method on det D(lambda) = 0 from `guess`: lambda <- lambda - 1 / tr(D^-1 D').
+// Newton's method on mu(lambda) = lambda from `guess`, mu the eigenvalue of A + L Gamma(lambda)
+// nearest the iterate (then D(lambda) right = 0).
 AeroelasticEigenvalue solveAeroelasticEigenvalue(AeroTransfer& system, const StructuralRows& rows,
                                                  Complex guess, const EigenOptions& options = {});
 

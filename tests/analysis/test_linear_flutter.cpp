@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "CoarseCase.hpp"
+#include "analysis/FlutterAnalysis.hpp"
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
 #include "coupling/MonolithicAeroelasticSystem.hpp"
@@ -199,12 +200,7 @@ BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
   auto rowsAt = [&](double q) {
-    const auto st = analysis::sectionStructure(o.section, o.damping_ratio, q, cc.fs.mach);
-    analysis::StructuralRows r;
-    r.A = st.state_space.A;
-    r.L = st.state_space.B * st.load_scale;
-    r.omega_alpha_flow = st.omega_alpha_flow;
-    return r;
+    return analysis::structuralRows(analysis::sectionStructure(o.section, o.damping_ratio, q, cc.fs.mach));
   };
   analysis::LinearizedAeroelasticSystem lin(pattern, values, system.structureOffset(), rowsAt(0.5));
   const auto rows = rowsAt(0.5);
