@@ -152,14 +152,22 @@ BOOST_AUTO_TEST_CASE(eigenvalue_sensitivity_matches_finite_differences) {
 BOOST_AUTO_TEST_CASE(reduced_model_matches_the_moments_at_its_shifts) {
   const Synthetic s;
   auto lin = s.linearized(0.5);
-  analysis::ReducedAeroTransfer rom(*lin, 2);
-  rom.addShift(Complex(0.0, 0.4));
-  // nf = 8 unknowns and 8 basis columns per shift: one shift spans everything unless the columns
-  // are dependent; use a bigger system to see interpolation: compare only at the shift here.
+  // One moment at one shift: 4 basis columns for 8 flow unknowns, so the model is a true reduction.
+  analysis::ReducedAeroTransfer rom(*lin, 1);
   const Complex s0(0.0, 0.4);
-  const auto exact = lin->evaluate(s0, true), red = rom.evaluate(s0, true);
+  rom.addShift(s0);
+  BOOST_TEST(rom.basisSize() == 4u);
+  const auto exact = lin->evaluate(s0, false), red = rom.evaluate(s0, false);
   BOOST_TEST((red.gamma - exact.gamma).norm() / exact.gamma.norm() < 1e-10);
-  BOOST_TEST((red.dgamma - exact.dgamma).norm() / exact.dgamma.norm() < 1e-9);
+  // Away from the shift it is an approximation, not the full model (the check above can fail).
+  const Complex s1(0.0, 1.5);
+  const auto e1 = lin->evaluate(s1, false), r1 = rom.evaluate(s1, false);
+  BOOST_TEST((r1.gamma - e1.gamma).norm() / e1.gamma.norm() > 1e-6);
+  // Two moments match the derivative too.
+  analysis::ReducedAeroTransfer rom2(*lin, 2);
+  rom2.addShift(Complex(0.0, 0.4));
+  const auto exact2 = lin->evaluate(s0, true), red2 = rom2.evaluate(s0, true);
+  BOOST_TEST((red2.dgamma - exact2.dgamma).norm() / exact2.dgamma.norm() < 1e-9);
 }
 
 BOOST_AUTO_TEST_CASE(crossing_is_where_the_whole_jacobian_has_an_imaginary_eigenvalue) {
