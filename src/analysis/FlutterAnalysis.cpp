@@ -9,6 +9,7 @@
 #include "io/SvgPlot.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <filesystem>
@@ -114,6 +115,12 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const double mach = disc.free_stream.mach;
   SectionAeroelasticOptions o = sectionOptionsFromCase(c);
   const std::vector<double> qbar = qbarPoints(c);
+  // Checked before the steady solve: the branches start from oscillatory wind-off modes.
+  for (std::size_t i = 0; i < o.damping_ratio.size(); ++i)
+    if (o.damping_ratio[i] >= 1.0)
+      throw std::invalid_argument(fmt::format("{}: structure.damping_ratios = [{}]: mode {} is overdamped; the "
+                                              "linear flutter analysis follows oscillatory branches (ratio < 1)",
+                                              c.source(), fmt::join(o.damping_ratio, ", "), i + 1));
   nlohmann::json s{{"analysis", "flutter"},
                    {"method", "linearized monolithic Jacobian: Schur complement onto the modal unknowns, Newton "
                               "per branch and Qbar, Newton on Re lambda(Qbar) = 0 per crossing"},

@@ -787,6 +787,11 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   BOOST_TEST(fs::exists(bout / "boundary.svg"));
 
   checkOneLineError(run(dir, {"flutter", caseFile(), "--out", (dir.path / "steady").string()}));
+  // An overdamped mode has no branch to follow: refused before the steady solve, naming the key.
+  const Result od = run(dir, withSets({"flutter", isogai, "--out", (dir.path / "overdamped").string()},
+                                      {"mesh.ni=41", "mesh.nj=13", "structure.damping_ratios=2,0"}));
+  checkOneLineError(od);
+  BOOST_TEST(od.err.find("structure.damping_ratios") != std::string::npos);
 
   const fs::path sout = dir.path / "stopped";
   const std::string cmd = quote(aeromolBin()) + " flutter " + quote(isogai) +
