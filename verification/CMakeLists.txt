@@ -47,3 +47,9 @@ add_test(NAME verification_linear_flutter
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/run.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter)
 set_tests_properties(verification_linear_flutter PROPERTIES LABELS verification TIMEOUT 5400)
+
+# Flutter sensitivities against finite differences of whole analyses (docs/linear-flutter.md).
+add_test(NAME verification_flutter_sensitivity
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/flutter_sensitivity/run.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/flutter_sensitivity)
+set_tests_properties(verification_flutter_sensitivity PROPERTIES LABELS verification TIMEOUT 3600)

@@ -467,6 +467,21 @@ io::Schema buildSchema() {
   add(Def("flutter.arnoldi_check", kBool, true,
           "aeromol flutter: confirm the flutter eigenvalue by shift-invert Arnoldi on the full coupled "
           "Jacobian (one more sparse LU of every unknown) and list the eigenvalues nearest to it."));
+  add(Def("flutter.sensitivities", kBool, true,
+          "aeromol flutter: derivatives of the flutter point (Qbar_f, V_f, omega_f/omega_alpha) with respect to "
+          "x_alpha, r_alpha, a, omega_h/omega_alpha and mu from the flutter eigenvalue's left and right "
+          "eigenvectors (no flow solve: only the structural rows and the mode combination change)."));
+  add(Def("flutter.classical", kBool, true,
+          "aeromol flutter: also the p-k and g methods on the linear frequency-domain GAFs tabulated from the "
+          "same aerodynamic model (gaf_table.csv), with V-g and V-f plots of all three methods (vg.svg, vg.csv)."));
+  add(Def("flutter.gaf_points", kInt, I{1201},
+          "aeromol flutter: frequencies of the GAF table, uniform from 0 to 1.5 times the highest wind-off "
+          "frequency over the Qbar range (cubic Hermite interpolation between them).")
+          .atLeast(4)
+          .atMost(100000));
+  add(Def("flutter.sensitivity_check", kBool, true,
+          "aeromol flutter: check each sensitivity by central differences of the crossing located again for "
+          "the perturbed structure (on the same aerodynamic model)."));
 
   // [output]
   add(Def("output.vtk", kBool, true, "Write the flow field as a VTK structured grid."));

@@ -1,6 +1,7 @@
 #include "analysis/FlutterAnalysis.hpp"
 
 #include "analysis/AeroelasticAnalysis.hpp"
+#include "analysis/ClassicalFlutter.hpp"
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
 #include "analysis/SteadySolver.hpp"
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <filesystem>
 #include <cmath>
+#include <tuple>
 #include <cstdio>
 
 namespace aeromol::analysis {
@@ -96,6 +98,63 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
   io::writeSvgPlot(out_dir + "/root_locus.svg", panels);
 }
 
+// V-g and V-f (speed index V = sqrt(Qbar), g = 2 sigma / omega) of every method on the same axes.
+void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string, const LinearFlutterResult*>>& methods,
+             const std::string& title) {
+  const std::size_t m = methods.front().second->branches.size();
+  std::vector<std::string> cols{"qbar", "speed_index"};
+  for (const auto& [name, r] : methods)
+    for (std::size_t b = 1; b <= m; ++b) {
+      cols.push_back(fmt::format("g{}_{}", b, name));
+      cols.push_back(fmt::format("omega{}_over_omega_alpha_{}", b, name));
+    }
+  io::CsvWriter w(out_dir + "/vg.csv", cols);
+  const auto& ref = methods.front().second->branches[0];
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    std::vector<double> row{ref[k].qbar, std::sqrt(ref[k].qbar)};
+    for (const auto& [name, r] : methods)
+      for (std::size_t b = 0; b < m; ++b) {
+        const bool have = b < r->branches.size() && k < r->branches[b].size();
+        row.push_back(have ? 2.0 * r->branches[b][k].sigma / r->branches[b][k].omega : NAN);
+        row.push_back(have ? r->branches[b][k].omega : NAN);
+      }
+    w.row(row);
+  }
+  w.close();
+  const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"};
+  std::vector<io::SvgPanel> panels;
+  io::SvgPanel vf{title + ": V-f", "speed index V = U / (b omega_alpha sqrt(mu))", "omega / omega_alpha", {}, false, {}};
+  for (std::size_t b = 0; b < m; ++b) {
+    io::SvgPanel vg{fmt::format("{}: mode {} V-g", title, b + 1), "speed index V = U / (b omega_alpha sqrt(mu))",
+                    "g = 2 sigma / omega", {}, true, {}};
+    for (std::size_t j = 0; j < methods.size(); ++j) {
+      const auto& [name, r] = methods[j];
+      if (b >= r->branches.size()) continue;
+      io::SvgSeries g{fmt::format("{}{}", name, m > 1 ? fmt::format(", mode {}", b + 1) : ""), {}, {}, colors[j % 4]};
+      io::SvgSeries f = g;
+      for (const auto& p : r->branches[b]) {
+        g.x.push_back(std::sqrt(p.qbar));
+        g.y.push_back(2.0 * p.sigma / p.omega);
+        f.x.push_back(std::sqrt(p.qbar));
+        f.y.push_back(p.omega);
+      }
+      vg.series.push_back(g);
+      vf.series.push_back(f);
+      if (j == 0)
+        for (const auto& x : r->crossings)
+          if (x.branch == b && x.onset) {
+            const std::string label = fmt::format("flutter V {:.4f} (Qbar {:.4f}), w/w_a {:.4f}", std::sqrt(x.qbar),
+                                                  x.qbar, x.omega);
+            vg.markers.push_back({std::sqrt(x.qbar), 0.0, label});
+            vf.markers.push_back({std::sqrt(x.qbar), x.omega, label});
+          }
+    }
+    panels.push_back(vg);
+  }
+  panels.push_back(vf);
+  io::writeSvgPlot(out_dir + "/vg.svg", panels);
+}
+
 }  // namespace
 
 StructuralRows structuralRows(const SectionStructure& s) {
@@ -104,6 +163,53 @@ StructuralRows structuralRows(const SectionStructure& s) {
   r.L = s.state_space.B * s.load_scale;
   r.omega_alpha_flow = s.omega_alpha_flow;
   return r;
+}
+
+std::vector<StructuralParameter> sectionParameters(const structure::TypicalSection& section,
+                                                   const std::vector<double>& damping_ratio, double mach) {
+  auto modeMatrix = [](const structure::TypicalSection& s) {
+    const auto modes = structure::freeVibration(s);
+    Eigen::MatrixXd psi(2, static_cast<Eigen::Index>(modes.size()));
+    for (std::size_t j = 0; j < modes.size(); ++j) {
+      psi(0, static_cast<Eigen::Index>(j)) = modes[j].h_over_b;
+      psi(1, static_cast<Eigen::Index>(j)) = modes[j].alpha;
+    }
+    return psi;
+  };
+  const Eigen::MatrixXd psi0_inverse = modeMatrix(section).inverse();
+  using Setter = std::function<void(structure::TypicalSection&, double)>;
+  const std::vector<std::tuple<std::string, double, Setter>> list{
+      {"x_alpha", section.x_alpha, [](structure::TypicalSection& s, double v) { s.x_alpha = v; }},
+      {"r_alpha", section.r_alpha, [](structure::TypicalSection& s, double v) { s.r_alpha = v; }},
+      {"a", section.a, [](structure::TypicalSection& s, double v) { s.a = v; }},
+      {"omega_h_over_omega_alpha", section.omega_h / section.omega_alpha,
+       [](structure::TypicalSection& s, double v) { s.omega_h = v * s.omega_alpha; }},
+      {"mu", section.mu, [](structure::TypicalSection& s, double v) { s.mu = v; }}};
+  std::vector<StructuralParameter> out;
+  for (const auto& [name, value, set] : list) {
+    StructuralParameter p;
+    p.name = name;
+    p.value = value;
+    // The mass matrix is singular at r_alpha = |x_alpha| (0.065 apart for Case A): the modes' Taylor
+    // series converge only within that distance, so the step is a small fraction of it.
+    p.step = 1e-3 * std::min(std::max(1.0, std::abs(value)), section.r_alpha - std::abs(section.x_alpha));
+    auto changed = [section, set = set](double v) {
+      structure::TypicalSection s = section;
+      set(s, v);
+      return s;
+    };
+    p.rows = [changed, damping_ratio, mach](double qbar, double v) {
+      return structuralRows(sectionStructure(changed(v), damping_ratio, qbar, mach));
+    };
+    p.modes = [changed, modeMatrix, psi0_inverse, a0 = section.a](double v) {
+      const structure::TypicalSection s = changed(v);
+      Eigen::Matrix2d T;
+      T << 1.0, a0 - s.a, 0.0, 1.0;
+      return Eigen::MatrixXd(psi0_inverse * T * modeMatrix(s));
+    };
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 template <int Dim>
@@ -182,6 +288,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.reduced_model = c.flag("flutter.reduced_model");
   lo.shift_ratio = c.real("flutter.shift_ratio");
   lo.moments = static_cast<int>(c.integer("flutter.reduced_moments"));
+  if (c.flag("flutter.sensitivities")) lo.parameters = sectionParameters(o.section, o.damping_ratio, mach);
+  lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
   const auto t_locus = Clock::now();
   const LinearFlutterResult r = linearFlutter(linear, family, lo, [&](const std::string& line) {
@@ -214,6 +322,18 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     s["omega_flutter_over_omega_alpha"] = r.flutter->omega;
     s["flutter_mode"] = r.flutter->branch + 1;
   }
+  if (!r.sensitivities.empty()) {
+    nlohmann::json js = nlohmann::json::object();
+    for (const auto& x : r.sensitivities)
+      js[x.name] = {{"value", x.value},
+                    {"dqbar_flutter", x.dqbar},
+                    {"dspeed_index_flutter", x.dspeed_index},
+                    {"domega_flutter_over_omega_alpha", x.domega},
+                    {"check_dqbar_flutter", std::isfinite(x.dqbar_check) ? nlohmann::json(x.dqbar_check) : nullptr},
+                    {"check_domega_flutter_over_omega_alpha",
+                     std::isfinite(x.domega_check) ? nlohmann::json(x.domega_check) : nullptr}};
+    s["sensitivities"] = js;
+  }
   s["statistics"] = {{"unknowns", pattern.rows()},
                      {"jacobian_nonzeros", pattern.nonzeros()},
                      {"jacobian_seconds", jacobian_seconds},
@@ -236,6 +356,66 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     s["failure"] = r.failure;
     return finish(2, fmt::format("{}: M {}: {} (the root locus so far is in {})", c.source(), mach, r.failure,
                                  out_dir));
+  }
+  // The classical methods on the linear frequency-domain GAFs tabulated from the same model.
+  if (c.flag("flutter.classical")) {
+    const auto t_classical = Clock::now();
+    double w_max = 0.0;
+    for (double q : {qbar.front(), qbar.back()}) {
+      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(family(q).A).eigenvalues();
+      for (Eigen::Index i = 0; i < ev.size(); ++i) w_max = std::max(w_max, ev(i).imag());
+    }
+    const auto points = static_cast<std::size_t>(c.integer("flutter.gaf_points"));
+    std::vector<double> omega;
+    for (std::size_t k = 0; k < points; ++k)
+      omega.push_back(1.5 * w_max * static_cast<double>(k) / static_cast<double>(points - 1));
+    AeroTransfer& source = r.reduced ? static_cast<AeroTransfer&>(*r.reduced) : linear;
+    const GafTable table = tabulateForces(source, omega);
+    writeGafTable(out_dir + "/gaf_table.csv", table, mach);
+    LinearFlutterOptions co = lo;
+    co.parameters.clear();
+    co.eigen.max_iterations = 200;  // linear convergence: the methods' forces are not analytic in lambda
+    std::vector<LinearFlutterResult> classical;
+    nlohmann::json jc{{"gaf_table", {{"points", points}, {"omega_max_flow_units", omega.back()},
+                                      {"k_max", omega.back() / (2.0 * mach)}, {"source", r.reduced ? "reduced model" : "full model"}}}};
+    for (const TabulatedMethod method : {TabulatedMethod::PK, TabulatedMethod::G}) {
+      TabulatedAeroTransfer tm(table, method);
+      classical.push_back(linearFlutter(tm, linear.modeCount(), family, co));
+      const auto& rc = classical.back();
+      nlohmann::json jm{{"qbar_flutter", nullptr}, {"speed_index_flutter", nullptr}, {"omega_flutter_over_omega_alpha", nullptr}};
+      if (rc.flutter) {
+        jm["qbar_flutter"] = rc.flutter->qbar;
+        jm["speed_index_flutter"] = std::sqrt(rc.flutter->qbar);
+        jm["omega_flutter_over_omega_alpha"] = rc.flutter->omega;
+        if (r.flutter) {
+          jm["difference_from_eigenvalues"] = {{"qbar", rc.flutter->qbar - r.flutter->qbar},
+                                               {"omega_over_omega_alpha", rc.flutter->omega - r.flutter->omega}};
+        }
+      }
+      if (!rc.failure.empty()) jm["failure"] = rc.failure;
+      jm["modes"] = nlohmann::json::array();
+      for (const auto& br : rc.branches) {
+        nlohmann::json b{{"qbar", nlohmann::json::array()}, {"g", nlohmann::json::array()},
+                         {"sigma_over_omega_alpha", nlohmann::json::array()}, {"omega_over_omega_alpha", nlohmann::json::array()}};
+        for (const auto& p : br) {
+          b["qbar"].push_back(p.qbar);
+          b["g"].push_back(2.0 * p.sigma / p.omega);
+          b["sigma_over_omega_alpha"].push_back(p.sigma);
+          b["omega_over_omega_alpha"].push_back(p.omega);
+        }
+        jm["modes"].push_back(b);
+      }
+      jc[methodName(method)] = jm;
+      if (verbose && rc.flutter)
+        fmt::print("{} method on the tabulated GAFs ({} frequencies): flutter at Qbar {:.6f}, w/w_a {:.6f} "
+                   "({:+.1e}, {:+.1e} from the eigenvalues)\n", methodName(method), points, rc.flutter->qbar,
+                   rc.flutter->omega, r.flutter ? rc.flutter->qbar - r.flutter->qbar : NAN,
+                   r.flutter ? rc.flutter->omega - r.flutter->omega : NAN);
+    }
+    jc["seconds"] = since(t_classical);
+    s["classical"] = jc;
+    writeVg(out_dir, {{"eigenvalues", &r}, {"p-k", &classical[0]}, {"g", &classical[1]}},
+            std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach));
   }
   // Independent check: the eigenvalues of the full coupled Jacobian nearest the flutter eigenvalue.
   if (r.flutter && c.flag("flutter.arnoldi_check")) {

@@ -23,6 +23,14 @@ struct FlutterOutcome {
 // The section's modal equations as the structural rows of the linearized system (L = B load_scale).
 StructuralRows structuralRows(const SectionStructure& s);
 
+// The section's structural parameters x_alpha, r_alpha, a, omega_h/omega_alpha and mu as
+// StructuralParameters of the flutter point. A changed section has other coupled modes (and, for a,
+// another pivot); each is a rigid motion, i.e. a combination of the assembled section's two modes:
+//   C(p) = Psi0^-1 T Psi(p),  Psi = [h/b; alpha] per mode (columns),  T = [[1, a0 - a], [0, 1]]
+// (plunge at the assembled elastic axis: h0/b = h/b + alpha (a0 - a)).
+std::vector<StructuralParameter> sectionParameters(const structure::TypicalSection& section,
+                                                   const std::vector<double>& damping_ratio, double mach);
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control);

@@ -149,6 +149,18 @@ Eigen::MatrixXcd LinearizedAeroelasticSystem::forceTransfer(Complex lambda) {
   return g.leftCols(M) + lambda * g.rightCols(M);
 }
 
+Transfer CombinedModes::evaluate(Complex lambda, bool derivative) {
+  const auto m = C_.rows();
+  const Eigen::MatrixXcd C = C_.cast<Complex>();
+  Eigen::MatrixXcd CC = Eigen::MatrixXcd::Zero(2 * m, 2 * m);
+  CC.topLeftCorner(m, m) = C;      // displacements q
+  CC.bottomRightCorner(m, m) = C;  // velocities q'
+  Transfer t = assembled_.evaluate(lambda, derivative);
+  t.gamma = C.transpose() * t.gamma * CC;
+  if (derivative) t.dgamma = C.transpose() * t.dgamma * CC;
+  return t;
+}
+
 void ReducedAeroTransfer::addShifts(const std::vector<Complex>& shifts) {
   const int n = static_cast<int>(shifts.size());
   std::vector<std::vector<Eigen::MatrixXcd>> X(shifts.size());
@@ -327,8 +339,10 @@ AeroelasticEigenvalue solveAeroelasticEigenvalue(AeroTransfer& system, const Str
   return e;
 }
 
-Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL) {
-  const Eigen::MatrixXcd dP = dA.cast<Complex>() + dL.cast<Complex>() * e.gamma;
+Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL,
+                              const Eigen::MatrixXcd& dgamma, const Eigen::MatrixXd& L) {
+  Eigen::MatrixXcd dP = dA.cast<Complex>() + dL.cast<Complex>() * e.gamma;
+  if (dgamma.size() > 0) dP += L.cast<Complex>() * dgamma;
   return (e.left.adjoint() * dP * e.right)(0, 0) / (e.left.adjoint() * e.dD * e.right)(0, 0);
 }
 
@@ -427,6 +441,65 @@ std::vector<Complex> coveringShifts(const std::vector<Complex>& first, const std
   return out;
 }
 
+// Fourth-order central difference of a small matrix-valued function.
+template <class F>
+Eigen::MatrixXd derivative4(const F& f, double p, double h) {
+  return (f(p - 2 * h) - 8.0 * f(p - h) + 8.0 * f(p + h) - f(p + 2 * h)) / (12.0 * h);
+}
+
+FlutterSensitivity flutterSensitivity(AeroTransfer& model, const StructuralFamily& family, const FlutterCrossing& c,
+                                      const StructuralParameter& par, const LinearFlutterOptions& o, std::size_t m) {
+  const double q = c.qbar;
+  const StructuralRows s = family(q);
+  const auto e = solveAeroelasticEigenvalue(model, s, c.lambda, o.eigen);
+  if (!e.converged)
+    throw std::runtime_error(fmt::format("linear flutter: sensitivity to {}: the flutter eigenvalue at Qbar {} did "
+                                         "not converge again", par.name, q));
+  const auto [dAq, dLq] = structuralDerivative(family, q);
+  const Complex dlq = eigenvalueSensitivity(e, dAq, dLq);
+  const double p0 = par.value, h = par.step;
+  const Eigen::MatrixXd dA = derivative4([&](double p) { return par.rows(q, p).A; }, p0, h);
+  const Eigen::MatrixXd dL = derivative4([&](double p) { return par.rows(q, p).L; }, p0, h);
+  const Eigen::MatrixXd dC = derivative4([&](double p) { return par.modes(p); }, p0, h);
+  const double dwa_dp = derivative4([&](double p) {
+    return Eigen::MatrixXd::Constant(1, 1, par.rows(q, p).omega_alpha_flow);
+  }, p0, h)(0, 0);
+  const double dwa_dq = (family(q * (1 + 1e-6)).omega_alpha_flow - family(q * (1 - 1e-6)).omega_alpha_flow) /
+                        (2e-6 * q);
+  const auto M = static_cast<Eigen::Index>(m);
+  Eigen::MatrixXcd dCC = Eigen::MatrixXcd::Zero(2 * M, 2 * M);
+  dCC.topLeftCorner(M, M) = dC.cast<Complex>();
+  dCC.bottomRightCorner(M, M) = dC.cast<Complex>();
+  const Eigen::MatrixXcd dgamma = dC.transpose().cast<Complex>() * e.gamma + e.gamma * dCC;
+  const Complex dlp = eigenvalueSensitivity(e, dA, dL, dgamma, s.L);
+  FlutterSensitivity r;
+  r.name = par.name;
+  r.value = p0;
+  r.dqbar = -dlp.real() / dlq.real();
+  r.dspeed_index = r.dqbar / (2.0 * std::sqrt(q));
+  // omega_f / omega_alpha = Im lambda / w_alpha(Qbar, p), along the flutter point's path.
+  const double wa = s.omega_alpha_flow, dim = dlp.imag() + dlq.imag() * r.dqbar;
+  r.domega = dim / wa - e.lambda.imag() / (wa * wa) * (dwa_dp + dwa_dq * r.dqbar);
+  if (!o.sensitivity_check) return r;
+  // Check: the crossing of the perturbed structure located again on the same aerodynamic model.
+  LinearFlutterOptions tight = o;
+  tight.crossing_tolerance = 1e-12;
+  auto relocate = [&](double p) {
+    CombinedModes combined(model, par.modes(p));
+    const StructuralFamily perturbed = [&](double qb) { return par.rows(qb, p); };
+    return locateCrossing(combined, perturbed, c.branch, 0.5 * q, 2.0 * q, c.onset, q, Complex(0.0, c.omega), tight,
+                          m);
+  };
+  try {
+    const FlutterCrossing plus = relocate(p0 + h), minus = relocate(p0 - h);
+    r.dqbar_check = (plus.qbar - minus.qbar) / (2 * h);
+    r.domega_check = (plus.omega - minus.omega) / (2 * h);
+  } catch (const std::runtime_error&) {
+    // left NaN: reported as not checked
+  }
+  return r;
+}
+
 std::vector<Complex> windOff(const Eigen::MatrixXd& A) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   std::vector<Complex> w;
@@ -438,21 +511,26 @@ std::vector<Complex> windOff(const Eigen::MatrixXd& A) {
 
 }  // namespace
 
-LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const StructuralFamily& family,
-                                  const LinearFlutterOptions& o,
-                                  const std::function<void(const std::string&)>& progress) {
+namespace {
+
+// The root locus on `exact` (system: the linearized system it is, for the reduced model and the
+// factorization count; null for any other model, e.g. tabulated forces: no reduced model then).
+LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* system, std::size_t m,
+                              const StructuralFamily& family, LinearFlutterOptions o,
+                              const std::function<void(const std::string&)>& progress) {
+  if (!system) o.reduced_model = false;
   if (o.qbar.empty()) throw std::invalid_argument("linear flutter: no Qbar points");
   if (!std::is_sorted(o.qbar.begin(), o.qbar.end()) || !(o.qbar.front() > 0))
     throw std::invalid_argument("linear flutter: the Qbar points must be positive and ascending");
-  const std::size_t m = system.modeCount();
-  const long f0 = system.factorizations();
+  const long f0 = system ? system->factorizations() : 0;
   LinearFlutterResult r;
   const std::vector<Complex> start = windOff(family(o.qbar.front()).A);
   if (start.size() != m)
     throw std::invalid_argument(fmt::format("linear flutter: {} oscillatory wind-off modes for {} modes "
                                             "(overdamped modes are not followed)", start.size(), m));
-  ReducedAeroTransfer reduced(system, o.moments);
-  StoppableTransfer model(o.reduced_model ? static_cast<AeroTransfer&>(reduced) : system, o.stop_requested);
+  std::shared_ptr<ReducedAeroTransfer> rom;
+  if (o.reduced_model) rom = std::make_shared<ReducedAeroTransfer>(*system, o.moments);
+  StoppableTransfer model(o.reduced_model ? static_cast<AeroTransfer&>(*rom) : exact, o.stop_requested);
   auto checkStop = [&] {
     if (o.stop_requested && o.stop_requested()) throw Stopped{};
   };
@@ -466,10 +544,10 @@ LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const Str
         checkStop();
         const std::vector<Complex> g(shifts.begin() + static_cast<std::ptrdiff_t>(k),
                                      shifts.begin() + static_cast<std::ptrdiff_t>(std::min(shifts.size(), k + group)));
-        reduced.addShifts(g);
+        rom->addShifts(g);
         std::string w;
         for (const auto& z : g) w += fmt::format(" {:.5f}i", z.imag());
-        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}", w, reduced.basisSize()));
+        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}", w, rom->basisSize()));
       }
     }
     for (std::size_t k = 0; k < o.qbar.size(); ++k) {
@@ -520,7 +598,7 @@ LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const Str
         if (o.reduced_model) {
           for (int pass = 0; pass < 6; ++pass) {
             checkStop();
-            reduced.addShift(Complex(0.0, c.lambda.imag()));
+            rom->addShift(Complex(0.0, c.lambda.imag()));
             const FlutterCrossing next =
                 locateCrossing(model, family, b, lo, hi, onset, c.qbar, Complex(0.0, c.omega), o, m);
             const std::pair<double, double> change{std::abs(next.qbar - c.qbar), std::abs(next.omega - c.omega)};
@@ -529,7 +607,7 @@ LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const Str
             c.refinement_omega_change = change.second;
             if (progress)
               progress(fmt::format("mode {} crossing with shift {:.6f}i: Qbar {:.7f}, w/w_a {:.7f} (moved {:.1e}, "
-                                   "{:.1e})", b + 1, reduced.shifts().back().imag(), c.qbar, c.omega, change.first,
+                                   "{:.1e})", b + 1, rom->shifts().back().imag(), c.qbar, c.omega, change.first,
                                    change.second));
             if (change.first <= 1e-7 * c.qbar && change.second <= 1e-7) break;
           }
@@ -549,10 +627,42 @@ LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const Str
       r.flutter = c;
       break;
     }
-  r.factorizations = system.factorizations() - f0;
-  r.reduced_basis = o.reduced_model ? reduced.basisSize() : 0;
-  r.shifts = reduced.shifts();
+  if (r.flutter && r.failure.empty() && !r.stopped) {
+    try {
+      for (const auto& par : o.parameters) {
+        r.sensitivities.push_back(flutterSensitivity(model, family, *r.flutter, par, o, m));
+        const auto& x = r.sensitivities.back();
+        if (progress)
+          progress(fmt::format("dQbar_f/d{} = {:+.6g} ({}), d(w_f/w_a)/d{} = {:+.6g}", x.name, x.dqbar,
+                               std::isfinite(x.dqbar_check) ? fmt::format("re-located crossings: {:+.6g}", x.dqbar_check)
+                                                            : std::string("not checked"),
+                               x.name, x.domega));
+      }
+    } catch (const std::runtime_error& e) {
+      r.failure = e.what();
+    } catch (const Stopped&) {
+      r.stopped = true;
+    }
+  }
+  r.factorizations = system ? system->factorizations() - f0 : 0;
+  r.reduced_basis = rom ? rom->basisSize() : 0;
+  if (rom) r.shifts = rom->shifts();
+  r.reduced = rom;
   return r;
+}
+
+}  // namespace
+
+LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const StructuralFamily& family,
+                                  const LinearFlutterOptions& options,
+                                  const std::function<void(const std::string&)>& progress) {
+  return rootLocus(system, &system, system.modeCount(), family, options, progress);
+}
+
+LinearFlutterResult linearFlutter(AeroTransfer& model, std::size_t modes, const StructuralFamily& family,
+                                  const LinearFlutterOptions& options,
+                                  const std::function<void(const std::string&)>& progress) {
+  return rootLocus(model, nullptr, modes, family, options, progress);
 }
 
 }  // namespace aeromol::analysis

@@ -26,6 +26,7 @@
 #include <Eigen/Dense>
 
 #include <atomic>
+#include <cmath>
 #include <complex>
 #include <functional>
 #include <memory>
@@ -132,6 +133,24 @@ private:
   Eigen::MatrixXcd V_, Jr_, br_, cr_;
 };
 
+// Modes that are fixed combinations of the assembled ones: new mode j = sum_i C(i, j) assembled
+// mode i. The wall and mesh motion, the wall velocity and the generalized forces C_Qi = -∮Cp n.d_i
+// are linear in the shapes at the linearization point (G_s bilinear), so
+//   Gamma_new(lambda) = C^T Gamma(lambda) (C ⊕ C)
+// with no new flow solve. This is how another structure (other coupled modes, another elastic
+// axis: every rigid motion of a section is a combination of two of them) reuses the flow block's
+// factorizations (flutter sensitivities, docs/linear-flutter.md).
+class CombinedModes final : public AeroTransfer {
+public:
+  CombinedModes(AeroTransfer& assembled, Eigen::MatrixXd combination)
+      : assembled_(assembled), C_(std::move(combination)) {}
+  Transfer evaluate(Complex lambda, bool derivative) override;
+
+private:
+  AeroTransfer& assembled_;
+  Eigen::MatrixXd C_;  // m x m
+};
+
 struct EigenOptions {
   double tolerance = 1e-11;  // |Newton step| <= tolerance * omega_alpha_flow
   int max_iterations = 30;
@@ -152,8 +171,10 @@ struct AeroelasticEigenvalue {
 AeroelasticEigenvalue solveAeroelasticEigenvalue(AeroTransfer& system, const StructuralRows& rows,
                                                  Complex guess, const EigenOptions& options = {});
 
-// d lambda / d p of a converged eigenvalue, given dA/dp and dL/dp (left and right eigenvectors).
-Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL);
+// d lambda / d p of a converged eigenvalue, given dA/dp and dL/dp (left and right eigenvectors),
+// and d Gamma / d p if the aerodynamic forces change with p too.
+Complex eigenvalueSensitivity(const AeroelasticEigenvalue& e, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& dL,
+                              const Eigen::MatrixXcd& dgamma = {}, const Eigen::MatrixXd& L = {});
 
 struct RootLocusPoint {
   double qbar = 0.0;
@@ -175,6 +196,32 @@ struct FlutterCrossing {
   double refinement_qbar_change = 0.0, refinement_omega_change = 0.0;
 };
 
+// A structural parameter p whose effect on the flutter point is wanted: the structural rows at
+// (Qbar, p) and the modes at p as combinations of the assembled ones (CombinedModes; the identity
+// at p = value). Derivatives of both are taken by fourth-order central differences with `step`
+// (they are small closed-form matrices); everything aerodynamic comes from the eigenvectors.
+struct StructuralParameter {
+  std::string name;
+  double value = 0.0;
+  double step = 1e-3;
+  std::function<StructuralRows(double qbar, double p)> rows;
+  std::function<Eigen::MatrixXd(double p)> modes;
+};
+
+// d(flutter point)/dp at a crossing: Re lambda(Qbar_f(p), p) = 0, so
+//   dQbar_f/dp = -Re(dlambda/dp) / Re(dlambda/dQbar),
+// dlambda/dp = w^H (dA + dL Gamma + L dGamma) v / w^H D' v, dGamma = dC^T Gamma + Gamma (dC ⊕ dC).
+struct FlutterSensitivity {
+  std::string name;
+  double value = 0.0;
+  double dqbar = 0.0;        // dQbar_f / dp
+  double dspeed_index = 0.0;  // dV_f / dp, V_f = sqrt(Qbar_f)
+  double domega = 0.0;       // d(omega_f / omega_alpha) / dp
+  // The check: central differences (p ± step) of the crossing located again (Newton on
+  // Re lambda(Qbar) = 0 with the perturbed rows and CombinedModes). NaN if not asked for.
+  double dqbar_check = NAN, domega_check = NAN;
+};
+
 struct LinearFlutterOptions {
   std::vector<double> qbar;  // root-locus points, ascending
   EigenOptions eigen;
@@ -186,6 +233,10 @@ struct LinearFlutterOptions {
   bool reduced_model = true;
   double shift_ratio = 1.5;
   int moments = 4;  // per shift: Gamma and its first moments-1 derivatives are matched there
+  // Sensitivities of the first onset (LinearFlutterResult::sensitivities), checked by finite
+  // differences of the re-located crossing if `sensitivity_check`.
+  std::vector<StructuralParameter> parameters;
+  bool sensitivity_check = true;
   // Polled before every sparse LU and every Qbar point: true ends the analysis (`stopped`).
   std::function<bool()> stop_requested;
 };
@@ -197,6 +248,9 @@ struct LinearFlutterResult {
   long factorizations = 0;
   std::size_t reduced_basis = 0;             // 0: exact Gamma throughout
   std::vector<Complex> shifts;               // of the reduced model, in the order added
+  // The reduced model as refined at the crossings (null: exact Gamma); it refers to the system.
+  std::shared_ptr<ReducedAeroTransfer> reduced;
+  std::vector<FlutterSensitivity> sensitivities;  // of `flutter`, per options.parameters
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
   bool stopped = false;  // by stop_requested
 };
@@ -206,6 +260,11 @@ struct LinearFlutterResult {
 // with d lambda/d Qbar from the eigenvectors. `progress` gets one line per Qbar point. A point that
 // does not converge ends the locus: `failure` names its Qbar and branch, what was done is kept.
 LinearFlutterResult linearFlutter(LinearizedAeroelasticSystem& system, const StructuralFamily& family,
+                                  const LinearFlutterOptions& options,
+                                  const std::function<void(const std::string&)>& progress = {});
+// The same on any aerodynamic model of `modes` modes (e.g. tabulated forces, analysis/ClassicalFlutter):
+// the forces as given throughout (options.reduced_model is ignored).
+LinearFlutterResult linearFlutter(AeroTransfer& model, std::size_t modes, const StructuralFamily& family,
                                   const LinearFlutterOptions& options,
                                   const std::function<void(const std::string&)>& progress = {});
 

@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "CoarseCase.hpp"
+#include "SyntheticAeroelastic.hpp"
 #include "analysis/FlutterAnalysis.hpp"
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
@@ -16,76 +17,9 @@
 
 using namespace aeromol;
 using analysis::Complex;
+using testing::Synthetic;
 
 namespace {
-
-// A synthetic aeroelastic system: a stable "fluid" of nf unknowns driven by the modes, whose
-// response feeds back as generalized forces; the structure x' = A x + L u of two modes whose
-// frequencies scale as 1/sqrt(Qbar) (as the section's in flow units) with load rows L = B.
-struct Synthetic {
-  int nf = 8, m = 2;
-  Eigen::MatrixXd Jff, Jfs, Gf, Gs;
-  Synthetic() {
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    Jff = Eigen::MatrixXd::Zero(nf, nf);
-    for (int i = 0; i < nf; ++i) {
-      Jff(i, i) = -0.3 - 0.2 * i;
-      for (int j = 0; j < nf; ++j)
-        if (j != i) Jff(i, j) = 0.15 * u(rng);
-    }
-    Jfs = Eigen::MatrixXd::Zero(nf, 2 * m);
-    Gf = Eigen::MatrixXd::Zero(m, nf);
-    for (int i = 0; i < nf; ++i)
-      for (int j = 0; j < 2 * m; ++j) Jfs(i, j) = u(rng);
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j < nf; ++j) Gf(i, j) = 0.2 * u(rng);
-    Gs = 0.05 * Eigen::MatrixXd::Random(m, 2 * m);
-  }
-  analysis::StructuralRows rows(double qbar) const {
-    analysis::StructuralRows r;
-    const double w0 = 0.8 / std::sqrt(qbar);
-    r.omega_alpha_flow = w0;
-    const double w[2] = {0.7 * w0, 1.6 * w0};
-    r.A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
-    r.L = Eigen::MatrixXd::Zero(2 * m, m);
-    for (int i = 0; i < m; ++i) {
-      r.A(i, m + i) = 1.0;
-      r.A(m + i, i) = -w[i] * w[i];
-      r.A(m + i, m + i) = -0.01 * w[i];
-      r.L(m + i, i) = 0.6;
-    }
-    return r;
-  }
-  Eigen::MatrixXd full(double qbar) const {
-    const auto r = rows(qbar);
-    Eigen::MatrixXd J(nf + 2 * m, nf + 2 * m);
-    J << Jff, Jfs, r.L * Gf, r.A + r.L * Gs;
-    return J;
-  }
-  static std::pair<time::CsrPattern, std::vector<double>> csr(const Eigen::MatrixXd& J) {
-    time::CsrPattern p;
-    std::vector<double> v;
-    p.row_start.push_back(0);
-    for (Eigen::Index i = 0; i < J.rows(); ++i) {
-      for (Eigen::Index j = 0; j < J.cols(); ++j)
-        if (J(i, j) != 0.0) {
-          p.column.push_back(j);
-          v.push_back(J(i, j));
-        }
-      p.row_start.push_back(static_cast<std::int64_t>(p.column.size()));
-    }
-    return {p, v};
-  }
-  std::unique_ptr<analysis::LinearizedAeroelasticSystem> linearized(double qbar) const {
-    const auto [p, v] = csr(full(qbar));
-    return std::make_unique<analysis::LinearizedAeroelasticSystem>(p, v, static_cast<std::size_t>(nf), rows(qbar));
-  }
-  Eigen::MatrixXcd gamma(Complex lambda) const {
-    const Eigen::MatrixXcd M = lambda * Eigen::MatrixXcd::Identity(nf, nf) - Jff.cast<Complex>();
-    return Gs.cast<Complex>() + Gf.cast<Complex>() * M.partialPivLu().solve(Jfs.cast<Complex>());
-  }
-};
 
 Complex nearestDense(const Eigen::MatrixXd& J, Complex z) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(J);
@@ -189,12 +123,14 @@ BOOST_AUTO_TEST_CASE(crossing_is_where_the_whole_jacobian_has_an_imaginary_eigen
   }
 }
 
-// The coarse flow case (41 x 13, M 0.5): the Schur-complement eigenvalue of each branch is an
-// eigenvalue of the full coupled Jacobian (shift-invert Arnoldi with KLU on every unknown), and the
-// reduced model is exact at its shifts.
-BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
-  testing::CoarseCase cc;
+namespace {
+
+// The linearized system of the coarse flow case at Qbar 0.5 for a section (the exact coupled
+// Jacobian of the fully implicit monolithic system at the steady state).
+std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const testing::CoarseCase& cc,
+                                                                        const structure::TypicalSection& section) {
   analysis::SectionAeroelasticOptions o;
+  o.section = section;
   o.qbar = 0.5;
   auto problem = analysis::sectionProblem<2>(*cc.r2_, *cc.r1_, cc.block, cc.layout, cc.steady.state, o);
   coupling::MonolithicOptions mo;
@@ -207,10 +143,24 @@ BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
   const auto pattern = *system.jacobianPattern();
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
+  return std::make_unique<analysis::LinearizedAeroelasticSystem>(
+      pattern, values, system.structureOffset(),
+      analysis::structuralRows(analysis::sectionStructure(section, o.damping_ratio, 0.5, cc.fs.mach)));
+}
+
+}  // namespace
+
+// The coarse flow case (41 x 13, M 0.5): the Schur-complement eigenvalue of each branch is an
+// eigenvalue of the full coupled Jacobian (shift-invert Arnoldi with KLU on every unknown), and the
+// reduced model is exact at its shifts.
+BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
+  testing::CoarseCase cc;
+  analysis::SectionAeroelasticOptions o;
+  auto lin_ptr = coarseLinearized(cc, o.section);
+  auto& lin = *lin_ptr;
   auto rowsAt = [&](double q) {
     return analysis::structuralRows(analysis::sectionStructure(o.section, o.damping_ratio, q, cc.fs.mach));
   };
-  analysis::LinearizedAeroelasticSystem lin(pattern, values, system.structureOffset(), rowsAt(0.5));
   const auto rows = rowsAt(0.5);
   const auto modes = structure::freeVibration(o.section);
   for (const auto& md : modes) {
@@ -230,4 +180,133 @@ BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
   const auto exact = lin.evaluate(sh, true), red = rom.evaluate(sh, true);
   BOOST_TEST((red.gamma - exact.gamma).norm() / exact.gamma.norm() < 1e-9);
   BOOST_TEST((red.dgamma - exact.dgamma).norm() / exact.dgamma.norm() < 1e-7);
+}
+
+namespace {
+
+// The synthetic system with its modes replaced by combinations C of the assembled ones, assembled
+// directly (J_fs (C ⊕ C), C^T G_f, C^T G_s (C ⊕ C)): the reference for CombinedModes.
+std::unique_ptr<analysis::LinearizedAeroelasticSystem> combinedSynthetic(const Synthetic& s, const Eigen::MatrixXd& C,
+                                                                         const analysis::StructuralRows& rows) {
+  Synthetic t = s;
+  Eigen::MatrixXd CC = Eigen::MatrixXd::Zero(2 * s.m, 2 * s.m);
+  CC.topLeftCorner(s.m, s.m) = C;
+  CC.bottomRightCorner(s.m, s.m) = C;
+  t.Jfs = s.Jfs * CC;
+  t.Gf = C.transpose() * s.Gf;
+  t.Gs = C.transpose() * s.Gs * CC;
+  Eigen::MatrixXd J(s.nf + 2 * s.m, s.nf + 2 * s.m);
+  J << t.Jff, t.Jfs, rows.L * t.Gf, rows.A + rows.L * t.Gs;
+  const auto [p, v] = Synthetic::csr(J);
+  return std::make_unique<analysis::LinearizedAeroelasticSystem>(p, v, static_cast<std::size_t>(s.nf), rows);
+}
+
+}  // namespace
+
+// Flutter sensitivities (item 8): a parameter that moves a structural frequency, the load rows and
+// mixes the modes. The eigenvector derivative is checked against the built-in check and against
+// central differences of the whole analysis on systems assembled with the perturbed structure.
+BOOST_AUTO_TEST_CASE(flutter_sensitivity_matches_whole_analyses_of_the_perturbed_structure) {
+  const Synthetic s;
+  auto lin = s.linearized(0.5);
+  const double p0 = 0.3;
+  analysis::StructuralParameter par;
+  par.name = "p";
+  par.value = p0;
+  par.step = 1e-3;
+  par.rows = [&](double q, double p) {
+    auto r = s.rows(q);
+    r.A(3, 1) *= 1.0 + 0.5 * (p - p0);       // second mode's stiffness
+    r.L *= 1.0 + 0.2 * (p - p0) * (p - p0) + 0.1 * (p - p0);
+    return r;
+  };
+  par.modes = [&](double p) {
+    Eigen::MatrixXd C(2, 2);
+    C << 1.0, 0.4 * (p - p0), -0.3 * (p - p0), 1.0 + 0.2 * (p - p0);
+    return C;
+  };
+  analysis::LinearFlutterOptions o;
+  for (int k = 1; k <= 30; ++k) o.qbar.push_back(0.1 * k);
+  o.parameters = {par};
+  for (bool reduced : {false, true}) {
+    o.reduced_model = reduced;
+    const auto r = analysis::linearFlutter(*lin, [&](double q) { return s.rows(q); }, o);
+    BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
+    BOOST_TEST_REQUIRE(r.flutter.has_value());
+    BOOST_TEST_REQUIRE(r.sensitivities.size() == 1u);
+    const auto& x = r.sensitivities[0];
+    BOOST_TEST(std::abs(x.dqbar) > 1e-3, "the parameter must move the flutter point: " << x.dqbar);
+    BOOST_TEST(std::abs(x.dqbar - x.dqbar_check) < 1e-6 * std::abs(x.dqbar), x.dqbar << " vs " << x.dqbar_check);
+    BOOST_TEST(std::abs(x.domega - x.domega_check) < 1e-6 * std::max(1e-3, std::abs(x.domega)),
+               x.domega << " vs " << x.domega_check);
+    if (reduced) continue;
+    // Independent: the whole analysis of the structure assembled at p0 ± h.
+    const double h = 1e-4;
+    double qf[2], wf[2];
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      const double p = p0 + (sgn ? h : -h);
+      auto other = combinedSynthetic(s, par.modes(p), par.rows(0.5, p));
+      analysis::LinearFlutterOptions op = o;
+      op.parameters.clear();
+      op.crossing_tolerance = 1e-13;
+      const auto rp = analysis::linearFlutter(*other, [&](double q) { return par.rows(q, p); }, op);
+      BOOST_TEST_REQUIRE(rp.flutter.has_value());
+      qf[sgn] = rp.flutter->qbar;
+      wf[sgn] = rp.flutter->omega;
+    }
+    const double fd = (qf[1] - qf[0]) / (2 * h), fdw = (wf[1] - wf[0]) / (2 * h);
+    BOOST_TEST(std::abs(x.dqbar - fd) < 1e-5 * std::abs(x.dqbar), x.dqbar << " vs whole analyses " << fd);
+    BOOST_TEST(std::abs(x.domega - fdw) < 1e-5 * std::max(1e-3, std::abs(x.domega)),
+               x.domega << " vs whole analyses " << fdw);
+  }
+}
+
+// On the flow case: the section's modes at another x_alpha, r_alpha, a or omega_h, as combinations of
+// the assembled modes (analysis::sectionParameters), give the same Gamma as the coupled Jacobian
+// assembled with that section (the claim that makes the sensitivities free of flow solves).
+BOOST_AUTO_TEST_CASE(combined_modes_equal_the_coupled_jacobian_of_the_changed_section) {
+  testing::CoarseCase cc;
+  auto linearized = [&](const structure::TypicalSection& section) { return coarseLinearized(cc, section); };
+  const structure::TypicalSection nominal;
+  auto lin0 = linearized(nominal);
+  const auto parameters = analysis::sectionParameters(nominal, {0.0, 0.0}, cc.fs.mach);
+  const Complex lambda(-0.02, 0.35);
+  const auto g0 = lin0->evaluate(lambda, false).gamma;
+  for (const auto& par : parameters) {
+    if (par.name == "mu") continue;  // mu changes no mode
+    const double v = par.value + (par.name == "r_alpha" ? 0.05 : -0.3);
+    structure::TypicalSection changed = nominal;
+    if (par.name == "x_alpha") changed.x_alpha = v;
+    if (par.name == "r_alpha") changed.r_alpha = v;
+    if (par.name == "a") changed.a = v;
+    if (par.name == "omega_h_over_omega_alpha") changed.omega_h = v * nominal.omega_alpha;
+    auto lin1 = linearized(changed);
+    analysis::CombinedModes combined(*lin0, par.modes(v));
+    const auto ga = lin1->evaluate(lambda, true), gb = combined.evaluate(lambda, true);
+    // The assembled blocks, directly: J_fs (C ⊕ C), C^T G_f and C^T G_s (C ⊕ C).
+    const Eigen::MatrixXd C = par.modes(v);
+    Eigen::MatrixXd CC = Eigen::MatrixXd::Zero(4, 4);
+    CC.topLeftCorner(2, 2) = C;
+    CC.bottomRightCorner(2, 2) = C;
+    const double dfs = (lin1->flowToStructure() - lin0->flowToStructure() * CC).norm() / lin1->flowToStructure().norm();
+    const double dgf = (lin1->forceOfFlow() - C.transpose() * lin0->forceOfFlow()).norm() / lin1->forceOfFlow().norm();
+    const double dgs = (lin1->forceOfStructure() - C.transpose() * lin0->forceOfStructure() * CC).norm() /
+                       lin1->forceOfStructure().norm();
+    // G_f (exact, complex step) to roundoff. The q columns of J_fs and G_s are central differences
+    // along each mode (CoupledJacobian), whose truncation error is not linear in the shape: measured
+    // 1.1e-8 (J_fs) and up to 2.8e-9 (G_s) for these changes, the same for a change ten times
+    // smaller. A missing or wrongly transformed term would show at 1e-3 or more.
+    BOOST_TEST(dfs < 1e-7, par.name << ": J_fs differs by " << dfs);
+    BOOST_TEST(dgf < 1e-12, par.name << ": G_f differs by " << dgf);
+    BOOST_TEST(dgs < 3e-8, par.name << ": G_s differs by " << dgs);
+    // Gamma, Gamma' then agree to 2e-9 and 3e-8.
+    const double dg = (ga.gamma - gb.gamma).norm() / ga.gamma.norm(), ddg = (ga.dgamma - gb.dgamma).norm() / ga.dgamma.norm();
+    BOOST_TEST(dg < 1e-7, par.name << ": Gamma differs by " << dg);
+    BOOST_TEST(ddg < 1e-6, par.name << ": Gamma' differs by " << ddg);
+    BOOST_TEST((ga.gamma - g0).norm() > 1e-3 * ga.gamma.norm(), par.name << " must change Gamma");
+    const auto rows = par.rows(0.7, v);
+    const auto direct = analysis::structuralRows(analysis::sectionStructure(changed, {0.0, 0.0}, 0.7, cc.fs.mach));
+    BOOST_TEST((rows.A - direct.A).norm() < 1e-14 * direct.A.norm());
+    BOOST_TEST((rows.L - direct.L).norm() < 1e-14 * direct.L.norm());
+  }
 }

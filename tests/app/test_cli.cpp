@@ -773,7 +773,19 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
     BOOST_TEST(std::abs(j["speed_index_flutter"].get<double>() - std::sqrt(j["qbar_flutter"].get<double>())) < 1e-12);
     // The Arnoldi check on the full Jacobian finds the same eigenvalue.
     BOOST_TEST(j["arnoldi_check"]["distance_over_omega_alpha"].get<double>() < 1e-8);
+    // Sensitivities with their check, and the p-k and g methods at the same flutter point.
+    for (const char* p : {"x_alpha", "r_alpha", "a", "omega_h_over_omega_alpha", "mu"}) {
+      BOOST_TEST_REQUIRE(j["sensitivities"].contains(p), "no sensitivity to " << p);
+      const double d = j["sensitivities"][p]["dqbar_flutter"].get<double>();
+      const double c = j["sensitivities"][p]["check_dqbar_flutter"].get<double>();
+      BOOST_TEST(std::abs(d - c) <= 1e-5 * std::abs(d) + 1e-9, p << ": " << d << " vs check " << c);
+    }
+    for (const char* m : {"p-k", "g"})
+      BOOST_TEST(std::abs(j["classical"][m]["difference_from_eigenvalues"]["qbar"].get<double>()) < 1e-4, m);
   }
+  BOOST_TEST(fs::exists(out / "gaf_table.csv"));
+  BOOST_TEST(fs::exists(out / "vg.csv"));
+  BOOST_TEST(fs::exists(out / "vg.svg"));
 
   const fs::path bout = dir.path / "boundary";
   const Result b = run(dir, withSets({"flutter", isogai, "-q", "--mach", "0.7,0.85", "--out", bout.string()},

@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Verification: is the linear flutter point converged in the far-field distance? (issue 15 item 6)
+
+usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
+
+Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
+(chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
+NI x NJ mesh at 15 chords are kept, and j-lines are added until the mesh reaches D (the generator
+then recomputes the ratio, which changes by less than 0.3 %). One more run keeps NJ at 20 chords
+(the issue's measurement: the growth ratio changes instead).
+Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
+and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
+import csv, json, math, os, subprocess, sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def growth_ratio(spacing, cells, distance):
+    lo, hi = 1.0 + 1e-9, 3.0
+    for _ in range(200):
+        r = 0.5 * (lo + hi)
+        if spacing * (r ** cells - 1) / (r - 1) > distance:
+            hi = r
+        else:
+            lo = r
+    return 0.5 * (lo + hi)
+
+
+def flutter(exe, case, out, extra):
+    if not os.path.exists(os.path.join(out, "flutter.json")):
+        subprocess.run([exe, "flutter", case, "-q", "--out", out] + extra, check=True)
+    with open(os.path.join(out, "flutter.json")) as f:
+        return json.load(f)
+
+
+def at_qbar(summary, mode, qbar):
+    m = summary["modes"][mode]
+    k = min(range(len(m["qbar"])), key=lambda i: abs(m["qbar"][i] - qbar))
+    assert abs(m["qbar"][k] - qbar) < 1e-9, "no root-locus point at Qbar 0.5"
+    return m["sigma_over_omega_alpha"][k], m["omega_over_omega_alpha"][k]
+
+
+def extrapolate(d, q):
+    """q(D) = q_inf + c D^-p through three points (D ascending): p by bisection."""
+    (d1, d2, d3), (q1, q2, q3) = d, q
+    f = lambda p: (q1 - q2) * (d2 ** -p - d3 ** -p) - (q2 - q3) * (d1 ** -p - d2 ** -p)
+    lo, hi = 0.05, 8.0
+    if f(lo) * f(hi) > 0:
+        return None, None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if f(lo) * f(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    p = 0.5 * (lo + hi)
+    c = (q1 - q2) / (d1 ** -p - d2 ** -p)
+    return q3 - c * d3 ** -p, p
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    distances = [15.0, 20.0, 30.0, 50.0, 100.0]
+    if "--distances" in sys.argv:
+        distances = [float(x) for x in sys.argv[sys.argv.index("--distances") + 1].split(",")]
+        args = [a for a in args if a != sys.argv[sys.argv.index("--distances") + 1]]
+    exe, src, out = args[:3]
+    ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
+    os.makedirs(out, exist_ok=True)
+    case = os.path.join(src, "models", "isogai_case_a.toml")
+    spacing = 0.004  # mesh.wall_spacing's default
+    ratio = growth_ratio(spacing, nj - 1, 15.0)
+    common = ["--set", f"mesh.ni={ni}", "--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
+              "--set", "flutter.classical=false"]
+    runs = []
+    for d in distances:
+        cells = round(math.log(1 + d * (ratio - 1) / spacing) / math.log(ratio))
+        runs.append(("kept near-wall mesh", d, cells + 1))
+    runs.append(("same nj", 20.0, nj))
+    rows = []
+    for kind, d, nj_d in runs:
+        tag = f"D{d:g}_nj{nj_d}"
+        s = flutter(exe, case, os.path.join(out, tag),
+                    common + ["--set", f"mesh.nj={nj_d}", "--set", f"mesh.far_field_chords={d!r}"])
+        s1, w1 = at_qbar(s, 0, 0.5)
+        rows.append({"kind": kind, "far_field_chords": d, "ni": ni, "nj": nj_d, "cells": s["mesh"]["cells"],
+                     "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
+                     "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
+        r = rows[-1]
+        print(f"{kind:20s} D {d:5g} nj {nj_d:3d}: Qbar_f {r['qbar_flutter']:.5f} w_f/w_a {r['omega_flutter_over_omega_alpha']:.5f}"
+              f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
+    kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
+    summary = {"mesh": [ni, nj], "growth_ratio": ratio, "rows": rows}
+    if len(kept) >= 3:
+        d3 = [r["far_field_chords"] for r in kept[-3:]]
+        for key in ("qbar_flutter", "sigma1_at_qbar_0.5"):
+            q_inf, p = extrapolate(d3, [r[key] for r in kept[-3:]])
+            summary[f"{key}_extrapolated"] = {"value": q_inf, "order": p, "from_distances": d3}
+            if q_inf is not None:
+                print(f"{key}: D -> infinity {q_inf:.5f} (error ~ D^-{p:.2f} from D = {d3})")
+            else:
+                print(f"{key}: not monotone over D = {d3}, no extrapolation")
+    with open(os.path.join(out, "far_field.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(out, "far_field.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    x = [1.0 / r["far_field_chords"] for r in kept]
+    ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label="near-wall mesh kept (j-lines added)")
+    ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label="near-wall mesh kept")
+    same = [r for r in rows if r["kind"] == "same nj"]
+    ax[0].plot([1 / r["far_field_chords"] for r in same], [r["qbar_flutter"] for r in same], "s", label=f"nj {nj} kept")
+    ax[1].plot([1 / r["far_field_chords"] for r in same], [r["sigma1_at_qbar_0.5"] for r in same], "s", label=f"nj {nj} kept")
+    q_inf = summary.get("qbar_flutter_extrapolated", {}).get("value")
+    if q_inf is not None:
+        ax[0].plot([0], [q_inf], "r*", ms=12, label=f"extrapolated {q_inf:.4f}")
+    ax[0].set_xlabel("1 / far-field distance (chords)")
+    ax[0].set_ylabel("linear flutter Qbar_f")
+    ax[1].set_xlabel("1 / far-field distance (chords)")
+    ax[1].set_ylabel("sigma_1 / omega_alpha at Qbar 0.5")
+    ax[1].axhline(0, color="k", lw=0.5)
+    for a in ax:
+        a.set_xlim(left=0)
+        a.legend(fontsize=8)
+    fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords: linear flutter vs far-field distance")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "far_field.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
