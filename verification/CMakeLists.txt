@@ -53,3 +53,17 @@ add_test(NAME verification_flutter_sensitivity
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/flutter_sensitivity/run.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/flutter_sensitivity)
 set_tests_properties(verification_flutter_sensitivity PROPERTIES LABELS verification TIMEOUT 3600)
+
+# Linear flutter against the far-field distance and on nested meshes (issue 15 item 6), and the
+# linear frequency-domain GAFs against Fig. 4's harmonic and pulse runs (item 2).
+add_test(NAME verification_linear_flutter_far_field
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field 159 49 --distances 15,20,30,50)
+add_test(NAME verification_linear_flutter_mesh
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh)
+add_test(NAME verification_gaf_linear
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
+set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_mesh verification_gaf_linear
+  PROPERTIES LABELS verification TIMEOUT 7200)

@@ -8,6 +8,7 @@
 #include "coupling/AeroelasticScheme.hpp"
 #include "io/Output.hpp"
 #include "io/SvgPlot.hpp"
+#include "time/Threads.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -212,6 +213,22 @@ std::vector<StructuralParameter> sectionParameters(const structure::TypicalSecti
   return out;
 }
 
+Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section, double pitch_axis) {
+  const auto modes = structure::freeVibration(section);
+  Eigen::Matrix2d psi;
+  for (int j = 0; j < 2; ++j) {
+    psi(0, j) = modes[static_cast<std::size_t>(j)].h_over_b;
+    psi(1, j) = modes[static_cast<std::size_t>(j)].alpha;
+  }
+  // In (h/b positive down, alpha nose up about x_ea = (1 + a)/2): plunge 1 chord up is h/b = -2;
+  // pitch 1 rad about x_p moves a point down by alpha (x - x_p) = h/2 + alpha (x - x_ea), so
+  // h/b = 2 (x_ea - x_p).
+  const double x_ea = 0.5 * (1.0 + section.a);
+  Eigen::Matrix2d basis;
+  basis << -2.0, 2.0 * (x_ea - pitch_axis), 0.0, 1.0;
+  return psi.inverse() * basis;
+}
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control) {
@@ -356,6 +373,40 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     s["failure"] = r.failure;
     return finish(2, fmt::format("{}: M {}: {} (the root locus so far is in {})", c.source(), mach, r.failure,
                                  out_dir));
+  }
+  // The linear frequency-domain GAFs of plunge and pitch (paper Fig. 4), from the full model.
+  const std::vector<double> gaf_k = c.reals("flutter.gaf_reduced_frequencies");
+  if (!gaf_k.empty() && linear.modeCount() == 2) {
+    const auto t_gaf = Clock::now();
+    const Eigen::MatrixXd C = sectionPlungePitchBasis(o.section, c.real("flutter.gaf_pitch_axis"));
+    std::vector<Eigen::MatrixXcd> A(gaf_k.size());
+    std::vector<std::string> error(gaf_k.size());
+    const int nk = static_cast<int>(gaf_k.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(nk, time::threadCount())))
+    for (int k = 0; k < nk; ++k) {
+      try {
+        const double w = 2.0 * gaf_k[static_cast<std::size_t>(k)] * mach;  // omega c / a_inf
+        const Eigen::MatrixXcd g = linear.evaluate(Complex(0.0, w), false).gamma;
+        // C_Q per unit q of q e^{i w t}, q' = i w q, in the plunge/pitch basis: C^T (G_q + i w G_q') C.
+        A[static_cast<std::size_t>(k)] =
+            C.transpose().cast<Complex>() * (g.leftCols(2) + Complex(0.0, w) * g.rightCols(2)) * C.cast<Complex>();
+      } catch (const std::exception& e) {
+        error[static_cast<std::size_t>(k)] = e.what();
+      }
+    }
+    for (const auto& e : error)
+      if (!e.empty()) throw std::runtime_error(e);
+    io::CsvWriter w(out_dir + "/gaf_plunge_pitch.csv", {"k", "mode", "A1j_re", "A1j_im", "A2j_re", "A2j_im",
+                                                         "cycles", "converged"});
+    nlohmann::json jg = nlohmann::json::array();
+    for (int mode = 1; mode <= 2; ++mode)
+      for (std::size_t k = 0; k < gaf_k.size(); ++k) {
+        const Complex a1 = A[k](0, mode - 1), a2 = A[k](1, mode - 1);
+        w.row({gaf_k[k], static_cast<double>(mode), a1.real(), a1.imag(), a2.real(), a2.imag(), 0.0, 1.0});
+        jg.push_back({{"k", gaf_k[k]}, {"mode", mode}, {"A1j", {a1.real(), a1.imag()}}, {"A2j", {a2.real(), a2.imag()}}});
+      }
+    w.close();
+    s["gaf_plunge_pitch"] = {{"pitch_axis", c.real("flutter.gaf_pitch_axis")}, {"values", jg}, {"seconds", since(t_gaf)}};
   }
   // The classical methods on the linear frequency-domain GAFs tabulated from the same model.
   if (c.flag("flutter.classical")) {

@@ -31,6 +31,10 @@ StructuralRows structuralRows(const SectionStructure& s);
 std::vector<StructuralParameter> sectionParameters(const structure::TypicalSection& section,
                                                    const std::vector<double>& damping_ratio, double mach);
 
+// The section's plunge (1 chord up) and pitch (1 radian nose up about x = pitch_axis chords) as
+// combinations of its coupled modes (CombinedModes): the basis of the paper's Fig. 4 GAFs.
+Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section, double pitch_axis);
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control);

@@ -7,7 +7,9 @@ Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at 
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
 NI x NJ mesh at 15 chords are kept, and j-lines are added until the mesh reaches D (the generator
 then recomputes the ratio, which changes by less than 0.3 %). One more run keeps NJ at 20 chords
-(the issue's measurement: the growth ratio changes instead).
+(the issue's measurement: the growth ratio changes instead). The steady states are converged by 8
+orders (on 159x49 the 30-chord domain stalls at 8.7 of the default 10; on 81x25 at 15 chords the
+last Newton step still reaches 10.4 orders, and the same flutter point).
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -29,9 +31,17 @@ def growth_ratio(spacing, cells, distance):
 
 
 def flutter(exe, case, out, extra):
-    if not os.path.exists(os.path.join(out, "flutter.json")):
-        subprocess.run([exe, "flutter", case, "-q", "--out", out] + extra, check=True)
-    with open(os.path.join(out, "flutter.json")) as f:
+    path = os.path.join(out, "flutter.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            if "failure" not in json.load(f):
+                return flutter_json(path)
+    subprocess.run([exe, "flutter", case, "-q", "--out", out] + extra, check=True)
+    return flutter_json(path)
+
+
+def flutter_json(path):
+    with open(path) as f:
         return json.load(f)
 
 
@@ -73,7 +83,8 @@ def main():
     spacing = 0.004  # mesh.wall_spacing's default
     ratio = growth_ratio(spacing, nj - 1, 15.0)
     common = ["--set", f"mesh.ni={ni}", "--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
-              "--set", "flutter.classical=false"]
+              "--set", "flutter.classical=false", "--set", "steady.residual_drop=8",
+              "--set", "steady.max_iterations=2000"]
     runs = []
     for d in distances:
         cells = round(math.log(1 + d * (ratio - 1) / spacing) / math.log(ratio))
@@ -101,7 +112,7 @@ def main():
             if q_inf is not None:
                 print(f"{key}: D -> infinity {q_inf:.5f} (error ~ D^-{p:.2f} from D = {d3})")
             else:
-                print(f"{key}: not monotone over D = {d3}, no extrapolation")
+                print(f"{key}: no power law c D^-p fits D = {d3} (not in an asymptotic range), no extrapolation")
     with open(os.path.join(out, "far_field.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
