@@ -467,11 +467,12 @@ io::Schema buildSchema() {
   add(Def("flutter.arnoldi_check", kBool, true,
           "aeromol flutter: confirm the flutter eigenvalue by shift-invert Arnoldi on the full coupled "
           "Jacobian (one more sparse LU of every unknown) and list the eigenvalues nearest to it."));
-  add(Def("flutter.gaf_reduced_frequencies", kList, List{0.01, 0.125, 0.25, 0.5, 0.75, 1.0},
+  add(Def("flutter.gaf_reduced_frequencies", kList, List{},
           "aeromol flutter: reduced frequencies k = omega c / (2 U) > 0 at which the linear frequency-domain GAFs "
           "of plunge (up, per chord) and pitch (nose up, per radian, about flutter.gaf_pitch_axis) are written "
           "to gaf_plunge_pitch.csv in the format of the forced analysis' gaf.csv (the full model: one sparse LU "
-          "each; k = 0 itself is singular, the cell volumes being integrals of the mesh motion).")
+          "each, so none by default; k = 0 itself is singular, the cell volumes being integrals of the mesh "
+          "motion). E.g. [0.01, 0.125, 0.25, 0.5, 0.75, 1.0] for the paper's Fig. 4.")
           .above(0)
           .sizeBetween(0, 100));
   add(Def("flutter.gaf_pitch_axis", kReal, 0.25,

@@ -758,7 +758,9 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
   const std::vector<std::string> small = {"mesh.ni=41", "mesh.nj=13", "flutter.qbar_step=0.1"};
   const fs::path out = dir.path / "flutter";
-  const Result r = run(dir, withSets({"flutter", isogai, "-q", "--out", out.string()}, small));
+  std::vector<std::string> first = small;
+  first.push_back("flutter.gaf_reduced_frequencies=0.25,0.5");
+  const Result r = run(dir, withSets({"flutter", isogai, "-q", "--out", out.string()}, first));
   BOOST_TEST_REQUIRE(r.code == 0, r.err);
   const auto j = readJson(out / "flutter.json");
   for (const char* k : {"qbar_flutter", "speed_index_flutter", "omega_flutter_over_omega_alpha", "wall_seconds",
@@ -786,6 +788,17 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   BOOST_TEST(fs::exists(out / "gaf_table.csv"));
   BOOST_TEST(fs::exists(out / "vg.csv"));
   BOOST_TEST(fs::exists(out / "vg.svg"));
+  // Plunge and pitch GAFs at the two reduced frequencies, in gaf.csv's format.
+  {
+    std::ifstream gaf(out / "gaf_plunge_pitch.csv");
+    std::string header, line;
+    std::getline(gaf, header);
+    BOOST_TEST(header == "k,mode,A1j_re,A1j_im,A2j_re,A2j_im,cycles,converged");
+    int rows = 0;
+    while (std::getline(gaf, line)) ++rows;
+    BOOST_TEST(rows == 4);
+  }
+  BOOST_TEST(j["gaf_plunge_pitch"]["values"].size() == 4u);
 
   const fs::path bout = dir.path / "boundary";
   const Result b = run(dir, withSets({"flutter", isogai, "-q", "--mach", "0.7,0.85", "--out", bout.string()},
