@@ -156,6 +156,17 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
   io::writeSvgPlot(out_dir + "/vg.svg", panels);
 }
 
+// The section's coupled modes as columns [h/b; alpha] (plunge positive down at the elastic axis).
+Eigen::MatrixXd modeMatrix(const structure::TypicalSection& s) {
+  const auto modes = structure::freeVibration(s);
+  Eigen::MatrixXd psi(2, static_cast<Eigen::Index>(modes.size()));
+  for (std::size_t j = 0; j < modes.size(); ++j) {
+    psi(0, static_cast<Eigen::Index>(j)) = modes[j].h_over_b;
+    psi(1, static_cast<Eigen::Index>(j)) = modes[j].alpha;
+  }
+  return psi;
+}
+
 }  // namespace
 
 StructuralRows structuralRows(const SectionStructure& s) {
@@ -168,15 +179,6 @@ StructuralRows structuralRows(const SectionStructure& s) {
 
 std::vector<StructuralParameter> sectionParameters(const structure::TypicalSection& section,
                                                    const std::vector<double>& damping_ratio, double mach) {
-  auto modeMatrix = [](const structure::TypicalSection& s) {
-    const auto modes = structure::freeVibration(s);
-    Eigen::MatrixXd psi(2, static_cast<Eigen::Index>(modes.size()));
-    for (std::size_t j = 0; j < modes.size(); ++j) {
-      psi(0, static_cast<Eigen::Index>(j)) = modes[j].h_over_b;
-      psi(1, static_cast<Eigen::Index>(j)) = modes[j].alpha;
-    }
-    return psi;
-  };
   const Eigen::MatrixXd psi0_inverse = modeMatrix(section).inverse();
   using Setter = std::function<void(structure::TypicalSection&, double)>;
   const std::vector<std::tuple<std::string, double, Setter>> list{
@@ -202,7 +204,7 @@ std::vector<StructuralParameter> sectionParameters(const structure::TypicalSecti
     p.rows = [changed, damping_ratio, mach](double qbar, double v) {
       return structuralRows(sectionStructure(changed(v), damping_ratio, qbar, mach));
     };
-    p.modes = [changed, modeMatrix, psi0_inverse, a0 = section.a](double v) {
+    p.modes = [changed, psi0_inverse, a0 = section.a](double v) {
       const structure::TypicalSection s = changed(v);
       Eigen::Matrix2d T;
       T << 1.0, a0 - s.a, 0.0, 1.0;
@@ -214,19 +216,13 @@ std::vector<StructuralParameter> sectionParameters(const structure::TypicalSecti
 }
 
 Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section, double pitch_axis) {
-  const auto modes = structure::freeVibration(section);
-  Eigen::Matrix2d psi;
-  for (int j = 0; j < 2; ++j) {
-    psi(0, j) = modes[static_cast<std::size_t>(j)].h_over_b;
-    psi(1, j) = modes[static_cast<std::size_t>(j)].alpha;
-  }
   // In (h/b positive down, alpha nose up about x_ea = (1 + a)/2): plunge 1 chord up is h/b = -2;
   // pitch 1 rad about x_p moves a point down by alpha (x - x_p) = h/2 + alpha (x - x_ea), so
   // h/b = 2 (x_ea - x_p).
   const double x_ea = 0.5 * (1.0 + section.a);
   Eigen::Matrix2d basis;
   basis << -2.0, 2.0 * (x_ea - pitch_axis), 0.0, 1.0;
-  return psi.inverse() * basis;
+  return modeMatrix(section).inverse() * basis;
 }
 
 template <int Dim>
