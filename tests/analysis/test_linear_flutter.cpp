@@ -255,7 +255,7 @@ BOOST_AUTO_TEST_CASE(flutter_sensitivity_matches_whole_analyses_of_the_perturbed
       wf[sgn] = rp.flutter->omega;
     }
     const double fd = (qf[1] - qf[0]) / (2 * h), fdw = (wf[1] - wf[0]) / (2 * h);
-    BOOST_TEST(std::abs(x.dqbar - fd) < 1e-5 * std::abs(x.dqbar), x.dqbar << " vs whole analyses " << fd);
+    BOOST_TEST(std::abs(x.dqbar - fd) < 1e-6 * std::abs(x.dqbar), x.dqbar << " vs whole analyses " << fd);
     BOOST_TEST(std::abs(x.domega - fdw) < 1e-5 * std::max(1e-3, std::abs(x.domega)),
                x.domega << " vs whole analyses " << fdw);
   }
@@ -296,13 +296,13 @@ BOOST_AUTO_TEST_CASE(combined_modes_equal_the_coupled_jacobian_of_the_changed_se
     // along each mode (CoupledJacobian), whose truncation error is not linear in the shape: measured
     // 1.1e-8 (J_fs) and up to 2.8e-9 (G_s) for these changes, the same for a change ten times
     // smaller. A missing or wrongly transformed term would show at 1e-3 or more.
-    BOOST_TEST(dfs < 1e-7, par.name << ": J_fs differs by " << dfs);
+    BOOST_TEST(dfs < 3e-8, par.name << ": J_fs differs by " << dfs);
     BOOST_TEST(dgf < 1e-12, par.name << ": G_f differs by " << dgf);
-    BOOST_TEST(dgs < 3e-8, par.name << ": G_s differs by " << dgs);
+    BOOST_TEST(dgs < 1e-8, par.name << ": G_s differs by " << dgs);
     // Gamma, Gamma' then agree to 2e-9 and 3e-8.
     const double dg = (ga.gamma - gb.gamma).norm() / ga.gamma.norm(), ddg = (ga.dgamma - gb.dgamma).norm() / ga.dgamma.norm();
-    BOOST_TEST(dg < 1e-7, par.name << ": Gamma differs by " << dg);
-    BOOST_TEST(ddg < 1e-6, par.name << ": Gamma' differs by " << ddg);
+    BOOST_TEST(dg < 1e-8, par.name << ": Gamma differs by " << dg);
+    BOOST_TEST(ddg < 1e-7, par.name << ": Gamma' differs by " << ddg);
     BOOST_TEST((ga.gamma - g0).norm() > 1e-3 * ga.gamma.norm(), par.name << " must change Gamma");
     const auto rows = par.rows(0.7, v);
     const auto direct = analysis::structuralRows(analysis::sectionStructure(changed, {0.0, 0.0}, 0.7, cc.fs.mach));

@@ -780,7 +780,7 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
       BOOST_TEST_REQUIRE(j["sensitivities"].contains(p), "no sensitivity to " << p);
       const double d = j["sensitivities"][p]["dqbar_flutter"].get<double>();
       const double c = j["sensitivities"][p]["check_dqbar_flutter"].get<double>();
-      BOOST_TEST(std::abs(d - c) <= 1e-5 * std::abs(d) + 1e-9, p << ": " << d << " vs check " << c);
+      BOOST_TEST(std::abs(d - c) <= 1e-6 * std::abs(d) + 1e-9, p << ": " << d << " vs check " << c);
     }
     for (const char* m : {"p-k", "g"})
       BOOST_TEST(std::abs(j["classical"][m]["difference_from_eigenvalues"]["qbar"].get<double>()) < 1e-4, m);
