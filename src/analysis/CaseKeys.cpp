@@ -7,6 +7,7 @@
 #include "analysis/SteadySolver.hpp"
 #include "coupling/AeroelasticScheme.hpp"
 #include "coupling/AleFlowSystem.hpp"
+#include "flow/EulerResidual.hpp"
 #include "flow/Flux.hpp"
 #include "flow/Reconstruction.hpp"
 #include "time/Integrator.hpp"
@@ -197,6 +198,13 @@ io::Schema buildSchema() {
           "Width of Harten's entropy fix for the Roe flux, as a fraction of the spectral radius.")
           .atLeast(0)
           .below(1));
+  add(Def("scheme.far_field", kText, std::string("free-stream"),
+          "Exterior state of the characteristic far field: the uniform free stream, or the free "
+          "stream plus the compressible point vortex of the airfoil's lift at its quarter chord "
+          "(2-D, subsonic; the circulation is taken from the current wall pressures, its Jacobian "
+          "included). It reduces the dependence of the lift on the far-field distance "
+          "(docs/verification.md, \"Point-vortex far field\").")
+          .oneOf(flow::farFieldStateNames().names()));
 
   // [steady]
   add(Def("steady.max_iterations", kInt, I{300}, "Maximum number of nonlinear (pseudo-time) iterations.").atLeast(1));

@@ -8,6 +8,7 @@
 #include "flow/EulerResidual.hpp"
 
 #include <memory>
+#include <stdexcept>
 #include <utility>
 
 namespace aeromol::analysis {
@@ -35,7 +36,10 @@ template <int Dim> struct FlowDiscretization {
 };
 
 template <int Dim> std::unique_ptr<FlowDiscretization<Dim>> makeDiscretization(const io::Case& c, MeshSetup mesh) {
-  return std::make_unique<FlowDiscretization<Dim>>(std::move(mesh), freeStreamFromCase(c), schemeFromCase(c));
+  const flow::SpatialScheme scheme = schemeFromCase(c);
+  if (Dim == 3 && scheme.far_field == flow::FarFieldState::PointVortex)
+    throw std::invalid_argument(c.source() + ": scheme.far_field = point-vortex is a 2-D far field, but the mesh is 3-D");
+  return std::make_unique<FlowDiscretization<Dim>>(std::move(mesh), freeStreamFromCase(c), scheme);
 }
 
 // Builds the case's mesh and calls f(const FlowDiscretization<Dim>&) at the mesh's dimension (the

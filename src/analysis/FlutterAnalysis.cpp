@@ -156,6 +156,27 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
   io::writeSvgPlot(out_dir + "/vg.svg", panels);
 }
 
+// The coupled Jacobian's terms outside its pattern, restricted to the flow block (they have no
+// structural rows or columns).
+template <class Term> LowRankFlow flowLowRank(const std::vector<Term>& terms, std::size_t nf) {
+  LowRankFlow lr;
+  const auto n = static_cast<Eigen::Index>(nf), r = static_cast<Eigen::Index>(terms.size());
+  lr.P = Eigen::MatrixXd::Zero(n, r);
+  lr.Q = Eigen::MatrixXd::Zero(n, r);
+  for (Eigen::Index k = 0; k < r; ++k) {
+    const Term& t = terms[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < t.column.size(); ++i) {
+      if (i >= nf && t.column[i] != 0.0) throw std::logic_error("linear flutter: a low-rank term in a structural row");
+      if (i < nf) lr.P(static_cast<Eigen::Index>(i), k) = t.column[i];
+    }
+    for (const auto& [i, v] : t.row) {
+      if (i >= nf) throw std::logic_error("linear flutter: a low-rank term in a structural column");
+      lr.Q(static_cast<Eigen::Index>(i), k) += v;
+    }
+  }
+  return lr;
+}
+
 // The section's coupled modes as columns [h/b; alpha] (plunge positive down at the elastic axis).
 Eigen::MatrixXd modeMatrix(const structure::TypicalSection& s) {
   const auto modes = structure::freeVibration(s);
@@ -287,7 +308,9 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
   const StructuralRows assembled = structuralRows(sectionStructure(o.section, o.damping_ratio, o.qbar, mach));
-  LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled);
+  LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled,
+                                     flowLowRank(system.jacobianLowRankTerms(0.0, y0.data()),
+                                                 system.structureOffset()));
   const double jacobian_seconds = since(t_jac);
   if (verbose)
     fmt::print("coupled Jacobian: {} unknowns, {} non-zeros in {:.2f} s; root locus over {} Qbar points ...\n",

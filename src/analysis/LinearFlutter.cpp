@@ -54,13 +54,45 @@ std::vector<double> modalContent(const Eigen::VectorXcd& s, std::size_t m) {
   return c;
 }
 
+// Solves with A + s P Q^T given the sparse LU of A (Sherman-Morrison-Woodbury):
+//   (A + s P Q^T)^-1 = A^-1 - s Z (I + s Q^T Z)^-1 Q^T A^-1,  Z = A^-1 P.
+class WoodburySolver {
+public:
+  WoodburySolver(time::ComplexKluSolver& lu, const LowRankFlow& low_rank, double s) : lu_(lu), s_(s) {
+    if (low_rank.rank() == 0) return;
+    Z_ = low_rank.P.cast<Complex>();
+    lu_.solve(Z_.data(), static_cast<std::size_t>(Z_.cols()));
+    Qt_ = low_rank.Q.transpose().cast<Complex>();
+    const auto r = low_rank.rank();
+    capacitance_ = Eigen::PartialPivLU<Eigen::MatrixXcd>(Eigen::MatrixXcd::Identity(r, r) + s_ * Qt_ * Z_);
+  }
+  // X (nf x cols, column-major) is overwritten by the solution.
+  void solve(Complex* X, std::size_t cols) const {
+    lu_.solve(X, cols);
+    if (Z_.cols() == 0) return;
+    Eigen::Map<Eigen::MatrixXcd> x(X, Z_.rows(), static_cast<Eigen::Index>(cols));
+    x -= s_ * Z_ * capacitance_.solve(Qt_ * x);
+  }
+
+private:
+  time::ComplexKluSolver& lu_;
+  double s_;
+  Eigen::MatrixXcd Z_, Qt_;
+  Eigen::PartialPivLU<Eigen::MatrixXcd> capacitance_;
+};
+
 }  // namespace
 
 LinearizedAeroelasticSystem::LinearizedAeroelasticSystem(const time::CsrPattern& pattern,
                                                          const std::vector<double>& values,
                                                          std::size_t structure_offset,
-                                                         const StructuralRows& assembled_with)
-    : nf_(structure_offset), modes_(static_cast<std::size_t>(assembled_with.L.cols())) {
+                                                         const StructuralRows& assembled_with, LowRankFlow low_rank)
+    : nf_(structure_offset), modes_(static_cast<std::size_t>(assembled_with.L.cols())),
+      low_rank_(std::move(low_rank)) {
+  if (low_rank_.rank() > 0 &&
+      (low_rank_.P.rows() != static_cast<Eigen::Index>(nf_) || low_rank_.Q.rows() != static_cast<Eigen::Index>(nf_) ||
+       low_rank_.Q.cols() != low_rank_.rank()))
+    throw std::invalid_argument("linear flutter: the low-rank flow term does not fit the flow block");
   const std::size_t n = pattern.rows(), m = modes_;
   if (n != nf_ + 2 * m || values.size() != pattern.nonzeros() ||
       assembled_with.A.rows() != static_cast<Eigen::Index>(2 * m))
@@ -102,10 +134,11 @@ std::vector<Eigen::MatrixXcd> LinearizedAeroelasticSystem::responses(Complex lam
   lu.factor(a);
   ++factorizations_;
   lu_nonzeros_ = lu.luNonzeros();
+  const WoodburySolver solver(lu, low_rank_, -1.0);  // lambda I - J_ff = (lambda I - J_sparse) - P Q^T
   std::vector<Eigen::MatrixXcd> out;
   Eigen::MatrixXcd X = jfs_.cast<Complex>();  // column-major: the 2m right-hand sides one after the other
   for (int k = 0; k < moments; ++k) {
-    lu.solve(X.data(), static_cast<std::size_t>(X.cols()));
+    solver.solve(X.data(), static_cast<std::size_t>(X.cols()));
     out.push_back(X);
   }
   return out;
@@ -129,6 +162,7 @@ Eigen::MatrixXcd LinearizedAeroelasticSystem::multiplyFlow(const Eigen::MatrixXc
         sum += jff_[static_cast<std::size_t>(k)] * x(jff_pattern_.column[static_cast<std::size_t>(k)], c);
       y(static_cast<Eigen::Index>(i), c) = sum;
     }
+  if (low_rank_.rank() > 0) y += low_rank_.P * (low_rank_.Q.transpose() * x);
   return y;
 }
 
@@ -140,6 +174,7 @@ Eigen::MatrixXcd LinearizedAeroelasticSystem::multiplyFlowTransposed(const Eigen
       for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k)
         y(jff_pattern_.column[static_cast<std::size_t>(k)], c) += jff_[static_cast<std::size_t>(k)] * xi;
     }
+  if (low_rank_.rank() > 0) y += low_rank_.Q * (low_rank_.P.transpose() * x);
   return y;
 }
 
@@ -247,12 +282,13 @@ std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem:
   time::ComplexKluSolver lu(jff_pattern_, "linear flutter: J_ff - shift I (Arnoldi check)");
   lu.factor(a);
   ++factorizations_;
+  const WoodburySolver solver(lu, low_rank_, 1.0);  // J_ff - shift I = (J_sparse - shift I) + P Q^T
   Eigen::MatrixXcd Y = jfs;
-  lu.solve(Y.data(), static_cast<std::size_t>(Y.cols()));
+  solver.solve(Y.data(), static_cast<std::size_t>(Y.cols()));
   const Eigen::PartialPivLU<Eigen::MatrixXcd> S(jss - shift * Eigen::MatrixXcd::Identity(M2, M2) - jsf * Y);
   auto shiftInvert = [&](const Eigen::VectorXcd& r) {
     Eigen::VectorXcd z = r.head(NF);
-    lu.solve(z.data());
+    solver.solve(z.data(), 1);
     Eigen::VectorXcd x(static_cast<Eigen::Index>(n));
     x.tail(M2) = S.solve(r.tail(M2) - jsf * z);
     x.head(NF) = z - Y * x.tail(M2);

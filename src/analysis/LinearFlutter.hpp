@@ -58,12 +58,24 @@ public:
   virtual Transfer evaluate(Complex lambda, bool derivative) = 0;
 };
 
+// A low-rank part of the flow block outside its sparse pattern, J_ff = J_sparse + P Q^T (nf x r
+// each): the point-vortex far field's coupling of every far-field cell to the wall
+// (coupling::CoupledJacobian::lowRankTerms). Every solve with lambda I - J_ff then goes through the
+// Sherman-Morrison-Woodbury identity on the sparse LU (r more solves per factorization), since the
+// dense block would fill the LU.
+struct LowRankFlow {
+  Eigen::MatrixXd P, Q;
+  Eigen::Index rank() const { return P.cols(); }
+};
+
 class LinearizedAeroelasticSystem final : public AeroTransfer {
 public:
   // J in CSR (pattern, values) at the steady state, the offset of the structural unknowns and the
-  // structural rows that J was assembled with (to separate A from L G).
+  // structural rows that J was assembled with (to separate A from L G); `low_rank`: the flow
+  // block's part outside the pattern (may be empty).
   LinearizedAeroelasticSystem(const time::CsrPattern& pattern, const std::vector<double>& values,
-                              std::size_t structure_offset, const StructuralRows& assembled_with);
+                              std::size_t structure_offset, const StructuralRows& assembled_with,
+                              LowRankFlow low_rank = {});
   ~LinearizedAeroelasticSystem();
 
   std::size_t modeCount() const { return modes_; }
@@ -107,6 +119,7 @@ private:
   Eigen::MatrixXd jfs_;                    // nf x 2m
   Eigen::MatrixXd gf_;                     // m x nf
   Eigen::MatrixXd gs_;                     // m x 2m
+  LowRankFlow low_rank_;                   // J_ff = (sparse) + P Q^T
   mutable std::atomic<long> factorizations_{0}, lu_nonzeros_{0};
 };
 

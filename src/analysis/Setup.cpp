@@ -157,6 +157,11 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
   s.reconstruction.limiter = flow::limiterNames().parse(c.text("scheme.limiter"), "scheme.limiter");
   s.entropy_fix = c.real("scheme.entropy_fix");
   s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
+  s.far_field = flow::farFieldStateNames().parse(c.text("scheme.far_field"), "scheme.far_field");
+  const double mach = c.real("flow.mach");
+  if (s.far_field == flow::FarFieldState::PointVortex && !(mach > 0.0 && mach < 1.0))
+    throw std::invalid_argument(fmt::format("{}: scheme.far_field = point-vortex needs a subsonic free stream, "
+                                            "0 < flow.mach < 1 (got {})", c.source(), mach));
   return s;
 }
 

@@ -1,10 +1,13 @@
 #include "coupling/CoupledJacobian.hpp"
 
+#include <map>
+
 #include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "flow/Surface.hpp"
 #include "time/Colouring.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <stdexcept>
 
@@ -318,6 +321,29 @@ template <int Dim> void CoupledJacobian<Dim>::assemble(double t, const double* y
       }
     }
   }
+}
+
+template <int Dim>
+std::vector<typename CoupledJacobian<Dim>::RankOneTerm> CoupledJacobian<Dim>::lowRankTerms(double, const double* y) const {
+  if (!flow_scheme_.pointVortex()) return {};
+  const auto& s = system_;
+  const mesh::BlockMetrics g = s.geometry(y);
+  const std::vector<double> U = s.conserved(y);
+  const double* V = y + s.volumeOffset();
+  RankOneTerm term;
+  // f_W = -R(U): the column is -dR/dGamma.
+  term.column = flow_scheme_.circulationColumn(g, U.data());
+  for (double& x : term.column) x = -x;
+  term.column.resize(s.size(), 0.0);
+  // U = W / V: dGamma/dW = dGamma/dU / V, dGamma/dV = -sum_v dGamma/dU_v U_v / V.
+  std::map<std::size_t, double> dv;
+  for (const auto& [i, d] : flow_scheme_.circulationGradient(g, U.data())) {
+    const std::size_t c = i / Nv;
+    term.row.emplace_back(i, d / V[c]);
+    dv[s.volumeOffset() + c] -= d * U[i] / V[c];
+  }
+  for (const auto& [i, d] : dv) term.row.emplace_back(i, d);
+  return {term};
 }
 
 template class CoupledJacobian<2>;

@@ -48,6 +48,16 @@ public:
   // df_I/dy at (t, y), in the pattern's order.
   void assemble(double t, const double* y, double* values) const;
 
+  // The part of df_I/dy outside the pattern: with the point-vortex far field, the circulation
+  // (from the wall cells' W and V) sets every far-field ghost, a rank-one term column row^T in
+  // the fluid rows (`assemble` holds its local part at fixed circulation; the modal columns, being
+  // differences of the whole right-hand side, already contain it). Empty otherwise.
+  struct RankOneTerm {
+    std::vector<double> column;                          // size() values
+    std::vector<std::pair<std::size_t, double>> row;     // (column index, value), sparse
+  };
+  std::vector<RankOneTerm> lowRankTerms(double t, const double* y) const;
+
   // Right-hand-side evaluations (real) and complex residual evaluations per assembly.
   std::size_t realEvaluations() const { return 2 * (node_groups_.size() + modal_columns_); }
   std::size_t complexEvaluations() const { return assembler_.colorCount() * Nv + wall_colors_ * Nv; }

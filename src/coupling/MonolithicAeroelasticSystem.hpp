@@ -95,6 +95,10 @@ public:
   // The exact df_I/dy, assembled (CoupledJacobian with the full flow scheme); built on first use.
   const time::CsrPattern* jacobianPattern() override;
   void jacobianMatrix(double t, const double* y, double* values) override;
+  // The exact df_I/dy's terms outside the pattern (the point-vortex far field's rank-one coupling).
+  std::vector<typename CoupledJacobian<Dim>::RankOneTerm> jacobianLowRankTerms(double t, const double* y) {
+    return exactJacobian().lowRankTerms(t, y);
+  }
 
   // Layout: offsets of the blocks in y.
   std::size_t cellCount() const { return ncells_; }

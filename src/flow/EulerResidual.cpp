@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace aeromol::flow {
 
@@ -93,17 +94,53 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
                               side == 0 ? "min" : "max", i, j, k));
             }
           }
+  if (scheme_.far_field == FarFieldState::PointVortex) {
+    if (Dim != 2) throw std::invalid_argument("scheme.far_field = point-vortex: the point vortex is a 2-D far field");
+    if (!(free_stream_.mach > 0.0 && free_stream_.mach < 1.0))
+      throw std::invalid_argument(fmt::format(
+          "scheme.far_field = point-vortex needs a subsonic free stream, 0 < flow.mach < 1 (got {})", free_stream_.mach));
+    if (wall_faces_.empty()) throw std::invalid_argument("scheme.far_field = point-vortex: the grid has no wall");
+    // The circulation's derivatives are taken one wall-normal layer at a time: every wall face
+    // must have its own cell.
+    std::vector<std::size_t> cells;
+    for (const WallFace& w : wall_faces_) {
+      cells.push_back(w.cell);
+      // The lift must not read far-field ghosts (it is computed before them).
+      if (cells_[w.dir] < 2)
+        throw std::invalid_argument("scheme.far_field = point-vortex: the grid needs two cells between wall and far field");
+    }
+    std::sort(cells.begin(), cells.end());
+    if (std::adjacent_find(cells.begin(), cells.end()) != cells.end())
+      throw std::invalid_argument("scheme.far_field = point-vortex: two wall faces share a cell");
+    // The vortex sits at the quarter chord of the wall as given (leading edge = smallest x, trailing
+    // edge = largest x of the wall faces' centres); it stays there when the wall moves.
+    const mesh::Vec3* le = nullptr;
+    const mesh::Vec3* te = nullptr;
+    for (const WallFace& w : wall_faces_) {
+      const mesh::Vec3& x = metrics.face_center[w.dir][w.face];
+      if (!le || x[0] < (*le)[0]) le = &x;
+      if (!te || x[0] > (*te)[0]) te = &x;
+    }
+    vortex_.enabled = true;
+    vortex_.x = (*le)[0] + 0.25 * ((*te)[0] - (*le)[0]);
+    vortex_.y = (*le)[1] + 0.25 * ((*te)[1] - (*le)[1]);
+    vortex_.beta = std::sqrt(1.0 - free_stream_.mach * free_stream_.mach);
+  }
 }
 
-template <int Dim> template <class T> void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W) const {
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool far_field, const T& circulation) const {
   const double gamma = free_stream_.gamma;
   const auto winf = free_stream_.template primitive<Dim>();
   const double ainf = 1.0;
+  const double entropy_inf = winf[Dim + 1] / std::pow(winf[0], gamma);
   // Ghosts are distinct cells that read only interior donors: independent of each other.
   const long nghosts = static_cast<long>(ghosts_.size());
 #pragma omp parallel for schedule(static)
   for (long gi = 0; gi < nghosts; ++gi) {
     const Ghost& g = ghosts_[static_cast<std::size_t>(gi)];
+    if ((g.kind == BoundaryKind::FarField) != far_field) continue;
     const T* Wd = W + interior_padded_[g.donor] * Nv;
     T* Wg = W + g.padded * Nv;
     if (g.kind == BoundaryKind::CMeshCut) {
@@ -127,43 +164,153 @@ template <int Dim> template <class T> void EulerResidual<Dim>::fillGhosts(const 
       Wg[Dim + 1] = Wd[Dim + 1];
       continue;
     }
-    // Characteristic far field: Riemann invariants along the outward normal, relative to the grid.
-    const T rho = Wd[0], p = Wd[Dim + 1];
-    const T a = csqrt(gamma * p / rho);
-    T un = T(0.0);
-    double un_inf = 0.0;
-    for (int d = 0; d < Dim; ++d) {
-      un += Wd[1 + d] * n[d];
-      un_inf += winf[1 + d] * n[d];
+    // Characteristic far field: Riemann invariants along the outward normal, relative to the grid,
+    // against the exterior state `we` (primitive) with sound speed `ae`: the free stream (S =
+    // double), or the free stream plus the point vortex (S = T, it depends on the circulation).
+    // The exterior is isentropic in both cases, so its entropy is the free stream's.
+    auto characteristic = [&](const auto* we, const auto ae) {
+      using S = std::decay_t<decltype(ae)>;
+      const T rho = Wd[0], p = Wd[Dim + 1];
+      const T a = csqrt(gamma * p / rho);
+      T un = T(0.0);
+      S un_inf = S(0.0);
+      for (int d = 0; d < Dim; ++d) {
+        un += Wd[1 + d] * n[d];
+        un_inf += we[1 + d] * n[d];
+      }
+      const T ur = un - vn;
+      const S ur_inf = un_inf - vn;
+      if (re(ur) <= -re(a)) {  // supersonic inflow
+        for (int v = 0; v < Nv; ++v) Wg[v] = T(we[v]);
+        return;
+      }
+      if (re(ur) >= re(a)) {  // supersonic outflow
+        for (int v = 0; v < Nv; ++v) Wg[v] = Wd[v];
+        return;
+      }
+      const T rplus = ur + 2.0 * a / (gamma - 1.0);
+      const S rminus = ur_inf - 2.0 * ae / (gamma - 1.0);
+      const T ub = 0.5 * (rplus + rminus);
+      const T ab = 0.25 * (gamma - 1.0) * (rplus - rminus);
+      T entropy, ut[Dim];
+      if (re(ub) < 0.0) {  // inflow: entropy and tangential velocity from the exterior
+        entropy = T(entropy_inf);
+        for (int d = 0; d < Dim; ++d) ut[d] = T(we[1 + d] - un_inf * n[d]);
+      } else {
+        entropy = p / pow(rho, gamma);
+        for (int d = 0; d < Dim; ++d) ut[d] = Wd[1 + d] - un * n[d];
+      }
+      using std::pow;
+      const T rhob = pow(ab * ab / (gamma * entropy), 1.0 / (gamma - 1.0));
+      Wg[0] = rhob;
+      for (int d = 0; d < Dim; ++d) Wg[1 + d] = ut[d] + (ub + vn) * n[d];
+      Wg[Dim + 1] = rhob * ab * ab / gamma;
+    };
+    if constexpr (Dim == 2) {
+      if (vortex_.enabled) {
+        // Compressible point vortex of circulation Gamma (clockwise positive, lift = rho U Gamma) at
+        // the quarter chord, in Prandtl-Glauert-stretched coordinates; the speed of sound from the
+        // free stream's total enthalpy, density and pressure isentropic.
+        const mesh::Vec3& xf = geom.face_center[g.dir][g.face];
+        const double dx = xf[0] - vortex_.x, dy = xf[1] - vortex_.y;
+        const double r = std::sqrt(dx * dx + dy * dy), theta = std::atan2(dy, dx);
+        const double alpha = free_stream_.alpha_deg * M_PI / 180.0, mach = free_stream_.mach;
+        const double st = std::sin(theta - alpha);
+        const T k = circulation * (vortex_.beta / (2.0 * M_PI * r * (1.0 - mach * mach * st * st)));
+        T we[Nv];
+        we[1] = T(winf[1]) + k * std::sin(theta);
+        we[2] = T(winf[2]) - k * std::cos(theta);
+        const T a2 = 1.0 + 0.5 * (gamma - 1.0) * (mach * mach - (we[1] * we[1] + we[2] * we[2]));
+        using std::pow;
+        we[0] = pow(a2, 1.0 / (gamma - 1.0));
+        we[3] = we[0] * a2 / gamma;
+        characteristic(we, csqrt(a2));
+        continue;
+      }
     }
-    const T ur = un - vn;
-    const double ur_inf = un_inf - vn;
-    if (re(ur) <= -re(a)) {  // supersonic inflow
-      for (int v = 0; v < Nv; ++v) Wg[v] = T(winf[v]);
-      continue;
-    }
-    if (re(ur) >= re(a)) {  // supersonic outflow
-      for (int v = 0; v < Nv; ++v) Wg[v] = Wd[v];
-      continue;
-    }
-    const T rplus = ur + 2.0 * a / (gamma - 1.0);
-    const double rminus = ur_inf - 2.0 * ainf / (gamma - 1.0);
-    const T ub = 0.5 * (rplus + rminus);
-    const T ab = 0.25 * (gamma - 1.0) * (rplus - rminus);
-    T entropy, ut[Dim];
-    if (re(ub) < 0.0) {  // inflow: entropy and tangential velocity from the free stream
-      entropy = T(winf[Dim + 1] / std::pow(winf[0], gamma));
-      for (int d = 0; d < Dim; ++d) ut[d] = T(winf[1 + d] - un_inf * n[d]);
-    } else {
-      entropy = p / pow(rho, gamma);
-      for (int d = 0; d < Dim; ++d) ut[d] = Wd[1 + d] - un * n[d];
-    }
-    using std::pow;
-    const T rhob = pow(ab * ab / (gamma * entropy), 1.0 / (gamma - 1.0));
-    Wg[0] = rhob;
-    for (int d = 0; d < Dim; ++d) Wg[1 + d] = ut[d] + (ub + vn) * n[d];
-    Wg[Dim + 1] = rhob * ab * ab / gamma;
+    characteristic(winf.data(), ainf);
   }
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::circulationShares(const mesh::BlockMetrics& geom, const T* W, std::vector<T>& share) const {
+  const double alpha = free_stream_.alpha_deg * M_PI / 180.0;
+  const double p_inf = free_stream_.pressure();
+  share.assign(wall_faces_.size(), T(0.0));
+  for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
+    const WallFace& wf = wall_faces_[w];
+    T F[Nv];
+    wallFaceFlux(geom, W, w, F);
+    // The wall pressure is the wall flux's normal momentum (the lift of flow::integrateForces);
+    // the free-stream pressure is taken off (its integral vanishes only on a closed wall).
+    const double outward = wf.side == 0 ? -1.0 : 1.0;
+    const mesh::Vec3& S = geom.face_area[wf.dir][wf.face];
+    double area = 0.0;
+    for (int d = 0; d < Dim; ++d) area += S[d] * S[d];
+    area = std::sqrt(area);
+    const double nx = -outward * S[0] / area, ny = -outward * S[1] / area;  // out of the body
+    const T pn = -(F[1] * nx + F[2] * ny);  // p_w |S|
+    const T dp = pn - p_inf * area;
+    share[w] = (dp * nx * std::sin(alpha) - dp * ny * std::cos(alpha)) / free_stream_.mach;  // rho_inf 1, U_inf M
+  }
+}
+
+template <int Dim> double EulerResidual<Dim>::circulation(const mesh::BlockMetrics& geom, const double* U) const {
+  if (!vortex_.enabled) return 0.0;
+  ResidualWorkspace<double> ws;
+  const double* W = paddedPrimitive(geom, U, ws, false);
+  std::vector<double> share;
+  circulationShares(geom, W, share);
+  double sum = 0.0;
+  for (double x : share) sum += x;
+  return sum;
+}
+
+template <int Dim>
+std::vector<double> EulerResidual<Dim>::circulationColumn(const mesh::BlockMetrics& geom, const double* U) const {
+  std::vector<double> col(size(), 0.0);
+  if (!vortex_.enabled) return col;
+  constexpr double h = 1e-30;
+  std::vector<Complex> Uc(U, U + size()), Rc(size());
+  const Complex gamma(circulation(geom, U), h);
+  ResidualWorkspace<Complex> ws;
+  evaluate(geom, Uc.data(), Rc.data(), ws, &gamma);
+  for (std::size_t i = 0; i < size(); ++i) col[i] = Rc[i].imag() / h;
+  return col;
+}
+
+template <int Dim>
+std::vector<std::pair<std::size_t, double>> EulerResidual<Dim>::circulationGradient(const mesh::BlockMetrics& geom,
+                                                                                    const double* U) const {
+  std::vector<std::pair<std::size_t, double>> grad;
+  if (!vortex_.enabled) return grad;
+  constexpr double h = 1e-30;
+  // A wall face's flux reads the cells of its own wall-normal line only (layer 0 at first order,
+  // layers 0 and 1 with MUSCL): perturbing one layer of every line at once gives each face's
+  // derivative with respect to its own cell of that layer.
+  const int layers = scheme_.reconstruction.order == 1 ? 1 : 2;
+  std::vector<Complex> Uc(size());
+  std::vector<Complex> share;
+  ResidualWorkspace<Complex> ws;
+  for (int l = 0; l < layers; ++l) {
+    std::vector<std::size_t> cell(wall_faces_.size());
+    for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
+      const WallFace& wf = wall_faces_[w];
+      const auto ijk = geom.cellIjk(wf.cell);
+      std::array<int, 3> c{ijk.i, ijk.j, ijk.k};
+      c[wf.dir] += wf.side == 0 ? l : -l;
+      cell[w] = geom.cell(c[0], c[1], c[2]);
+    }
+    for (int v = 0; v < Nv; ++v) {
+      for (std::size_t i = 0; i < size(); ++i) Uc[i] = Complex(U[i], 0.0);
+      for (std::size_t c : cell) Uc[c * Nv + v] += Complex(0.0, h);
+      const Complex* W = paddedPrimitive(geom, Uc.data(), ws, false);
+      circulationShares(geom, W, share);
+      for (std::size_t w = 0; w < wall_faces_.size(); ++w) grad.emplace_back(cell[w] * Nv + v, share[w].imag() / h);
+    }
+  }
+  return grad;
 }
 
 template <int Dim>
@@ -205,21 +352,36 @@ void EulerResidual<Dim>::faceFlux(const mesh::BlockMetrics& geom, const T* W, in
 
 template <int Dim>
 template <class T>
-const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, const T* U,
-                                             ResidualWorkspace<T>& ws) const {
+const T* EulerResidual<Dim>::paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws,
+                                             bool with_far_field, const T* frozen_circulation) const {
   ws.primitive.assign(npadded_ * Nv, T(1.0));
   T* W = ws.primitive.data();
   const long n = static_cast<long>(ncells_);
 #pragma omp parallel for schedule(static)
   for (long c = 0; c < n; ++c) consToPrim<Dim>(U + c * Nv, free_stream_.gamma, W + interior_padded_[c] * Nv);
-  fillGhosts(geom, W);
+  fillGhosts(geom, W, false, T(0.0));
+  if (with_far_field) {
+    // The far-field ghosts come last: with the point vortex they depend on the wall's lift.
+    T gamma = T(0.0);
+    if (vortex_.enabled) {
+      if (frozen_circulation) {
+        gamma = *frozen_circulation;
+      } else {
+        std::vector<T> share;
+        circulationShares(geom, W, share);
+        for (const T& x : share) gamma += x;
+      }
+    }
+    fillGhosts(geom, W, true, gamma);
+  }
   return W;
 }
 
 template <int Dim>
 template <class T>
-void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const {
-  const T* W = paddedPrimitive(geom, U, ws);
+void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws,
+                                  const T* frozen_circulation) const {
+  const T* W = paddedPrimitive(geom, U, ws, true, frozen_circulation);
   std::fill(R, R + ncells_ * Nv, T(0.0));
   // Faces of direction d are visited line by line along d, the lines shared among the threads: a
   // line's faces touch only that line's cells, and each cell receives its fluxes in the same order
@@ -266,16 +428,20 @@ void EulerResidual<Dim>::wallFluxes(const mesh::BlockMetrics& geom, const T* U, 
   ResidualWorkspace<T> ws;
   const T* W = paddedPrimitive(geom, U, ws);
   flux.assign(wall_faces_.size() * Nv, T(0.0));
-  for (std::size_t w = 0; w < wall_faces_.size(); ++w) {
-    const WallFace& wf = wall_faces_[w];
-    const auto ijk = geom.cellIjk(wf.cell);
-    std::array<int, 3> left{ijk.i, ijk.j, ijk.k};
-    if (wf.side == 0) left[wf.dir] -= 1;
-    T F[Nv];
-    faceFlux(geom, W, wf.dir, wf.face, padded(left[0], left[1], left[2]), F);
-    const double outward = wf.side == 0 ? -1.0 : 1.0;
-    for (int v = 0; v < Nv; ++v) flux[w * Nv + v] = outward * F[v];
-  }
+  for (std::size_t w = 0; w < wall_faces_.size(); ++w) wallFaceFlux(geom, W, w, &flux[w * Nv]);
+}
+
+template <int Dim>
+template <class T>
+void EulerResidual<Dim>::wallFaceFlux(const mesh::BlockMetrics& geom, const T* W, std::size_t w, T* flux) const {
+  const WallFace& wf = wall_faces_[w];
+  const auto ijk = geom.cellIjk(wf.cell);
+  std::array<int, 3> left{ijk.i, ijk.j, ijk.k};
+  if (wf.side == 0) left[wf.dir] -= 1;
+  T F[Nv];
+  faceFlux(geom, W, wf.dir, wf.face, padded(left[0], left[1], left[2]), F);
+  const double outward = wf.side == 0 ? -1.0 : 1.0;
+  for (int v = 0; v < Nv; ++v) flux[v] = outward * F[v];
 }
 
 template <int Dim>
@@ -372,13 +538,13 @@ template <int Dim> std::vector<double> EulerResidual<Dim>::freeStreamState() con
 template class EulerResidual<2>;
 template class EulerResidual<3>;
 template void EulerResidual<2>::evaluate<double>(const mesh::BlockMetrics&, const double*, double*,
-                                                 ResidualWorkspace<double>&) const;
+                                                 ResidualWorkspace<double>&, const double*) const;
 template void EulerResidual<2>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
-                                                  ResidualWorkspace<Complex>&) const;
+                                                  ResidualWorkspace<Complex>&, const Complex*) const;
 template void EulerResidual<3>::evaluate<double>(const mesh::BlockMetrics&, const double*, double*,
-                                                 ResidualWorkspace<double>&) const;
+                                                 ResidualWorkspace<double>&, const double*) const;
 template void EulerResidual<3>::evaluate<Complex>(const mesh::BlockMetrics&, const Complex*, Complex*,
-                                                  ResidualWorkspace<Complex>&) const;
+                                                  ResidualWorkspace<Complex>&, const Complex*) const;
 template void EulerResidual<2>::wallFluxes<double>(const mesh::BlockMetrics&, const double*,
                                                    std::vector<double>&) const;
 template void EulerResidual<2>::wallFluxes<Complex>(const mesh::BlockMetrics&, const Complex*,

@@ -6,6 +6,7 @@
 // function of the state and of the geometry (BlockMetrics carries the mesh coordinates' metrics and
 // the grid fluxes from the mesh velocities); the object holds only the discretization's settings
 // and the block's topology. Scalar type T is double or std::complex<double> (complex step).
+#include "base/NameTable.hpp"
 #include "flow/Boundary.hpp"
 #include "flow/Flux.hpp"
 #include "flow/Gas.hpp"
@@ -13,14 +14,27 @@
 #include "mesh/Metrics.hpp"
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace aeromol::flow {
+
+// The exterior state of the characteristic far field: the uniform free stream, or the free stream
+// plus the compressible point vortex of the airfoil's own lift (2-D only; docs/verification.md,
+// "Point-vortex far field"). The lift decays as 1/r in 2-D, so without the vortex the outer
+// boundary imposes zero circulation at a finite distance and the lift depends on it as 1/D.
+enum class FarFieldState { FreeStream, PointVortex };
+inline const NameTable<FarFieldState>& farFieldStateNames() {
+  static const NameTable<FarFieldState> t{{FarFieldState::FreeStream, "free-stream"},
+                                         {FarFieldState::PointVortex, "point-vortex"}};
+  return t;
+}
 
 struct SpatialScheme {
   FluxScheme flux = FluxScheme::VanLeer;
   Reconstruction reconstruction;
   double entropy_fix = 0.05;
+  FarFieldState far_field = FarFieldState::FreeStream;
 };
 
 // Scratch space of one residual evaluation (padded primitive field). Not state: any content is
@@ -47,9 +61,23 @@ public:
   const BoundaryLayout& layout() const { return layout_; }
   const std::vector<WallFace>& wallFaces() const { return wall_faces_; }
 
-  // R(U) for conserved U (size() values, cell-major: U[c*Nv + v]).
-  template <class T> void evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws) const;
+  // R(U) for conserved U (size() values, cell-major: U[c*Nv + v]). With the point-vortex far field
+  // the circulation is computed from U (R stays a pure function of U); `frozen_circulation`, if
+  // given, is used instead (the local part of the Jacobian, and dR/dGamma, are taken at fixed Gamma).
+  template <class T>
+  void evaluate(const mesh::BlockMetrics& geom, const T* U, T* R, ResidualWorkspace<T>& ws,
+                const T* frozen_circulation = nullptr) const;
   void evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const;
+
+  // Point-vortex far field: whether it is on, its circulation Gamma = L / (rho_inf U_inf) from the
+  // wall fluxes at U, and the exact derivatives that make the Jacobian's non-local part:
+  //   dR/dU = (dR/dU at fixed Gamma) + (dR/dGamma) (dGamma/dU)^T,
+  // a rank-one term coupling every far-field cell to the cells next to the wall.
+  bool pointVortex() const { return vortex_.enabled; }
+  double circulation(const mesh::BlockMetrics& geom, const double* U) const;
+  std::vector<double> circulationColumn(const mesh::BlockMetrics& geom, const double* U) const;  // dR/dGamma
+  std::vector<std::pair<std::size_t, double>> circulationGradient(const mesh::BlockMetrics& geom,
+                                                                  const double* U) const;  // (index c*Nv+v, dGamma/dU)
 
   // Net flux through each wall face (integrated, Nv values per wall face): the discrete surface force.
   // T = Complex gives the loads' exact derivatives by complex step (coupling::CoupledJacobian).
@@ -82,10 +110,24 @@ private:
     return static_cast<std::size_t>(i + 2) +
            pdims_[0] * (static_cast<std::size_t>(j + 2) + pdims_[1] * static_cast<std::size_t>(Dim == 3 ? k + 2 : 0));
   }
-  template <class T> void fillGhosts(const mesh::BlockMetrics& geom, T* W) const;
-  // Primitive variables of every cell and ghost, in the workspace's padded layout.
+  // Fills the ghosts of either the far-field faces or all the others (which read only interior cells).
+  template <class T> void fillGhosts(const mesh::BlockMetrics& geom, T* W, bool far_field, const T& circulation) const;
+  // Primitive variables of every cell and ghost, in the workspace's padded layout. `with_far_field`
+  // false leaves the far-field ghosts unset (the wall fluxes do not read them).
   template <class T>
-  const T* paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws) const;
+  const T* paddedPrimitive(const mesh::BlockMetrics& geom, const T* U, ResidualWorkspace<T>& ws,
+                           bool with_far_field = true, const T* frozen_circulation = nullptr) const;
+  // Lift per unit span of each wall face's flux (excluding the free-stream pressure), divided by
+  // rho_inf U_inf: the face's share of the circulation. Reads only wall ghosts and interior cells.
+  // Net flux out of the fluid through wall face w (Nv values), from the padded primitive field.
+  template <class T> void wallFaceFlux(const mesh::BlockMetrics& geom, const T* W, std::size_t w, T* flux) const;
+  template <class T> void circulationShares(const mesh::BlockMetrics& geom, const T* W, std::vector<T>& share) const;
+
+  struct PointVortex {
+    bool enabled = false;
+    double x = 0.25, y = 0.0;  // quarter chord of the wall at construction
+    double beta = 1.0;         // sqrt(1 - M^2)
+  };
   template <class T>
   void faceFlux(const mesh::BlockMetrics& geom, const T* W, int d, std::size_t f, std::size_t pl, T* F) const;
 
@@ -100,6 +142,7 @@ private:
   std::vector<long> ghost_donor_;  // padded index -> donor cell, -1 for interior/unused
   std::vector<WallFace> wall_faces_;
   std::vector<std::size_t> interior_padded_;  // cell -> padded index
+  PointVortex vortex_;
 };
 
 }  // namespace aeromol::flow

@@ -57,11 +57,15 @@ void JacobianAssembler<Dim>::assemble(const mesh::BlockMetrics& geom, const doub
   std::vector<Complex> Uc(n * Nv), Rc(n * Nv);
   ResidualWorkspace<Complex> ws;
   double* val = J.values();
+  // The point vortex's circulation couples every far-field cell to the wall: the colouring holds
+  // for the local part only, taken at fixed circulation (the rank-one rest: EulerResidual).
+  const Complex frozen(residual_.circulation(geom, U), 0.0);
+  const Complex* circulation = residual_.pointVortex() ? &frozen : nullptr;
   for (std::size_t color = 0; color < ncolors_; ++color)
     for (int v = 0; v < Nv; ++v) {
       for (std::size_t i = 0; i < n * Nv; ++i) Uc[i] = Complex(U[i], 0.0);
       for (std::size_t c : members_[color]) Uc[c * Nv + v] += Complex(0.0, kComplexStep);
-      residual_.evaluate(geom, Uc.data(), Rc.data(), ws);
+      residual_.evaluate(geom, Uc.data(), Rc.data(), ws, circulation);
       for (std::size_t c : members_[color])
         for (const auto& [r, p] : col_rows_[c]) {
           const std::size_t width = rows_[r].size() * Nv;

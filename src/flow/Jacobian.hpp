@@ -26,7 +26,9 @@ public:
   std::unique_ptr<time::SparseMatrix> createMatrix(const time::Context& ctx) const;
 
   // J = dR/dU at U, plus diag[c] on every diagonal entry of cell c's block if diag is non-null
-  // (the pseudo-time term V/dt). Writes into a matrix made by createMatrix.
+  // (the pseudo-time term V/dt). Writes into a matrix made by createMatrix. With the point-vortex
+  // far field, J is the local part at fixed circulation (the rank-one rest is
+  // EulerResidual::circulationColumn x circulationGradient); `multiply` is always exact.
   void assemble(const mesh::BlockMetrics& geom, const double* U, const double* diag, time::SparseMatrix& J) const;
 
   // J v exactly, by one complex-step evaluation (matrix-free).

@@ -83,6 +83,43 @@ BOOST_AUTO_TEST_CASE(eigenvalue_sensitivity_matches_finite_differences) {
   BOOST_TEST(std::abs(d - fd) / std::abs(fd) < 1e-6, d << " vs " << fd);
 }
 
+BOOST_AUTO_TEST_CASE(low_rank_flow_term_is_exact_through_woodbury) {
+  // The flow block given as a sparse part plus a rank-two term P Q^T (as the point-vortex far field
+  // is): Gamma, Gamma', the products with J_ff and J_ff^T, the Arnoldi eigenvalues and a reduced
+  // model are those of the whole J_ff; without the term they are not.
+  const Synthetic s;
+  const double qbar = 0.5;
+  analysis::LowRankFlow lr;
+  lr.P = 0.3 * Eigen::MatrixXd::Random(s.nf, 2);
+  lr.Q = 0.3 * Eigen::MatrixXd::Random(s.nf, 2);
+  Eigen::MatrixXd J = s.full(qbar);
+  J.topLeftCorner(s.nf, s.nf) -= lr.P * lr.Q.transpose();
+  const auto [p, v] = Synthetic::csr(J);
+  analysis::LinearizedAeroelasticSystem lin(p, v, static_cast<std::size_t>(s.nf), s.rows(qbar), lr);
+  analysis::LinearizedAeroelasticSystem sparse_only(p, v, static_cast<std::size_t>(s.nf), s.rows(qbar));
+  const Complex lambda(0.05, 0.7);
+  const auto t = lin.evaluate(lambda, true);
+  BOOST_TEST((t.gamma - s.gamma(lambda)).norm() / s.gamma(lambda).norm() < 1e-12);
+  const double h = 1e-5;
+  const Eigen::MatrixXcd fd = (s.gamma(lambda + h) - s.gamma(lambda - h)) / (2 * h);
+  BOOST_TEST((t.dgamma - fd).norm() / fd.norm() < 1e-8);
+  BOOST_TEST((sparse_only.evaluate(lambda, false).gamma - s.gamma(lambda)).norm() / s.gamma(lambda).norm() > 1e-3);
+  const Eigen::MatrixXcd x = Eigen::MatrixXcd::Random(s.nf, 3);
+  BOOST_TEST((lin.multiplyFlow(x) - s.Jff.cast<Complex>() * x).norm() < 1e-13 * x.norm());
+  BOOST_TEST((lin.multiplyFlowTransposed(x) - s.Jff.transpose().cast<Complex>() * x).norm() < 1e-13 * x.norm());
+  const auto rows = s.rows(qbar);
+  const auto e = analysis::solveAeroelasticEigenvalue(lin, rows, Complex(0.0, 0.7 * rows.omega_alpha_flow));
+  BOOST_REQUIRE(e.converged);
+  const Complex exact = nearestDense(s.full(qbar), e.lambda);
+  BOOST_TEST(std::abs(e.lambda - exact) < 1e-11 * rows.omega_alpha_flow);
+  const auto ritz = lin.nearestEigenvalues(rows, e.lambda + Complex(1e-3, 1e-3), 3, 10);
+  BOOST_TEST(std::abs(ritz.front().lambda - exact) < 1e-10);
+  analysis::ReducedAeroTransfer rom(lin, 2);
+  rom.addShift(Complex(0.0, 0.4));
+  const auto full = s.gamma(Complex(0.0, 0.4));
+  BOOST_TEST((rom.evaluate(Complex(0.0, 0.4), false).gamma - full).norm() / full.norm() < 1e-10);
+}
+
 BOOST_AUTO_TEST_CASE(reduced_model_matches_the_moments_at_its_shifts) {
   const Synthetic s;
   auto lin = s.linearized(0.5);

@@ -192,6 +192,19 @@ BOOST_AUTO_TEST_CASE(bad_value_is_one_line) {
   BOOST_TEST(r.err.find("flow.mach") != std::string::npos, r.err);
 }
 
+BOOST_AUTO_TEST_CASE(point_vortex_far_field_needs_a_subsonic_2d_case) {
+  TempDir tmp;
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()},
+                                   {"flow.mach=1.2", "scheme.far_field=point-vortex"}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("scheme.far_field") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find(caseFile()) != std::string::npos, r.err);
+  const auto r3 = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o3").string()},
+                                    {"mesh.span_planes=3", "scheme.far_field=point-vortex"}));
+  checkOneLineError(r3);
+  BOOST_TEST(r3.err.find("2-D") != std::string::npos, r3.err);
+}
+
 BOOST_AUTO_TEST_CASE(missing_case_file_is_named) {
   TempDir tmp;
   const std::string missing = (tmp.path / "no_such_case.toml").string();

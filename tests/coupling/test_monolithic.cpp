@@ -88,9 +88,11 @@ BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
 
 // Every block column of the assembled df_I/dy (flow, volumes, mesh, q, q') against central
 // differences of the full implicit right-hand side, Richardson-extrapolated, at the state y.
+// Returns the largest relative error of the fluid rows. `low_rank` false leaves out the terms
+// outside the pattern (to show that the check sees them) and expects nothing.
 template <int Dim>
-void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, const std::vector<double>& y,
-                            const std::string& label) {
+double checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, const std::vector<double>& y,
+                              const std::string& label, bool low_rank = true) {
   const std::size_t n = sys.size();
   const time::CsrPattern& p = *sys.jacobianPattern();
   BOOST_TEST(p.rows() == n);
@@ -106,6 +108,7 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
                                                                 {so, so + m},
                                                                 {so + m, n}};
   const char* names[] = {"W", "V", "d", "q", "q'"};
+  double worst_fluid = 0.0;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -114,6 +117,12 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
       v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) : 1.0);
     for (std::size_t i = 0; i < n; ++i)
       for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) Jv[i] += J[k] * v[p.column[k]];
+    if (low_rank)
+      for (const auto& term : sys.jacobianLowRankTerms(0.0, y.data())) {
+        double rv = 0.0;
+        for (const auto& [i, x] : term.row) rv += x * v[i];
+        for (std::size_t i = 0; i < n; ++i) Jv[i] += term.column[i] * rv;
+      }
     auto central = [&](double h) {
       for (std::size_t i = 0; i < n; ++i) {
         yp[i] = y[i] + h * v[i];
@@ -144,12 +153,15 @@ void checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, con
       }
     }
     BOOST_TEST_REQUIRE(scale > 0.0);
+    worst_fluid = std::max(worst_fluid, best[0]);
     for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
       BOOST_TEST_MESSAGE(label << ": rows " << names[rb] << ", columns " << names[b]
                                << ": |J v - FD| / |FD| = " << best[rb]);
-      BOOST_TEST(best[rb] <= 1e-6, label << ", rows " << names[rb] << ", columns " << names[b] << ": " << best[rb]);
+      if (low_rank)
+        BOOST_TEST(best[rb] <= 1e-6, label << ", rows " << names[rb] << ", columns " << names[b] << ": " << best[rb]);
     }
   }
+  return worst_fluid;
 }
 
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCase) {
@@ -160,6 +172,28 @@ BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCas
     auto& sys = (*coupling::monolithicSystemOf(*march));
     checkAssembledJacobian(sys, march->state(), coupling::toString(scheme));
   }
+}
+
+BOOST_FIXTURE_TEST_CASE(assembled_jacobian_with_point_vortex_far_field, CoarseCase) {
+  // The point vortex's circulation couples every far-field cell to the wall cells' W and V: the
+  // pattern's local part plus the rank-one term match differences of the whole right-hand side,
+  // and without the term the fluid rows do not (at incidence, on a moving state).
+  fs.alpha_deg = 2.0;
+  flow::SpatialScheme scheme, first;
+  scheme.far_field = first.far_field = flow::FarFieldState::PointVortex;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const auto start = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
+  BOOST_REQUIRE(start.converged);
+  BOOST_TEST(std::fabs(r2.circulation(geom, start.state.data())) > 0.01);
+  auto march = analysis::makeSectionScheme<2>(r2, r1, block, layout, start.state,
+                                              options(coupling::CouplingSchemeKind::MonolithicImplicit));
+  for (int n = 0; n < 3; ++n) march->step();
+  auto& sys = (*coupling::monolithicSystemOf(*march));
+  BOOST_REQUIRE_EQUAL(sys.jacobianLowRankTerms(0.0, march->state().data()).size(), 1u);
+  const double with = checkAssembledJacobian(sys, march->state(), "point vortex");
+  const double without = checkAssembledJacobian(sys, march->state(), "point vortex, rank-one term left out", false);
+  BOOST_TEST(without > 1e3 * with);  // measured: 1.0e-4 against 1.4e-9
 }
 
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_3d_extruded, CoarseCase) {

@@ -3,7 +3,9 @@
 
 // The complex-step sparse Jacobian (flow/Jacobian.hpp) against central finite differences of the
 // residual, against its own matrix-free product, against exact complex-step columns (which checks
-// the colouring and the sparsity pattern), and the pseudo-time diagonal term.
+// the colouring and the sparsity pattern), and the pseudo-time diagonal term. With the point-vortex
+// far field: the local part plus the rank-one circulation term against exact columns of the whole
+// residual, and the circulation against the integrated lift.
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "analysis/Setup.hpp"
 #include "flow/EulerResidual.hpp"
 #include "flow/Jacobian.hpp"
+#include "flow/Surface.hpp"
 #include "mesh/Airfoil.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
@@ -259,4 +262,89 @@ BOOST_AUTO_TEST_CASE(diagonal_term_is_added_exactly) {
   // Reassembling into the same matrix overwrites (does not accumulate).
   jac.assemble(P.geom, P.U.data(), nullptr, *Jd);
   BOOST_TEST(std::equal(J0->values(), J0->values() + J0->nnz(), Jd->values()));
+}
+
+namespace {
+flow::SpatialScheme vortexScheme(const Config& cfg) {
+  flow::SpatialScheme s = scheme(cfg.flux, cfg.order, cfg.limiter);
+  s.far_field = flow::FarFieldState::PointVortex;
+  return s;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(point_vortex_circulation_is_the_integrated_lift) {
+  // Kutta-Joukowski: L = rho U Gamma, so Gamma = CL q c / (rho U) = CL M / 2 (rho 1, U = M, chord 1).
+  const Problem& P = problem();
+  flow::EulerResidual<2> res(P.geom, P.layout, P.fs, vortexScheme(kConfigs[0]));
+  const auto cl = flow::integrateForces(flow::surfacePressure<2>(res, P.geom, P.U.data()), P.fs).cl;
+  const double gamma = res.circulation(P.geom, P.U.data());
+  BOOST_TEST_MESSAGE("CL " << cl << ", circulation " << gamma);
+  BOOST_TEST(std::fabs(cl) > 1e-3);
+  BOOST_TEST(gamma == 0.5 * cl * P.fs.mach, boost::test_tools::tolerance(1e-12));
+}
+
+BOOST_AUTO_TEST_CASE(point_vortex_jacobian_is_local_part_plus_rank_one) {
+  const Problem& P = problem();
+  time::Context ctx;
+  const int nci = P.geom.cells[0], ncj = P.geom.cells[1];
+  for (const Config& cfg : kConfigs) {
+    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, vortexScheme(cfg));
+    BOOST_REQUIRE(res.pointVortex());
+    flow::JacobianAssembler<2> jac(res);
+    auto J = jac.createMatrix(ctx);
+    jac.assemble(P.geom, P.U.data(), nullptr, *J);
+    const std::size_t N = res.size();
+    const auto A = dense(*J);
+    const auto column = res.circulationColumn(P.geom, P.U.data());
+    std::vector<double> gradient(N, 0.0);
+    for (const auto& [i, g] : res.circulationGradient(P.geom, P.U.data())) gradient[i] += g;
+    // Columns of cells on the wall and one layer off it (the circulation's dependence), and of cells
+    // elsewhere (none).
+    std::set<std::size_t> columns;
+    for (std::size_t c : {P.geom.cell(nci / 2, 0), P.geom.cell(nci / 2 + 3, 1), P.geom.cell(P.layout.te_lower_node, 0),
+                          P.geom.cell(P.layout.te_upper_node - 1, 1), P.geom.cell(nci / 3, ncj - 1),
+                          P.geom.cell(0, ncj / 2), P.geom.cell(nci / 2, 4)})
+      for (int v = 0; v < Nv; ++v) columns.insert(c * Nv + v);
+    // Exact columns of the whole derivative: complex step of the whole residual (no colouring, the
+    // circulation recomputed from the perturbed state); finite differences are too noisy in the
+    // far-field rows, whose large faces make R a difference of large fluxes.
+    std::vector<double> e(N, 0.0), exact(N);
+    double worst = 0.0, worst_local = 0.0;
+    for (std::size_t col : columns) {
+      e[col] = 1.0;
+      jac.multiply(P.geom, P.U.data(), e.data(), exact.data());
+      e[col] = 0.0;
+      double err = 0.0, err_local = 0.0, norm = 0.0, far = 0.0;
+      for (std::size_t r = 0; r < N; ++r) {
+        err = std::max(err, std::fabs(exact[r] - A[r * N + col] - column[r] * gradient[col]));
+        err_local = std::max(err_local, std::fabs(exact[r] - A[r * N + col]));
+        norm = std::max(norm, std::fabs(exact[r]));
+        far = std::max(far, std::fabs(column[r] * gradient[col]));
+      }
+      worst = std::max(worst, err / norm);
+      if (far > 0.0) worst_local = std::max(worst_local, err_local / norm);
+      BOOST_TEST_CONTEXT(cfg.name << " column " << col << " (cell " << col / Nv << ", variable " << col % Nv << ")") {
+        BOOST_TEST(norm > 0.0);
+        BOOST_TEST(err <= 1e-12 * norm);
+      }
+    }
+    BOOST_TEST_MESSAGE(cfg.name << ": local part + rank one vs exact columns " << worst
+                                << "; the local part alone " << worst_local);
+    BOOST_TEST(worst_local > 1e-4);  // the rank-one term is not negligible: the check above can fail
+    // The matrix-free product is the whole derivative.
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> v(N), Jv(N), Av(N);
+    for (double& x : v) x = u(rng);
+    jac.multiply(P.geom, P.U.data(), v.data(), Jv.data());
+    J->multiply(v.data(), Av.data());
+    double gv = 0.0;
+    for (std::size_t i = 0; i < N; ++i) gv += gradient[i] * v[i];
+    double err = 0.0, norm = 0.0;
+    for (std::size_t i = 0; i < N; ++i) {
+      err = std::max(err, std::fabs(Jv[i] - Av[i] - column[i] * gv));
+      norm = std::max(norm, std::fabs(Jv[i]));
+    }
+    BOOST_TEST(err <= 1e-10 * norm, cfg.name << ": matrix-free product " << err / norm);
+  }
 }
