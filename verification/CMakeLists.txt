@@ -59,11 +59,21 @@ set_tests_properties(verification_flutter_sensitivity PROPERTIES LABELS verifica
 add_test(NAME verification_linear_flutter_far_field
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field 159 49 --distances 15,20,30,50)
+add_test(NAME verification_linear_flutter_far_field_point_vortex
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_point_vortex 159 49
+          --distances 15,20,30,50 --far-field point-vortex)
+# The steady lift against the far-field distance with and without the point vortex (issue 14 item 2).
+add_test(NAME verification_point_vortex_lift
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/point_vortex_lift)
+set_tests_properties(verification_point_vortex_lift PROPERTIES LABELS verification TIMEOUT 1800)
 add_test(NAME verification_linear_flutter_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
-set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_mesh verification_gaf_linear
+set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_far_field_point_vortex
+  verification_linear_flutter_mesh verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)

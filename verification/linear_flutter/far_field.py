@@ -2,6 +2,7 @@
 """Verification: is the linear flutter point converged in the far-field distance? (issue 15 item 6)
 
 usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
+                    [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -10,6 +11,9 @@ then recomputes the ratio, which changes by less than 0.3 %). One more run keeps
 (the issue's measurement: the growth ratio changes instead). The steady states are converged by 8
 orders (on 159x49 the 30-chord domain stalls at 8.7 of the default 10; on 81x25 at 15 chords the
 last Newton step still reaches 10.4 orders, and the same flutter point).
+`--far-field` selects scheme.far_field (the exterior state of the characteristic far field: the
+free stream, or the free stream plus the point vortex of the airfoil's lift); `--compare` draws
+another run's rows (e.g. the other far field) on the same axes.
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -70,12 +74,18 @@ def extrapolate(d, q):
     return q3 - c * d3 ** -p, p
 
 
+def option(name, default):
+    if name not in sys.argv:
+        return default
+    return sys.argv[sys.argv.index(name) + 1]
+
+
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    distances = [15.0, 20.0, 30.0, 50.0, 100.0]
-    if "--distances" in sys.argv:
-        distances = [float(x) for x in sys.argv[sys.argv.index("--distances") + 1].split(",")]
-        args = [a for a in args if a != sys.argv[sys.argv.index("--distances") + 1]]
+    values = {option(o, None) for o in ("--distances", "--far-field", "--compare")}
+    args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
+    distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
+    far_field = option("--far-field", "free-stream")
+    compare = option("--compare", None)
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
@@ -84,7 +94,7 @@ def main():
     ratio = growth_ratio(spacing, nj - 1, 15.0)
     common = ["--set", f"mesh.ni={ni}", "--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
               "--set", "flutter.classical=false", "--set", "steady.residual_drop=8",
-              "--set", "steady.max_iterations=2000"]
+              "--set", "steady.max_iterations=2000", "--set", f"scheme.far_field={far_field}"]
     runs = []
     for d in distances:
         cells = round(math.log(1 + d * (ratio - 1) / spacing) / math.log(ratio))
@@ -96,14 +106,14 @@ def main():
         s = flutter(exe, case, os.path.join(out, tag),
                     common + ["--set", f"mesh.nj={nj_d}", "--set", f"mesh.far_field_chords={d!r}"])
         s1, w1 = at_qbar(s, 0, 0.5)
-        rows.append({"kind": kind, "far_field_chords": d, "ni": ni, "nj": nj_d, "cells": s["mesh"]["cells"],
+        rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni, "nj": nj_d, "cells": s["mesh"]["cells"],
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
         print(f"{kind:20s} D {d:5g} nj {nj_d:3d}: Qbar_f {r['qbar_flutter']:.5f} w_f/w_a {r['omega_flutter_over_omega_alpha']:.5f}"
               f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
     kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
-    summary = {"mesh": [ni, nj], "growth_ratio": ratio, "rows": rows}
+    summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "rows": rows}
     if len(kept) >= 3:
         d3 = [r["far_field_chords"] for r in kept[-3:]]
         for key in ("qbar_flutter", "sigma1_at_qbar_0.5"):
@@ -121,11 +131,20 @@ def main():
         json.dump(summary, f, indent=1)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     x = [1.0 / r["far_field_chords"] for r in kept]
-    ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label="near-wall mesh kept (j-lines added)")
-    ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label="near-wall mesh kept")
+    ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{far_field}: near-wall mesh kept (j-lines added)")
+    ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{far_field}: near-wall mesh kept")
     same = [r for r in rows if r["kind"] == "same nj"]
-    ax[0].plot([1 / r["far_field_chords"] for r in same], [r["qbar_flutter"] for r in same], "s", label=f"nj {nj} kept")
-    ax[1].plot([1 / r["far_field_chords"] for r in same], [r["sigma1_at_qbar_0.5"] for r in same], "s", label=f"nj {nj} kept")
+    ax[0].plot([1 / r["far_field_chords"] for r in same], [r["qbar_flutter"] for r in same], "s",
+               label=f"{far_field}: nj {nj} kept")
+    ax[1].plot([1 / r["far_field_chords"] for r in same], [r["sigma1_at_qbar_0.5"] for r in same], "s",
+               label=f"{far_field}: nj {nj} kept")
+    if compare:
+        with open(compare) as f:
+            other = [r for r in csv.DictReader(f) if r["kind"] == "kept near-wall mesh"]
+        name = other[0].get("far_field", "free-stream") if other else "other"
+        xo = [1.0 / float(r["far_field_chords"]) for r in other]
+        ax[0].plot(xo, [float(r["qbar_flutter"]) for r in other], "^--", color="gray", label=f"{name}: near-wall mesh kept")
+        ax[1].plot(xo, [float(r["sigma1_at_qbar_0.5"]) for r in other], "^--", color="gray", label=f"{name}")
     q_inf = summary.get("qbar_flutter_extrapolated", {}).get("value")
     if q_inf is not None:
         ax[0].plot([0], [q_inf], "r*", ms=12, label=f"extrapolated {q_inf:.4f}")
