@@ -346,23 +346,29 @@ BOOST_AUTO_TEST_CASE(mirrored_state_gives_mirrored_residual) {
   std::vector<double> U(geom.cellCount() * 4);
   for (std::size_t c = 0; c < geom.cellCount(); ++c) flow::primToCons<2>(W[c].data(), kGamma, &U[c * 4]);
   const double scale = fluxScale(geom, U, 2);
-  for (const Config& c : allConfigs()) {
-    flow::EulerResidual<2> res(geom, layout, fs, scheme(c.flux, c.order, c.limiter));
-    std::vector<double> R(res.size());
-    res.evaluate(geom, U.data(), R.data());
-    double err = 0.0;
-    for (int j = 0; j < ncj; ++j)
-      for (int i = 0; i < nci; ++i) {
-        const double* a = &R[geom.cell(i, j) * 4];
-        const double* b = &R[geom.cell(nci - 1 - i, j) * 4];
-        err = std::max(
-            {err, std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] + b[2]), std::fabs(a[3] - b[3])});
+  for (const Config& c : allConfigs())
+    for (auto far_field : {flow::FarFieldState::FreeStream, flow::FarFieldState::PointVortex}) {
+      // With the point vortex the mirrored state has no circulation, so the far field stays mirrored.
+      auto sc = scheme(c.flux, c.order, c.limiter);
+      sc.far_field = far_field;
+      flow::EulerResidual<2> res(geom, layout, fs, sc);
+      std::vector<double> R(res.size());
+      res.evaluate(geom, U.data(), R.data());
+      if (far_field == flow::FarFieldState::PointVortex)
+        BOOST_TEST(std::fabs(res.circulation(geom, U.data())) <= 1e-14);
+      double err = 0.0;
+      for (int j = 0; j < ncj; ++j)
+        for (int i = 0; i < nci; ++i) {
+          const double* a = &R[geom.cell(i, j) * 4];
+          const double* b = &R[geom.cell(nci - 1 - i, j) * 4];
+          err = std::max(
+              {err, std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] + b[2]), std::fabs(a[3] - b[3])});
+        }
+      BOOST_TEST_CONTEXT(describe(c) << (far_field == flow::FarFieldState::PointVortex ? ", point vortex" : "")) {
+        BOOST_TEST(maxAbs(R) > 1e-3 * scale);  // not trivially zero
+        BOOST_TEST(err <= 1e-12 * scale);
       }
-    BOOST_TEST_CONTEXT(describe(c)) {
-      BOOST_TEST(maxAbs(R) > 1e-3 * scale);  // not trivially zero
-      BOOST_TEST(err <= 1e-12 * scale);
     }
-  }
 }
 
 // --------------------------------------------------------------------------------------------
