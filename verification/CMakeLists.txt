@@ -68,6 +68,10 @@ add_test(NAME verification_point_vortex_lift
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/point_vortex_lift)
 set_tests_properties(verification_point_vortex_lift PROPERTIES LABELS verification TIMEOUT 1800)
+# The transonic dip of Isogai Case A on the NACA 64A010 (issue 15 item 7).
+add_test(NAME verification_linear_flutter_boundary
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/boundary.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_boundary)
 add_test(NAME verification_linear_flutter_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh)
@@ -75,5 +79,6 @@ add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
 set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_far_field_point_vortex
+  verification_linear_flutter_boundary
   verification_linear_flutter_mesh verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)
