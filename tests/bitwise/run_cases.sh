@@ -28,7 +28,7 @@ cases=(
   "stm_options|$A --set aeroelastic.mesh_motion=static-modes --set coupling.mesh_trajectory=hermite --set coupling.load_wall_velocity=structure --set time.preconditioner=klu"
   "stm_cvode|$A --set time.integrator=cvode-bdf --set output.snapshot_every=5"
   "stm_excitation|$A --set aeroelastic.initial_velocity=0,0 --set aeroelastic.excitation_amplitude=0.01,0.001"
-  "pulse|models/naca0012_pulse.toml $S41 --set time.pulse_duration=6"
+  "pulse|models/naca0012_pulse.toml $S41 --set time.pulse_duration=6 --set time.rtol=1e-6 --set time.atol=1e-9"
   "harmonic|models/naca0012_harmonic.toml $S41 --set motion.reduced_frequencies=0,0.5 --set time.max_cycles=2 --set time.steps_per_cycle=16"
 )
 run_one() {
