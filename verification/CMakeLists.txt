@@ -72,6 +72,10 @@ set_tests_properties(verification_point_vortex_lift PROPERTIES LABELS verificati
 add_test(NAME verification_linear_flutter_boundary
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/boundary.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_boundary)
+add_test(NAME verification_linear_flutter_boundary_0012
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/boundary.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_boundary_0012
+          --case models/isogai_case_a.toml)
 add_test(NAME verification_linear_flutter_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh)
@@ -79,6 +83,6 @@ add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
 set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_far_field_point_vortex
-  verification_linear_flutter_boundary
+  verification_linear_flutter_boundary verification_linear_flutter_boundary_0012
   verification_linear_flutter_mesh verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)
