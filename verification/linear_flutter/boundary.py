@@ -93,7 +93,7 @@ def main():
         a.set_ylabel(label)
     none = [r["mach"] for r in rows if not r["speed_index_flutter"]]
     if none:
-        ax[0].text(0.02, 0.95, f"no onset for Qbar <= 1.5 at M {', '.join(f'{m:g}' for m in none)}",
+        ax[0].text(0.02, 0.95, f"no onset in the case's Qbar range at M {', '.join(f'{m:g}' for m in none)}",
                    transform=ax[0].transAxes, fontsize=8, va="top")
     ax[0].legend(fontsize=8, loc="lower left")
     fig.suptitle(f"{os.path.basename(case_name)}, {ni}x{nj}: linear flutter boundary (aeromol flutter --mach)")
