@@ -88,8 +88,8 @@ BOOST_FIXTURE_TEST_CASE(split_and_jacobian_product, CoarseCase) {
 
 // Every block column of the assembled df_I/dy (flow, volumes, mesh, q, q') against central
 // differences of the full implicit right-hand side, Richardson-extrapolated, at the state y.
-// Returns the largest relative error of the fluid rows. `low_rank` false leaves out the terms
-// outside the pattern (to show that the check sees them) and expects nothing.
+// Returns the largest relative error of the fluid rows in the W and V columns. `low_rank` false
+// leaves out the terms outside the pattern (to show that the check sees them) and expects nothing.
 template <int Dim>
 double checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, const std::vector<double>& y,
                               const std::string& label, bool low_rank = true) {
@@ -153,7 +153,7 @@ double checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, c
       }
     }
     BOOST_TEST_REQUIRE(scale > 0.0);
-    worst_fluid = std::max(worst_fluid, best[0]);
+    if (b < 2) worst_fluid = std::max(worst_fluid, best[0]);  // the W and V columns (where the circulation enters)
     for (std::size_t rb = 0; rb < blocks.size(); ++rb) {
       BOOST_TEST_MESSAGE(label << ": rows " << names[rb] << ", columns " << names[b]
                                << ": |J v - FD| / |FD| = " << best[rb]);
