@@ -86,3 +86,9 @@ set_tests_properties(verification_linear_flutter_far_field verification_linear_f
   verification_linear_flutter_boundary verification_linear_flutter_boundary_0012
   verification_linear_flutter_mesh verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)
+
+# The AGARD 445.6 wing (issue 14): the C-H mesh against the planform and the FE points (Figs. 8, 12).
+add_test(NAME verification_wing_mesh
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/mesh.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_mesh)
+set_tests_properties(verification_wing_mesh PROPERTIES LABELS verification TIMEOUT 600)

@@ -57,13 +57,39 @@ void crossKeyRules(const io::Case& c) {
   if (c.real("flutter.qbar_last") < c.real("flutter.qbar_first"))
     throw io::CaseError(fmt::format("{}: flutter.qbar_last = {} is below flutter.qbar_first = {}: expected an "
                                     "ascending range", src, c.real("flutter.qbar_last"), c.real("flutter.qbar_first")));
-  const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer("mesh.span_planes"));
+  const bool wing_mesh = c.text("mesh.type") == "c-h";
+  const char* planes_key = wing_mesh ? "mesh.nk" : "mesh.span_planes";
+  const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer(planes_key));
   if (points > 2e7)
-    throw io::CaseError(fmt::format("{}: mesh.ni x mesh.nj x mesh.span_planes = {} x {} x {} = {:.3g} grid points{}: "
+    throw io::CaseError(fmt::format("{}: mesh.ni x mesh.nj x {} = {} x {} x {} = {:.3g} grid points{}: "
                                     "expected at most 2e7 (the sparse Jacobians of a larger mesh do not fit in "
                                     "memory: 159x49 already needs 4.65 M LU non-zeros for its 7584 cells)",
-                                    src, ni, c.integer("mesh.nj"), c.integer("mesh.span_planes"), points,
+                                    src, planes_key, ni, c.integer("mesh.nj"), c.integer(planes_key), points,
                                     c.describeOrigin("mesh.ni")));
+  if (wing_mesh) {
+    if (!c.text("mesh.file").empty())
+      throw io::CaseError(fmt::format("{}: mesh.type = \"c-h\" generates the wing mesh, but mesh.file is given too "
+                                      "(a Plot3D grid's topology is recognised from the file: leave mesh.type out)",
+                                      src));
+    if (c.integer("mesh.span_planes") > 1)
+      throw io::CaseError(fmt::format("{}: mesh.span_planes = {} extrudes a 2-D mesh, but mesh.type = \"c-h\" is "
+                                      "already 3-D", src, c.integer("mesh.span_planes")));
+    if (c.text("analysis.type") != "steady")
+      throw io::CaseError(fmt::format("{}: analysis.type = \"{}\" on the wing mesh (mesh.type = \"c-h\") needs the "
+                                      "wing's modal model and 3-D mesh motion, which aeromol does not have yet: "
+                                      "only analysis.type = \"steady\" runs on it", src, c.text("analysis.type")));
+    const std::int64_t nk = c.integer("mesh.nk"), tip = c.integer("mesh.tip_plane");
+    if (tip > nk - 3)
+      throw io::CaseError(fmt::format("{}: mesh.tip_plane = {}{} must be at most mesh.nk - 3 = {} (two spanwise "
+                                      "intervals beyond the tip at least)", src, tip,
+                                      c.describeOrigin("mesh.tip_plane"), nk - 3));
+    const std::int64_t n = c.integer("mesh.coarsening");
+    const std::int64_t te = airfoil_points == 0 ? -1 : (ni - airfoil_points) / 2;
+    if (n > 1 && (tip % n != 0 || (te >= 0 && te % n != 0)))
+      throw io::CaseError(fmt::format("{}: mesh.coarsening = {} needs the tip plane ({}) and the trailing-edge "
+                                      "index (mesh.ni - mesh.airfoil_points) / 2 = {} divisible by {}, so that the "
+                                      "coarse mesh keeps the wing's tip and trailing edge", src, n, tip, te, n));
+  }
   if (airfoil_points >= ni)
     throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{} must be less than mesh.ni = {}{}", src,
                                     airfoil_points, c.describeOrigin("mesh.airfoil_points"), ni,
@@ -123,10 +149,18 @@ io::Schema buildSchema() {
   add(Def("mesh.file", kText, std::string(""),
           "Plot3D grid file to use instead of the built-in C-mesh generator (relative paths are "
           "relative to the case file's directory; empty means generate the mesh)."));
-  add(Def("mesh.airfoil", kText, std::string("naca0012"), "Airfoil section used by the built-in C-mesh generator.")
-          .matching("naca####|naca64a010|naca65a004",
+  add(Def("mesh.type", kText, std::string("c"),
+          "Built-in mesh generator: \"c\", the 2-D C-mesh about the section; \"c-h\", the 3-D C-H mesh "
+          "about a semispan wing on a symmetry wall (the [wing] planform, C-type about each section, "
+          "H-type spanwise, collapsed to a cut beyond the tip; mesh.ni, mesh.nj and "
+          "mesh.airfoil_points default to the paper's 193, 33 and 129 then). A Plot3D mesh.file is "
+          "recognised by its own topology.")
+          .oneOf({"c", "c-h"}));
+  add(Def("mesh.airfoil", kText, std::string("naca0012"), "Airfoil section used by the built-in mesh generators.")
+          .matching("naca####|naca64a010|naca65a004|naca65a004-agard765",
                     "'naca' followed by 4 digits such as naca0012 or naca2412, or one of "
-                    "naca64a010, naca65a004"));
+                    "naca64a010, naca65a004 (NACA TN 3047), naca65a004-agard765 (AGARD R-765, the AGARD "
+                    "445.6 wing's table)"));
   add(Def("mesh.ni", kInt, I{159},
           "Number of grid points in the wrap-around direction of the C-mesh (along the wake cut, "
           "around the airfoil and back).")
@@ -152,6 +186,23 @@ io::Schema buildSchema() {
           "Keep every n-th grid line in each direction of the generated or read mesh (1 keeps all): "
           "exactly nested meshes for grid-convergence studies.")
           .atLeast(1));
+  add(Def("mesh.nk", kInt, I{41},
+          "Spanwise grid planes of the C-H wing mesh (mesh.type = \"c-h\"), from the root to the outer "
+          "span boundary.")
+          .atLeast(5)
+          .atMost(4097));
+  add(Def("mesh.tip_plane", kInt, I{24},
+          "Index of the spanwise plane at the wing tip (mesh.type = \"c-h\"): planes 0 to mesh.tip_plane "
+          "carry the wing, the planes beyond are collapsed sections out to mesh.far_field_chords past "
+          "the tip.")
+          .atLeast(2));
+  add(Def("mesh.root_spacing", kReal, 0.04,
+          "Spanwise step of the C-H mesh at the root, in root chords.")
+          .above(0));
+  add(Def("mesh.tip_spacing", kReal, 0.015,
+          "Spanwise step of the C-H mesh on both sides of the wing tip, in root chords (the tip "
+          "closes over one such step).")
+          .above(0));
   add(Def("mesh.span_planes", kInt, I{1},
           "Spanwise planes of a 3-D mesh made by extruding the generated or read 2-D mesh along z "
           "(1: the 2-D mesh itself). The extruded block has symmetry planes at both ends; the "
@@ -162,6 +213,18 @@ io::Schema buildSchema() {
           "Spanwise extent of the extruded 3-D mesh (mesh.span_planes > 1), chords; the force "
           "coefficients are per unit span.")
           .above(0));
+
+  // [wing]
+  add(Def("wing.semispan", kReal, 0.762 / 0.5587,
+          "Semispan of the wing from the root (symmetry) plane to the tip, in root chords (the C-H "
+          "mesh's length unit; AGARD 445.6: 0.762 m over a 0.5587 m root chord).")
+          .above(0));
+  add(Def("wing.taper", kReal, 0.3682 / 0.5587, "Tip chord over root chord (AGARD 445.6: 0.3682 m / 0.5587 m).")
+          .above(0)
+          .atMost(1));
+  add(Def("wing.sweep_deg", kReal, 45.0, "Sweep angle of the wing's quarter-chord line, degrees.")
+          .above(-80)
+          .below(80));
 
   // [flow]
   add(Def("flow.mach", kReal, 0.8,
@@ -537,13 +600,29 @@ const io::Schema& caseSchema() {
   return schema;
 }
 
+namespace {
+
+// Defaults that depend on another key: the wing mesh's sizes are the paper's 193 x 33 (x 41) with
+// 129 points on each section (trailing edge at i = 32, so the mesh nests by 2, 4 and 8), where the
+// case does not give them.
+io::Case withTypeDefaults(io::Case c) {
+  if (c.text("mesh.type") == "c-h") {
+    if (!c.isSet("mesh.ni")) c.set("mesh.ni", std::int64_t{193});
+    if (!c.isSet("mesh.nj")) c.set("mesh.nj", std::int64_t{33});
+    if (!c.isSet("mesh.airfoil_points") && c.integer("mesh.ni") == 193) c.set("mesh.airfoil_points", std::int64_t{129});
+  }
+  return c;
+}
+
+}  // namespace
+
 io::Case readCase(const std::string& path, const std::vector<std::string>& overrides) {
-  return io::Case::fromFile(caseSchema(), path, overrides);
+  return withTypeDefaults(io::Case::fromFile(caseSchema(), path, overrides));
 }
 
 io::Case readCaseString(const std::string& toml_text, const std::string& source_name,
                         const std::vector<std::string>& overrides) {
-  return io::Case::fromString(caseSchema(), toml_text, source_name, overrides);
+  return withTypeDefaults(io::Case::fromString(caseSchema(), toml_text, source_name, overrides));
 }
 
 }  // namespace aeromol::analysis

@@ -50,7 +50,7 @@ Forces displacedSteady(const MeshSetup& m, const std::vector<mesh::Vec3>& shape,
   const auto res = solveSteady<Dim>(r2, r1, g, start, opt);
   if (!res.converged) throw std::runtime_error("steady solution on the displaced mesh: " + res.failure);
   const auto f = flow::integrateForces(flow::surfacePressure<Dim>(r2, g, res.state.data()), fs, 0.25,
-                                       mode == RigidMode::Plunge ? a : 0.0, forceReferenceArea(m.block));
+                                       mode == RigidMode::Plunge ? a : 0.0, forceReferenceArea(m));
   return {f.cl, f.cm};
 }
 
@@ -125,7 +125,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
             po.integrator = integratorOptionsFromCase(c);
             po.preconditioner = preconditionerFromCase(c);
             po.exact_jacobian_products = exactJacobianProductsFromCase(c);
-            po.force_reference_area = forceReferenceArea(m.block);
+            po.force_reference_area = forceReferenceArea(m);
             const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_pulse", out_dir, toString(mode)), fs, control.stop);
             po.callbacks = callbacks.get();
             pulse = runPulse<Dim>(r2, r1, m.block, shape, mode, steady.state, po);
@@ -164,7 +164,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
           ho.integrator = integratorOptionsFromCase(c);
           ho.preconditioner = preconditionerFromCase(c);
           ho.exact_jacobian_products = exactJacobianProductsFromCase(c);
-          ho.force_reference_area = forceReferenceArea(m.block);
+          ho.force_reference_area = forceReferenceArea(m);
           const auto callbacks = snapshots<Dim>(c, fmt::format("{}/snapshots_{}_k{}", out_dir, toString(mode), k), fs, control.stop);
           ho.callbacks = callbacks.get();
           const auto r = runHarmonic<Dim>(r2, r1, m.block, shape, mode, steady.state, ho);

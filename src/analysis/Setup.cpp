@@ -2,9 +2,11 @@
 
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Plot3D.hpp"
+#include "mesh/WingMeshGenerator.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -76,6 +78,47 @@ double forceReferenceArea(const mesh::StructuredBlock& b) {
   return zmax - zmin;
 }
 
+mesh::CMeshSpec sectionSpecFromCase(const io::Case& c) {
+  mesh::CMeshSpec spec;
+  spec.ni = static_cast<int>(c.integer("mesh.ni"));
+  spec.nj = static_cast<int>(c.integer("mesh.nj"));
+  spec.airfoil_points = static_cast<int>(c.integer("mesh.airfoil_points"));
+  if (spec.airfoil_points == 0) spec.airfoil_points = 2 * static_cast<int>(0.35 * spec.ni) + 1;
+  spec.far_field = c.real("mesh.far_field_chords");
+  spec.wall_spacing = c.real("mesh.wall_spacing");
+  spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
+  return spec;
+}
+
+mesh::WingPlanform planformFromCase(const io::Case& c) {
+  mesh::WingPlanform p;
+  p.semispan = c.real("wing.semispan");
+  p.taper = c.real("wing.taper");
+  p.sweep_quarter_chord_deg = c.real("wing.sweep_deg");
+  return p;
+}
+
+bool isWingLayout(const flow::BoundaryLayout& layout) {
+  for (const auto& seg : layout.segments)
+    if (seg.dir == 2 && seg.side == 1) return seg.kind == flow::BoundaryKind::FarField;
+  return false;
+}
+
+double forceReferenceArea(const MeshSetup& m) {
+  if (!isWingLayout(m.layout)) return forceReferenceArea(m.block);
+  // A wing's coefficients are per its planform area: half the wall's area projected on the
+  // x-z plane (upper and lower surface) from the root to the tip plane. The last wall layer, which
+  // closes the tip, is left out: the sum is then the trapezoid itself when the edges are straight.
+  double area = 0.0;
+  for (const auto& seg : m.layout.segments) {
+    if (seg.kind != flow::BoundaryKind::Wall) continue;
+    for (int k = seg.lo[2]; k + 1 < seg.hi[2]; ++k)
+      for (int i = seg.lo[0]; i < seg.hi[0]; ++i)
+        area += std::fabs(m.metrics.face_area[1][m.metrics.face(1, i, 0, k)][1]);
+  }
+  return 0.5 * area;
+}
+
 MeshSetup buildMesh(const io::Case& c) {
   MeshSetup m;
   const std::string file = c.resolvePath("mesh.file");
@@ -88,16 +131,26 @@ MeshSetup buildMesh(const io::Case& c) {
     if (b.nk() == 2 || b.ni() == 2 || b.nj() == 2) b = mesh::planarSliceFromCfl3d2D(b, file);
     m.block = std::move(b);
     m.origin = file;
+  } else if (c.text("mesh.type") == "c-h") {
+    const auto airfoil = mesh::Airfoil::byName(c.text("mesh.airfoil"), airfoilDataDirectory());
+    mesh::CHMeshSpec spec;
+    spec.section = sectionSpecFromCase(c);
+    spec.nk = static_cast<int>(c.integer("mesh.nk"));
+    spec.tip_plane = static_cast<int>(c.integer("mesh.tip_plane"));
+    spec.root_spacing = c.real("mesh.root_spacing");
+    spec.tip_spacing = c.real("mesh.tip_spacing");
+    const mesh::WingPlanform planform = planformFromCase(c);
+    try {
+      m.block = mesh::generateCHMesh(airfoil, planform, spec);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("{}: mesh.type = \"c-h\", mesh.ni = {}, mesh.nj = {}, mesh.nk = {}, "
+                                           "mesh.tip_plane = {}: {}", c.source(), spec.section.ni, spec.section.nj,
+                                           spec.nk, spec.tip_plane, e.what()));
+    }
+    m.origin = fmt::format("generated c-h {} {}x{}x{}", airfoil.name(), spec.section.ni, spec.section.nj, spec.nk);
   } else {
     const auto airfoil = mesh::Airfoil::byName(c.text("mesh.airfoil"), airfoilDataDirectory());
-    mesh::CMeshSpec spec;
-    spec.ni = static_cast<int>(c.integer("mesh.ni"));
-    spec.nj = static_cast<int>(c.integer("mesh.nj"));
-    spec.airfoil_points = static_cast<int>(c.integer("mesh.airfoil_points"));
-    if (spec.airfoil_points == 0) spec.airfoil_points = 2 * static_cast<int>(0.35 * spec.ni) + 1;
-    spec.far_field = c.real("mesh.far_field_chords");
-    spec.wall_spacing = c.real("mesh.wall_spacing");
-    spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
+    const mesh::CMeshSpec spec = sectionSpecFromCase(c);
     try {
       m.block = mesh::generateCMesh(airfoil, spec);
     } catch (const std::runtime_error& e) {
@@ -110,7 +163,8 @@ MeshSetup buildMesh(const io::Case& c) {
   const int coarsening = static_cast<int>(c.integer("mesh.coarsening"));
   if (coarsening > 1) {
     m.block = coarsen(m.block, coarsening, file.empty() ? c.source() : file);
-    m.origin += fmt::format(" coarsened by {} to {}x{}", coarsening, m.block.ni(), m.block.nj());
+    m.origin += fmt::format(" coarsened by {} to {}x{}{}", coarsening, m.block.ni(), m.block.nj(),
+                            m.block.nk() > 1 ? fmt::format("x{}", m.block.nk()) : "");
   }
   const int planes = static_cast<int>(c.integer("mesh.span_planes"));
   if (planes > 1) {

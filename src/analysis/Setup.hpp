@@ -6,7 +6,9 @@
 #include "coupling/AleFlowSystem.hpp"
 #include "flow/EulerResidual.hpp"
 #include "io/Case.hpp"
+#include "mesh/CMeshGenerator.hpp"
 #include "mesh/MeshQuality.hpp"
+#include "mesh/WingMeshGenerator.hpp"
 #include "time/Integrator.hpp"
 
 #include <nlohmann/json.hpp>
@@ -32,12 +34,22 @@ mesh::StructuredBlock coarsen(const mesh::StructuredBlock& b, int n, const std::
 // The 2-D block b extruded along z to `planes` planes over `span` (a 3-D block).
 mesh::StructuredBlock extrude(const mesh::StructuredBlock& b, int planes, double span);
 
+// The C-mesh generator's parameters ([mesh]; also each section of the C-H wing mesh) and the
+// wing planform ([wing]).
+mesh::CMeshSpec sectionSpecFromCase(const io::Case& c);
+mesh::WingPlanform planformFromCase(const io::Case& c);
+
 // Builds and checks the mesh (non-positive volumes are refused naming the cell); mesh.span_planes > 1
 // extrudes it to 3-D.
 MeshSetup buildMesh(const io::Case& c);
 
 // The area that force coefficients are per: 1 in 2-D (unit span), the spanwise extent of a 3-D block.
 double forceReferenceArea(const mesh::StructuredBlock& b);
+// True for a wing: a 3-D layout whose wall ends inside the block (far field at the k-max face).
+bool isWingLayout(const flow::BoundaryLayout& layout);
+// As above, and for a wing its planform area: half the wall's area projected on the x-z plane,
+// root to tip plane (the layer that closes the tip left out).
+double forceReferenceArea(const MeshSetup& m);
 
 enum class AnalysisType { Steady, Forced, Pulse, Aeroelastic };
 inline const NameTable<AnalysisType>& analysisTypeNames() {

@@ -69,7 +69,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   history.close();
 
   const auto surface = flow::surfacePressure<Dim>(residual, m.metrics, result.state.data());
-  const auto forces = flow::integrateForces(surface, fs, 0.25, 0.0, forceReferenceArea(m.block));
+  const auto forces = flow::integrateForces(surface, fs, 0.25, 0.0, forceReferenceArea(m));
   {
     io::CsvWriter csv(out_dir + "/surface.csv", {"x", "y", "cp", "cp_extrapolated"});
     for (const auto& sp : surface) csv.row({sp.x[0], sp.x[1], sp.cp, sp.cp_extrapolated});

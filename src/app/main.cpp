@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
         const auto fmtv = mesh_format == "formatted" ? mesh::Plot3DFormat::Formatted
                           : mesh_format == "binary"  ? mesh::Plot3DFormat::Binary
                                                      : mesh::Plot3DFormat::Unformatted;
-        mesh::writePlot3D(mesh_out, {m.block}, fmtv, true);
+        mesh::writePlot3D(mesh_out, {m.block}, fmtv, m.block.dimension() == 2);
         fmt::print("wrote {}\n", mesh_out);
       }
       return 0;

@@ -27,9 +27,12 @@ Airfoil Airfoil::byName(const std::string& name, const std::string& data_dir) {
     file = "naca64a010.csv";
   else if (name == "naca65a004")
     file = "naca65a004_tn3047.csv";
+  else if (name == "naca65a004-agard765")
+    file = "naca65a004_agard765.csv";
   else
-    throw std::runtime_error(
-        fmt::format("mesh.airfoil = \"{}\": expected naca + 4 digits (e.g. naca0012), naca64a010 or naca65a004", name));
+    throw std::runtime_error(fmt::format(
+        "mesh.airfoil = \"{}\": expected naca + 4 digits (e.g. naca0012), naca64a010, naca65a004 or naca65a004-agard765",
+        name));
   const std::string path = data_dir + "/" + file;
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open airfoil ordinate table", path));

@@ -11,7 +11,8 @@ namespace aeromol::mesh {
 
 class Airfoil {
 public:
-  // name: "naca" + 4 digits, "naca64a010" or "naca65a004". data_dir holds the ordinate tables.
+  // name: "naca" + 4 digits, "naca64a010", "naca65a004" (TN 3047) or "naca65a004-agard765". data_dir
+  // holds the ordinate tables.
   static Airfoil byName(const std::string& name, const std::string& data_dir);
   static Airfoil fromTable(const std::string& name, const std::vector<double>& x, const std::vector<double>& y);
 

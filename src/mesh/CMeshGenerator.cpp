@@ -1,6 +1,7 @@
 #include "mesh/CMeshGenerator.hpp"
 
 #include "mesh/Metrics.hpp"
+#include "mesh/Stretching.hpp"
 
 #include <algorithm>
 
@@ -10,23 +11,6 @@
 #include <vector>
 
 namespace aeromol::mesh {
-namespace {
-
-// Ratio r of a geometric series with first step h and n steps summing to L.
-double geometricRatio(double h, int n, double L) {
-  if (h * n >= L)
-    throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
-  double lo = 1.0 + 1e-12, hi = 2.0;
-  auto sum = [&](double r) { return h * (std::pow(r, n) - 1.0) / (r - 1.0); };
-  while (sum(hi) < L) hi *= 1.5;
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (sum(mid) < L ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-}  // namespace
 
 StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
   const int ni = spec.ni, nj = spec.nj, naf = spec.airfoil_points;

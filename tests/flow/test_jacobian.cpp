@@ -22,6 +22,8 @@
 #include "mesh/Airfoil.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
+#include "mesh/WingMeshGenerator.hpp"
+#include "SmallWing.hpp"
 #include "time/Sundials.hpp"
 
 using namespace aeromol;
@@ -346,5 +348,73 @@ BOOST_AUTO_TEST_CASE(point_vortex_jacobian_is_local_part_plus_rank_one) {
       norm = std::max(norm, std::fabs(Jv[i]));
     }
     BOOST_TEST(err <= 1e-10 * norm, cfg.name << ": matrix-free product " << err / norm);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(wing_mesh_columns_match_central_differences) {
+  // The C-H wing mesh in 3-D: columns of cells at the symmetry root, on the wall, in the cell
+  // layer that closes the tip, on the tip cut beyond it, at the far field past the tip and at
+  // random, against central differences; and the assembled matrix against the exact product.
+  const auto spec = testing::smallWingSpec(41, 25, 9, 8, 4, 6.0, 0.3, 0.1);
+  const auto block = testing::smallWing(spec);
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small wing");
+  flow::FreeStream fs;
+  fs.mach = 0.9;
+  fs.alpha_deg = 1.25;
+  fs.gamma = kGamma;
+  constexpr int Nv3 = 5;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  const auto w = fs.primitive<3>();
+  std::vector<double> U(geom.cellCount() * Nv3);
+  for (std::size_t c = 0; c < geom.cellCount(); ++c) {
+    const double W[5] = {w[0] * (1 + u(rng)), w[1] + fs.mach * u(rng), w[2] + fs.mach * u(rng), fs.mach * u(rng),
+                         w[4] * (1 + u(rng))};
+    flow::primToCons<3>(W, kGamma, &U[c * Nv3]);
+  }
+  time::Context ctx;
+  const int te = layout.te_lower_node, nci = geom.cells[0], ncj = geom.cells[1], nck = geom.cells[2];
+  const int tip = spec.tip_plane;
+  for (const Config& cfg : {kConfigs[0], kConfigs[2]}) {
+    flow::EulerResidual<3> res(geom, layout, fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+    flow::JacobianAssembler<3> jac(res);
+    auto J = jac.createMatrix(ctx);
+    jac.assemble(geom, U.data(), nullptr, *J);
+    const std::size_t N = res.size();
+    std::set<std::size_t> columns;
+    std::uniform_int_distribution<std::size_t> pick(0, N - 1);
+    while (columns.size() < 12) columns.insert(pick(rng));
+    for (std::size_t c : {geom.cell(nci / 2, 0, 0), geom.cell(te + 3, 0, 0), geom.cell(nci / 2 + 2, 0, tip),
+                          geom.cell(te, 0, tip), geom.cell(nci / 2, 0, tip + 1), geom.cell(te - 1, 0, tip + 1),
+                          geom.cell(nci / 2, 1, nck - 1), geom.cell(nci / 3, ncj - 1, 0)})
+      for (int v = 0; v < Nv3; ++v) columns.insert(c * Nv3 + v);
+    const sunindextype* rp = J->rowPointers();
+    const sunindextype* ci = J->columnIndices();
+    std::vector<double> Up(U), Rp(N), Rm(N);
+    double worst = 0.0;
+    for (std::size_t col : columns) {
+      std::vector<double> assembled(N, 0.0);
+      for (std::size_t r = 0; r < N; ++r)
+        for (sunindextype k = rp[r]; k < rp[r + 1]; ++k)
+          if (static_cast<std::size_t>(ci[k]) == col) assembled[r] += J->values()[k];
+      const double h = 1e-7 * std::max(1.0, std::fabs(U[col]));
+      Up[col] = U[col] + h;
+      res.evaluate(geom, Up.data(), Rp.data());
+      Up[col] = U[col] - h;
+      res.evaluate(geom, Up.data(), Rm.data());
+      Up[col] = U[col];
+      double err = 0.0, norm = 0.0;
+      for (std::size_t r = 0; r < N; ++r) {
+        err = std::max(err, std::fabs((Rp[r] - Rm[r]) / (2.0 * h) - assembled[r]));
+        norm = std::max(norm, std::fabs(assembled[r]));
+      }
+      worst = std::max(worst, err / norm);
+      BOOST_TEST_CONTEXT(cfg.name << " column " << col << " (cell " << col / Nv3 << ", variable " << col % Nv3 << ")") {
+        BOOST_TEST(norm > 0.0);
+        BOOST_TEST(err <= 1e-6 * norm);
+      }
+    }
+    BOOST_TEST_MESSAGE(cfg.name << " on the wing: worst column error vs finite differences " << worst);
   }
 }

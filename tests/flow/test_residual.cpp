@@ -22,6 +22,8 @@
 #include "mesh/Airfoil.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
+#include "mesh/WingMeshGenerator.hpp"
+#include "SmallWing.hpp"
 #include "time/Threads.hpp"
 
 using namespace aeromol;
@@ -207,6 +209,22 @@ double fluxScale(const mesh::BlockMetrics& g, const std::vector<double>& U, int 
   return m * maxFaceArea(g);
 }
 
+// A uniform stream (M 0.8, alpha 3 degrees, in the x-y plane) gives a zero residual, for every
+// flux, order and limiter, to round-off against the largest face.
+template <int Dim>
+void requireFreeStreamPreserved(const mesh::BlockMetrics& geom, const flow::BoundaryLayout& layout,
+                                const std::string& what) {
+  const double area = maxFaceArea(geom);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<Dim> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
+    BOOST_REQUIRE_EQUAL(res.cellCount(), geom.cellCount());
+    const auto U = res.freeStreamState();
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    BOOST_TEST_CONTEXT(what << " " << describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
+  }
+}
+
 }  // namespace
 
 // --------------------------------------------------------------------------------------------
@@ -216,15 +234,7 @@ BOOST_AUTO_TEST_CASE(free_stream_preserved_on_generated_mesh) {
   const auto block = smallMesh();
   const auto geom = mesh::computeMetrics(block);
   mesh::requirePositiveVolumes(geom, "small C-mesh");
-  const auto layout = withoutWall(flow::detectCMesh(block, "small C-mesh"));
-  const double area = maxFaceArea(geom);
-  for (const Config& c : allConfigs()) {
-    flow::EulerResidual<2> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
-    const auto U = res.freeStreamState();
-    std::vector<double> R(res.size());
-    res.evaluate(geom, U.data(), R.data());
-    BOOST_TEST_CONTEXT(describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
-  }
+  requireFreeStreamPreserved<2>(geom, withoutWall(flow::detectCMesh(block, "small C-mesh")), "generated");
 }
 
 BOOST_AUTO_TEST_CASE(free_stream_preserved_on_perturbed_curved_mesh) {
@@ -239,15 +249,8 @@ BOOST_AUTO_TEST_CASE(free_stream_preserved_on_perturbed_curved_mesh) {
       moved = std::max(moved,
                        std::hypot(block.nodes()[n][0] - base.nodes()[n][0], block.nodes()[n][1] - base.nodes()[n][1]));
     BOOST_TEST(moved > 1e-3);
-    const auto layout = withoutWall(flow::detectCMesh(block, "perturbed C-mesh"));
-    const double area = maxFaceArea(geom);
-    for (const Config& c : allConfigs()) {
-      flow::EulerResidual<2> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
-      const auto U = res.freeStreamState();
-      std::vector<double> R(res.size());
-      res.evaluate(geom, U.data(), R.data());
-      BOOST_TEST_CONTEXT("seed " << seed << " " << describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
-    }
+    requireFreeStreamPreserved<2>(geom, withoutWall(flow::detectCMesh(block, "perturbed C-mesh")),
+                                  "seed " + std::to_string(seed));
   }
 }
 
@@ -388,16 +391,7 @@ BOOST_AUTO_TEST_CASE(free_stream_preserved_3d_extruded) {
       BOOST_TEST(s.dir == 2);
     }
   BOOST_TEST(symmetry == 2);
-  const auto layout = withoutWall(full);
-  const double area = maxFaceArea(geom);
-  for (const Config& c : allConfigs()) {
-    flow::EulerResidual<3> res(geom, layout, freeStream(0.8, 3.0), scheme(c.flux, c.order, c.limiter));
-    BOOST_REQUIRE_EQUAL(res.cellCount(), geom.cellCount());
-    const auto U = res.freeStreamState();
-    std::vector<double> R(res.size());
-    res.evaluate(geom, U.data(), R.data());
-    BOOST_TEST_CONTEXT(describe(c)) { BOOST_TEST(maxAbs(R) / area < 1e-12); }
-  }
+  requireFreeStreamPreserved<3>(geom, withoutWall(full), "extruded");
 }
 
 BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
@@ -578,4 +572,83 @@ BOOST_AUTO_TEST_CASE(residual_is_bitwise_independent_of_the_thread_count) {
     }
   }
   time::setThreadCount(saved);
+}
+
+// --------------------------------------------------------------------------------------------
+// (e) the C-H wing mesh: symmetry root, wall with its tip cap, tip cut, far field beyond the tip
+
+namespace {
+
+const mesh::StructuredBlock& smallWing() {
+  static const mesh::StructuredBlock b = testing::smallWing(testing::smallWingSpec(41, 25, 11, 9, 4, 6.0, 0.3, 0.1));
+  return b;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(free_stream_preserved_on_the_wing_mesh) {
+  const auto& block = smallWing();
+  const auto geom = mesh::computeMetrics(block);
+  mesh::requirePositiveVolumes(geom, "small wing");
+  // The stream is in the x-y plane: the symmetry root admits no spanwise velocity.
+  requireFreeStreamPreserved<3>(geom, withoutWall(flow::detectCMesh(block, "small wing")), "wing");
+}
+
+BOOST_AUTO_TEST_CASE(wing_wall_disturbs_only_the_cells_on_the_wing_and_its_tip) {
+  const auto& block = smallWing();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small wing");
+  const int te = layout.te_lower_node, nci = geom.cells[0], tip = 4;
+  const double area = maxFaceArea(geom);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<3> res(geom, layout, freeStream(0.9, 3.0), scheme(c.flux, c.order, c.limiter));
+    const auto U = res.freeStreamState();
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    double outside = 0.0, inside = 0.0, cap = 0.0;
+    for (std::size_t cell = 0; cell < res.cellCount(); ++cell) {
+      const auto ijk = geom.cellIjk(cell);
+      // The wall's ghosts: the wing's cell layers and the one that closes the tip (k = tip).
+      const bool reached = ijk.i >= te && ijk.i < nci - te && ijk.j < c.order && ijk.k <= tip;
+      double r = 0.0;
+      for (int v = 0; v < 5; ++v) r = std::max(r, std::fabs(R[cell * 5 + v]));
+      (reached ? inside : outside) = std::max(reached ? inside : outside, r);
+      if (reached && ijk.k == tip) cap = std::max(cap, r);
+    }
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(outside / area < 1e-12);
+      BOOST_TEST(inside / area > 1e-4);
+      BOOST_TEST(cap / area > 1e-6);  // the cap faces are small: 1.4e-3 against a largest face of 17
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(wing_residuals_sum_to_the_boundary_flux) {
+  const auto& block = smallWing();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small wing");
+  const auto fs = freeStream(0.9, 1.5);
+  const auto w = fs.primitive<3>();
+  // Smooth and fully 3-D, with spanwise velocity.
+  const auto U = stateFrom<3>(geom, [&](std::size_t, const mesh::Vec3& x) {
+    const double a = std::sin(0.7 * x[0] + 0.3) * std::cos(0.5 * x[1]) * std::cos(0.4 * x[2]);
+    const double b = std::cos(0.4 * x[0] - 0.9 * x[1] + 0.6 * x[2] + 1.1);
+    return std::array<double, 5>{w[0] * (1.0 + 0.1 * a), w[1] + 0.1 * b, w[2] + 0.1 * a * b, 0.1 * std::sin(x[2]),
+                                 w[4] * (1.0 + 0.1 * b)};
+  });
+  const double scale = fluxScale(geom, U, 3);
+  for (const Config& c : allConfigs()) {
+    flow::EulerResidual<3> res(geom, layout, fs, scheme(c.flux, c.order, c.limiter));
+    std::vector<double> R(res.size());
+    res.evaluate(geom, U.data(), R.data());
+    const auto boundary = res.boundaryFluxSum(geom, U.data());
+    BOOST_REQUIRE_EQUAL(boundary.size(), 5u);
+    double sum[5] = {0, 0, 0, 0, 0};
+    for (std::size_t cell = 0; cell < res.cellCount(); ++cell)
+      for (int v = 0; v < 5; ++v) sum[v] += R[cell * 5 + v];
+    BOOST_TEST_CONTEXT(describe(c)) {
+      BOOST_TEST(maxAbs(std::vector<double>(boundary.begin(), boundary.end())) > 1e-3 * scale);
+      for (int v = 0; v < 5; ++v) BOOST_TEST(std::fabs(sum[v] - boundary[v]) <= 1e-12 * scale);
+    }
+  }
 }

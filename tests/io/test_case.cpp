@@ -765,3 +765,26 @@ BOOST_AUTO_TEST_CASE(patterns) {
   BOOST_TEST(!matchesPattern("", "naca####|naca64a010"));
   BOOST_TEST(matchesPattern("", "naca####|"));
 }
+
+BOOST_AUTO_TEST_CASE(wing_mesh_keys) {
+  const std::string wing = "[analysis]\ntype = \"steady\"\n[mesh]\ntype = \"c-h\"\n";
+  // The paper's 193 x 33 x 41 unless the case says otherwise.
+  const auto c = aeromol::analysis::readCaseString(wing, "case.toml");
+  BOOST_TEST(c.integer("mesh.ni") == 193);
+  BOOST_TEST(c.integer("mesh.nj") == 33);
+  BOOST_TEST(c.integer("mesh.nk") == 41);
+  BOOST_TEST(c.integer("mesh.airfoil_points") == 129);
+  BOOST_TEST(aeromol::analysis::readCaseString(wing, "case.toml", {"mesh.ni=97"}).integer("mesh.ni") == 97);
+  BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\n", "case.toml").integer("mesh.ni") == 159);  // 2-D as before
+  BOOST_TEST(contains(errorFromString("[analysis]\ntype = \"aeroelastic\"\n[mesh]\ntype = \"c-h\"\n"),
+                     "case.toml: analysis.type = \"aeroelastic\" on the wing mesh (mesh.type = \"c-h\") needs the "
+                     "wing's modal model"));
+  BOOST_TEST(contains(errorFromString(wing + "file = \"grid.x\"\n"),
+                      "case.toml: mesh.type = \"c-h\" generates the wing mesh, but mesh.file is given too"));
+  BOOST_TEST(contains(errorFromString(wing + "span_planes = 4\n"), "mesh.span_planes = 4 extrudes a 2-D mesh"));
+  BOOST_TEST(contains(errorFromString(wing + "tip_plane = 39\n"),
+                      "case.toml: mesh.tip_plane = 39 must be at most mesh.nk - 3 = 38"));
+  BOOST_TEST(contains(errorFromString(wing + "tip_plane = 26\ncoarsening = 4\n"),
+                      "mesh.coarsening = 4 needs the tip plane (26) and the trailing-edge index"));
+  BOOST_TEST(contains(errorFromString("[mesh]\ntype = \"o\"\n"), "mesh.type = \"o\" is not one of: c, c-h"));
+}
