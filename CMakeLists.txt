@@ -53,7 +53,7 @@ function(aeromol_layer name)
   set_target_properties(aeromol_layer_check_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/layer_check)
 endfunction()
 aeromol_layer(mesh fmt::fmt)
-aeromol_layer(structure Eigen3::Eigen)
+aeromol_layer(structure Eigen3::Eigen fmt::fmt)
 aeromol_layer(time Eigen3::Eigen fmt::fmt
   SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::ida_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared

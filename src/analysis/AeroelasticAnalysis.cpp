@@ -1,6 +1,7 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 
 #include "analysis/SectionAeroelastic.hpp"
+#include "analysis/WingAeroelastic.hpp"
 #include "analysis/Setup.hpp"
 #include "analysis/SteadySolver.hpp"
 #include "analysis/StepCallbacks.hpp"
@@ -167,6 +168,72 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   return o;
 }
 
+WingAeroelasticOptions wingOptionsFromCase(const io::Case& c, const AeroelasticMarchOptions& march) {
+  WingAeroelasticOptions o;
+  static_cast<AeroelasticMarchOptions&>(o) = march;
+  o.wing.modes_file = c.resolvePath("wing.modes_file");
+  o.wing.modes = static_cast<std::size_t>(c.integer("wing.modes"));
+  o.wing.mass = c.reals("wing.generalized_mass");
+  o.wing.stiffness = c.reals("wing.generalized_stiffness");
+  o.wing.damping_ratio = c.reals("wing.damping_ratios");
+  o.wing.root_chord_m = c.real("wing.root_chord_m");
+  o.wing.density = c.real("wing.density");
+  o.wing.speed_of_sound = c.real("wing.speed_of_sound");
+  o.wing.q_ratio = c.real("wing.q_ratio");
+  o.wing.omega_alpha = c.real("wing.omega_alpha");
+  o.wing.mass_ratio = c.real("wing.mass_ratio");
+  o.initial_velocity = c.reals("aeroelastic.initial_velocity");
+  return o;
+}
+
+namespace {
+
+ModalDescription describeSection(const SectionAeroelasticOptions& o, double mach) {
+  const SectionModes sm = sectionModes(o.section, o.qbar, mach);
+  ModalDescription d;
+  d.omega_alpha_flow = sm.omega_alpha_flow;
+  d.seconds_per_flow_time = sm.seconds_per_flow_time;
+  d.parameters = {{"qbar", o.qbar}};
+  d.label = fmt::format("Qbar = {}", o.qbar);
+  d.wind_off_modes = nlohmann::json::array();
+  for (const auto& md : sm.modes) {
+    d.wind_off_flow.push_back(md.omega * sm.seconds_per_flow_time);
+    d.modes_text += fmt::format("{}{:.3f} rad/s (pivot x/c = {:.4f})", d.modes_text.empty() ? "" : ", ", md.omega,
+                                md.pivot_x);
+    d.wind_off_modes.push_back({{"omega_rad_s", md.omega},
+                                {"omega_over_omega_alpha", md.omega / o.section.omega_alpha},
+                                {"h_over_b", md.h_over_b},
+                                {"alpha", md.alpha},
+                                {"pivot_x_over_c", md.pivot_x}});
+  }
+  return d;
+}
+
+ModalDescription describeWing(const WingAeroelasticOptions& o, double mach, double planform_area) {
+  const WingScales sc = wingScales(o.wing, mach, planform_area);
+  ModalDescription d;
+  d.omega_alpha_flow = sc.omega_alpha_flow;
+  d.seconds_per_flow_time = sc.seconds_per_flow_time;
+  d.parameters = {{"q_ratio", o.wing.q_ratio},           {"dynamic_pressure_pa", sc.dynamic_pressure},
+                  {"density_kg_m3", sc.density},        {"velocity_m_s", sc.velocity},
+                  {"mass_ratio", sc.mass_ratio},        {"speed_index", sc.speed_index},
+                  {"planform_area", planform_area}};
+  d.label = fmt::format("Q/Q_ref = {} (V* = {:.4f})", o.wing.q_ratio, sc.speed_index);
+  d.wind_off_modes = nlohmann::json::array();
+  for (std::size_t i = 0; i < sc.omega.size(); ++i) {
+    d.wind_off_flow.push_back(sc.omega[i] * sc.seconds_per_flow_time);
+    d.modes_text += fmt::format("{}{:.3f} rad/s ({:.2f} Hz)", d.modes_text.empty() ? "" : ", ", sc.omega[i],
+                                sc.omega[i] / (2.0 * M_PI));
+    d.wind_off_modes.push_back({{"omega_rad_s", sc.omega[i]},
+                                {"omega_over_omega_alpha", sc.omega[i] / o.wing.omega_alpha},
+                                {"generalized_mass", o.wing.mass[i]},
+                                {"generalized_stiffness", o.wing.stiffness[i]}});
+  }
+  return d;
+}
+
+}  // namespace
+
 template <int Dim>
 RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control) {
@@ -185,6 +252,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
+  const bool wing = isWingLayout(m.layout);
   const SectionAeroelasticOptions o = sectionOptionsFromCase(c);
   const double t_end = c.real("aeroelastic.duration");
   const long steps = std::lround(t_end / o.march.dt);
@@ -206,11 +274,14 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
-  const SectionModes sm = sectionModes(o.section, o.qbar, disc.free_stream.mach);
+  // The structural model: the typical section, or a wing's finite-element modes.
+  const ModalDescription sm = wing ? describeWing(wingOptionsFromCase(c, o), disc.free_stream.mach,
+                                                  forceReferenceArea(m))
+                                   : describeSection(o, disc.free_stream.mach);
   {
     // Fewer than 20 steps per period of the highest wind-off mode cannot resolve it.
     double w_max = 0.0;
-    for (const auto& md : sm.modes) w_max = std::max(w_max, md.omega * sm.seconds_per_flow_time);
+    for (double w : sm.wind_off_flow) w_max = std::max(w_max, w);
     const double steps_per_period = 2.0 * M_PI / w_max / o.march.dt;
     if (steps_per_period < 20)
       fmt::print(stderr, "aeromol: warning: {}: aeroelastic.dt = {} gives {:.1f} steps per period of the highest "
@@ -218,7 +289,15 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   std::unique_ptr<coupling::AeroelasticScheme<Dim>> march;
   try {
-    march = makeSectionScheme<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
+    if (wing) {
+      const WingAeroelasticOptions wo = wingOptionsFromCase(c, o);
+      march = coupling::makeAeroelasticScheme<Dim>(wo.scheme, wingProblem<Dim>(disc.residual, disc.first_order, m,
+                                                                               steady.state, wo),
+                                                   steady.state, wo.march, wo.partitioned, wo.subiteration,
+                                                   wo.monolithic);
+    } else {
+      march = makeSectionScheme<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
+    }
   } catch (const std::runtime_error& e) {
     // The start itself failed (e.g. the first mesh of the initial velocity folds): a failure of
     // the run, not of the input; the last good state is the steady one.
@@ -239,14 +318,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
       fmt::print("restarted from {}/checkpoint.bin at step {} (t = {})\n", control.restart_dir, march->stepIndex(),
                  march->time());
   }
-  if (verbose) {
-    const auto& md = sm.modes;
-    std::string modes;
-    for (const auto& mode : md)
-      modes += fmt::format("{}{:.3f} rad/s (pivot x/c = {:.4f})", modes.empty() ? "" : ", ", mode.omega, mode.pivot_x);
-    fmt::print("modes (wind off): {}; omega_alpha = {:.5f} a_inf/c; {} steps of dt = {} ({} coupling)\n", modes,
-               sm.omega_alpha_flow, steps, o.march.dt, march->name());
-  }
+  if (verbose)
+    fmt::print("modes (wind off): {}; omega_alpha = {:.5f} a_inf/c; {} steps of dt = {} ({} coupling)\n",
+               sm.modes_text, sm.omega_alpha_flow, steps, o.march.dt, march->name());
   StepCallbacks callbacks;
   callbacks.add(std::make_unique<StopFlagCallback>(control.stop));
   callbacks.add(std::make_unique<CheckpointCallback>(checkpoint_every, [&] {
@@ -303,25 +377,18 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   nlohmann::json s;
   s["analysis"] = "aeroelastic";
   s["coupling_scheme"] = march->name();
-  s["qbar"] = o.qbar;
+  for (const auto& [key, value] : sm.parameters.items()) s[key] = value;
   s["dt"] = o.march.dt;
   s["steps"] = march->stepIndex();
   s["omega_alpha_flow"] = sm.omega_alpha_flow;
   s["seconds_per_flow_time"] = sm.seconds_per_flow_time;
-  nlohmann::json modes = nlohmann::json::array();
-  for (const auto& md : sm.modes)
-    modes.push_back({{"omega_rad_s", md.omega},
-                     {"omega_over_omega_alpha", md.omega / o.section.omega_alpha},
-                     {"h_over_b", md.h_over_b},
-                     {"alpha", md.alpha},
-                     {"pivot_x_over_c", md.pivot_x}});
-  s["wind_off_modes"] = modes;
+  s["wind_off_modes"] = sm.wind_off_modes;
   nlohmann::json ident;
   const int nfit = static_cast<int>(c.integer("aeroelastic.identify_modes"));
   const double fit_start = c.real("aeroelastic.fit_start");
   std::vector<double> t;
   for (const auto& smp : h) t.push_back(smp.t);
-  for (std::size_t i = 0; i < sm.modes.size(); ++i) {
+  for (std::size_t i = 0; i < sm.wind_off_flow.size(); ++i) {
     std::vector<double> q;
     for (const auto& smp : h) q.push_back(smp.q[i]);
     try {
@@ -364,12 +431,12 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
                              control.continue_command.empty()
                                  ? fmt::format("aeromol run {} --out {} --restart {}", c.source(), out_dir, out_dir)
                                  : control.continue_command)};
-  std::string line = fmt::format("aeroelastic Qbar = {}: {} steps in {:.1f} s", o.qbar, march->stepIndex(), loop_wall);
+  std::string line = fmt::format("aeroelastic {}: {} steps in {:.1f} s", sm.label, march->stepIndex(), loop_wall);
   if (st.halved_steps > 0)
     line += fmt::format(" ({} flow steps redone as {} substeps after a stage Newton failure; statistics in "
                         "summary.json)",
                         st.halved_steps, st.substeps);
-  for (std::size_t i = 0; i < sm.modes.size(); ++i) {
+  for (std::size_t i = 0; i < sm.wind_off_flow.size(); ++i) {
     const auto& js = ident[fmt::format("q{}", i + 1)];
     if (!js.contains("modes")) continue;
     line += fmt::format("; q{}:", i + 1);

@@ -66,6 +66,12 @@ void crossKeyRules(const io::Case& c) {
                                     "memory: 159x49 already needs 4.65 M LU non-zeros for its 7584 cells)",
                                     src, planes_key, ni, c.integer("mesh.nj"), c.integer(planes_key), points,
                                     c.describeOrigin("mesh.ni")));
+  // The typical section has two modes; a wing read from a Plot3D file is checked when its modes
+  // are built (the topology is known only then).
+  if (!wing_mesh && c.text("mesh.file").empty() && c.reals("aeroelastic.initial_velocity").size() != 2)
+    throw io::CaseError(fmt::format("{}: aeroelastic.initial_velocity has {} values{}: the typical section expects 2 "
+                                    "(one per mode)", src, c.reals("aeroelastic.initial_velocity").size(),
+                                    c.describeOrigin("aeroelastic.initial_velocity")));
   if (wing_mesh) {
     if (!c.text("mesh.file").empty())
       throw io::CaseError(fmt::format("{}: mesh.type = \"c-h\" generates the wing mesh, but mesh.file is given too "
@@ -74,10 +80,28 @@ void crossKeyRules(const io::Case& c) {
     if (c.integer("mesh.span_planes") > 1)
       throw io::CaseError(fmt::format("{}: mesh.span_planes = {} extrudes a 2-D mesh, but mesh.type = \"c-h\" is "
                                       "already 3-D", src, c.integer("mesh.span_planes")));
-    if (c.text("analysis.type") != "steady")
-      throw io::CaseError(fmt::format("{}: analysis.type = \"{}\" on the wing mesh (mesh.type = \"c-h\") needs the "
-                                      "wing's modal model and 3-D mesh motion, which aeromol does not have yet: "
-                                      "only analysis.type = \"steady\" runs on it", src, c.text("analysis.type")));
+    const std::string& type_name = c.text("analysis.type");
+    if (type_name == "forced" || type_name == "pulse")
+      throw io::CaseError(fmt::format("{}: analysis.type = \"{}\" moves a typical section rigidly; on the wing mesh "
+                                      "(mesh.type = \"c-h\") run \"steady\" or \"aeroelastic\"", src, type_name));
+    if (type_name == "aeroelastic") {
+      const std::size_t modes = static_cast<std::size_t>(c.integer("wing.modes"));
+      if (c.text("wing.modes_file").empty())
+        throw io::CaseError(fmt::format("{}: analysis.type = \"aeroelastic\" on the wing mesh needs wing.modes_file "
+                                        "(the finite-element mode table)", src));
+      for (const char* key : {"wing.generalized_mass", "wing.generalized_stiffness", "aeroelastic.initial_velocity"})
+        if (c.reals(key).size() != modes)
+          throw io::CaseError(fmt::format("{}: {} has {} values{}: expected wing.modes = {} (one per mode)", src, key,
+                                          c.reals(key).size(), c.describeOrigin(key), modes));
+      const std::size_t nd = c.reals("wing.damping_ratios").size();
+      if (nd != 0 && nd != modes)
+        throw io::CaseError(fmt::format("{}: wing.damping_ratios has {} values: expected none or wing.modes = {}", src,
+                                        nd, modes));
+      for (const char* key : {"wing.generalized_mass", "wing.generalized_stiffness"})
+        for (double v : c.reals(key))
+          if (!(v > 0.0))
+            throw io::CaseError(fmt::format("{}: {} = {}: expected positive values", src, key, v));
+    }
     const std::int64_t nk = c.integer("mesh.nk"), tip = c.integer("mesh.tip_plane");
     if (tip > nk - 3)
       throw io::CaseError(fmt::format("{}: mesh.tip_plane = {}{} must be at most mesh.nk - 3 = {} (two spanwise "
@@ -225,6 +249,43 @@ io::Schema buildSchema() {
   add(Def("wing.sweep_deg", kReal, 45.0, "Sweep angle of the wing's quarter-chord line, degrees.")
           .above(-80)
           .below(80));
+  add(Def("wing.modes_file", kText, std::string(""),
+          "Finite-element mode table of the wing (CSV: index, x, y, z, then dX, dY, dZ per mode; x "
+          "chordwise, y spanwise, z normal, metres; relative to the case file's directory), e.g. "
+          "agard445.6/agard_modes.csv. Needed by a wing's aeroelastic analysis."));
+  add(Def("wing.modes", kInt, I{4}, "Number of the table's modes (the first ones) in the wing's modal model.")
+          .atLeast(1)
+          .atMost(64));
+  add(Def("wing.generalized_mass", kList, List{},
+          "Generalized mass of each of the wing.modes modes, in the table's units (AGARD 445.6: "
+          "2.9107e-4, 8.3181e-5, 1.7447e-4, 3.4281e-5)."));
+  add(Def("wing.generalized_stiffness", kList, List{},
+          "Generalized stiffness of each mode, in the table's units (AGARD 445.6: 1.0468, 5.3468, 17.3717, "
+          "12.9114)."));
+  add(Def("wing.damping_ratios", kList, List{},
+          "Structural damping ratio of each mode (empty: undamped)."));
+  add(Def("wing.root_chord_m", kReal, 0.5587, "Root chord in metres: the mesh's length unit in the table's.").above(0));
+  add(Def("wing.density", kReal, 1.93e-4 * 515.3788,
+          "Reference free-stream density, kg/m^3 (default: the AGARD 445.6 flutter point at M 0.901, "
+          "1.93e-4 slug/ft^3).")
+          .above(0));
+  add(Def("wing.speed_of_sound", kReal, 973.4 * 0.3048 / 0.901,
+          "Free-stream speed of sound, m/s (default: that of the AGARD 445.6 flutter point, 973.4 ft/s at "
+          "M 0.901).")
+          .above(0));
+  add(Def("wing.q_ratio", kReal, 1.0,
+          "Dynamic pressure as a multiple of the reference one (1/2 wing.density V^2, V = flow.mach "
+          "wing.speed_of_sound): the density is scaled, the Mach number and speed of sound kept.")
+          .above(0)
+          .atMost(100));
+  add(Def("wing.omega_alpha", kReal, 239.3,
+          "Reference frequency omega_alpha of the wing, rad/s (the speed index V* = V / (b_r omega_alpha "
+          "sqrt(mass ratio)) and omega / omega_alpha are reported with it; AGARD 445.6: 239.3).")
+          .above(0));
+  add(Def("wing.mass_ratio", kReal, 143.92,
+          "Mass ratio at the reference density (AGARD 445.6 at M 0.901: 143.92); it scales as 1 / "
+          "density. 0: V* is not reported.")
+          .atLeast(0));
 
   // [flow]
   add(Def("flow.mach", kReal, 0.8,
@@ -431,9 +492,10 @@ io::Schema buildSchema() {
           .above(0)
           .atMost(100));
   add(Def("aeroelastic.initial_velocity", kList, List{2.0, 0.01},
-          "Initial generalized velocities dq_i/dt of the coupled modes, in 1/s (the paper's "
-          "2.0 and 0.01; modes of unit generalized mass, see docs/aeroelastic.md).")
-          .sizeBetween(2, 2));
+          "Initial generalized velocities dq_i/dt of the modes, in 1/s: two for the typical section (the "
+          "paper's 2.0 and 0.01; modes of unit generalized mass, see docs/aeroelastic.md), wing.modes "
+          "values for a wing (docs/wing.md).")
+          .sizeBetween(1, 64));
   add(Def("aeroelastic.dt", kReal, 0.1,
           "Time step, c/a_inf (a warning is printed when it gives fewer than 20 steps per period of the "
           "highest wind-off mode).")

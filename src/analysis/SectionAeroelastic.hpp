@@ -17,7 +17,17 @@
 
 namespace aeromol::analysis {
 
-struct SectionAeroelasticOptions {
+// How any modal problem (section or wing) is marched: the mesh springs and the coupling scheme.
+struct AeroelasticMarchOptions {
+  motion::SpringOptions springs;
+  coupling::CouplingSchemeKind scheme = coupling::CouplingSchemeKind::Stm;
+  coupling::MarchOptions march;
+  coupling::PartitionedOptions partitioned;
+  coupling::SubiterationOptions subiteration;
+  coupling::MonolithicOptions monolithic;  // its split follows `scheme`
+};
+
+struct SectionAeroelasticOptions : AeroelasticMarchOptions {
   structure::TypicalSection section;
   double qbar = 0.5;
   std::vector<double> initial_velocity{2.0, 0.01};  // dq_i/dt at t = 0 in 1/s (dimensional time, as the paper)
@@ -25,12 +35,6 @@ struct SectionAeroelasticOptions {
   // External generalized force per mode (flow units): see AeroelasticProblem.
   std::vector<double> excitation_amplitude;
   double excitation_width = 1.0;
-  motion::SpringOptions springs;
-  coupling::CouplingSchemeKind scheme = coupling::CouplingSchemeKind::Stm;
-  coupling::MarchOptions march;
-  coupling::PartitionedOptions partitioned;
-  coupling::SubiterationOptions subiteration;
-  coupling::MonolithicOptions monolithic;  // its split follows `scheme`
 };
 
 // The section's modes and time scales at a free-stream Mach number.

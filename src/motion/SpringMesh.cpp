@@ -76,6 +76,36 @@ SpringMesh SpringMesh::forCMesh(const mesh::StructuredBlock& reference, int te_l
   return SpringMesh(reference, std::move(role), std::move(rep), options);
 }
 
+SpringMesh SpringMesh::forWing(const mesh::StructuredBlock& reference, int te_lower, int wall_planes,
+                               SpringOptions options) {
+  const int ni = reference.ni(), nj = reference.nj(), nk = reference.nk();
+  const int te_upper = ni - 1 - te_lower, le = (ni - 1) / 2;
+  std::vector<NodeRole> role(reference.nodeCount(), NodeRole::Free);
+  std::vector<std::size_t> rep(reference.nodeCount());
+  for (std::size_t c = 0; c < rep.size(); ++c) rep[c] = c;
+  for (int k = 0; k < nk; ++k) {
+    const bool wing = k < wall_planes;
+    for (int i = 0; i < ni; ++i) {
+      role[reference.index(i, nj - 1, k)] = NodeRole::Fixed;
+      if (wing && i >= te_lower && i <= te_upper)
+        role[reference.index(i, 0, k)] = NodeRole::Prescribed;
+      else if (i > (wing ? te_upper : le))
+        rep[reference.index(i, 0, k)] = reference.index(ni - 1 - i, 0, k);  // wake or tip cut pair
+    }
+    for (int j = 0; j < nj; ++j) {
+      role[reference.index(0, j, k)] = NodeRole::Fixed;
+      role[reference.index(ni - 1, j, k)] = NodeRole::Fixed;
+    }
+  }
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      NodeRole& r = role[reference.index(i, j, 0)];
+      if (r != NodeRole::Prescribed) r = NodeRole::Fixed;
+      role[reference.index(i, j, nk - 1)] = NodeRole::Fixed;
+    }
+  return SpringMesh(reference, std::move(role), std::move(rep), options);
+}
+
 std::vector<double> SpringMesh::stiffness(const Displacements& d) const {
   std::vector<double> k(springs_.size());
   const auto& X = reference_.nodes();

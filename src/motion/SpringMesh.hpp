@@ -42,6 +42,14 @@ public:
   // outflow lines are fixed. A 3-D block gets the same roles on every k plane.
   static SpringMesh forCMesh(const mesh::StructuredBlock& reference, int te_lower_node, SpringOptions options);
 
+  // C-H wing roles: the wall is the j = 0 nodes from te_lower to te_upper on the node planes
+  // k < wall_planes (the wing and the edge of its tip-closing layer), prescribed; beyond them the
+  // whole j = 0 line is a cut whose upper and lower nodes are paired, as the wake cut everywhere.
+  // Fixed: j = nj-1, the outflow lines, the root (symmetry) plane k = 0 apart from its wall nodes,
+  // which keeps that plane flat, and the far span plane k = nk-1.
+  static SpringMesh forWing(const mesh::StructuredBlock& reference, int te_lower_node, int wall_planes,
+                            SpringOptions options);
+
   const mesh::StructuredBlock& reference() const { return reference_; }
   const std::vector<NodeRole>& roles() const { return role_; }
   const std::vector<std::size_t>& representatives() const { return rep_; }

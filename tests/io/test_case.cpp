@@ -776,9 +776,25 @@ BOOST_AUTO_TEST_CASE(wing_mesh_keys) {
   BOOST_TEST(c.integer("mesh.airfoil_points") == 129);
   BOOST_TEST(aeromol::analysis::readCaseString(wing, "case.toml", {"mesh.ni=97"}).integer("mesh.ni") == 97);
   BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\n", "case.toml").integer("mesh.ni") == 159);  // 2-D as before
-  BOOST_TEST(contains(errorFromString("[analysis]\ntype = \"aeroelastic\"\n[mesh]\ntype = \"c-h\"\n"),
-                     "case.toml: analysis.type = \"aeroelastic\" on the wing mesh (mesh.type = \"c-h\") needs the "
-                     "wing's modal model"));
+  const std::string aeroelastic = "[analysis]\ntype = \"aeroelastic\"\n[mesh]\ntype = \"c-h\"\n";
+  BOOST_TEST(contains(errorFromString(aeroelastic), "case.toml: analysis.type = \"aeroelastic\" on the wing mesh needs "
+                                                    "wing.modes_file"));
+  const std::string with_table = aeroelastic + "[wing]\nmodes_file = \"t.csv\"\nmodes = 2\n";
+  BOOST_TEST(contains(errorFromString(with_table), "case.toml: wing.generalized_mass has 0 values (default): expected "
+                                                   "wing.modes = 2 (one per mode)"));
+  BOOST_TEST(contains(errorFromString(with_table + "generalized_mass = [1, 2]\ngeneralized_stiffness = [1, 2]\n",
+                                      {"aeroelastic.initial_velocity=1,0,0"}),
+                      "aeroelastic.initial_velocity has 3 values (from --set): expected wing.modes = 2"));
+  BOOST_TEST(contains(errorFromString(with_table + "generalized_mass = [1, -2]\ngeneralized_stiffness = [1, 2]\n"),
+                      "wing.generalized_mass = -2: expected positive values"));
+  BOOST_TEST(aeromol::analysis::readCaseString(with_table + "generalized_mass = [1, 2]\ngeneralized_stiffness = [1, 2]\n",
+                                               "case.toml")
+                 .reals("aeroelastic.initial_velocity")
+                 .size() == 2u);
+  BOOST_TEST(contains(errorFromString("[analysis]\ntype = \"pulse\"\n[mesh]\ntype = \"c-h\"\n"),
+                      "analysis.type = \"pulse\" moves a typical section rigidly"));
+  BOOST_TEST(contains(errorFromString("", {"aeroelastic.initial_velocity=1,2,3"}),
+                      "aeroelastic.initial_velocity has 3 values (from --set): the typical section expects 2"));
   BOOST_TEST(contains(errorFromString(wing + "file = \"grid.x\"\n"),
                       "case.toml: mesh.type = \"c-h\" generates the wing mesh, but mesh.file is given too"));
   BOOST_TEST(contains(errorFromString(wing + "span_planes = 4\n"), "mesh.span_planes = 4 extrudes a 2-D mesh"));

@@ -1,0 +1,108 @@
+#include "analysis/WingAeroelastic.hpp"
+
+#include "flow/Surface.hpp"
+#include "structure/FiniteElementModes.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+#include <stdexcept>
+
+namespace aeromol::analysis {
+
+WingScales wingScales(const WingStructure& w, double mach, double planform_area) {
+  const std::size_t n = w.modes;
+  if (w.mass.size() != n || w.stiffness.size() != n)
+    throw std::invalid_argument(fmt::format("wing: {} modes need {} generalized masses and stiffnesses (got {} and {})",
+                                            n, n, w.mass.size(), w.stiffness.size()));
+  if (!(w.density > 0.0 && w.speed_of_sound > 0.0 && w.root_chord_m > 0.0 && w.q_ratio > 0.0))
+    throw std::invalid_argument("wing: density, speed of sound, root chord and q ratio must be positive");
+  WingScales s;
+  s.seconds_per_flow_time = w.root_chord_m / w.speed_of_sound;
+  s.velocity = mach * w.speed_of_sound;
+  s.density = w.q_ratio * w.density;
+  s.dynamic_pressure = 0.5 * s.density * s.velocity * s.velocity;
+  // (1/2) rho M^2 c_r^5 S: Q_i = q_inf c_r^3 S C_Q,i, times (c_r / a_inf)^2 from the time unit.
+  s.load_scale = 0.5 * s.density * mach * mach * std::pow(w.root_chord_m, 5) * planform_area;
+  s.omega_alpha_flow = w.omega_alpha * s.seconds_per_flow_time;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(w.mass[i] > 0.0 && w.stiffness[i] > 0.0))
+      throw std::invalid_argument(fmt::format("wing: mode {}: generalized mass and stiffness must be positive", i + 1));
+    s.omega.push_back(std::sqrt(w.stiffness[i] / w.mass[i]));
+  }
+  if (w.mass_ratio > 0.0) {
+    s.mass_ratio = w.mass_ratio / w.q_ratio;  // mass ratio ~ 1 / density
+    s.speed_index = s.velocity / (0.5 * w.root_chord_m * w.omega_alpha * std::sqrt(s.mass_ratio));
+  }
+  return s;
+}
+
+structure::StateSpace wingStateSpace(const WingStructure& w, const WingScales& scales) {
+  const auto n = static_cast<Eigen::Index>(w.modes);
+  structure::ModalModel m;
+  m.mass = Eigen::MatrixXd::Zero(n, n);
+  m.stiffness = Eigen::MatrixXd::Zero(n, n);
+  m.damping = Eigen::MatrixXd::Zero(n, n);
+  const double T = scales.seconds_per_flow_time;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    m.mass(i, i) = w.mass[u];
+    m.stiffness(i, i) = w.stiffness[u] * T * T;
+    const double zeta = u < w.damping_ratio.size() ? w.damping_ratio[u] : 0.0;
+    m.damping(i, i) = 2.0 * zeta * scales.omega[u] * w.mass[u] * T;
+  }
+  return structure::stateSpace(m);
+}
+
+template <int Dim>
+coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& residual,
+                                              const flow::EulerResidual<Dim>& first_order, const MeshSetup& mesh,
+                                              const std::vector<double>& steady_state,
+                                              const WingAeroelasticOptions& o) {
+  if (!isWingLayout(mesh.layout)) throw std::invalid_argument("wing problem: the mesh is not a wing (C-H) mesh");
+  const std::size_t n = o.wing.modes;
+  if (o.initial_velocity.size() != n)
+    throw std::invalid_argument(fmt::format("aeroelastic: initial conditions need {} values (one per mode)", n));
+  int wall_layers = 0;
+  for (const auto& seg : mesh.layout.segments)
+    if (seg.kind == flow::BoundaryKind::Wall) wall_layers = std::max(wall_layers, seg.hi[2]);
+  coupling::AeroelasticProblem<Dim> p(
+      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wall_layers + 1, o.springs));
+  p.residual = &residual;
+  p.first_order = &first_order;
+  p.force_reference_area = forceReferenceArea(mesh);
+  const WingScales sc = wingScales(o.wing, residual.freeStream().mach, p.force_reference_area);
+  p.structure = wingStateSpace(o.wing, sc);
+  p.load_scale = sc.load_scale;
+
+  const auto fe = structure::readModeTable(o.wing.modes_file);
+  // The modes at the wall nodes (the only nodes whose shape is read) and at the wall faces.
+  const auto& roles = p.springs.roles();
+  std::vector<structure::Vec3> wall_nodes;
+  std::vector<std::size_t> wall_index;
+  for (std::size_t v = 0; v < roles.size(); ++v)
+    if (roles[v] == motion::NodeRole::Prescribed) {
+      wall_nodes.push_back(mesh.block.nodes()[v]);
+      wall_index.push_back(v);
+    }
+  const auto at_wall = structure::interpolateModes(fe, n, o.wing.root_chord_m, wall_nodes);
+  std::vector<structure::PointField> node_fields(n, structure::PointField(mesh.block.nodeCount(), {0.0, 0.0, 0.0}));
+  for (std::size_t m = 0; m < n; ++m)
+    for (std::size_t w = 0; w < wall_index.size(); ++w) node_fields[m][wall_index[w]] = at_wall[m][w];
+  p.node_shapes = structure::ModeShapes(std::move(node_fields));
+  std::vector<structure::Vec3> faces;
+  for (const auto& f : flow::surfacePressure<Dim>(residual, mesh.metrics, steady_state.data())) faces.push_back(f.x);
+  p.face_shapes = structure::interpolateModes(fe, n, o.wing.root_chord_m, faces);
+  p.initial_state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));
+  for (std::size_t i = 0; i < n; ++i)
+    p.initial_state(static_cast<Eigen::Index>(n + i)) = o.initial_velocity[i] * sc.seconds_per_flow_time;
+  return p;
+}
+
+template coupling::AeroelasticProblem<2> wingProblem<2>(const flow::EulerResidual<2>&, const flow::EulerResidual<2>&,
+                                                        const MeshSetup&, const std::vector<double>&,
+                                                        const WingAeroelasticOptions&);
+template coupling::AeroelasticProblem<3> wingProblem<3>(const flow::EulerResidual<3>&, const flow::EulerResidual<3>&,
+                                                        const MeshSetup&, const std::vector<double>&,
+                                                        const WingAeroelasticOptions&);
+
+}  // namespace aeromol::analysis
