@@ -92,3 +92,13 @@ add_test(NAME verification_wing_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/mesh.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_mesh)
 set_tests_properties(verification_wing_mesh PROPERTIES LABELS verification TIMEOUT 600)
+# The four finite-element modes on the wing's wall (Figs. 10, 11).
+add_test(NAME verification_wing_modes
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/modes.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_modes)
+set_tests_properties(verification_wing_modes PROPERTIES LABELS verification TIMEOUT 600)
+# The wing's modal model with the air taken away: the four structural frequencies (issue 14 item 4).
+add_test(NAME verification_wing_wind_off
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/wind_off.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_wind_off)
+set_tests_properties(verification_wing_wind_off PROPERTIES LABELS verification TIMEOUT 3600)

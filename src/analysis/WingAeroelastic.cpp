@@ -1,9 +1,11 @@
 #include "analysis/WingAeroelastic.hpp"
 
 #include "flow/Surface.hpp"
+#include "io/Output.hpp"
 #include "structure/FiniteElementModes.hpp"
 
 #include <fmt/format.h>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -53,6 +55,44 @@ structure::StateSpace wingStateSpace(const WingStructure& w, const WingScales& s
   return structure::stateSpace(m);
 }
 
+namespace {
+
+// Cell layers of the wall (the wing's and the one that closes the tip).
+int wallLayers(const flow::BoundaryLayout& layout) {
+  int layers = 0;
+  for (const auto& seg : layout.segments)
+    if (seg.kind == flow::BoundaryKind::Wall) layers = std::max(layers, seg.hi[2]);
+  return layers;
+}
+
+}  // namespace
+
+void writeWallModes(const std::string& path, const MeshSetup& mesh, const WingStructure& wing) {
+  if (!isWingLayout(mesh.layout)) throw std::invalid_argument(path + ": the mesh is not a wing (C-H) mesh");
+  const auto& b = mesh.block;
+  const int te = mesh.layout.te_lower_node, planes = wallLayers(mesh.layout) + 1;
+  std::vector<structure::Vec3> nodes;
+  std::vector<std::array<int, 3>> ijk;
+  for (int k = 0; k < planes; ++k)
+    for (int i = te; i <= b.ni() - 1 - te; ++i) {
+      nodes.push_back(b.at(i, 0, k));
+      ijk.push_back({i, 0, k});
+    }
+  const auto shapes =
+      structure::interpolateModes(structure::readModeTable(wing.modes_file), wing.modes, wing.root_chord_m, nodes);
+  std::string out = "i,j,k,x,y,z";
+  for (std::size_t m = 0; m < wing.modes; ++m) out += fmt::format(",dx{0},dy{0},dz{0}", m + 1);
+  out += "\n";
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    out += fmt::format("{},{},{},{:.12g},{:.12g},{:.12g}", ijk[n][0], ijk[n][1], ijk[n][2], nodes[n][0], nodes[n][1],
+                       nodes[n][2]);
+    for (std::size_t m = 0; m < wing.modes; ++m)
+      out += fmt::format(",{:.12g},{:.12g},{:.12g}", shapes[m][n][0], shapes[m][n][1], shapes[m][n][2]);
+    out += "\n";
+  }
+  io::writeFileAtomically(path, out);
+}
+
 template <int Dim>
 coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& residual,
                                               const flow::EulerResidual<Dim>& first_order, const MeshSetup& mesh,
@@ -62,11 +102,8 @@ coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& re
   const std::size_t n = o.wing.modes;
   if (o.initial_velocity.size() != n)
     throw std::invalid_argument(fmt::format("aeroelastic: initial conditions need {} values (one per mode)", n));
-  int wall_layers = 0;
-  for (const auto& seg : mesh.layout.segments)
-    if (seg.kind == flow::BoundaryKind::Wall) wall_layers = std::max(wall_layers, seg.hi[2]);
   coupling::AeroelasticProblem<Dim> p(
-      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wall_layers + 1, o.springs));
+      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wallLayers(mesh.layout) + 1, o.springs));
   p.residual = &residual;
   p.first_order = &first_order;
   p.force_reference_area = forceReferenceArea(mesh);

@@ -58,4 +58,8 @@ coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& re
                                               const std::vector<double>& steady_state,
                                               const WingAeroelasticOptions& options);
 
+// The wing's modes at its wall nodes as the aeroelastic run carries them (CSV: i, j, k, x, y, z,
+// then dx, dy, dz per mode; root chords per unit q, aeromol's axes); for plots and checks.
+void writeWallModes(const std::string& path, const MeshSetup& mesh, const WingStructure& wing);
+
 }  // namespace aeromol::analysis

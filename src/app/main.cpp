@@ -89,13 +89,16 @@ int main(int argc, char** argv) {
   std::string restart_dir;
   run->add_option("--restart", restart_dir, "Continue an aeroelastic run from DIR/checkpoint.bin");
 
-  std::string mesh_out, mesh_format = "unformatted";
+  std::string mesh_out, modes_out, mesh_format = "unformatted";
   auto* meshcmd = app.add_subcommand("mesh",
                                      "Build the case's mesh, print its quality report and boundary layout, "
                                      "optionally write it as Plot3D.");
   meshcmd->add_option("case", case_path, "Case file (TOML)")->required();
   meshcmd->add_option("--set", overrides, "Override a case key (repeatable)")->type_name("KEY=VALUE");
   meshcmd->add_option("--write", mesh_out, "Write the mesh to this Plot3D file");
+  meshcmd->add_option("--modes", modes_out,
+                      "Wing cases: write the mode shapes at the wall nodes, as the aeroelastic run carries them "
+                      "(CSV)");
   meshcmd->add_option("--format", mesh_format, "Plot3D format: formatted, unformatted (Fortran records) or binary")
       ->check(CLI::IsMember({"formatted", "unformatted", "binary"}));
 
@@ -290,6 +293,12 @@ int main(int argc, char** argv) {
                                                      : mesh::Plot3DFormat::Unformatted;
         mesh::writePlot3D(mesh_out, {m.block}, fmtv, m.block.dimension() == 2);
         fmt::print("wrote {}\n", mesh_out);
+      }
+      if (!modes_out.empty()) {
+        if (c.text("wing.modes_file").empty())
+          throw std::invalid_argument(c.source() + ": --modes needs wing.modes_file (the wing's mode table)");
+        analysis::writeWallModes(modes_out, m, analysis::wingOptionsFromCase(c, {}).wing);
+        fmt::print("wrote {}\n", modes_out);
       }
       return 0;
     }
