@@ -66,19 +66,28 @@ std::vector<double> parseQbarList(const std::string& text) { return parseNumberL
 
 namespace {
 
+// The swept parameter's names: the case key, the column and JSON name, the label.
+const char* parameterKey(const SweepRequest& r) { return r.q_ratio ? "wing.q_ratio" : "aeroelastic.qbar"; }
+const char* parameterName(const SweepRequest& r) { return r.q_ratio ? "q_ratio" : "qbar"; }
+const char* parameterLabel(const SweepRequest& r) { return r.q_ratio ? "Q/Q_ref" : "Qbar"; }
+const char* parameterOption(const SweepRequest& r) { return r.q_ratio ? "--q-ratio" : "--qbar"; }
+
 struct PointResult {
   double qbar = 0.0;
+  double speed_index = NAN;  // V* of a wing point (its summary's)
   int exit_code = -1;
   std::vector<double> sigma, omega;  // per identified mode, ascending frequency
   double wall_seconds = NAN, fit_residual = NAN;
   std::string failure;
 };
 
-std::string pointDir(const SweepRequest& r, double q) { return fmt::format("{}/qbar_{:.4f}", r.out_dir, q); }
+std::string pointDir(const SweepRequest& r, double q) {
+  return fmt::format("{}/{}_{:.4f}", r.out_dir, parameterName(r), q);
+}
 
 ChildRun pointRun(const SweepRequest& r, double q) {
   ChildRun c{pointDir(r, q), r.overrides};
-  c.overrides.push_back(fmt::format("aeroelastic.qbar={:.10g}", q));
+  c.overrides.push_back(fmt::format("{}={:.10g}", parameterKey(r), q));
   return c;
 }
 
@@ -101,6 +110,7 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
     if (s.contains("failure")) p.failure = s["failure"].get<std::string>();
     if (s.contains("stopped")) p.failure = "stopped by a signal";
     p.wall_seconds = s.value("march_wall_seconds", NAN);
+    p.speed_index = s.value("speed_index", NAN);
     // Identified here from history.csv with the sweep's window, so that every point uses the same
     // one and --collect can re-identify without rerunning.
     const auto h = io::readCsvColumns(pointDir(r, q) + "/history.csv", {"tau", r.signal});
@@ -121,13 +131,13 @@ PointResult collect(const SweepRequest& r, double q, int exit_code) {
 bool runPoints(const SweepRequest& r, const std::vector<double>& qs, int jobs, std::map<double, PointResult>& results) {
   std::vector<ChildRun> runs;
   for (double q : qs) {
-    fmt::print("sweep: Qbar = {} queued\n", q);
+    fmt::print("sweep: {} = {} queued\n", parameterLabel(r), q);
     runs.push_back(pointRun(r, q));
   }
   std::fflush(stdout);
   return !runChildren(r.executable, r.case_path, runs, jobs, [&](std::size_t i, int code) {
     PointResult p = collect(r, qs[i], code);
-    fmt::print("sweep: Qbar = {} done (exit {}){}\n", qs[i], code,
+    fmt::print("sweep: {} = {} done (exit {}){}\n", parameterLabel(r), qs[i], code,
                p.sigma.empty() ? "" : fmt::format(": sigma/w_a = {:+.4f}, w/w_a = {:.4f}", p.sigma[0], p.omega[0]));
     std::fflush(stdout);
     results[qs[i]] = std::move(p);
@@ -144,8 +154,8 @@ int runSweep(const SweepRequest& r) {
   for (double q : r.qbar) {
     const auto [it, fresh] = dirs.emplace(pointDir(r, q), q);
     if (!fresh)
-      throw std::invalid_argument(fmt::format("--qbar: {} and {} would share the directory {} (points must differ by "
-                                              "at least 1e-4)", it->second, q, it->first));
+      throw std::invalid_argument(fmt::format("{}: {} and {} would share the directory {} (points must differ by "
+                                              "at least 1e-4)", parameterOption(r), it->second, q, it->first));
   }
   io::ensureDirectory(r.out_dir);
   bool stopped = false;
@@ -181,7 +191,7 @@ int runSweep(const SweepRequest& r) {
       if (results.count(next_q)) break;
       if (dirs.count(pointDir(r, next_q))) break;  // closer than the directory names resolve
       dirs.emplace(pointDir(r, next_q), next_q);
-      fmt::print("sweep: adding Qbar = {} to bracket/refine the crossing\n", next_q);
+      fmt::print("sweep: adding {} = {} to bracket/refine the crossing\n", parameterLabel(r), next_q);
       if (!runPoints(r, {next_q}, 1, results)) {
         stopped = true;
         break;
@@ -191,20 +201,21 @@ int runSweep(const SweepRequest& r) {
   const auto [q, s1] = series(0, true);
   const auto flutter = analysis::flutterByQuadraticInterpolation(q, s1);
 
-  io::CsvWriter csv(r.out_dir + "/sweep.csv", {"qbar", "sigma1_over_omega_alpha", "omega1_over_omega_alpha",
+  io::CsvWriter csv(r.out_dir + "/sweep.csv", {parameterName(r), "sigma1_over_omega_alpha", "omega1_over_omega_alpha",
                                                "sigma2_over_omega_alpha", "omega2_over_omega_alpha", "exit_code"});
   nlohmann::json points = nlohmann::json::array();
   bool all_ok = true;
   for (const auto& [qb, p] : results) {
     auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
     csv.row({qb, at(p.sigma, 0), at(p.omega, 0), at(p.sigma, 1), at(p.omega, 1), double(p.exit_code)});
-    nlohmann::json pj{{"qbar", qb},
+    nlohmann::json pj{{parameterName(r), qb},
                       {"exit_code", p.exit_code},
                       {"sigma_over_omega_alpha", p.sigma},
                       {"omega_over_omega_alpha", p.omega},
                       {"wall_seconds", p.wall_seconds},
                       {"fit_relative_residual", p.fit_residual},
                       {"directory", pointDir(r, qb)}};
+    if (r.q_ratio) pj["speed_index"] = p.speed_index;
     if (!p.failure.empty()) pj["failure"] = p.failure;
     points.push_back(pj);
     all_ok = all_ok && p.exit_code == 0;
@@ -216,39 +227,51 @@ int runSweep(const SweepRequest& r) {
                      {"fit_modes", r.fit_modes},
                      {"points", points}};
   if (stopped) out["stopped"] = "signal";
+  const auto [qo1, o1] = series(0, false);
+  // The frequency at the crossing, interpolated linearly between the bracketing points.
+  double w_flutter = NAN;
   if (flutter)
-    out["flutter"] = {{"qbar", flutter->qbar},
+    for (std::size_t k = 1; k < qo1.size(); ++k)
+      if (qo1[k - 1] <= flutter->qbar && flutter->qbar <= qo1[k])
+        w_flutter = o1[k - 1] + (o1[k] - o1[k - 1]) * (flutter->qbar - qo1[k - 1]) / (qo1[k] - qo1[k - 1]);
+  if (flutter) {
+    out["flutter"] = {{parameterName(r), flutter->qbar},
                       {"bracket", {flutter->lo, flutter->hi}},
                       {"points_used", flutter->used},
                       {"method", "quadratic interpolation of the mode-1 damping through zero"}};
-  else
+    if (r.q_ratio) {
+      // V* grows as sqrt(Q) at a fixed Mach number and speed of sound (the density scales).
+      double v_ref = NAN;
+      for (const auto& [qb, p] : results)
+        if (std::isfinite(p.speed_index)) v_ref = p.speed_index / std::sqrt(qb);
+      out["flutter"]["speed_index"] = std::isfinite(v_ref) ? nlohmann::json(v_ref * std::sqrt(flutter->qbar)) : nullptr;
+      out["flutter"]["omega_over_omega_alpha"] = std::isfinite(w_flutter) ? nlohmann::json(w_flutter) : nullptr;
+    }
+  } else {
     out["flutter"] = nullptr;
+  }
   io::writeJson(r.out_dir + "/sweep.json", out);
-  const auto [qo1, o1] = series(0, false);
   const auto [qs2, s2] = series(1, true);
   const auto [qo2, o2] = series(1, false);
   // Each mode's damping on its own scale (so that its own sign change shows), the flutter crossing
   // marked, the case and the method in the titles.
   const std::string name = std::filesystem::path(r.case_path).stem().string() + " (transients, " + r.signal + " fit)";
-  io::SvgPanel d1{name + ": mode 1 damping", "Qbar", "sigma / omega_alpha", {{"mode 1", q, s1, "#1f77b4"}}, true, {}};
-  io::SvgPanel f1{"Frequency, mode 1", "Qbar", "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false, {}};
+  const std::string axis = parameterLabel(r);
+  io::SvgPanel d1{name + ": mode 1 damping", axis, "sigma / omega_alpha", {{"mode 1", q, s1, "#1f77b4"}}, true, {}};
+  io::SvgPanel f1{"Frequency, mode 1", axis, "omega / omega_alpha", {{"mode 1", qo1, o1, "#1f77b4"}}, false, {}};
   if (flutter) {
-    // The frequency at the crossing, interpolated linearly between the bracketing points.
-    double w = NAN;
-    for (std::size_t k = 1; k < qo1.size(); ++k)
-      if (qo1[k - 1] <= flutter->qbar && flutter->qbar <= qo1[k])
-        w = o1[k - 1] + (o1[k] - o1[k - 1]) * (flutter->qbar - qo1[k - 1]) / (qo1[k] - qo1[k - 1]);
-    const std::string label = std::isfinite(w) ? fmt::format("flutter Qbar {:.4f}, w/w_a {:.4f}", flutter->qbar, w)
-                                               : fmt::format("flutter Qbar {:.4f}", flutter->qbar);
+    const std::string label = std::isfinite(w_flutter)
+                                  ? fmt::format("flutter {} {:.4f}, w/w_a {:.4f}", axis, flutter->qbar, w_flutter)
+                                  : fmt::format("flutter {} {:.4f}", axis, flutter->qbar);
     d1.markers.push_back({flutter->qbar, 0.0, label});
-    if (std::isfinite(w)) f1.markers.push_back({flutter->qbar, w, label});
+    if (std::isfinite(w_flutter)) f1.markers.push_back({flutter->qbar, w_flutter, label});
   }
   io::writeSvgPlot(
       r.out_dir + "/sweep.svg",
-      {d1, {"mode 2 damping", "Qbar", "sigma / omega_alpha", {{"mode 2", qs2, s2, "#d62728"}}, true, {}}, f1,
-       {"Frequency, mode 2", "Qbar", "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false, {}}});
+      {d1, {"mode 2 damping", axis, "sigma / omega_alpha", {{"mode 2", qs2, s2, "#d62728"}}, true, {}}, f1,
+       {"Frequency, mode 2", axis, "omega / omega_alpha", {{"mode 2", qo2, o2, "#d62728"}}, false, {}}});
   if (flutter)
-    fmt::print("sweep: flutter at Qbar = {:.4f} (crossing between {} and {}); results in {}\n", flutter->qbar,
+    fmt::print("sweep: flutter at {} = {:.4f} (crossing between {} and {}); results in {}\n", axis, flutter->qbar,
                flutter->lo, flutter->hi, r.out_dir);
   else
     fmt::print("sweep: no stable-to-unstable crossing of the mode-1 damping in the points computed; results in {}\n",

@@ -12,7 +12,10 @@ namespace aeromol::app {
 struct SweepRequest {
   std::string case_path, out_dir, executable;
   std::vector<std::string> overrides;
-  std::vector<double> qbar;
+  std::vector<double> qbar;  // the swept values: Qbar, or Q/Q_ref with q_ratio
+  // --q-ratio: the wing's dynamic pressure as a multiple of its reference (wing.q_ratio) instead
+  // of the typical section's Qbar; the flutter object then adds V* and omega_f/omega_alpha.
+  bool q_ratio = false;
   int jobs = 0;              // 0: the number of cores
   bool auto_refine = false;  // add points until the crossing is bracketed and refined
   double resolution = 0.05;  // refine until the bracket is at most this wide

@@ -109,7 +109,13 @@ int main(int argc, char** argv) {
                                    "damping and frequency vs Qbar (sweep.csv, sweep.json, sweep.svg) and the "
                                    "flutter Qbar by quadratic interpolation of the mode-1 damping.");
   sweep->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
-  sweep->add_option("--qbar", qbar_text, "Qbar values: 0.2,0.3,0.5 or a range FIRST:LAST:STEP")->required();
+  std::string q_ratio_text;
+  auto* qbar_option = sweep->add_option("--qbar", qbar_text, "Qbar values: 0.2,0.3,0.5 or a range FIRST:LAST:STEP");
+  auto* q_ratio_option =
+      sweep->add_option("--q-ratio", q_ratio_text,
+                        "Wing cases: dynamic pressures as multiples of the case's reference (wing.q_ratio), "
+                        "e.g. 0.9,1.0,1.1; the signal is then q1 unless --signal says otherwise");
+  qbar_option->excludes(q_ratio_option);
   sweep->add_option("--out", out_dir, "Output directory (default results/<case name>_sweep)");
   sweep->add_option("--set", overrides, "Override a case key for every point (repeatable)")->type_name("KEY=VALUE");
   sweep->add_option("--jobs", sweep_request.jobs, "Parallel runs (default: the number of cores)");
@@ -233,7 +239,12 @@ int main(int argc, char** argv) {
       sweep_request.case_path = case_path;
       sweep_request.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_sweep" : out_dir;
       sweep_request.overrides = overrides;
-      sweep_request.qbar = app::parseQbarList(qbar_text);
+      if (qbar_text.empty() && q_ratio_text.empty())
+        throw std::invalid_argument("sweep: give the points with --qbar (typical section) or --q-ratio (wing)");
+      sweep_request.q_ratio = !q_ratio_text.empty();
+      sweep_request.qbar = sweep_request.q_ratio ? app::parseNumberList(q_ratio_text, "--q-ratio")
+                                                 : app::parseQbarList(qbar_text);
+      if (sweep_request.q_ratio && sweep->count("--signal") == 0) sweep_request.signal = "q1";
       sweep_request.fit_start = c.real("aeroelastic.fit_start");
       sweep_request.fit_modes = static_cast<int>(c.integer("aeroelastic.identify_modes"));
       sweep_request.executable = std::filesystem::read_symlink("/proc/self/exe").string();

@@ -840,3 +840,32 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   BOOST_TEST((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 130);
   BOOST_TEST(readJson(sout / "flutter.json")["stopped"].get<std::string>() == "signal");
 }
+
+// A wing sweep over Q/Q_ref (--q-ratio): one directory per point named by it, the case's
+// wing.q_ratio set per point, V* per point in sweep.json, q1 as the signal; --qbar and --q-ratio
+// exclude each other, and one of them is needed.
+BOOST_AUTO_TEST_CASE(wing_sweep_over_the_dynamic_pressure_ratio) {
+  TempDir dir;
+  const std::string wing = sourceDir() + "/models/agard445_6.toml";
+  const fs::path out = dir.path / "wing_sweep";
+  const auto r = run(dir, {"sweep", wing, "--q-ratio", "0.9,1.1", "--jobs", "2", "--set", "mesh.coarsening=4", "--set",
+                           "aeroelastic.duration=0.6", "--out", out.string()});
+  const auto s = readJson(out / "sweep.json");
+  BOOST_TEST(s["signal"].get<std::string>() == "q1");
+  BOOST_REQUIRE(s["points"].size() == 2u);
+  const double v0 = s["points"][0]["speed_index"].get<double>(), v1 = s["points"][1]["speed_index"].get<double>();
+  BOOST_TEST(s["points"][0]["q_ratio"].get<double>() == 0.9);
+  BOOST_TEST(std::fabs(v0 - 0.3700 * std::sqrt(0.9)) < 1e-4);
+  BOOST_TEST(std::fabs(v1 / v0 - std::sqrt(1.1 / 0.9)) < 1e-7);  // as summary.json prints them
+  for (const char* point : {"q_ratio_0.9000", "q_ratio_1.1000"}) {
+    const auto p = readJson(out / point / "summary.json");
+    BOOST_TEST(p["steps"].get<int>() == 2, point);
+  }
+  BOOST_TEST(slurp(out / "sweep.csv").rfind("q_ratio,", 0) == 0u);
+  (void)r;  // two steps are too few to identify: the sweep reports the points' failure (exit 2)
+  const auto both = run(dir, {"sweep", wing, "--qbar", "0.5", "--q-ratio", "1", "--out", (dir.path / "b").string()});
+  BOOST_TEST(both.code == 1);
+  const auto none = run(dir, {"sweep", wing, "--out", (dir.path / "n").string()});
+  checkOneLineError(none);
+  BOOST_TEST(none.err.find("--q-ratio") != std::string::npos, none.err);
+}
