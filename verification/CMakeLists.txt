@@ -102,3 +102,9 @@ add_test(NAME verification_wing_wind_off
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/wind_off.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_wind_off)
 set_tests_properties(verification_wing_wind_off PROPERTIES LABELS verification TIMEOUT 3600)
+# Wing transients and flutter from a Q/Q_exp sweep (Figs. 13, 14): the committed coarse-mesh sweep,
+# re-identified and plotted (with --run it reruns the sweep, about 30 min per point).
+add_test(NAME verification_wing_transients
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/transients.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_transients)
+set_tests_properties(verification_wing_transients PROPERTIES LABELS verification TIMEOUT 600)

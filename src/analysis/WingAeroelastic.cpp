@@ -93,6 +93,27 @@ void writeWallModes(const std::string& path, const MeshSetup& mesh, const WingSt
   io::writeFileAtomically(path, out);
 }
 
+mesh::StructuredBlock deformedWing(const MeshSetup& mesh, const WingAeroelasticOptions& o,
+                                   const std::vector<double>& q) {
+  if (!isWingLayout(mesh.layout)) throw std::invalid_argument("deformed wing: the mesh is not a wing (C-H) mesh");
+  if (q.size() != o.wing.modes)
+    throw std::invalid_argument(fmt::format("deformed wing: {} modal amplitudes for {} modes", q.size(), o.wing.modes));
+  const auto springs =
+      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wallLayers(mesh.layout) + 1, o.springs);
+  std::vector<structure::Vec3> wall;
+  std::vector<std::size_t> index;
+  for (std::size_t v = 0; v < springs.roles().size(); ++v)
+    if (springs.roles()[v] == motion::NodeRole::Prescribed) {
+      wall.push_back(mesh.block.nodes()[v]);
+      index.push_back(v);
+    }
+  const auto shapes =
+      structure::interpolateModes(structure::readModeTable(o.wing.modes_file), o.wing.modes, o.wing.root_chord_m, wall);
+  motion::Displacements d(mesh.block.nodeCount(), {0.0, 0.0, 0.0});
+  for (std::size_t w = 0; w < index.size(); ++w) d[index[w]] = shapes.at(w, q.data());
+  return springs.displaced(springs.staticResponse(d));
+}
+
 template <int Dim>
 coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& residual,
                                               const flow::EulerResidual<Dim>& first_order, const MeshSetup& mesh,

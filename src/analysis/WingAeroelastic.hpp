@@ -58,6 +58,12 @@ coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& re
                                               const std::vector<double>& steady_state,
                                               const WingAeroelasticOptions& options);
 
+// The wing mesh deformed by the modal displacement q (one value per mode): the wall by the modes,
+// the interior by the springs' static equilibrium with the reference stiffness (the monolithic
+// schemes' mesh; the paper's Jacobi sweeps approach it).
+mesh::StructuredBlock deformedWing(const MeshSetup& mesh, const WingAeroelasticOptions& options,
+                                   const std::vector<double>& q);
+
 // The wing's modes at its wall nodes as the aeroelastic run carries them (CSV: i, j, k, x, y, z,
 // then dx, dy, dz per mode; root chords per unit q, aeromol's axes); for plots and checks.
 void writeWallModes(const std::string& path, const MeshSetup& mesh, const WingStructure& wing);

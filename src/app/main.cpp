@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -99,6 +100,10 @@ int main(int argc, char** argv) {
   meshcmd->add_option("--modes", modes_out,
                       "Wing cases: write the mode shapes at the wall nodes, as the aeroelastic run carries them "
                       "(CSV)");
+  std::string deform_text;
+  meshcmd->add_option("--deform", deform_text,
+                      "Wing cases: deform the mesh by these modal amplitudes q1,q2,... (the wall by the modes, the "
+                      "interior by the springs' static equilibrium) and report its quality; --write writes it");
   meshcmd->add_option("--format", mesh_format, "Plot3D format: formatted, unformatted (Fortran records) or binary")
       ->check(CLI::IsMember({"formatted", "unformatted", "binary"}));
 
@@ -295,7 +300,39 @@ int main(int argc, char** argv) {
       return app::runStudy(study);
     }
     if (meshcmd->parsed()) {
-      const auto m = analysis::buildMesh(c);
+      auto m = analysis::buildMesh(c);
+      if (!deform_text.empty()) {
+        std::vector<double> q;
+        {
+          std::string item;
+          std::istringstream list(deform_text);
+          while (std::getline(list, item, ',')) {
+            std::size_t used = 0;
+            double v = NAN;
+            try {
+              v = std::stod(item, &used);
+            } catch (const std::exception&) {
+            }
+            if (used != item.size() || !std::isfinite(v))
+              throw std::invalid_argument("--deform '" + deform_text + "': '" + item + "' is not a number");
+            q.push_back(v);
+          }
+        }
+        const auto wing_options = analysis::wingOptionsFromCase(c, {});
+        if (q.size() != wing_options.wing.modes)
+          throw std::invalid_argument(fmt::format("{}: --deform has {} values: expected wing.modes = {}", c.source(),
+                                                  q.size(), wing_options.wing.modes));
+        const double v0 = m.quality.min_volume;
+        m.block = analysis::deformedWing(m, wing_options, q);
+        m.metrics = mesh::computeMetrics(m.block);
+        m.quality = mesh::assessMesh(m.block, m.metrics);
+        double ratio = 1e300;
+        const auto ref = mesh::computeMetrics(analysis::buildMesh(c).block);
+        for (std::size_t n = 0; n < ref.volume.size(); ++n) ratio = std::min(ratio, m.metrics.volume[n] / ref.volume[n]);
+        fmt::print("deformed by q = {}: smallest cell volume {:.6g} (undeformed {:.6g}); smallest ratio of a cell's "
+                   "volume to its undeformed one {:.6f}{}\n", deform_text, m.quality.min_volume, v0, ratio,
+                   ratio > 0.0 ? "" : ": FOLDED");
+      }
       fmt::print("mesh: {} ({} cells)\n{}{}\n", m.origin, m.metrics.cellCount(), m.layout.describe(),
                  m.quality.toText());
       if (!mesh_out.empty()) {

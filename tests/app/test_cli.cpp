@@ -869,3 +869,21 @@ BOOST_AUTO_TEST_CASE(wing_sweep_over_the_dynamic_pressure_ratio) {
   checkOneLineError(none);
   BOOST_TEST(none.err.find("--q-ratio") != std::string::npos, none.err);
 }
+
+// `aeromol mesh --deform`: the wing mesh deformed by modal amplitudes through the springs, with its
+// quality; a wrong count or a non-number is refused in one line.
+BOOST_AUTO_TEST_CASE(wing_mesh_deformed_by_the_modes) {
+  TempDir dir;
+  const std::string wing = sourceDir() + "/models/agard445_6.toml";
+  const auto r = run(dir, {"mesh", wing, "--set", "mesh.coarsening=4", "--deform", "0.2,-0.1,0.05,0"});
+  BOOST_TEST(r.code == 0, r.err);
+  const auto at = r.out.find("smallest ratio of a cell's volume to its undeformed one ");
+  BOOST_REQUIRE(at != std::string::npos);
+  const double ratio = std::stod(r.out.substr(at + 56));
+  BOOST_TEST(ratio > 0.5);  // a 7.5 mm tip deflection of the 0.76 m wing folds nothing
+  BOOST_TEST(ratio < 1.0);  // but the mesh did move
+  for (const char* bad : {"0.1,0,0", "0.1,x,0,0"}) {
+    const auto e = run(dir, {"mesh", wing, "--set", "mesh.coarsening=4", "--deform", bad});
+    checkOneLineError(e);
+  }
+}
