@@ -254,6 +254,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   const MeshSetup& m = disc.mesh;
   const bool wing = isWingLayout(m.layout);
   const SectionAeroelasticOptions o = sectionOptionsFromCase(c);
+  const WingAeroelasticOptions wo = wing ? wingOptionsFromCase(c, o) : WingAeroelasticOptions{};
   const double t_end = c.real("aeroelastic.duration");
   const long steps = std::lround(t_end / o.march.dt);
   const long checkpoint_every = c.integer("aeroelastic.checkpoint_every");
@@ -275,8 +276,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   // The structural model: the typical section, or a wing's finite-element modes.
-  const ModalDescription sm = wing ? describeWing(wingOptionsFromCase(c, o), disc.free_stream.mach,
-                                                  forceReferenceArea(m))
+  const ModalDescription sm = wing ? describeWing(wo, disc.free_stream.mach, forceReferenceArea(m))
                                    : describeSection(o, disc.free_stream.mach);
   {
     // Fewer than 20 steps per period of the highest wind-off mode cannot resolve it.
@@ -290,7 +290,6 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   std::unique_ptr<coupling::AeroelasticScheme<Dim>> march;
   try {
     if (wing) {
-      const WingAeroelasticOptions wo = wingOptionsFromCase(c, o);
       march = coupling::makeAeroelasticScheme<Dim>(wo.scheme, wingProblem<Dim>(disc.residual, disc.first_order, m,
                                                                                steady.state, wo),
                                                    steady.state, wo.march, wo.partitioned, wo.subiteration,

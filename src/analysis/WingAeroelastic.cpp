@@ -65,6 +65,28 @@ int wallLayers(const flow::BoundaryLayout& layout) {
   return layers;
 }
 
+motion::SpringMesh wingSprings(const MeshSetup& mesh, const motion::SpringOptions& options) {
+  return motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wallLayers(mesh.layout) + 1, options);
+}
+
+// The modes at every node of the block: the transfer's at the prescribed (wall) nodes, zero at the
+// others (only the prescribed ones are read).
+structure::ModeShapes nodeShapes(const motion::SpringMesh& springs, const structure::ModeTransfer& transfer) {
+  const auto& nodes = springs.reference().nodes();
+  std::vector<structure::Vec3> wall;
+  std::vector<std::size_t> index;
+  for (std::size_t v = 0; v < springs.roles().size(); ++v)
+    if (springs.roles()[v] == motion::NodeRole::Prescribed) {
+      wall.push_back(nodes[v]);
+      index.push_back(v);
+    }
+  const auto at_wall = transfer.at(wall);
+  std::vector<structure::PointField> fields(transfer.modeCount(), structure::PointField(nodes.size(), {0.0, 0.0, 0.0}));
+  for (std::size_t m = 0; m < fields.size(); ++m)
+    for (std::size_t w = 0; w < index.size(); ++w) fields[m][index[w]] = at_wall[m][w];
+  return structure::ModeShapes(std::move(fields));
+}
+
 }  // namespace
 
 void writeWallModes(const std::string& path, const MeshSetup& mesh, const WingStructure& wing) {
@@ -98,19 +120,10 @@ mesh::StructuredBlock deformedWing(const MeshSetup& mesh, const WingAeroelasticO
   if (!isWingLayout(mesh.layout)) throw std::invalid_argument("deformed wing: the mesh is not a wing (C-H) mesh");
   if (q.size() != o.wing.modes)
     throw std::invalid_argument(fmt::format("deformed wing: {} modal amplitudes for {} modes", q.size(), o.wing.modes));
-  const auto springs =
-      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wallLayers(mesh.layout) + 1, o.springs);
-  std::vector<structure::Vec3> wall;
-  std::vector<std::size_t> index;
-  for (std::size_t v = 0; v < springs.roles().size(); ++v)
-    if (springs.roles()[v] == motion::NodeRole::Prescribed) {
-      wall.push_back(mesh.block.nodes()[v]);
-      index.push_back(v);
-    }
-  const auto shapes =
-      structure::interpolateModes(structure::readModeTable(o.wing.modes_file), o.wing.modes, o.wing.root_chord_m, wall);
-  motion::Displacements d(mesh.block.nodeCount(), {0.0, 0.0, 0.0});
-  for (std::size_t w = 0; w < index.size(); ++w) d[index[w]] = shapes.at(w, q.data());
+  const auto springs = wingSprings(mesh, o.springs);
+  const structure::ModeTransfer transfer(structure::readModeTable(o.wing.modes_file), o.wing.modes, o.wing.root_chord_m);
+  // The wall displacement Σ q_j S_j (the interior entries are not read).
+  const auto d = nodeShapes(springs, transfer).superpose(q.data());
   return springs.displaced(springs.staticResponse(d));
 }
 
@@ -123,8 +136,7 @@ coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& re
   const std::size_t n = o.wing.modes;
   if (o.initial_velocity.size() != n)
     throw std::invalid_argument(fmt::format("aeroelastic: initial conditions need {} values (one per mode)", n));
-  coupling::AeroelasticProblem<Dim> p(
-      motion::SpringMesh::forWing(mesh.block, mesh.layout.te_lower_node, wallLayers(mesh.layout) + 1, o.springs));
+  coupling::AeroelasticProblem<Dim> p(wingSprings(mesh, o.springs));
   p.residual = &residual;
   p.first_order = &first_order;
   p.force_reference_area = forceReferenceArea(mesh);
@@ -132,24 +144,12 @@ coupling::AeroelasticProblem<Dim> wingProblem(const flow::EulerResidual<Dim>& re
   p.structure = wingStateSpace(o.wing, sc);
   p.load_scale = sc.load_scale;
 
-  const auto fe = structure::readModeTable(o.wing.modes_file);
-  // The modes at the wall nodes (the only nodes whose shape is read) and at the wall faces.
-  const auto& roles = p.springs.roles();
-  std::vector<structure::Vec3> wall_nodes;
-  std::vector<std::size_t> wall_index;
-  for (std::size_t v = 0; v < roles.size(); ++v)
-    if (roles[v] == motion::NodeRole::Prescribed) {
-      wall_nodes.push_back(mesh.block.nodes()[v]);
-      wall_index.push_back(v);
-    }
-  const auto at_wall = structure::interpolateModes(fe, n, o.wing.root_chord_m, wall_nodes);
-  std::vector<structure::PointField> node_fields(n, structure::PointField(mesh.block.nodeCount(), {0.0, 0.0, 0.0}));
-  for (std::size_t m = 0; m < n; ++m)
-    for (std::size_t w = 0; w < wall_index.size(); ++w) node_fields[m][wall_index[w]] = at_wall[m][w];
-  p.node_shapes = structure::ModeShapes(std::move(node_fields));
+  // One spline for the wall nodes (the mesh motion) and the wall faces (the generalized forces).
+  const structure::ModeTransfer transfer(structure::readModeTable(o.wing.modes_file), n, o.wing.root_chord_m);
+  p.node_shapes = nodeShapes(p.springs, transfer);
   std::vector<structure::Vec3> faces;
   for (const auto& f : flow::surfacePressure<Dim>(residual, mesh.metrics, steady_state.data())) faces.push_back(f.x);
-  p.face_shapes = structure::interpolateModes(fe, n, o.wing.root_chord_m, faces);
+  p.face_shapes = transfer.at(faces);
   p.initial_state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));
   for (std::size_t i = 0; i < n; ++i)
     p.initial_state(static_cast<Eigen::Index>(n + i)) = o.initial_velocity[i] * sc.seconds_per_flow_time;

@@ -25,7 +25,7 @@ namespace {
 constexpr std::size_t kMaxListLength = 1000;
 }  // namespace
 
-std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+std::vector<double> parseNumberList(const std::string& text, const std::string& option, bool positive) {
   auto number = [&](const std::string& s) {
     std::size_t used = 0;
     double v = 0.0;
@@ -34,8 +34,9 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
     } catch (...) {
       used = 0;
     }
-    if (used != s.size() || !(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(option + " '" + text + "': '" + s + "' is not a positive number");
+    if (used != s.size() || !std::isfinite(v) || (positive && !(v > 0)))
+      throw std::invalid_argument(option + " '" + text + "': '" + s + "' is not a " + (positive ? "positive " : "") +
+                                  "number");
     return v;
   };
   std::vector<double> out;

@@ -29,8 +29,8 @@ struct SweepRequest {
 
 // "0.2,0.3,0.5" or "0.2:0.8:0.1" (inclusive range). Throws std::invalid_argument naming the text.
 std::vector<double> parseQbarList(const std::string& text);
-// The same syntax for any option (the message names `option`).
-std::vector<double> parseNumberList(const std::string& text, const std::string& option);
+// The same syntax for any option (the message names `option`); positive: refuse values <= 0.
+std::vector<double> parseNumberList(const std::string& text, const std::string& option, bool positive = true);
 
 int runSweep(const SweepRequest& r);
 

@@ -302,33 +302,19 @@ int main(int argc, char** argv) {
     if (meshcmd->parsed()) {
       auto m = analysis::buildMesh(c);
       if (!deform_text.empty()) {
-        std::vector<double> q;
-        {
-          std::string item;
-          std::istringstream list(deform_text);
-          while (std::getline(list, item, ',')) {
-            std::size_t used = 0;
-            double v = NAN;
-            try {
-              v = std::stod(item, &used);
-            } catch (const std::exception&) {
-            }
-            if (used != item.size() || !std::isfinite(v))
-              throw std::invalid_argument("--deform '" + deform_text + "': '" + item + "' is not a number");
-            q.push_back(v);
-          }
-        }
+        const auto q = app::parseNumberList(deform_text, "--deform", false);
         const auto wing_options = analysis::wingOptionsFromCase(c, {});
         if (q.size() != wing_options.wing.modes)
           throw std::invalid_argument(fmt::format("{}: --deform has {} values: expected wing.modes = {}", c.source(),
                                                   q.size(), wing_options.wing.modes));
         const double v0 = m.quality.min_volume;
+        const std::vector<double> reference_volume = m.metrics.volume;
         m.block = analysis::deformedWing(m, wing_options, q);
         m.metrics = mesh::computeMetrics(m.block);
         m.quality = mesh::assessMesh(m.block, m.metrics);
         double ratio = 1e300;
-        const auto ref = mesh::computeMetrics(analysis::buildMesh(c).block);
-        for (std::size_t n = 0; n < ref.volume.size(); ++n) ratio = std::min(ratio, m.metrics.volume[n] / ref.volume[n]);
+        for (std::size_t n = 0; n < reference_volume.size(); ++n)
+          ratio = std::min(ratio, m.metrics.volume[n] / reference_volume[n]);
         fmt::print("deformed by q = {}: smallest cell volume {:.6g} (undeformed {:.6g}); smallest ratio of a cell's "
                    "volume to its undeformed one {:.6f}{}\n", deform_text, m.quality.min_volume, v0, ratio,
                    ratio > 0.0 ? "" : ": FOLDED");

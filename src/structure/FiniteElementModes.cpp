@@ -1,7 +1,5 @@
 #include "structure/FiniteElementModes.hpp"
 
-#include "structure/SurfaceSpline.hpp"
-
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -50,8 +48,8 @@ FiniteElementModes readModeTable(const std::string& path) {
   return fe;
 }
 
-ModeShapes interpolateModes(const FiniteElementModes& fe, std::size_t modes, double unit,
-                            const std::vector<Vec3>& targets) {
+ModeTransfer::ModeTransfer(const FiniteElementModes& fe, std::size_t modes, double unit)
+    : modes_(modes), unit_(unit) {
   if (modes == 0 || modes > fe.modeCount())
     throw std::invalid_argument(fmt::format("mode shapes: {} modes asked, the table has {}", modes, fe.modeCount()));
   // Sites in the planform (file x, file y): points closer than 1e-4 of the extent (77 µm for
@@ -80,17 +78,25 @@ ModeShapes interpolateModes(const FiniteElementModes& fe, std::size_t modes, dou
         for (std::size_t i : members[s]) sum += fe.shapes[m][i][a];
         values(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(3 * m + a)) = sum / members[s].size();
       }
-  const SurfaceSpline spline(sites, values);
-  std::vector<PointField> shapes(modes, PointField(targets.size()));
+  spline_ = std::make_unique<SurfaceSpline>(sites, values);
+}
+
+ModeShapes ModeTransfer::at(const std::vector<Vec3>& targets) const {
+  std::vector<PointField> shapes(modes_, PointField(targets.size()));
   for (std::size_t t = 0; t < targets.size(); ++t) {
     // aeromol (x, y, z) in root chords -> file planform (x, y) in its unit.
-    const Eigen::VectorXd f = spline({targets[t][0] * unit, targets[t][2] * unit});
-    for (std::size_t m = 0; m < modes; ++m) {
+    const Eigen::VectorXd f = (*spline_)({targets[t][0] * unit_, targets[t][2] * unit_});
+    for (std::size_t m = 0; m < modes_; ++m) {
       const Eigen::Index c = static_cast<Eigen::Index>(3 * m);
-      shapes[m][t] = {f(c) / unit, f(c + 2) / unit, f(c + 1) / unit};  // file (dX, dY, dZ) -> (dx, dz, dy)
+      shapes[m][t] = {f(c) / unit_, f(c + 2) / unit_, f(c + 1) / unit_};  // file (dX, dY, dZ) -> (dx, dz, dy)
     }
   }
   return ModeShapes(std::move(shapes));
+}
+
+ModeShapes interpolateModes(const FiniteElementModes& fe, std::size_t modes, double unit,
+                            const std::vector<Vec3>& targets) {
+  return ModeTransfer(fe, modes, unit).at(targets);
 }
 
 }  // namespace aeromol::structure

@@ -7,6 +7,9 @@
 // file's length unit (AGARD 445.6: metres; models/agard445.6/README.md). aeromol's wing axes are x
 // chordwise, y normal and z spanwise, in root chords: (x, y, z)_aeromol = (x, z, y)_file / unit.
 #include "structure/ModeShapes.hpp"
+#include "structure/SurfaceSpline.hpp"
+
+#include <memory>
 
 #include <string>
 #include <vector>
@@ -22,10 +25,24 @@ struct FiniteElementModes {
 // Reads the table; throws std::runtime_error naming the file and line for anything malformed.
 FiniteElementModes readModeTable(const std::string& path);
 
-// The first `modes` modes at `targets` (aeromol axes, root chords), per unit q in root chords.
-// The spline works in the planform (chordwise, spanwise): points of the upper and lower surface
-// with the same planform position (within 1e-4 of the table's extent) are one site carrying their
-// mean displacement, so what is transferred is the mid-surface motion, all three components.
+// The first `modes` modes of a table as a spline in the planform (chordwise, spanwise), built once
+// and evaluated at any points: points of the upper and lower surface with the same planform
+// position (within 1e-4 of the table's extent) are one site carrying their mean displacement, so
+// what is transferred is the mid-surface motion, all three components.
+class ModeTransfer {
+public:
+  ModeTransfer(const FiniteElementModes& fe, std::size_t modes, double file_length_per_root_chord);
+  // The modes at `targets` (aeromol axes, root chords), per unit q in root chords.
+  ModeShapes at(const std::vector<Vec3>& targets) const;
+  std::size_t modeCount() const { return modes_; }
+
+private:
+  std::size_t modes_;
+  double unit_;
+  std::unique_ptr<SurfaceSpline> spline_;
+};
+
+// ModeTransfer(fe, modes, unit).at(targets).
 ModeShapes interpolateModes(const FiniteElementModes& fe, std::size_t modes, double file_length_per_root_chord,
                             const std::vector<Vec3>& targets);
 
