@@ -73,8 +73,11 @@ template <int Dim>
 void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) {
   const std::size_t n = size();
   if (!exact_products_ && fy) {
+    // Each cell's W and V at the scale of its volume, so the increment is relative to U = W/V.
+    const std::size_t nw = ncells_ * Nv;
     time::finiteDifferenceProduct(
-        n, y, fy, v, Jv, [&](const double* yy, double* ff) { rhs(t, yy, ff); }, yp_, fp_);
+        n, y, fy, v, Jv, [&](const double* yy, double* ff) { rhs(t, yy, ff); }, yp_, fp_,
+        [&](std::size_t i) { return y[i < nw ? nw + i / Nv : i]; });
     for (std::size_t c = 0; c < ncells_; ++c) Jv[ncells_ * Nv + c] = 0.0;  // exactly: dV/dt does not depend on y
     return;
   }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace aeromol::coupling {
@@ -87,6 +88,26 @@ MonolithicAeroelasticSystem<Dim>::MonolithicAeroelasticSystem(
   for (std::size_t j = 0; j < modes_; ++j) responses.push_back(springs.staticResponse(wall_shapes[j]));
   shapes_ = structure::ModeShapes(std::move(responses));
   structure_offset_ = meshOffset() + Dim * free_nodes_.size();
+  // The length scale of each free node for the difference products: its shortest grid edge.
+  const auto& x0 = reference_.nodes();
+  node_scale_.assign(free_nodes_.size(), 0.0);
+  for (std::size_t k = 0; k < free_nodes_.size(); ++k) {
+    const std::size_t n = free_nodes_[k];
+    const int i = static_cast<int>(n % reference_.ni()), j = static_cast<int>(n / reference_.ni() % reference_.nj()),
+              l = static_cast<int>(n / (static_cast<std::size_t>(reference_.ni()) * reference_.nj()));
+    double h = std::numeric_limits<double>::infinity();
+    const int d[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (const auto& e : d)
+      for (int sgn : {-1, 1}) {
+        const int a = i + sgn * e[0], b = j + sgn * e[1], c = l + sgn * e[2];
+        if (a < 0 || b < 0 || c < 0 || a >= reference_.ni() || b >= reference_.nj() || c >= reference_.nk()) continue;
+        const mesh::Vec3& p = reference_.at(a, b, c);
+        const double len = std::sqrt((p[0] - x0[n][0]) * (p[0] - x0[n][0]) + (p[1] - x0[n][1]) * (p[1] - x0[n][1]) +
+                                     (p[2] - x0[n][2]) * (p[2] - x0[n][2]));
+        if (len > 0.0) h = std::min(h, len);
+      }
+    node_scale_[k] = std::isfinite(h) ? h : 1.0;
+  }
   // Built here, not at the first stage solve, so that its errors reach the caller (a failing
   // preconditioner setup counts as recoverable for SUNDIALS and would only cut the step).
   if (options_.coupled_preconditioner) coupled_ = std::make_unique<CoupledPreconditioner>(*this, first_order_);
@@ -238,8 +259,17 @@ template <int Dim> void MonolithicAeroelasticSystem<Dim>::implicitPart(double t,
 template <int Dim>
 void MonolithicAeroelasticSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v,
                                                      double* Jv) {
+  // Each unknown at its own scale (cell volume for W and V, the node's shortest grid edge for d),
+  // so that one increment is small for every cell and node of a mesh whose volumes span decades.
+  const std::size_t nw = volumeOffset(), nd = meshOffset();
   time::finiteDifferenceProduct(
-      size(), y, fy, v, Jv, [&](const double* yy, double* ff) { implicitPart(t, yy, ff); }, yp_, fp_);
+      size(), y, fy, v, Jv, [&](const double* yy, double* ff) { implicitPart(t, yy, ff); }, yp_, fp_,
+      [&](std::size_t i) {
+        if (i < nw) return y[nw + i / Nv];
+        if (i < nd) return y[i];
+        if (i < structure_offset_) return node_scale_[(i - nd) / Dim];
+        return 1.0;
+      });
 }
 
 template <int Dim>

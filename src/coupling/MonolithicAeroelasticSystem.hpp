@@ -27,7 +27,7 @@
 // stays implicit).
 //
 // Linear algebra. Jv is a one-sided difference of f_I (one right-hand-side evaluation including the
-// geometry). Two preconditioners:
+// geometry; each unknown scaled by its cell volume or node spacing). Two preconditioners:
 //  - block Gauss-Seidel (default) in the order structure -> mesh -> cell volumes -> flow: the modal
 //    block (I - gamma A) exactly (fully implicit) or identity (IMEX); the mesh block exactly given
 //    the structural correction; z_V = r_V; the flow block by FlowPreconditioner (first-order
@@ -147,6 +147,7 @@ private:
   mesh::StructuredBlock reference_;
   std::size_t ncells_, modes_;
   std::vector<std::size_t> free_nodes_;  // representative free nodes, in d's order
+  std::vector<double> node_scale_;       // per free node: its shortest grid edge (difference products)
   std::vector<long> free_slot_;          // per node: its d slot (its representative's), or -1
   structure::ModeShapes shapes_;         // S_j at every node
   structure::ModeShapes face_shapes_;

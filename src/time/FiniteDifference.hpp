@@ -1,22 +1,32 @@
 #pragma once
 // Jacobian-vector product by a one-sided difference of a right-hand side f:
-//   J v ~= (f(y + sigma v) - f(y)) / sigma,  sigma = sqrt(eps) (1 + rms y) / rms v,
+//   J v ~= (f(y + sigma v) - f(y)) / sigma,  sigma = sqrt(eps) (1 + rms(y / s)) / rms(v / s),
 // so that the perturbation sits ~8 digits below the state (one evaluation of f when f(y) is known).
+// s_i > 0 is a typical magnitude of unknown i (the cell volume for W = V U): one increment sized
+// by the plain RMS of y is set by the largest unknowns, and where the state spans many decades
+// (the wing's cell volumes span 5e8) it is far too large for the small ones, which then see a
+// relative perturbation of order one (docs/wing.md, "Transients").
 #include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace aeromol::time {
 
-// f(y, out) evaluates the right-hand side; fy = f(y) or nullptr (then it is evaluated too).
-// work: scratch of any size (resized).
-template <class F>
+// Every unknown at the scale 1.
+struct UnitScale {
+  double operator()(std::size_t) const { return 1.0; }
+};
+
+// f(y, out) evaluates the right-hand side; fy = f(y) or nullptr (then it is evaluated too);
+// scale(i) = s_i. yp, fp: scratch of any size (resized).
+template <class F, class Scale = UnitScale>
 void finiteDifferenceProduct(std::size_t n, const double* y, const double* fy, const double* v, double* Jv, F&& f,
-                             std::vector<double>& yp, std::vector<double>& fp) {
+                             std::vector<double>& yp, std::vector<double>& fp, Scale&& scale = Scale{}) {
   double yy = 0.0, vv = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    yy += y[i] * y[i];
-    vv += v[i] * v[i];
+    const double inv = 1.0 / scale(i);
+    yy += (y[i] * inv) * (y[i] * inv);
+    vv += (v[i] * inv) * (v[i] * inv);
   }
   if (vv == 0.0) {
     for (std::size_t i = 0; i < n; ++i) Jv[i] = 0.0;

@@ -655,9 +655,10 @@ BOOST_AUTO_TEST_CASE(progress_line_shows_solver_iterations_per_step) {
 
 // Fixed-step transients that a stage Newton failure used to stop at step 1 (issue 13, item 10):
 // the Roe flux and far fields at 20-100 chords from the paper's impulsive start, with the STM and
-// the monolithic IMEX schemes. On 41x13 each still fails with the old policy (8 Newton iterations,
-// no step halving), so the test can fail; with the defaults each runs to the end and says how many
-// steps it had to redo as substeps.
+// the monolithic IMEX schemes. Their first step needs more than 4 Newton iterations, so with 4 and
+// no step halving each fails (the cases stay hard); with the defaults each runs to the end and
+// says how many steps it had to redo as substeps. (Until the difference products were scaled per
+// cell, they failed with 8 iterations too.)
 BOOST_AUTO_TEST_CASE(fixed_step_transients_survive_stage_newton_failures) {
   TempDir dir;
   const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
@@ -675,9 +676,9 @@ BOOST_AUTO_TEST_CASE(fixed_step_transients_survive_stage_newton_failures) {
     const fs::path old_out = dir.path / ("old" + std::to_string(k)), out = dir.path / ("new" + std::to_string(k));
     ++k;
     auto old_sets = sets;
-    old_sets.insert(old_sets.end(), {"time.max_newton_iterations=8", "time.max_step_halvings=0"});
+    old_sets.insert(old_sets.end(), {"time.max_newton_iterations=4", "time.max_step_halvings=0"});
     const auto old_run = run(dir, withSets({"run", isogai, "--out", old_out.string(), "-q"}, old_sets));
-    BOOST_TEST(old_run.code == 2, label << ": the old policy no longer fails; " << old_run.err);
+    BOOST_TEST(old_run.code == 2, label << ": 4 Newton iterations without halving no longer fail; " << old_run.err);
     const auto r = run(dir, withSets({"run", isogai, "--out", out.string()}, sets));
     BOOST_TEST(r.code == 0, label << ": " << r.err);
     if (r.code != 0) continue;

@@ -6,7 +6,9 @@
 // round-off over 100 steps, for every integrator offered.
 #include "analysis/Setup.hpp"
 #include "coupling/AleFlowSystem.hpp"
+#include "SmallWing.hpp"
 #include "mesh/CMeshGenerator.hpp"
+#include "time/FiniteDifference.hpp"
 #include "time/Integrator.hpp"
 
 #include <cmath>
@@ -185,4 +187,81 @@ BOOST_FIXTURE_TEST_CASE(ale_jacobian_times_matches_finite_differences, Fixture) 
   double err_fd = 0.0;
   for (std::size_t i = 0; i < y.size(); ++i) err_fd = std::max(err_fd, std::fabs(Jv_fd[i] - Jv[i]));
   BOOST_TEST(err_fd / scale < 1e-5);
+}
+
+// The one-sided difference product on a mesh whose cell volumes span many decades (a C-H wing:
+// small cells at the wall and the tip, large ones in the far field), for the vectors GMRES
+// actually multiplies: preconditioned residuals. Its increment is sized per cell (relative to
+// U = W/V), so it agrees with the exact complex-step product; one increment sized by the RMS of
+// W = V U, as before 2026-12-17, is far too large for the small cells (docs/wing.md).
+BOOST_AUTO_TEST_CASE(difference_products_hold_on_a_wing_volume_range) {
+  const auto spec = testing::smallWingSpec(41, 25, 9, 8, 4, 15.0, 0.3, 0.02);
+  const auto block = testing::smallWing(spec);
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small wing");
+  double vmin = 1e300, vmax = 0.0;
+  for (std::size_t c = 0; c < geom.cellCount(); ++c) {
+    vmin = std::min(vmin, geom.volume[c]);
+    vmax = std::max(vmax, geom.volume[c]);
+  }
+  BOOST_TEST_REQUIRE(vmax / vmin > 1e5);  // the case this test is about
+  flow::FreeStream fs;
+  fs.mach = 0.9;
+  flow::SpatialScheme scheme, first;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<3> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  motion::ShapeMotion still(block, std::vector<mesh::Vec3>(block.nodeCount(), {0.0, 0.0, 0.0}),
+                            [](double) { return std::make_pair(0.0, 0.0); });
+  coupling::AleFlowSystem<3> sys(r2, r1, still, coupling::PreconditionerKind::BlockIlu0);
+  auto U = r2.freeStreamState();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  for (double& x : U) x *= 1.0 + u(rng);
+  const auto y = sys.initialState(0.0, U);
+  const std::size_t n = y.size(), nw = sys.cellCount() * 5;
+  // v = P^-1 r for a random residual r, with P the stage preconditioner of a step of 0.3.
+  std::vector<double> r(n, 0.0), v(n), fy(n), exact(n), scaled(n), unscaled(n), yp, fp;
+  for (std::size_t i = 0; i < nw; ++i) r[i] = u(rng);
+  BOOST_REQUIRE(sys.preconditionerSetup(0.0, y.data(), 0.3, false));
+  sys.preconditionerSolve(r.data(), v.data());
+  sys.rhs(0.0, y.data(), fy.data());
+  sys.setExactJacobianProducts(true);
+  sys.jacobianTimes(0.0, y.data(), fy.data(), v.data(), exact.data());
+  sys.setExactJacobianProducts(false);
+  sys.jacobianTimes(0.0, y.data(), fy.data(), v.data(), scaled.data());
+  time::finiteDifferenceProduct(
+      n, y.data(), fy.data(), v.data(), unscaled.data(), [&](const double* a, double* f) { sys.rhs(0.0, a, f); }, yp,
+      fp);
+  // Error per cell relative to the cell's own exact product (W rows).
+  auto worst = [&](const std::vector<double>& p) {
+    double e = 0.0;
+    for (std::size_t c = 0; c < sys.cellCount(); ++c) {
+      double d = 0.0, s = 0.0;
+      for (int a = 0; a < 5; ++a) {
+        d = std::max(d, std::fabs(p[c * 5 + a] - exact[c * 5 + a]));
+        s = std::max(s, std::fabs(exact[c * 5 + a]));
+      }
+      e = std::max(e, d / s);
+    }
+    return e;
+  };
+  // In the norm ARKODE's Newton iteration measures: weights 1/(rtol |y| + atol).
+  auto weighted = [&](const std::vector<double>& p) {
+    double d = 0.0, s = 0.0;
+    for (std::size_t i = 0; i < nw; ++i) {
+      const double w = 1.0 / (1e-6 * std::fabs(y[i]) + 1e-9);
+      d += (p[i] - exact[i]) * (p[i] - exact[i]) * w * w;
+      s += exact[i] * exact[i] * w * w;
+    }
+    return std::sqrt(d / s);
+  };
+  const double w_scaled = weighted(scaled), w_unscaled = weighted(unscaled);
+  const double e_scaled = worst(scaled), e_unscaled = worst(unscaled);
+  BOOST_TEST_MESSAGE("volume range " << vmax / vmin << "; weighted error: scaled " << w_scaled << ", unscaled "
+                                     << w_unscaled << "; worst cell: scaled " << e_scaled << ", unscaled " << e_unscaled);
+  // Measured: 8e-5 and 0.31 weighted, 0.017 and 5.2 in the worst cell.
+  BOOST_TEST(w_scaled < 1e-3);
+  BOOST_TEST(e_scaled < 0.05);
+  BOOST_TEST(w_unscaled > 100 * w_scaled);  // the old increment was the problem
+  BOOST_TEST(e_unscaled > 1.0);
 }

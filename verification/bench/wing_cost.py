@@ -5,9 +5,11 @@ Usage: wing_cost.py AEROMOL PROJECT_DIR OUT_DIR [--steps N]
 
 One thread each (OMP_NUM_THREADS=1), sequentially, on an idle machine:
   1. steady AGARD 445.6 on the coarse 97x17x21 mesh, 10-order drop;
-  2. N aeroelastic steps of the coarse wing (STM, dt 0.3, complex-step stage products, as the model);
-  3. the same steps with finite-difference products (the 2-D default), for the ratio;
-  4. N steps of Isogai Case A on 159x49 (STM, dt 0.1), the 2-D reference.
+  2. N aeroelastic steps of the coarse wing (STM, dt 0.3, finite-difference stage products scaled
+     per cell: the default and the model's);
+  3. the same steps with exact complex-step products, for the ratio;
+  4. the same steps with monolithic IMEX;
+  5. N steps of Isogai Case A on 159x49 (STM, dt 0.1), the 2-D reference.
 Prints a table of seconds, Newton and GMRES counts, and microseconds per cell and step.
 """
 import json
@@ -38,9 +40,9 @@ def main():
     cells = s["mesh"]["cells"]
     rows.append(("steady wing 97x17x21, 10 orders", cells, s["wall_seconds"], s["iterations"],
                  s["statistics"].get("linear_iterations", float("nan")), None))
-    for label, extra in (("wing 97x17x21 STM dt 0.3, complex-step products", []),
-                         ("wing 97x17x21 STM dt 0.3, finite-difference products",
-                          ["time.jacobian_product=finite-difference"])):
+    for label, extra in (("wing 97x17x21 STM dt 0.3, finite-difference products (default)", []),
+                         ("wing 97x17x21 STM dt 0.3, complex-step products", ["time.jacobian_product=complex-step"]),
+                         ("wing 97x17x21 monolithic IMEX dt 0.3", ["coupling.scheme=monolithic-imex"])):
         s = run(aeromol, m("agard445_6_coarse.toml"), os.path.join(out, "wing" + str(len(rows))),
                 [f"aeroelastic.duration={0.3 * steps}"] + extra)
         st = s["statistics"]
