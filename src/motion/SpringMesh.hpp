@@ -6,8 +6,8 @@
 //  - predictor: linear extrapolation of the interior displacements from the two previous time
 //    levels, d~ = 2 d^n - d^{n-1} (eqs. 3a-c);
 //  - corrector: a few Jacobi sweeps of the static equilibrium  d_i = Σ k_ij d_j / Σ k_ij (eqs. 4a-c).
-// `solveEquilibrium` solves the same equilibrium exactly (sparse Cholesky), to measure what the
-// Jacobi shortcut costs. Coinciding nodes (the two sides of a C-mesh wake cut) are one node.
+// `solveEquilibrium` solves the same equilibrium exactly (preconditioned conjugate gradients to
+// round-off), to measure what the Jacobi shortcut costs. Coinciding nodes (the two sides of a C-mesh wake cut) are one node.
 // Works for 2-D (quadrilateral) and 3-D (hexahedral) blocks.
 #include "mesh/StructuredBlock.hpp"
 
