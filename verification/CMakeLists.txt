@@ -108,3 +108,9 @@ add_test(NAME verification_wing_transients
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/transients.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_transients)
 set_tests_properties(verification_wing_transients PROPERTIES LABELS verification TIMEOUT 600)
+# The wing's coupling schemes side by side: STM against monolithic IMEX on the coarse mesh, from
+# the committed sweeps (with --run it reruns both, about 10 and 20 min per point on one core).
+add_test(NAME verification_wing_coupling
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/coupling.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_coupling)
+set_tests_properties(verification_wing_coupling PROPERTIES LABELS verification TIMEOUT 600)

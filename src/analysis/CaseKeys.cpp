@@ -445,7 +445,8 @@ io::Schema buildSchema() {
           .oneOf(time::linearSolverNames().names()));
   add(Def("time.jacobian_product", kText, std::string("finite-difference"),
           "Jacobian-vector products of the Newton-Krylov stage solves: finite-difference (one real "
-          "residual evaluation) or complex-step (exact, about 4.5 times as costly).")
+          "residual evaluation, its increment sized per cell) or complex-step (exact, about 4.5 times "
+          "as costly).")
           .oneOf(coupling::exactJacobianProductNames().names()));
   add(Def("time.max_newton_iterations", kInt, I{20},
           "Newton iterations allowed per implicit stage before the stage counts as a convergence failure. "

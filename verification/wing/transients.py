@@ -5,7 +5,8 @@ Usage: transients.py AEROMOL PROJECT_DIR OUT_DIR [--sweep DIR] [--run] [--coarse
 
 Without --run it reads the sweep directory DIR (default: the committed coarse-mesh result,
 verification/wing/reference/coarse_sweep: models/agard445_6_coarse.toml, 97x17x21, STM, dt 0.3,
-Q = 0.9, 1.0, 1.1 Q_exp, 120 c_r/a_inf each, about 30 min per point on one core). With --run it
+Q = 0.9, 1.0, 1.1 Q_exp, 120 c_r/a_inf each; about 30 min per point on one core with the
+complex-step products it was run with, about 10 min with the default difference products). With --run it
 first runs `aeromol sweep CASE --q-ratio 0.9,1.0,1.1` into OUT_DIR/sweep (CASE: the coarse model,
 or models/agard445_6.toml, the paper's mesh, with --coarsening 1).
 
