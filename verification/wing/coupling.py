@@ -12,8 +12,10 @@ Identifies every q1 history with the same two-mode fit from tau = 5 and prints, 
 dominant damping and frequency at each Q and the flutter Q/Q_exp by quadratic interpolation, and
 the differences between the schemes. Writes coupling.png: q1(t) of both schemes at each Q and the
 damping against Q. Checks: every fit leaves a relative residual below 1 %, each scheme brackets its
-flutter point, and the dominant frequencies of the two schemes agree within 1 % (the scheme moves
-the damping, not the frequency, in 2-D: docs/verification.md). Exit status 1 if a check fails.
+flutter point, the dominant frequencies of the two schemes agree within 1 % (the scheme moves
+the damping, not the frequency, in 2-D: docs/verification.md), and at Q = Q_exp third-order IMEX
+changes less than STM when dt halves (committed runs at dt 0.15 in reference/dt_study). Exit
+status 1 if a check fails.
 """
 import json
 import os
@@ -94,6 +96,19 @@ def main():
     if a["q_flutter"] is not None and b["q_flutter"] is not None:
         print(f"flutter Q/Q_exp: STM {a['q_flutter']:.4f}, IMEX {b['q_flutter']:.4f}, "
               f"difference {b['q_flutter'] - a['q_flutter']:+.4f}")
+    # The time-step study at Q = Q_exp (committed runs at dt 0.15): each scheme's change on halving
+    # dt. Third-order IMEX must change less than the second-order STM.
+    dt_dir = os.path.join(ref, "dt_study")
+    if os.path.isdir(dt_dir):
+        change = {}
+        for scheme, name in (("stm", "stm_dt0.15"), ("monolithic-imex", "imex_dt0.15")):
+            fine = identify(aeromol, os.path.join(dt_dir, name, "history.csv"))["modes"][0]
+            coarse = [r for r in results[scheme]["rows"] if abs(r[0] - 1.0) < 1e-9][0]
+            change[scheme] = fine["sigma_over_omega_alpha"] - coarse[1]
+            print(f"{scheme} at Q_exp: sigma/w_a {coarse[1]:+.6f} at dt 0.3, {fine['sigma_over_omega_alpha']:+.6f} "
+                  f"at dt 0.15 (change {change[scheme]:+.2e})")
+        if not abs(change["monolithic-imex"]) < abs(change["stm"]):
+            failures.append("IMEX changes more than STM when dt halves")
     n = len(a["rows"])
     fig, axes = plt.subplots(n + 1, 1, figsize=(9, 2.6 * (n + 1)))
     for k in range(n):
