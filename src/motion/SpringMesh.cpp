@@ -218,7 +218,8 @@ Displacements SpringMesh::solveEquilibrium(const Displacements& d, const Displac
   K.setFromTriplets(t.begin(), t.end());
   // Conjugate gradients with an incomplete Cholesky preconditioner: a sparse direct factorization
   // of the 3-D spring network fills in far beyond linear (the paper's 193x33x41 wing: more than
-  // 5 GB and 20 CPU minutes, against seconds here), and K is symmetric positive definite.
+  // 5 GB and 20 CPU minutes, against about a minute per component here), and K is symmetric
+  // positive definite.
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
                            Eigen::IncompleteCholesky<double>>
       cg;
