@@ -24,11 +24,7 @@ import sys
 
 import numpy as np
 
-
-def identify(aeromol, history):
-    out = subprocess.run([aeromol, "identify", history, "--signal", "q1", "--from", "5"], check=True,
-                         capture_output=True, text=True).stdout
-    return json.loads(out)
+from common import identify, parse_args
 
 
 def flutter(qs, sigmas):
@@ -39,17 +35,8 @@ def flutter(qs, sigmas):
 
 
 def main():
-    args = sys.argv[1:]
-    opts = {}
-    for flag in ("--stm", "--imex"):
-        if flag in args:
-            i = args.index(flag)
-            opts[flag] = args[i + 1]
-            del args[i:i + 2]
-    do_run = "--run" in args
-    args = [a for a in args if a != "--run"]
-    aeromol, project, out = args[:3]
-    os.makedirs(out, exist_ok=True)
+    aeromol, project, out, opts, on = parse_args(sys.argv[1:], ("--stm", "--imex"), ("--run",))
+    do_run = on["--run"]
     ref = os.path.join(project, "verification", "wing", "reference")
     sweeps = {"stm": opts.get("--stm", os.path.join(ref, "coarse_sweep")),
               "monolithic-imex": opts.get("--imex", os.path.join(ref, "coarse_sweep_imex"))}

@@ -24,21 +24,14 @@ import sys
 
 import numpy as np
 
+from common import identify, parse_args
+
 V_EXP, W_EXP = 0.3700, 0.4225
 
 
 def main():
-    args = sys.argv[1:]
-    opts = {}
-    for flag in ("--sweep", "--coarsening"):
-        if flag in args:
-            i = args.index(flag)
-            opts[flag] = args[i + 1]
-            del args[i:i + 2]
-    do_run = "--run" in args
-    args = [a for a in args if a != "--run"]
-    aeromol, project, out = args[:3]
-    os.makedirs(out, exist_ok=True)
+    aeromol, project, out, opts, on = parse_args(sys.argv[1:], ("--sweep", "--coarsening"), ("--run",))
+    do_run = on["--run"]
     sweep = opts.get("--sweep", os.path.join(project, "verification", "wing", "reference", "coarse_sweep"))
     if do_run:
         sweep = os.path.join(out, "sweep")
@@ -56,8 +49,7 @@ def main():
     for row, p in enumerate(pts):
         d = os.path.join(sweep, os.path.basename(p["directory"]))
         h = np.genfromtxt(os.path.join(d, "history.csv"), delimiter=",", names=True)
-        fit = json.loads(subprocess.run([aeromol, "identify", os.path.join(d, "history.csv"), "--signal", "q1",
-                                         "--from", "5"], check=True, capture_output=True, text=True).stdout)
+        fit = identify(aeromol, os.path.join(d, "history.csv"))
         tau, q = h["tau"], h["q1"]
         win = tau >= fit["from_tau"]
         # The fit's amplitudes again by least squares on its poles, so the curves need no convention.
