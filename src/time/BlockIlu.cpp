@@ -8,17 +8,18 @@
 
 namespace aeromol::time {
 
-template <int B> BlockIlu0<B>::BlockIlu0(const SparseMatrix& A, std::size_t nblocks) : nb_(nblocks) {
-  const sunindextype* rp = A.rowPointers();
-  const sunindextype* ci = A.columnIndices();
-  if (static_cast<std::size_t>(A.rows()) < nb_ * B)
+template <int B, class Scalar>
+BlockIlu0<B, Scalar>::BlockIlu0(const std::int64_t* rp, const std::int64_t* ci, std::size_t rows, std::size_t nblocks)
+    : nb_(nblocks) {
+  static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "64-bit SUNDIALS indices");
+  if (rows < nb_ * B)
     throw std::invalid_argument("BlockIlu0: matrix has fewer rows than blocks x block size");
   row_ptr_.assign(nb_ + 1, 0);
   diag_.assign(nb_, 0);
   for (std::size_t i = 0; i < nb_; ++i) {
     // Block columns of block row i from its first scalar row; the other B-1 rows must match.
     std::vector<std::size_t> blocks;
-    for (sunindextype k = rp[i * B]; k < rp[i * B + 1]; ++k) blocks.push_back(static_cast<std::size_t>(ci[k]) / B);
+    for (std::int64_t k = rp[i * B]; k < rp[i * B + 1]; ++k) blocks.push_back(static_cast<std::size_t>(ci[k]) / B);
     std::sort(blocks.begin(), blocks.end());
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
     for (int a = 0; a < B; ++a) {
@@ -44,20 +45,19 @@ template <int B> BlockIlu0<B>::BlockIlu0(const SparseMatrix& A, std::size_t nblo
   scatter_.resize(static_cast<std::size_t>(rp[nb_ * B]));
   for (std::size_t i = 0; i < nb_; ++i)
     for (int a = 0; a < B; ++a)
-      for (sunindextype k = rp[i * B + a]; k < rp[i * B + a + 1]; ++k) {
+      for (std::int64_t k = rp[i * B + a]; k < rp[i * B + a + 1]; ++k) {
         const std::size_t col = static_cast<std::size_t>(ci[k]);
         const auto first = cols_.begin() + static_cast<std::ptrdiff_t>(row_ptr_[i]);
         const auto last = cols_.begin() + static_cast<std::ptrdiff_t>(row_ptr_[i + 1]);
         const std::size_t pos = static_cast<std::size_t>(std::lower_bound(first, last, col / B) - cols_.begin());
         scatter_[static_cast<std::size_t>(k)] = pos * BB + static_cast<std::size_t>(a) * B + col % B;
       }
-  values_.assign(cols_.size() * BB, 0.0);
+  values_.assign(cols_.size() * BB, Scalar(0));
 }
 
-template <int B> void BlockIlu0<B>::factorize(const SparseMatrix& A) {
-  using Block = Eigen::Matrix<double, B, B, Eigen::RowMajor>;
-  const double* av = A.values();
-  std::fill(values_.begin(), values_.end(), 0.0);
+template <int B, class Scalar> void BlockIlu0<B, Scalar>::factorize(const Scalar* av) {
+  using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
+  std::fill(values_.begin(), values_.end(), Scalar(0));
   for (std::size_t k = 0; k < scatter_.size(); ++k) values_[scatter_[k]] = av[k];
   auto block = [&](std::size_t pos) { return Eigen::Map<Block>(values_.data() + pos * BB); };
   std::vector<std::ptrdiff_t> where(nb_, -1);  // block column -> position in the current row
@@ -80,9 +80,9 @@ template <int B> void BlockIlu0<B>::factorize(const SparseMatrix& A) {
   }
 }
 
-template <int B> void BlockIlu0<B>::solve(const double* r, double* z) const {
-  using Block = Eigen::Matrix<double, B, B, Eigen::RowMajor>;
-  using Vec = Eigen::Matrix<double, B, 1>;
+template <int B, class Scalar> void BlockIlu0<B, Scalar>::solve(const Scalar* r, Scalar* z) const {
+  using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
+  using Vec = Eigen::Matrix<Scalar, B, 1>;
   auto block = [&](std::size_t pos) { return Eigen::Map<const Block>(values_.data() + pos * BB); };
   Vec s;
   // Forward: (unit block lower L) y = r
@@ -103,5 +103,7 @@ template <int B> void BlockIlu0<B>::solve(const double* r, double* z) const {
 
 template class BlockIlu0<4>;
 template class BlockIlu0<5>;
+template class BlockIlu0<4, std::complex<double>>;
+template class BlockIlu0<5, std::complex<double>>;
 
 }  // namespace aeromol::time

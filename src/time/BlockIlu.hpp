@@ -4,24 +4,36 @@
 // at the time steps of forced and aeroelastic runs I - gamma J is strongly block-diagonally
 // dominant, and one ILU(0) solve costs about as much as one sparse matrix-vector product, where a
 // KLU solve of the same matrix (fill of LU ~ 40 x nnz(A)) costs as much as 15 residual evaluations.
+// Complex values (Scalar = std::complex<double>) serve the shifted systems lambda I - J of the
+// linear flutter analysis.
 #include "time/Sundials.hpp"
 
+#include <complex>
 #include <cstddef>
+#include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace aeromol::time {
 
-template <int B> class BlockIlu0 {
+template <int B, class Scalar = double> class BlockIlu0 {
 public:
-  // Analyses the block pattern of A (rows [0, nblocks*B)); throws if a row's pattern is not made of
-  // whole B x B blocks or a diagonal block is missing.
-  BlockIlu0(const SparseMatrix& A, std::size_t nblocks);
+  // Analyses the block pattern of a CSR matrix (rows [0, nblocks*B), 64-bit row starts and
+  // columns); throws if a row's pattern is not made of whole B x B blocks or a diagonal block is
+  // missing.
+  BlockIlu0(const std::int64_t* row_start, const std::int64_t* column, std::size_t rows, std::size_t nblocks);
+  BlockIlu0(const SparseMatrix& A, std::size_t nblocks)
+      : BlockIlu0(A.rowPointers(), A.columnIndices(), static_cast<std::size_t>(A.rows()), nblocks) {}
 
-  // Factorizes the values of A (same pattern as at construction). Throws on a singular pivot block,
+  // Factorizes the values (in the pattern given at construction). Throws on a singular pivot block,
   // naming the block row.
-  void factorize(const SparseMatrix& A);
+  void factorize(const Scalar* values);
+  template <class S = Scalar, class = std::enable_if_t<std::is_same_v<S, double>>>
+  void factorize(const SparseMatrix& A) {
+    factorize(A.values());
+  }
   // z = (LU)^{-1} r; z and r may alias.
-  void solve(const double* r, double* z) const;
+  void solve(const Scalar* r, Scalar* z) const;
 
   std::size_t blockRows() const { return nb_; }
   std::size_t blockNonzeros() const { return cols_.size(); }
@@ -31,7 +43,7 @@ private:
   std::size_t nb_;
   std::vector<std::size_t> row_ptr_, cols_, diag_;  // block CSR; diag_[i]: position of (i,i)
   std::vector<std::size_t> scatter_;                // CSR entry -> position in values_ (per entry)
-  std::vector<double> values_;                      // factor blocks, row-major; diagonal: inverse
+  std::vector<Scalar> values_;                      // factor blocks, row-major; diagonal: inverse
 };
 
 }  // namespace aeromol::time
