@@ -54,9 +54,12 @@ void crossKeyRules(const io::Case& c) {
     throw io::CaseError(fmt::format("{}: mesh.airfoil_points = {}{}: expected 0 (automatic) or an odd integer >= 11",
                                     src, airfoil_points, c.describeOrigin("mesh.airfoil_points")));
   // A memory bound before anything is allocated.
-  if (c.real("flutter.qbar_last") < c.real("flutter.qbar_first"))
-    throw io::CaseError(fmt::format("{}: flutter.qbar_last = {} is below flutter.qbar_first = {}: expected an "
-                                    "ascending range", src, c.real("flutter.qbar_last"), c.real("flutter.qbar_first")));
+  for (const char* prefix : {"flutter.qbar", "flutter.q_ratio"}) {
+    const std::string first = std::string(prefix) + "_first", last = std::string(prefix) + "_last";
+    if (c.real(last) < c.real(first))
+      throw io::CaseError(fmt::format("{}: {} = {} is below {} = {}: expected an ascending range", src, last,
+                                      c.real(last), first, c.real(first)));
+  }
   const bool wing_mesh = c.text("mesh.type") == "c-h";
   const char* planes_key = wing_mesh ? "mesh.nk" : "mesh.span_planes";
   const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer(planes_key));
@@ -584,6 +587,15 @@ io::Schema buildSchema() {
           "aeromol flutter: spacing of the root-locus points (each crossing of the imaginary axis is then "
           "located exactly by Newton on Re lambda(Qbar) = 0).")
           .above(0));
+  add(Def("flutter.q_ratio_first", kReal, 0.5,
+          "aeromol flutter, wing cases: first dynamic pressure of the root locus as a multiple of the case's "
+          "reference one (wing.density at wing.speed_of_sound and flow.mach), where the branches start from "
+          "the wind-off modes.")
+          .above(0));
+  add(Def("flutter.q_ratio_last", kReal, 1.5, "aeromol flutter, wing cases: last Q/Q_ref of the root locus.").above(0));
+  add(Def("flutter.q_ratio_step", kReal, 0.05,
+          "aeromol flutter, wing cases: spacing of the root-locus points in Q/Q_ref.")
+          .above(0));
   add(Def("flutter.reduced_model", kBool, true,
           "aeromol flutter: follow the root locus on a reduced aerodynamic model (Galerkin projection of "
           "the flow block on the responses at a few frequencies: one sparse LU each) and refine every "
@@ -598,6 +610,33 @@ io::Schema buildSchema() {
           "2m solves each with the shift's LU).")
           .atLeast(1)
           .atMost(8));
+  add(Def("flutter.linear_solver", kText, std::string("auto"),
+          "aeromol flutter: how the shifted flow systems (lambda I - J) are solved: direct (one complex sparse "
+          "LU each, exact), iterative (GMRES on the fluid block with its block ILU(0), after eliminating the "
+          "mesh and volume rows: memory and cost linear in the cells), auto (direct in 2-D, iterative in 3-D).")
+          .oneOf({"auto", "direct", "iterative"}));
+  add(Def("flutter.linear_tolerance", kReal, 1e-9,
+          "aeromol flutter, iterative solves: relative residual norm(b - A x) / norm(b) each GMRES solve must reach "
+          "(else the analysis stops, naming the shift).")
+          .above(0)
+          .atMost(1e-3));
+  add(Def("flutter.krylov_preconditioner", kText, std::string("ilu0-muscl"),
+          "aeromol flutter, iterative solves: block ILU(0) of lambda I - J_WW on the full scheme's stencil with "
+          "the exact Jacobian's values (ilu0-muscl) or on the first-order stencil with the first-order "
+          "Jacobian (ilu0: less memory and cost per iteration, more iterations).")
+          .oneOf({"ilu0", "ilu0-muscl"}));
+  add(Def("flutter.krylov_products", kText, std::string("assembled"),
+          "aeromol flutter, iterative solves: the flow block's products from the assembled exact Jacobian "
+          "(assembled) or from one-sided differences of the right-hand side with per-cell increments, as the "
+          "time-marching Newton iterations use them (differences; two residual evaluations per GMRES iteration).")
+          .oneOf({"assembled", "differences"}));
+  add(Def("flutter.krylov_restart", kInt, I{100}, "aeromol flutter, iterative solves: GMRES restart length.")
+          .atLeast(5)
+          .atMost(1000));
+  add(Def("flutter.krylov_max_iterations", kInt, I{4000},
+          "aeromol flutter, iterative solves: GMRES iterations allowed per right-hand side.")
+          .atLeast(10)
+          .atMost(1000000));
   add(Def("flutter.arnoldi_check", kBool, true,
           "aeromol flutter: confirm the flutter eigenvalue by shift-invert Arnoldi on the full coupled "
           "Jacobian (one more sparse LU of every unknown) and list the eigenvalues nearest to it."));

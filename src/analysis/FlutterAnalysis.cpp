@@ -5,7 +5,9 @@
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
 #include "analysis/SteadySolver.hpp"
+#include "analysis/WingAeroelastic.hpp"
 #include "coupling/AeroelasticScheme.hpp"
+#include "flow/Jacobian.hpp"
 #include "io/Output.hpp"
 #include "io/SvgPlot.hpp"
 #include "time/Threads.hpp"
@@ -16,8 +18,11 @@
 #include <chrono>
 #include <filesystem>
 #include <cmath>
-#include <tuple>
 #include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <tuple>
 
 namespace aeromol::analysis {
 
@@ -26,13 +31,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::vector<double> qbarPoints(const io::Case& c) {
-  const double first = c.real("flutter.qbar_first"), last = c.real("flutter.qbar_last"),
-               step = c.real("flutter.qbar_step");
+// The root-locus points of `prefix`_first .. _last in steps of _step (prefix "flutter.qbar" or
+// "flutter.q_ratio").
+std::vector<double> locusPoints(const io::Case& c, const std::string& prefix) {
+  const double first = c.real(prefix + "_first"), last = c.real(prefix + "_last"), step = c.real(prefix + "_step");
+  if (last < first)
+    throw std::invalid_argument(fmt::format("{}: {}_last = {} is below {}_first = {}: expected an ascending range",
+                                            c.source(), prefix, last, prefix, first));
   const long n = std::lround(std::floor((last - first) / step + 1e-9));
   if (n > 10000)
-    throw std::invalid_argument(fmt::format("{}: flutter.qbar_first..qbar_last in steps of flutter.qbar_step gives {} "
-                                            "points: expected at most 10000", c.source(), n + 1));
+    throw std::invalid_argument(fmt::format("{}: {}_first..{}_last in steps of {}_step gives {} points: expected at "
+                                            "most 10000", c.source(), prefix, prefix, prefix, n + 1));
   std::vector<double> q;
   // Rounded to 1e-9 as the command-line lists are, so that 0.1 + 13 x 0.1 prints as 1.4.
   for (long k = 0; k <= n; ++k) q.push_back(std::round((first + static_cast<double>(k) * step) * 1e9) / 1e9);
@@ -40,19 +49,42 @@ std::vector<double> qbarPoints(const io::Case& c) {
   return q;
 }
 
-nlohmann::json crossingJson(const FlutterCrossing& x) {
+// What the linear analysis needs of the structure: the typical section (parameter Qbar) or a wing's
+// finite-element modes (parameter Q/Q_ref, the dynamic pressure over the case's reference one).
+// Everything else in runFlutterAnalysis is the same for both.
+struct LocusAxis {
+  std::string parameter;    // JSON and CSV name of the root-locus parameter: "qbar" or "q_ratio"
+  std::string label;        // its name on plots
+  std::string speed_label;  // the speed index' definition, on plots
+  std::function<double(double)> speed_index;  // at a parameter value (NaN: unknown)
+};
+
+template <int Dim> struct FlutterStructure {
+  LocusAxis axis;
+  std::vector<double> points;
+  std::vector<double> damping_ratio;
+  StructuralFamily family;
+  std::function<coupling::AeroelasticProblem<Dim>(const std::vector<double>& steady_state)> problem;
+  std::vector<StructuralParameter> parameters;  // flutter.sensitivities (the section's)
+  std::optional<Eigen::MatrixXd> plunge_pitch;  // the section's plunge/pitch basis of the Fig. 4 GAFs
+  coupling::MonolithicOptions monolithic;
+};
+
+nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json crossingJson(const FlutterCrossing& x, const LocusAxis& axis) {
   return {{"mode", x.branch + 1},
-          {"qbar", x.qbar},
-          {"speed_index", std::sqrt(x.qbar)},
+          {axis.parameter, x.qbar},
+          {"speed_index", finiteOrNull(axis.speed_index(x.qbar))},
           {"omega_over_omega_alpha", x.omega},
           {"onset", x.onset},
           {"newton_iterations", x.iterations},
-          {"last_refinement_change", {{"qbar", x.refinement_qbar_change}, {"omega_over_omega_alpha", x.refinement_omega_change}}},
+          {"last_refinement_change", {{axis.parameter, x.refinement_qbar_change}, {"omega_over_omega_alpha", x.refinement_omega_change}}},
           {"modal_content", x.modal_content}};
 }
 
-void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const std::string& title) {
-  std::vector<std::string> cols{"qbar"};
+void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const std::string& title, const LocusAxis& axis) {
+  std::vector<std::string> cols{axis.parameter};
   const std::size_t m = r.branches.size();
   for (std::size_t b = 1; b <= m; ++b) {
     cols.push_back(fmt::format("sigma{}_over_omega_alpha", b));
@@ -74,7 +106,7 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
   // the frequencies; every crossing marked with its Qbar and frequency.
   const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
   std::vector<io::SvgPanel> panels;
-  io::SvgPanel freq{title + ": frequencies", "Qbar", "omega / omega_alpha", {}, false, {}};
+  io::SvgPanel freq{title + ": frequencies", axis.label, "omega / omega_alpha", {}, false, {}};
   for (std::size_t b = 0; b < m; ++b) {
     io::SvgSeries s{fmt::format("mode {}", b + 1), {}, {}, colors[b % 6]};
     io::SvgSeries f = s;
@@ -84,11 +116,11 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
       f.x.push_back(p.qbar);
       f.y.push_back(p.omega);
     }
-    io::SvgPanel d{fmt::format("{}: mode {} damping", title, b + 1), "Qbar", "sigma / omega_alpha", {s}, true, {}};
+    io::SvgPanel d{fmt::format("{}: mode {} damping", title, b + 1), axis.label, "sigma / omega_alpha", {s}, true, {}};
     for (const auto& x : r.crossings)
       if (x.branch == b) {
-        const std::string label = fmt::format("{} Qbar {:.4f}, w/w_a {:.4f}", x.onset ? "flutter" : "stable again",
-                                              x.qbar, x.omega);
+        const std::string label = fmt::format("{} {} {:.4f}, w/w_a {:.4f}", x.onset ? "flutter" : "stable again",
+                                              axis.label, x.qbar, x.omega);
         d.markers.push_back({x.qbar, 0.0, label});
         freq.markers.push_back({x.qbar, x.omega, label});
       }
@@ -99,11 +131,11 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
   io::writeSvgPlot(out_dir + "/root_locus.svg", panels);
 }
 
-// V-g and V-f (speed index V = sqrt(Qbar), g = 2 sigma / omega) of every method on the same axes.
+// V-g and V-f (against the speed index, g = 2 sigma / omega) of every method on the same axes.
 void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string, const LinearFlutterResult*>>& methods,
-             const std::string& title) {
+             const std::string& title, const LocusAxis& axis) {
   const std::size_t m = methods.front().second->branches.size();
-  std::vector<std::string> cols{"qbar", "speed_index"};
+  std::vector<std::string> cols{axis.parameter, "speed_index"};
   for (const auto& [name, r] : methods)
     for (std::size_t b = 1; b <= m; ++b) {
       cols.push_back(fmt::format("g{}_{}", b, name));
@@ -112,7 +144,7 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
   io::CsvWriter w(out_dir + "/vg.csv", cols);
   const auto& ref = methods.front().second->branches[0];
   for (std::size_t k = 0; k < ref.size(); ++k) {
-    std::vector<double> row{ref[k].qbar, std::sqrt(ref[k].qbar)};
+    std::vector<double> row{ref[k].qbar, axis.speed_index(ref[k].qbar)};
     for (const auto& [name, r] : methods)
       for (std::size_t b = 0; b < m; ++b) {
         const bool have = b < r->branches.size() && k < r->branches[b].size();
@@ -124,9 +156,9 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
   w.close();
   const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"};
   std::vector<io::SvgPanel> panels;
-  io::SvgPanel vf{title + ": V-f", "speed index V = U / (b omega_alpha sqrt(mu))", "omega / omega_alpha", {}, false, {}};
+  io::SvgPanel vf{title + ": V-f", axis.speed_label, "omega / omega_alpha", {}, false, {}};
   for (std::size_t b = 0; b < m; ++b) {
-    io::SvgPanel vg{fmt::format("{}: mode {} V-g", title, b + 1), "speed index V = U / (b omega_alpha sqrt(mu))",
+    io::SvgPanel vg{fmt::format("{}: mode {} V-g", title, b + 1), axis.speed_label,
                     "g = 2 sigma / omega", {}, true, {}};
     for (std::size_t j = 0; j < methods.size(); ++j) {
       const auto& [name, r] = methods[j];
@@ -134,9 +166,9 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
       io::SvgSeries g{fmt::format("{}{}", name, m > 1 ? fmt::format(", mode {}", b + 1) : ""), {}, {}, colors[j % 4]};
       io::SvgSeries f = g;
       for (const auto& p : r->branches[b]) {
-        g.x.push_back(std::sqrt(p.qbar));
+        g.x.push_back(axis.speed_index(p.qbar));
         g.y.push_back(2.0 * p.sigma / p.omega);
-        f.x.push_back(std::sqrt(p.qbar));
+        f.x.push_back(axis.speed_index(p.qbar));
         f.y.push_back(p.omega);
       }
       vg.series.push_back(g);
@@ -144,10 +176,11 @@ void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string
       if (j == 0)
         for (const auto& x : r->crossings)
           if (x.branch == b && x.onset) {
-            const std::string label = fmt::format("flutter V {:.4f} (Qbar {:.4f}), w/w_a {:.4f}", std::sqrt(x.qbar),
+            const double v = axis.speed_index(x.qbar);
+            const std::string label = fmt::format("flutter V {:.4f} ({} {:.4f}), w/w_a {:.4f}", v, axis.label,
                                                   x.qbar, x.omega);
-            vg.markers.push_back({std::sqrt(x.qbar), 0.0, label});
-            vf.markers.push_back({std::sqrt(x.qbar), x.omega, label});
+            vg.markers.push_back({v, 0.0, label});
+            vf.markers.push_back({v, x.omega, label});
           }
     }
     panels.push_back(vg);
@@ -246,6 +279,104 @@ Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section
   return modeMatrix(section).inverse() * basis;
 }
 
+namespace {
+
+template <int Dim> FlutterStructure<Dim> flutterStructure(const io::Case& c, const FlowDiscretization<Dim>& disc) {
+  const MeshSetup& m = disc.mesh;
+  const double mach = disc.free_stream.mach;
+  const SectionAeroelasticOptions o = sectionOptionsFromCase(c);
+  FlutterStructure<Dim> f;
+  f.monolithic = o.monolithic;
+  if (isWingLayout(m.layout)) {
+    // At a fixed Mach number and speed of sound the time unit c_r/a_inf is fixed, so A does not
+    // move with the density; only load_scale ∝ rho = q_ratio rho_ref does (analysis/WingAeroelastic.hpp).
+    WingAeroelasticOptions wo = wingOptionsFromCase(c, o);
+    wo.initial_velocity.assign(wo.wing.modes, 0.0);
+    const double area = forceReferenceArea(m);
+    const WingStructure wing = wo.wing;
+    f.axis.parameter = "q_ratio";
+    f.axis.label = "Q/Q_ref";
+    f.axis.speed_label = "speed index V* = U / (b_r omega_alpha sqrt(mu))";
+    f.axis.speed_index = [wing, mach, area](double q) {
+      WingStructure w = wing;
+      w.q_ratio = q;
+      const WingScales sc = wingScales(w, mach, area);
+      return sc.mass_ratio > 0.0 ? sc.speed_index : NAN;
+    };
+    f.points = locusPoints(c, "flutter.q_ratio");
+    f.damping_ratio = wing.damping_ratio;
+    f.family = [wing, mach, area](double q) {
+      WingStructure w = wing;
+      w.q_ratio = q;
+      const WingScales sc = wingScales(w, mach, area);
+      StructuralRows r;
+      r.A = wingStateSpace(w, sc).A;
+      r.L = wingStateSpace(w, sc).B * sc.load_scale;
+      r.omega_alpha_flow = sc.omega_alpha_flow;
+      return r;
+    };
+    f.problem = [&disc, wo](const std::vector<double>& steady) {
+      return wingProblem<Dim>(disc.residual, disc.first_order, disc.mesh, steady, wo);
+    };
+    return f;
+  }
+  f.axis.parameter = "qbar";
+  f.axis.label = "Qbar";
+  f.axis.speed_label = "speed index V = U / (b omega_alpha sqrt(mu))";
+  f.axis.speed_index = [](double q) { return std::sqrt(q); };
+  f.points = locusPoints(c, "flutter.qbar");
+  f.damping_ratio = o.damping_ratio;
+  f.family = [section = o.section, damping = o.damping_ratio, mach](double q) {
+    return structuralRows(sectionStructure(section, damping, q, mach));
+  };
+  SectionAeroelasticOptions po = o;
+  po.excitation_amplitude.clear();
+  f.problem = [&disc, po](const std::vector<double>& steady) {
+    return sectionProblem<Dim>(disc.residual, disc.first_order, disc.mesh.block, disc.mesh.layout, steady, po);
+  };
+  if (c.flag("flutter.sensitivities")) f.parameters = sectionParameters(o.section, o.damping_ratio, mach);
+  if (!c.reals("flutter.gaf_reduced_frequencies").empty())
+    f.plunge_pitch = sectionPlungePitchBasis(o.section, c.real("flutter.gaf_pitch_axis"));
+  return f;
+}
+
+}  // namespace
+
+template <int Dim>
+ShiftedSolveOptions iterativeShiftedSolve(const flow::EulerResidual<Dim>& first_order,
+                                          const flow::EulerResidual<Dim>& residual, const mesh::BlockMetrics& geometry,
+                                          const std::vector<double>& U, bool muscl) {
+  constexpr int Nv = Dim + 2;
+  ShiftedSolveOptions so;
+  so.iterative = true;
+  so.cells = geometry.cellCount();
+  so.block = Nv;
+  // Eliminated with j (wall-normal) fastest, then i, then k.
+  for (int k = 0; k < geometry.cells[2]; ++k)
+    for (int i = 0; i < geometry.cells[0]; ++i)
+      for (int j = 0; j < geometry.cells[1]; ++j) so.cell_order.push_back(geometry.cell(i, j, k));
+  if (muscl) {
+    so.preconditioner_blocks = flow::JacobianAssembler<Dim>(residual).blockRows();
+    return so;
+  }
+  time::Context ctx;
+  const flow::JacobianAssembler<Dim> assembler(first_order);
+  const auto J1 = assembler.createMatrix(ctx);
+  assembler.assemble(geometry, U.data(), nullptr, *J1);
+  so.preconditioner_blocks = assembler.blockRows();
+  const auto* rp = J1->rowPointers();
+  const auto* ci = J1->columnIndices();
+  const double* v = J1->values();
+  const auto rows = static_cast<std::size_t>(J1->rows());
+  so.preconditioner_values.resize(static_cast<std::size_t>(rp[rows]));
+  for (std::size_t r = 0; r < rows; ++r)
+    for (auto k = rp[r]; k < rp[r + 1]; ++k) {
+      const auto cell = static_cast<std::size_t>(ci[k]) / Nv;
+      so.preconditioner_values[static_cast<std::size_t>(k)] = -v[k] / geometry.volume[cell];
+    }
+  return so;
+}
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control) {
@@ -253,19 +384,24 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
   const double mach = disc.free_stream.mach;
-  SectionAeroelasticOptions o = sectionOptionsFromCase(c);
-  const std::vector<double> qbar = qbarPoints(c);
+  const FlutterStructure<Dim> fs = flutterStructure<Dim>(c, disc);
+  const LocusAxis& axis = fs.axis;
+  const std::vector<double>& qbar = fs.points;
+  const bool wing = axis.parameter != "qbar";
   // Checked before the steady solve: the branches start from oscillatory wind-off modes.
-  for (std::size_t i = 0; i < o.damping_ratio.size(); ++i)
-    if (o.damping_ratio[i] >= 1.0)
-      throw std::invalid_argument(fmt::format("{}: structure.damping_ratios = [{}]: mode {} is overdamped; the "
-                                              "linear flutter analysis follows oscillatory branches (ratio < 1)",
-                                              c.source(), fmt::join(o.damping_ratio, ", "), i + 1));
+  for (std::size_t i = 0; i < fs.damping_ratio.size(); ++i)
+    if (fs.damping_ratio[i] >= 1.0)
+      throw std::invalid_argument(fmt::format("{}: {} = [{}]: mode {} is overdamped; the linear flutter analysis "
+                                              "follows oscillatory branches (ratio < 1)", c.source(),
+                                              wing ? "wing.damping_ratios" : "structure.damping_ratios",
+                                              fmt::join(fs.damping_ratio, ", "), i + 1));
+  const std::string P = axis.parameter, L = axis.label;
   nlohmann::json s{{"analysis", "flutter"},
-                   {"method", "linearized monolithic Jacobian: Schur complement onto the modal unknowns, Newton "
-                              "per branch and Qbar, Newton on Re lambda(Qbar) = 0 per crossing"},
+                   {"method", fmt::format("linearized monolithic Jacobian: Schur complement onto the modal unknowns, "
+                                          "Newton per branch and {0}, Newton on Re lambda({0}) = 0 per crossing", L)},
                    {"mach", mach},
-                   {"qbar_flutter", nullptr},
+                   {"parameter", P},
+                   {P + "_flutter", nullptr},
                    {"speed_index_flutter", nullptr},
                    {"omega_flutter_over_omega_alpha", nullptr}};
   auto finish = [&](int code, const std::string& line) {
@@ -294,9 +430,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
 
   // The exact Jacobian of the fully implicit monolithic system at the steady state (q = q' = 0).
   const auto t_jac = Clock::now();
-  o.excitation_amplitude.clear();
-  auto problem = sectionProblem<Dim>(disc.residual, disc.first_order, m.block, m.layout, steady.state, o);
-  coupling::MonolithicOptions mo = o.monolithic;
+  auto problem = fs.problem(steady.state);
+  coupling::MonolithicOptions mo = fs.monolithic;
   mo.split = coupling::MonolithicSplit::FullyImplicit;
   mo.force_reference_area = problem.force_reference_area;
   coupling::MonolithicAeroelasticSystem<Dim> system(*problem.residual, *problem.first_order, problem.springs,
@@ -307,24 +442,49 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const time::CsrPattern pattern = *system.jacobianPattern();
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
-  const StructuralRows assembled = structuralRows(sectionStructure(o.section, o.damping_ratio, o.qbar, mach));
+  // The rows the Jacobian was assembled with (the case's own Qbar or Q/Q_ref), to separate A from L G.
+  StructuralRows assembled;
+  assembled.A = problem.structure.A;
+  assembled.L = problem.structure.B * problem.load_scale;
+  ShiftedSolveOptions so;
+  const std::string solver_key = c.text("flutter.linear_solver");
+  if (solver_key == "iterative" || (solver_key == "auto" && Dim == 3)) {
+    so = iterativeShiftedSolve<Dim>(disc.first_order, disc.residual, m.metrics, steady.state,
+                                    c.text("flutter.krylov_preconditioner") == "ilu0-muscl");
+    if (c.text("flutter.krylov_products") == "differences") {
+      auto f0 = std::make_shared<std::vector<double>>(system.size());
+      system.implicitPart(0.0, y0.data(), f0->data());
+      auto lock = std::make_shared<std::mutex>();  // the system's difference products share its scratch
+      so.flow_product = [&system, &y0, f0, lock, nf = system.structureOffset()](const double* v, double* Jv) {
+        std::vector<double> full(system.size(), 0.0), out(system.size());
+        std::copy(v, v + nf, full.begin());
+        {
+          const std::lock_guard<std::mutex> guard(*lock);
+          system.jacobianTimes(0.0, y0.data(), f0->data(), full.data(), out.data());
+        }
+        std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(nf), Jv);
+      };
+    }
+    so.gmres.tolerance = c.real("flutter.linear_tolerance");
+    so.gmres.restart = static_cast<int>(c.integer("flutter.krylov_restart"));
+    so.gmres.max_iterations = static_cast<int>(c.integer("flutter.krylov_max_iterations"));
+  }
   LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled,
                                      flowLowRank(system.jacobianLowRankTerms(0.0, y0.data()),
-                                                 system.structureOffset()));
+                                                 system.structureOffset()),
+                                     std::move(so));
   const double jacobian_seconds = since(t_jac);
   if (verbose)
-    fmt::print("coupled Jacobian: {} unknowns, {} non-zeros in {:.2f} s; root locus over {} Qbar points ...\n",
-               pattern.rows(), pattern.nonzeros(), jacobian_seconds, qbar.size());
+    fmt::print("coupled Jacobian: {} unknowns, {} non-zeros in {:.2f} s; root locus over {} {} points ...\n",
+               pattern.rows(), pattern.nonzeros(), jacobian_seconds, qbar.size(), L);
 
-  const StructuralFamily family = [&](double q) {
-    return structuralRows(sectionStructure(o.section, o.damping_ratio, q, mach));
-  };
+  const StructuralFamily& family = fs.family;
   LinearFlutterOptions lo;
   lo.qbar = qbar;
   lo.reduced_model = c.flag("flutter.reduced_model");
   lo.shift_ratio = c.real("flutter.shift_ratio");
   lo.moments = static_cast<int>(c.integer("flutter.reduced_moments"));
-  if (c.flag("flutter.sensitivities")) lo.parameters = sectionParameters(o.section, o.damping_ratio, mach);
+  lo.parameters = fs.parameters;
   lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
   const auto t_locus = Clock::now();
@@ -337,12 +497,12 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const double locus_seconds = since(t_locus);
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& br : r.branches) {
-    nlohmann::json jm{{"qbar", nlohmann::json::array()},
+    nlohmann::json jm{{P, nlohmann::json::array()},
                       {"sigma_over_omega_alpha", nlohmann::json::array()},
                       {"omega_over_omega_alpha", nlohmann::json::array()},
                       {"modal_content", nlohmann::json::array()}};
     for (const auto& p : br) {
-      jm["qbar"].push_back(p.qbar);
+      jm[P].push_back(p.qbar);
       jm["sigma_over_omega_alpha"].push_back(p.sigma);
       jm["omega_over_omega_alpha"].push_back(p.omega);
       jm["modal_content"].push_back(p.modal_content);
@@ -351,10 +511,10 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   s["modes"] = modes;
   s["crossings"] = nlohmann::json::array();
-  for (const auto& x : r.crossings) s["crossings"].push_back(crossingJson(x));
+  for (const auto& x : r.crossings) s["crossings"].push_back(crossingJson(x, axis));
   if (r.flutter) {
-    s["qbar_flutter"] = r.flutter->qbar;
-    s["speed_index_flutter"] = std::sqrt(r.flutter->qbar);
+    s[P + "_flutter"] = r.flutter->qbar;
+    s["speed_index_flutter"] = finiteOrNull(axis.speed_index(r.flutter->qbar));
     s["omega_flutter_over_omega_alpha"] = r.flutter->omega;
     s["flutter_mode"] = r.flutter->branch + 1;
   }
@@ -381,8 +541,16 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                         for (const auto& z : r.shifts) w.push_back(z.imag());
                         return w;
                       }()},
-                     {"lu_nonzeros", linear.luNonzeros()}};
-  writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach));
+                     {"lu_nonzeros", linear.luNonzeros()},
+                     {"linear_solver", linear.iterative() ? "iterative" : "direct"}};
+  if (linear.iterative())
+    s["statistics"]["krylov"] = {{"solves", linear.krylovSolves()},
+                                 {"iterations", linear.krylovIterations()},
+                                 {"iterations_per_solve", linear.krylovSolves() ? double(linear.krylovIterations()) /
+                                                                                      double(linear.krylovSolves())
+                                                                                : 0.0},
+                                 {"worst_relative_residual", linear.worstKrylovResidual()}};
+  writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach), axis);
   if (r.stopped) {
     s["stopped"] = "signal";
     return finish(130, fmt::format("{}: M {}: stopped by a signal (the root locus so far is in {})", c.source(), mach,
@@ -395,9 +563,9 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   // The linear frequency-domain GAFs of plunge and pitch (paper Fig. 4), from the full model.
   const std::vector<double> gaf_k = c.reals("flutter.gaf_reduced_frequencies");
-  if (!gaf_k.empty() && linear.modeCount() == 2) {
+  if (!gaf_k.empty() && fs.plunge_pitch && linear.modeCount() == 2) {
     const auto t_gaf = Clock::now();
-    const Eigen::MatrixXd C = sectionPlungePitchBasis(o.section, c.real("flutter.gaf_pitch_axis"));
+    const Eigen::MatrixXd& C = *fs.plunge_pitch;
     std::vector<Eigen::MatrixXcd> A(gaf_k.size());
     std::vector<std::string> error(gaf_k.size());
     const int nk = static_cast<int>(gaf_k.size());
@@ -452,23 +620,23 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
       TabulatedAeroTransfer tm(table, method);
       classical.push_back(linearFlutter(tm, linear.modeCount(), family, co));
       const auto& rc = classical.back();
-      nlohmann::json jm{{"qbar_flutter", nullptr}, {"speed_index_flutter", nullptr}, {"omega_flutter_over_omega_alpha", nullptr}};
+      nlohmann::json jm{{P + "_flutter", nullptr}, {"speed_index_flutter", nullptr}, {"omega_flutter_over_omega_alpha", nullptr}};
       if (rc.flutter) {
-        jm["qbar_flutter"] = rc.flutter->qbar;
-        jm["speed_index_flutter"] = std::sqrt(rc.flutter->qbar);
+        jm[P + "_flutter"] = rc.flutter->qbar;
+        jm["speed_index_flutter"] = finiteOrNull(axis.speed_index(rc.flutter->qbar));
         jm["omega_flutter_over_omega_alpha"] = rc.flutter->omega;
         if (r.flutter) {
-          jm["difference_from_eigenvalues"] = {{"qbar", rc.flutter->qbar - r.flutter->qbar},
+          jm["difference_from_eigenvalues"] = {{P, rc.flutter->qbar - r.flutter->qbar},
                                                {"omega_over_omega_alpha", rc.flutter->omega - r.flutter->omega}};
         }
       }
       if (!rc.failure.empty()) jm["failure"] = rc.failure;
       jm["modes"] = nlohmann::json::array();
       for (const auto& br : rc.branches) {
-        nlohmann::json b{{"qbar", nlohmann::json::array()}, {"g", nlohmann::json::array()},
+        nlohmann::json b{{P, nlohmann::json::array()}, {"g", nlohmann::json::array()},
                          {"sigma_over_omega_alpha", nlohmann::json::array()}, {"omega_over_omega_alpha", nlohmann::json::array()}};
         for (const auto& p : br) {
-          b["qbar"].push_back(p.qbar);
+          b[P].push_back(p.qbar);
           b["g"].push_back(2.0 * p.sigma / p.omega);
           b["sigma_over_omega_alpha"].push_back(p.sigma);
           b["omega_over_omega_alpha"].push_back(p.omega);
@@ -477,15 +645,15 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
       }
       jc[methodName(method)] = jm;
       if (verbose && rc.flutter)
-        fmt::print("{} method on the tabulated GAFs ({} frequencies): flutter at Qbar {:.6f}, w/w_a {:.6f} "
-                   "({:+.1e}, {:+.1e} from the eigenvalues)\n", methodName(method), points, rc.flutter->qbar,
+        fmt::print("{} method on the tabulated GAFs ({} frequencies): flutter at {} {:.6f}, w/w_a {:.6f} "
+                   "({:+.1e}, {:+.1e} from the eigenvalues)\n", methodName(method), points, L, rc.flutter->qbar,
                    rc.flutter->omega, r.flutter ? rc.flutter->qbar - r.flutter->qbar : NAN,
                    r.flutter ? rc.flutter->omega - r.flutter->omega : NAN);
     }
     jc["seconds"] = since(t_classical);
     s["classical"] = jc;
     writeVg(out_dir, {{"eigenvalues", &r}, {"p-k", &classical[0]}, {"g", &classical[1]}},
-            std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach));
+            std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach), axis);
   }
   // Independent check: the eigenvalues of the full coupled Jacobian nearest the flutter eigenvalue.
   if (r.flutter && c.flag("flutter.arnoldi_check")) {
@@ -501,21 +669,25 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     const double distance = ritz.empty() ? NAN : std::abs(ritz.front().lambda - r.flutter->lambda) / rf.omega_alpha_flow;
     s["arnoldi_check"] = {{"nearest", a}, {"distance_over_omega_alpha", distance}, {"seconds", since(t_arnoldi)}};
     if (verbose)
-      fmt::print("Arnoldi on the full Jacobian at Qbar {:.5f}: nearest eigenvalue {:+.3e}{:+.6f}i (per omega_alpha), "
+      fmt::print("Arnoldi on the full Jacobian at {} {:.5f}: nearest eigenvalue {:+.3e}{:+.6f}i (per omega_alpha), "
                  "{:.2e} from the Schur-complement one\n",
-                 r.flutter->qbar, ritz.front().lambda.real() / rf.omega_alpha_flow,
+                 L, r.flutter->qbar, ritz.front().lambda.real() / rf.omega_alpha_flow,
                  ritz.front().lambda.imag() / rf.omega_alpha_flow, distance);
   }
   std::string line = fmt::format("{}: M {}: ", c.source(), mach);
   if (r.flutter)
-    line += fmt::format("flutter at Qbar = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}",
-                        r.flutter->qbar, std::sqrt(r.flutter->qbar), r.flutter->omega, r.flutter->branch + 1);
+    line += fmt::format("flutter at {} = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}", L,
+                        r.flutter->qbar, axis.speed_index(r.flutter->qbar), r.flutter->omega, r.flutter->branch + 1);
   else
-    line += fmt::format("no flutter onset for Qbar {:.6g} to {:.6g}", qbar.front(), qbar.back());
+    line += fmt::format("no flutter onset for {} {:.6g} to {:.6g}", L, qbar.front(), qbar.back());
   line += fmt::format(" ({:.1f} s, {} factorizations); results in {}", since(t_start), r.factorizations, out_dir);
   return finish(0, line);
 }
 
+template ShiftedSolveOptions iterativeShiftedSolve<2>(const flow::EulerResidual<2>&, const flow::EulerResidual<2>&,
+                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool);
+template ShiftedSolveOptions iterativeShiftedSolve<3>(const flow::EulerResidual<3>&, const flow::EulerResidual<3>&,
+                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool);
 template FlutterOutcome runFlutterAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
                                               const RunControl&);
 template FlutterOutcome runFlutterAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,

@@ -35,6 +35,16 @@ std::vector<StructuralParameter> sectionParameters(const structure::TypicalSecti
 // combinations of its coupled modes (CombinedModes): the basis of the paper's Fig. 4 GAFs.
 Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section, double pitch_axis);
 
+// The iterative shifted solves' preconditioner on a flow discretization at the steady state U
+// (flutter.linear_solver = iterative): the first-order scheme's stencil, with the first-order
+// Jacobian of the fluid rows, -J1 diag(1/V) (dW/dt = -R(W/V)), as its values; cells eliminated
+// with the wall-normal index fastest.
+// With `muscl`, the full scheme's stencil instead, valued by the exact Jacobian itself.
+template <int Dim>
+ShiftedSolveOptions iterativeShiftedSolve(const flow::EulerResidual<Dim>& first_order,
+                                          const flow::EulerResidual<Dim>& residual, const mesh::BlockMetrics& geometry,
+                                          const std::vector<double>& U, bool muscl);
+
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,
                                   bool verbose, const RunControl& control);

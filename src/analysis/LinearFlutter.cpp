@@ -1,11 +1,15 @@
 #include "analysis/LinearFlutter.hpp"
 
+#include "time/BlockIlu.hpp"
 #include "time/Threads.hpp"
+
+#include <omp.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -86,9 +90,10 @@ private:
 LinearizedAeroelasticSystem::LinearizedAeroelasticSystem(const time::CsrPattern& pattern,
                                                          const std::vector<double>& values,
                                                          std::size_t structure_offset,
-                                                         const StructuralRows& assembled_with, LowRankFlow low_rank)
+                                                         const StructuralRows& assembled_with, LowRankFlow low_rank,
+                                                         ShiftedSolveOptions shifted)
     : nf_(structure_offset), modes_(static_cast<std::size_t>(assembled_with.L.cols())),
-      low_rank_(std::move(low_rank)) {
+      low_rank_(std::move(low_rank)), shifted_(std::move(shifted)) {
   if (low_rank_.rank() > 0 &&
       (low_rank_.P.rows() != static_cast<Eigen::Index>(nf_) || low_rank_.Q.rows() != static_cast<Eigen::Index>(nf_) ||
        low_rank_.Q.cols() != low_rank_.rank()))
@@ -121,24 +126,299 @@ LinearizedAeroelasticSystem::LinearizedAeroelasticSystem(const time::CsrPattern&
   gf_ = Linv * js.bottomRows(M).leftCols(static_cast<Eigen::Index>(nf_));
   gs_ = Linv * sub.bottomRows(M);
   jff_pattern_ = toPattern(ff, jff_, jff_diagonal_);
+  if (shifted_.iterative) prepareIterative();
 }
 
 LinearizedAeroelasticSystem::~LinearizedAeroelasticSystem() = default;
 
+void LinearizedAeroelasticSystem::prepareIterative() {
+  const std::size_t B = static_cast<std::size_t>(shifted_.block), nc = shifted_.cells, nw = nc * B, nv = nw + nc;
+  if ((B != 4 && B != 5) || nv > nf_ || shifted_.preconditioner_blocks.size() != nc)
+    throw std::invalid_argument("linear flutter: the iterative solve's layout does not fit the flow block");
+  // The elimination needs J_ff block lower triangular in the order d -> V -> W (see the header).
+  for (std::size_t i = nw; i < nf_; ++i)
+    for (auto k = jff_pattern_.row_start[i]; k < jff_pattern_.row_start[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(jff_pattern_.column[static_cast<std::size_t>(k)]);
+      const bool allowed = j == i || (i < nv && j >= nv);
+      if (!allowed && jff_[static_cast<std::size_t>(k)] != 0.0)
+        throw std::logic_error(fmt::format("linear flutter: the {} row {} depends on unknown {}: the iterative solve "
+                                           "needs mesh rows that read only the mesh node itself and volume rows "
+                                           "that read only the mesh", i < nv ? "volume" : "mesh", i, j));
+    }
+  for (Eigen::Index r = 0; r < low_rank_.rank(); ++r)
+    for (std::size_t i = nw; i < nf_; ++i)
+      if (low_rank_.P(static_cast<Eigen::Index>(i), r) != 0.0 || low_rank_.Q(static_cast<Eigen::Index>(i), r) != 0.0)
+        throw std::logic_error("linear flutter: a low-rank flow term outside the fluid block");
+  // The preconditioner's pattern: every entry of the kept blocks, values from J_ff where it has them.
+  pre_pattern_ = {};
+  pre_pattern_.row_start.push_back(0);
+  pre_from_jff_.clear();
+  for (std::size_t c = 0; c < nc; ++c) {
+    auto blocks = shifted_.preconditioner_blocks[c];
+    std::sort(blocks.begin(), blocks.end());
+    if (!std::binary_search(blocks.begin(), blocks.end(), c)) blocks.insert(std::lower_bound(blocks.begin(), blocks.end(), c), c);
+    for (std::size_t a = 0; a < B; ++a) {
+      const std::size_t i = c * B + a;
+      const auto first = jff_pattern_.column.begin() + jff_pattern_.row_start[i];
+      const auto last = jff_pattern_.column.begin() + jff_pattern_.row_start[i + 1];
+      for (std::size_t b : blocks) {
+        if (b >= nc) throw std::invalid_argument("linear flutter: a preconditioner block outside the fluid block");
+        for (std::size_t e = 0; e < B; ++e) {
+          const auto j = static_cast<std::int64_t>(b * B + e);
+          const auto it = std::lower_bound(first, last, j);
+          pre_pattern_.column.push_back(j);
+          pre_from_jff_.push_back(it != last && *it == j ? it - jff_pattern_.column.begin() : -1);
+        }
+      }
+      pre_pattern_.row_start.push_back(static_cast<std::int64_t>(pre_pattern_.column.size()));
+    }
+  }
+  if (!shifted_.preconditioner_values.empty() && shifted_.preconditioner_values.size() != pre_pattern_.nonzeros())
+    throw std::invalid_argument(fmt::format("linear flutter: {} preconditioner values for {} entries of its blocks",
+                                            shifted_.preconditioner_values.size(), pre_pattern_.nonzeros()));
+  // The same pattern with the cells renumbered in the elimination order.
+  auto& order = shifted_.cell_order;
+  if (order.empty())
+    for (std::size_t c = 0; c < nc; ++c) order.push_back(c);
+  std::vector<std::size_t> position(nc, nc);
+  if (order.size() != nc) throw std::invalid_argument("linear flutter: the cell order is not a permutation");
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (order[r] >= nc || position[order[r]] != nc)
+      throw std::invalid_argument("linear flutter: the cell order is not a permutation");
+    position[order[r]] = r;
+  }
+  ilu_pattern_ = {};
+  ilu_pattern_.row_start.push_back(0);
+  ilu_from_pre_.clear();
+  std::vector<std::pair<std::int64_t, std::size_t>> row;
+  for (std::size_t r = 0; r < nc; ++r)
+    for (std::size_t a = 0; a < B; ++a) {
+      const std::size_t i = order[r] * B + a;
+      row.clear();
+      for (auto k = pre_pattern_.row_start[i]; k < pre_pattern_.row_start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(pre_pattern_.column[static_cast<std::size_t>(k)]);
+        row.emplace_back(static_cast<std::int64_t>(position[j / B] * B + j % B), static_cast<std::size_t>(k));
+      }
+      std::sort(row.begin(), row.end());
+      for (const auto& [j, k] : row) {
+        ilu_pattern_.column.push_back(j);
+        ilu_from_pre_.push_back(k);
+      }
+      ilu_pattern_.row_start.push_back(static_cast<std::int64_t>(ilu_pattern_.column.size()));
+    }
+}
+
+double LinearizedAeroelasticSystem::worstKrylovResidual() const {
+  const long long bits = worst_residual_bits_.load();
+  double v;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
+// lambda I - J_ff by its sparse LU (with the low-rank part by Sherman-Morrison-Woodbury).
+class LinearizedAeroelasticSystem::DirectSolver final : public LinearizedAeroelasticSystem::ShiftedSolver {
+public:
+  DirectSolver(const LinearizedAeroelasticSystem& s, Complex lambda)
+      : lu_(s.jff_pattern_, fmt::format("linear flutter: lambda I - J_ff at lambda = {:.6g}{:+.6g}i", lambda.real(),
+                                        lambda.imag())) {
+    std::vector<Complex> a(s.jff_.size());
+    for (std::size_t k = 0; k < a.size(); ++k) a[k] = -s.jff_[k];
+    for (std::size_t i = 0; i < s.nf_; ++i) a[s.jff_diagonal_[i]] += lambda;
+    lu_.factor(a);
+    ++s.factorizations_;
+    s.lu_nonzeros_ = lu_.luNonzeros();
+    woodbury_ = std::make_unique<WoodburySolver>(lu_, s.low_rank_, -1.0);  // (lambda I - J_sparse) - P Q^T
+  }
+  void solve(Complex* X, std::size_t cols) const override { woodbury_->solve(X, cols); }
+
+private:
+  time::ComplexKluSolver lu_;
+  std::unique_ptr<WoodburySolver> woodbury_;
+};
+
+// lambda I - J_ff by elimination of the mesh and volume rows and GMRES on the fluid block.
+class LinearizedAeroelasticSystem::IterativeSolver final : public LinearizedAeroelasticSystem::ShiftedSolver {
+public:
+  IterativeSolver(const LinearizedAeroelasticSystem& s, Complex lambda) : s_(s), lambda_(lambda) {
+    const auto& o = s.shifted_;
+    const auto& P = s.ilu_pattern_;
+    std::vector<Complex> a(P.nonzeros());
+    for (std::size_t i = 0, e = 0; i < P.rows(); ++i)
+      for (; e < static_cast<std::size_t>(P.row_start[i + 1]); ++e) {
+        const std::size_t k = s.ilu_from_pre_[e];
+        const std::int64_t p = s.pre_from_jff_[k];
+        if (!o.preconditioner_values.empty())
+          a[e] = -o.preconditioner_values[k];
+        else
+          a[e] = p >= 0 ? Complex(-s.jff_[static_cast<std::size_t>(p)]) : Complex(0.0);
+        if (P.column[e] == static_cast<std::int64_t>(i)) a[e] += lambda;
+      }
+    const std::size_t rows = P.rows();
+    if (o.block == 5) {
+      ilu5_ = std::make_unique<time::BlockIlu0<5, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells);
+      ilu5_->factorize(a.data());
+    } else {
+      ilu4_ = std::make_unique<time::BlockIlu0<4, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells);
+      ilu4_->factorize(a.data());
+    }
+    ++s.factorizations_;
+  }
+
+  void solve(Complex* X, std::size_t cols) const override {
+    const int n = static_cast<int>(cols);
+    std::vector<std::string> error(cols);
+#pragma omp parallel for schedule(dynamic, 1) if (!omp_in_parallel()) \
+    num_threads(std::max(1, std::min(n, time::threadCount())))
+    for (int c = 0; c < n; ++c) {
+      try {
+        solveOne(X + static_cast<std::size_t>(c) * s_.nf_);
+      } catch (const std::exception& e) {
+        error[static_cast<std::size_t>(c)] = e.what();
+      }
+    }
+    for (const auto& e : error)
+      if (!e.empty()) throw std::runtime_error(e);
+  }
+
+private:
+  void solveOne(Complex* x) const {
+    const auto& o = s_.shifted_;
+    const auto& p = s_.jff_pattern_;
+    const std::size_t nw = o.cells * static_cast<std::size_t>(o.block), nv = nw + o.cells;
+    auto diagonal = [&](std::size_t i) { return s_.jff_[s_.jff_diagonal_[i]]; };
+    for (std::size_t i = nv; i < s_.nf_; ++i) x[i] /= lambda_ - diagonal(i);  // mesh
+    if (o.flow_product) {
+      solveMatrixFree(x);
+      return;
+    }
+    for (std::size_t i = nw; i < nv; ++i) {                                   // cell volumes
+      Complex sum = x[i];
+      for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(p.column[static_cast<std::size_t>(k)]);
+        if (j >= nv) sum += s_.jff_[static_cast<std::size_t>(k)] * x[j];
+      }
+      x[i] = sum / (lambda_ - diagonal(i));
+    }
+    std::vector<Complex> b(nw), w(nw, Complex(0.0));
+    for (std::size_t i = 0; i < nw; ++i) {  // the fluid's right-hand side
+      Complex sum = x[i];
+      for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(p.column[static_cast<std::size_t>(k)]);
+        if (j >= nw) sum += s_.jff_[static_cast<std::size_t>(k)] * x[j];
+      }
+      b[i] = sum;
+    }
+    const auto& lr = s_.low_rank_;
+    const auto NW = static_cast<Eigen::Index>(nw);
+    const time::ComplexOperator A = [&](const Complex* in, Complex* out) {
+      for (std::size_t i = 0; i < nw; ++i) {
+        Complex sum = lambda_ * in[i];
+        for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+          const auto j = static_cast<std::size_t>(p.column[static_cast<std::size_t>(k)]);
+          if (j >= nw) break;  // columns are sorted: the fluid's come first
+          sum -= s_.jff_[static_cast<std::size_t>(k)] * in[j];
+        }
+        out[i] = sum;
+      }
+      if (lr.rank() > 0) {
+        Eigen::Map<const Eigen::VectorXcd> v(in, NW);
+        Eigen::Map<Eigen::VectorXcd> y(out, NW);
+        y -= lr.P.topRows(NW) * (lr.Q.topRows(NW).transpose() * v);
+      }
+    };
+    finish(A, b, w, x);
+  }
+
+  // GMRES on the fluid block A w = b with the ILU preconditioner; w copied into x's fluid part.
+  void finish(const time::ComplexOperator& A, const std::vector<Complex>& b, std::vector<Complex>& w,
+              Complex* x) const {
+    const auto& o = s_.shifted_;
+    const std::size_t nw = b.size();
+    std::vector<Complex> permuted(nw);
+    const std::size_t B = static_cast<std::size_t>(o.block);
+    const time::ComplexOperator M = [&](const Complex* in, Complex* out) {
+      for (std::size_t r = 0; r < o.cells; ++r)
+        for (std::size_t a = 0; a < B; ++a) permuted[r * B + a] = in[o.cell_order[r] * B + a];
+      if (ilu5_) ilu5_->solve(permuted.data(), permuted.data());
+      else ilu4_->solve(permuted.data(), permuted.data());
+      for (std::size_t r = 0; r < o.cells; ++r)
+        for (std::size_t a = 0; a < B; ++a) out[o.cell_order[r] * B + a] = permuted[r * B + a];
+    };
+    const auto r = time::complexGmres(nw, A, M, b.data(), w.data(), o.gmres);
+    s_.krylov_solves_ += 1;
+    s_.krylov_iterations_ += r.iterations;
+    long long bits;
+    std::memcpy(&bits, &r.relative_residual, sizeof bits);
+    long long old = s_.worst_residual_bits_.load();
+    while (bits > old && !s_.worst_residual_bits_.compare_exchange_weak(old, bits)) {
+    }
+    if (!r.converged)
+      throw std::runtime_error(fmt::format("linear flutter: lambda I - J_ff at lambda = {:.6g}{:+.6g}i: GMRES reached "
+                                           "a relative residual of {:.2e} in {} iterations (flutter.linear_tolerance "
+                                           "= {:.1e})", lambda_.real(), lambda_.imag(), r.relative_residual,
+                                           r.iterations, o.gmres.tolerance));
+    std::copy(w.begin(), w.end(), x);
+  }
+
+  // J_ff v for complex v: the real and imaginary parts by two products.
+  void product(const std::vector<Complex>& v, std::vector<Complex>& y) const {
+    const std::size_t n = s_.nf_;
+    std::vector<double> re(n), im(n), a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      re[i] = v[i].real();
+      im[i] = v[i].imag();
+    }
+    // A zero part has a zero product (and no difference increment).
+    auto apply = [&](const std::vector<double>& u, std::vector<double>& r) {
+      if (std::all_of(u.begin(), u.end(), [](double z) { return z == 0.0; }))
+        std::fill(r.begin(), r.end(), 0.0);
+      else
+        s_.shifted_.flow_product(u.data(), r.data());
+    };
+    apply(re, a);
+    apply(im, b);
+    y.resize(n);
+    for (std::size_t i = 0; i < n; ++i) y[i] = Complex(a[i], b[i]);
+  }
+
+  // The elimination and the fluid solve with matrix-free products (x_d already solved in x).
+  void solveMatrixFree(Complex* x) const {
+    const auto& o = s_.shifted_;
+    const std::size_t n = s_.nf_, nw = o.cells * static_cast<std::size_t>(o.block), nv = nw + o.cells;
+    std::vector<Complex> v(n, Complex(0.0)), y;
+    for (std::size_t i = nv; i < n; ++i) v[i] = x[i];
+    product(v, y);
+    for (std::size_t i = nw; i < nv; ++i) v[i] = x[i] = (x[i] + y[i]) / lambda_;  // J_VV = 0 (checked)
+    product(v, y);
+    std::vector<Complex> b(nw), w(nw, Complex(0.0));
+    for (std::size_t i = 0; i < nw; ++i) b[i] = x[i] + y[i];
+    std::vector<Complex> full(n, Complex(0.0)), out;
+    const time::ComplexOperator A = [&](const Complex* in, Complex* res) {
+      std::copy(in, in + nw, full.begin());
+      product(full, out);
+      for (std::size_t i = 0; i < nw; ++i) res[i] = lambda_ * in[i] - out[i];
+    };
+    finish(A, b, w, x);
+  }
+
+  const LinearizedAeroelasticSystem& s_;
+  Complex lambda_;
+  std::unique_ptr<time::BlockIlu0<5, Complex>> ilu5_;
+  std::unique_ptr<time::BlockIlu0<4, Complex>> ilu4_;
+};
+
+std::unique_ptr<LinearizedAeroelasticSystem::ShiftedSolver> LinearizedAeroelasticSystem::shiftedSolver(
+    Complex lambda) const {
+  if (shifted_.iterative) return std::make_unique<IterativeSolver>(*this, lambda);
+  return std::make_unique<DirectSolver>(*this, lambda);
+}
+
 std::vector<Eigen::MatrixXcd> LinearizedAeroelasticSystem::responses(Complex lambda, int moments) const {
-  std::vector<Complex> a(jff_.size());
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = -jff_[k];
-  for (std::size_t i = 0; i < nf_; ++i) a[jff_diagonal_[i]] += lambda;
-  time::ComplexKluSolver lu(jff_pattern_, fmt::format("linear flutter: lambda I - J_ff at lambda = {:.6g}{:+.6g}i",
-                                                      lambda.real(), lambda.imag()));
-  lu.factor(a);
-  ++factorizations_;
-  lu_nonzeros_ = lu.luNonzeros();
-  const WoodburySolver solver(lu, low_rank_, -1.0);  // lambda I - J_ff = (lambda I - J_sparse) - P Q^T
+  const auto solver = shiftedSolver(lambda);
   std::vector<Eigen::MatrixXcd> out;
   Eigen::MatrixXcd X = jfs_.cast<Complex>();  // column-major: the 2m right-hand sides one after the other
   for (int k = 0; k < moments; ++k) {
-    solver.solve(X.data(), static_cast<std::size_t>(X.cols()));
+    solver->solve(X.data(), static_cast<std::size_t>(X.cols()));
     out.push_back(X);
   }
   return out;
@@ -276,19 +556,18 @@ std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem:
   // fill an LU of the whole matrix): with F = J_ff - shift I, Y = F^-1 J_fs and the modal Schur
   // complement S = J_ss - shift I - J_sf Y,
   //   x_s = S^-1 (r_s - J_sf F^-1 r_f),  x_f = F^-1 r_f - Y x_s.
-  std::vector<Complex> a(jff_.size());
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = jff_[k];
-  for (std::size_t i = 0; i < nf_; ++i) a[jff_diagonal_[i]] -= shift;
-  time::ComplexKluSolver lu(jff_pattern_, "linear flutter: J_ff - shift I (Arnoldi check)");
-  lu.factor(a);
-  ++factorizations_;
-  const WoodburySolver solver(lu, low_rank_, 1.0);  // J_ff - shift I = (J_sparse - shift I) + P Q^T
+  // F^-1 = -(shift I - J_ff)^-1.
+  const auto shifted = shiftedSolver(shift);
+  auto solveF = [&](Complex* X, std::size_t cols) {
+    shifted->solve(X, cols);
+    Eigen::Map<Eigen::MatrixXcd>(X, NF, static_cast<Eigen::Index>(cols)) *= -1.0;
+  };
   Eigen::MatrixXcd Y = jfs;
-  solver.solve(Y.data(), static_cast<std::size_t>(Y.cols()));
+  solveF(Y.data(), static_cast<std::size_t>(Y.cols()));
   const Eigen::PartialPivLU<Eigen::MatrixXcd> S(jss - shift * Eigen::MatrixXcd::Identity(M2, M2) - jsf * Y);
   auto shiftInvert = [&](const Eigen::VectorXcd& r) {
     Eigen::VectorXcd z = r.head(NF);
-    solver.solve(z.data(), 1);
+    solveF(z.data(), 1);
     Eigen::VectorXcd x(static_cast<Eigen::Index>(n));
     x.tail(M2) = S.solve(r.tail(M2) - jsf * z);
     x.head(NF) = z - Y * x.tail(M2);
@@ -583,7 +862,13 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
         rom->addShifts(g);
         std::string w;
         for (const auto& z : g) w += fmt::format(" {:.5f}i", z.imag());
-        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}", w, rom->basisSize()));
+        std::string krylov;
+        if (system->iterative() && system->krylovSolves() > 0)
+          krylov = fmt::format(" ({} GMRES solves so far, {:.0f} iterations each, worst residual {:.1e})",
+                               system->krylovSolves(),
+                               double(system->krylovIterations()) / double(system->krylovSolves()),
+                               system->worstKrylovResidual());
+        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}{}", w, rom->basisSize(), krylov));
       }
     }
     for (std::size_t k = 0; k < o.qbar.size(); ++k) {

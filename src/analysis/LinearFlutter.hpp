@@ -20,6 +20,7 @@
 // motion e^{lambda t}. One evaluation = one complex sparse LU (KLU) of lambda I - J_ff and 2m solves
 // (4m with the derivative Gamma').
 #include "structure/ModalModel.hpp"
+#include "time/ComplexGmres.hpp"
 #include "time/ComplexKluSolver.hpp"
 #include "time/CsrPattern.hpp"
 
@@ -68,6 +69,37 @@ struct LowRankFlow {
   Eigen::Index rank() const { return P.cols(); }
 };
 
+// How the shifted flow systems (lambda I - J_ff) X = B are solved. Direct: one complex sparse LU
+// (KLU) per lambda, exact, for 2-D meshes. Iterative: for meshes whose LU does not fit (3-D). J_ff
+// is block lower triangular in the order mesh d -> cell volumes V -> fluid W (the mesh rows are
+// d' = S_F q' - lambda_m (d - S_F q), the volume rows the GCL fluxes of the mesh motion, and neither
+// reads W), so
+//   x_d = b_d / (lambda - J_dd),  x_V = (b_V + J_Vd x_d) / lambda,
+//   (lambda I - J_WW) x_W = b_W + J_WV x_V + J_Wd x_d,
+// and only the fluid block is solved by GMRES, right-preconditioned by the block ILU(0) of
+// lambda I - J_WW kept to the first-order (nearest-neighbour) blocks of the exact Jacobian: no
+// fill, cost linear in the cells.
+struct ShiftedSolveOptions {
+  bool iterative = false;
+  std::size_t cells = 0;  // J_ff = [W: cells x block | V: cells | d]
+  int block = 0;          // fluid unknowns per cell (Dim + 2)
+  std::vector<std::vector<std::size_t>> preconditioner_blocks;  // per cell: sorted block columns kept
+  // The values that approximate J_WW on those blocks (CSR order of the blocks' entries, row by
+  // row, the blocks sorted): e.g. the first-order Jacobian -J1 diag(1/V). Empty: J_ff's own
+  // entries there (the exact Jacobian's near-neighbour blocks).
+  std::vector<double> preconditioner_values;
+  // The order in which the ILU(0) eliminates the cells (position -> cell; empty: the cells' own
+  // order). ILU(0) is exact along the direction that varies fastest, so putting the stiff
+  // wall-normal direction first makes it a near line solve there.
+  std::vector<std::size_t> cell_order;
+  // Matrix-free products y = J_ff v (v and y over the nf flow unknowns, real) used in place of the
+  // assembled flow block for everything but the preconditioner and the mesh rows' diagonal, e.g.
+  // differences of the right-hand side as the time-marching Newton iterations use them. Empty:
+  // the assembled values.
+  std::function<void(const double* v, double* y)> flow_product;
+  time::ComplexGmresOptions gmres;
+};
+
 class LinearizedAeroelasticSystem final : public AeroTransfer {
 public:
   // J in CSR (pattern, values) at the steady state, the offset of the structural unknowns and the
@@ -75,7 +107,7 @@ public:
   // block's part outside the pattern (may be empty).
   LinearizedAeroelasticSystem(const time::CsrPattern& pattern, const std::vector<double>& values,
                               std::size_t structure_offset, const StructuralRows& assembled_with,
-                              LowRankFlow low_rank = {});
+                              LowRankFlow low_rank = {}, ShiftedSolveOptions shifted = {});
   ~LinearizedAeroelasticSystem();
 
   std::size_t modeCount() const { return modes_; }
@@ -110,8 +142,24 @@ public:
 
   long factorizations() const { return factorizations_; }
   long luNonzeros() const { return lu_nonzeros_; }  // of the last LU of lambda I - J_ff
+  bool iterative() const { return shifted_.iterative; }
+  // Iterative solves: how many, their GMRES iterations, the worst final relative residual.
+  long krylovSolves() const { return krylov_solves_; }
+  long krylovIterations() const { return krylov_iterations_; }
+  double worstKrylovResidual() const;
+
+  // Solves (lambda I - J_ff) X = B in place (nf x cols, column-major) by the configured method.
+  class ShiftedSolver {
+  public:
+    virtual ~ShiftedSolver() = default;
+    virtual void solve(Complex* X, std::size_t cols) const = 0;
+  };
+  std::unique_ptr<ShiftedSolver> shiftedSolver(Complex lambda) const;
 
 private:
+  class DirectSolver;
+  class IterativeSolver;
+  void prepareIterative();
   std::size_t nf_ = 0, modes_ = 0;
   time::CsrPattern jff_pattern_;
   std::vector<double> jff_;                // J_ff values in jff_pattern_ (diagonal always present)
@@ -120,7 +168,14 @@ private:
   Eigen::MatrixXd gf_;                     // m x nf
   Eigen::MatrixXd gs_;                     // m x 2m
   LowRankFlow low_rank_;                   // J_ff = (sparse) + P Q^T
+  ShiftedSolveOptions shifted_;
+  time::CsrPattern pre_pattern_;            // iterative: the preconditioner's pattern (fluid rows)
+  std::vector<std::int64_t> pre_from_jff_;  // its entries' positions in jff_ (-1: not in J_ff)
+  time::CsrPattern ilu_pattern_;            // the same in the elimination order (cell_order)
+  std::vector<std::size_t> ilu_from_pre_;   // its entries' positions in pre_pattern_
   mutable std::atomic<long> factorizations_{0}, lu_nonzeros_{0};
+  mutable std::atomic<long> krylov_solves_{0}, krylov_iterations_{0};
+  mutable std::atomic<long long> worst_residual_bits_{0};  // the worst residual's double bits (>= 0)
 };
 
 // Galerkin projection of the flow block onto a rational Krylov basis: V spans

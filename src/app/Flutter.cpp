@@ -36,13 +36,14 @@ int runFlutter(const FlutterRequest& r) {
   nlohmann::json points = nlohmann::json::array();
   int exit_code = 0;
   std::vector<double> m_ok, q_ok, v_ok, w_ok;
+  std::string parameter_name = "qbar";
   auto writeBoundary = [&] {
     nlohmann::json s{{"analysis", "flutter-boundary"},
                      {"points", points},
                      {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     io::writeJson(r.out_dir + "/flutter.json", s);
     io::CsvWriter w(r.out_dir + "/boundary.csv",
-                    {"mach", "qbar_flutter", "speed_index_flutter", "omega_flutter_over_omega_alpha"});
+                    {"mach", parameter_name + "_flutter", "speed_index_flutter", "omega_flutter_over_omega_alpha"});
     for (std::size_t k = 0; k < m_ok.size(); ++k) w.row({m_ok[k], q_ok[k], v_ok[k], w_ok[k]});
     w.close();
     const std::string name = std::filesystem::path(r.case_path).stem().string();
@@ -59,18 +60,22 @@ int runFlutter(const FlutterRequest& r) {
     const std::string dir = fmt::format("{}/mach_{:.4f}", r.out_dir, r.mach[k]);
     const auto out = runOne(c, dir, r);
     fmt::print("[{}/{}] {}\n", k + 1, r.mach.size(), out.run.message);
+    // Qbar for a section, Q/Q_ref for a wing (flutter.json's "parameter").
+    const std::string parameter = out.summary.value("parameter", std::string("qbar"));
+    parameter_name = parameter;
     nlohmann::json p{{"mach", r.mach[k]},
-                     {"qbar_flutter", out.summary.value("qbar_flutter", nlohmann::json())},
+                     {"parameter", parameter},
+                     {parameter + "_flutter", out.summary.value(parameter + "_flutter", nlohmann::json())},
                      {"speed_index_flutter", out.summary.value("speed_index_flutter", nlohmann::json())},
                      {"omega_flutter_over_omega_alpha",
                       out.summary.value("omega_flutter_over_omega_alpha", nlohmann::json())},
                      {"directory", dir}};
     if (out.summary.contains("failure")) p["failure"] = out.summary["failure"];
     points.push_back(p);
-    if (p["qbar_flutter"].is_number()) {
+    if (p[parameter + "_flutter"].is_number()) {
       m_ok.push_back(r.mach[k]);
-      q_ok.push_back(p["qbar_flutter"].get<double>());
-      v_ok.push_back(p["speed_index_flutter"].get<double>());
+      q_ok.push_back(p[parameter + "_flutter"].get<double>());
+      v_ok.push_back(p["speed_index_flutter"].is_number() ? p["speed_index_flutter"].get<double>() : NAN);
       w_ok.push_back(p["omega_flutter_over_omega_alpha"].get<double>());
     }
     writeBoundary();  // after every point: a stop or a failure keeps what is done

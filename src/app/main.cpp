@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
   auto* fluttercmd = app.add_subcommand(
       "flutter",
       "Linear flutter analysis of an aeroelastic case: steady state, exact coupled Jacobian, root locus of "
-      "every structural branch and the flutter Qbar where one crosses the imaginary axis "
+      "every structural branch and the flutter Qbar (a wing: Q/Q_ref) where one crosses the imaginary axis "
       "(flutter.json, root_locus.csv, root_locus.svg); with --mach, the boundary over Mach.");
   fluttercmd->add_option("case", case_path, "Aeroelastic case file (TOML)")->required();
   fluttercmd->add_option("--mach", mach_text, "Mach numbers: 0.7,0.8 or a range FIRST:LAST:STEP");

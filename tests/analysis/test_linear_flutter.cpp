@@ -12,6 +12,7 @@
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
 #include "coupling/MonolithicAeroelasticSystem.hpp"
+#include "flow/Jacobian.hpp"
 
 #include <random>
 
@@ -165,7 +166,8 @@ namespace {
 // The linearized system of the coarse flow case at Qbar 0.5 for a section (the exact coupled
 // Jacobian of the fully implicit monolithic system at the steady state).
 std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const testing::CoarseCase& cc,
-                                                                        const structure::TypicalSection& section) {
+                                                                        const structure::TypicalSection& section,
+                                                                        bool iterative = false, bool muscl = false) {
   analysis::SectionAeroelasticOptions o;
   o.section = section;
   o.qbar = 0.5;
@@ -180,9 +182,15 @@ std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const te
   const auto pattern = *system.jacobianPattern();
   std::vector<double> values(pattern.nonzeros());
   system.jacobianMatrix(0.0, y0.data(), values.data());
+  analysis::ShiftedSolveOptions so;
+  if (iterative) {
+    so = analysis::iterativeShiftedSolve<2>(*cc.r1_, *cc.r2_, cc.geom, cc.steady.state, muscl);
+    so.gmres.tolerance = 1e-11;
+  }
   return std::make_unique<analysis::LinearizedAeroelasticSystem>(
       pattern, values, system.structureOffset(),
-      analysis::structuralRows(analysis::sectionStructure(section, o.damping_ratio, 0.5, cc.fs.mach)));
+      analysis::structuralRows(analysis::sectionStructure(section, o.damping_ratio, 0.5, cc.fs.mach)),
+      analysis::LowRankFlow{}, std::move(so));
 }
 
 }  // namespace
@@ -346,4 +354,30 @@ BOOST_AUTO_TEST_CASE(combined_modes_equal_the_coupled_jacobian_of_the_changed_se
     BOOST_TEST((rows.A - direct.A).norm() < 1e-14 * direct.A.norm());
     BOOST_TEST((rows.L - direct.L).norm() < 1e-14 * direct.L.norm());
   }
+}
+
+// The iterative shifted solves (elimination of the mesh and volume rows, GMRES with the fluid
+// block's ILU(0), of the first-order Jacobian or of the exact one on the full stencil) give the
+// direct LU's transfer matrix and derivative on the coarse flow case.
+BOOST_AUTO_TEST_CASE(iterative_shifted_solves_match_the_direct_lu) {
+  testing::CoarseCase cc;
+  analysis::SectionAeroelasticOptions o;
+  auto direct = coarseLinearized(cc, o.section);
+  double per_solve[2] = {0.0, 0.0};
+  for (const bool muscl : {false, true}) {
+    auto iterative = coarseLinearized(cc, o.section, true, muscl);
+    BOOST_TEST(iterative->iterative());
+    for (const Complex lambda : {Complex(0.0, 0.3), Complex(-0.02, 0.05), Complex(0.01, 1.2)}) {
+      const auto a = direct->evaluate(lambda, true), b = iterative->evaluate(lambda, true);
+      BOOST_TEST_INFO("lambda " << lambda << (muscl ? ", ilu0-muscl" : ", ilu0"));
+      BOOST_TEST((a.gamma - b.gamma).norm() / a.gamma.norm() < 1e-8);
+      BOOST_TEST((a.dgamma - b.dgamma).norm() / a.dgamma.norm() < 1e-7);
+    }
+    BOOST_TEST(iterative->krylovSolves() == 3 * 2 * 2 * 2);  // 3 shifts, 2 moments, 2m = 4 columns
+    BOOST_TEST(iterative->worstKrylovResidual() <= 1e-11);
+    per_solve[muscl] = double(iterative->krylovIterations()) / double(iterative->krylovSolves());
+    BOOST_TEST_MESSAGE((muscl ? "ilu0-muscl" : "ilu0") << ": GMRES iterations per solve " << per_solve[muscl]);
+  }
+  // Measured 102 and 62: the full stencil's ILU is the closer preconditioner.
+  BOOST_TEST(per_solve[1] < 0.8 * per_solve[0]);
 }

@@ -10,12 +10,15 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/CaseKeys.hpp"
 #include "analysis/Discretization.hpp"
+#include "analysis/SteadySolver.hpp"
 #include "analysis/WingAeroelastic.hpp"
+#include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "io/Case.hpp"
 #include "io/Output.hpp"
 #include "motion/SpringMesh.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,6 +26,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -168,4 +172,110 @@ BOOST_AUTO_TEST_CASE(coarse_wing_transient_and_restart) {
   const auto s = nlohmann::json::parse(f);
   BOOST_TEST(std::fabs(s["speed_index"].get<double>() - 0.3700) < 1e-4);
   BOOST_TEST(s["wind_off_modes"].size() == 4u);
+}
+
+// The assembled Jacobian of the monolithic wing system (what `aeromol flutter` linearizes) against
+// central differences of the implicit right-hand side, each column block (W, V, d, q, q') and each
+// row block separately, at the steady state of the nested coarse wing: the C-H topology (tip cut,
+// collapsed layers, far field beyond the tip) and the finite-element modes, which the extruded
+// test in test_monolithic.cpp does not have. The far field's cells are excluded from the fluid
+// block's check (see the bound below).
+namespace {
+
+template <int Dim> int checkWingJacobian(const io::Case& c, const analysis::FlowDiscretization<Dim>& disc) {
+    BOOST_REQUIRE(Dim == 3);
+    if constexpr (Dim == 3) {
+      const auto steady = analysis::solveSteady<3>(disc.residual, disc.first_order, disc.mesh.metrics,
+                                                   disc.residual.freeStreamState(), analysis::steadyOptionsFromCase(c));
+      BOOST_REQUIRE(steady.converged);
+      const auto so = analysis::sectionOptionsFromCase(c);
+      auto wo = analysis::wingOptionsFromCase(c, so);
+      auto problem = analysis::wingProblem<3>(disc.residual, disc.first_order, disc.mesh, steady.state, wo);
+      coupling::MonolithicOptions mo;
+      mo.split = coupling::MonolithicSplit::FullyImplicit;
+      mo.force_reference_area = problem.force_reference_area;
+      coupling::MonolithicAeroelasticSystem<3> sys(*problem.residual, *problem.first_order, problem.springs,
+                                                   problem.node_shapes, problem.face_shapes, problem.structure,
+                                                   problem.load_scale, mo);
+      const std::size_t n = sys.size(), m = sys.modeCount();
+      const auto y = sys.initialState(steady.state, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * m)));
+      const time::CsrPattern& p = *sys.jacobianPattern();
+      std::vector<double> J(p.nonzeros());
+      sys.jacobianMatrix(0.0, y.data(), J.data());
+      const std::size_t so_ = sys.structureOffset();
+      const std::vector<std::pair<std::size_t, std::size_t>> blocks{
+          {0, sys.volumeOffset()}, {sys.volumeOffset(), sys.meshOffset()}, {sys.meshOffset(), so_},
+          {so_, so_ + m}, {so_ + m, n}};
+      const char* names[] = {"W", "V", "d", "q", "q'"};
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        std::vector<double> v(n, 0.0), Jv(n, 0.0), fp(n), fm(n), yp(n), ym(n);
+        for (std::size_t i = blocks[b].first; i < blocks[b].second; ++i)
+          v[i] = u(rng) * (i < sys.meshOffset() ? std::fabs(y[i]) : 1.0);
+        if (b == 2)  // mesh displacements: a fraction of the node's scale, chords
+          for (std::size_t i = blocks[b].first; i < blocks[b].second; ++i) v[i] *= 1e-3;
+        for (std::size_t i = 0; i < n; ++i)
+          for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) Jv[i] += J[k] * v[p.column[k]];
+        std::vector<double> best(blocks.size(), 1e300);
+        std::vector<std::size_t> where(blocks.size(), 0);
+        for (double h : {1e-3, 1e-4, 1e-5}) {
+          for (std::size_t i = 0; i < n; ++i) {
+            yp[i] = y[i] + h * v[i];
+            ym[i] = y[i] - h * v[i];
+          }
+          sys.implicitPart(0.0, yp.data(), fp.data());
+          sys.implicitPart(0.0, ym.data(), fm.data());
+          for (std::size_t r = 0; r < blocks.size(); ++r) {
+            double err = 0.0, size = 0.0;
+            std::size_t at = 0;
+            for (std::size_t i = blocks[r].first; i < blocks[r].second; ++i) {
+              const double d = (fp[i] - fm[i]) / (2 * h);
+              // The fluid rows in the fluid and volume columns: only away from the far field (see below).
+              if (r == 0 && b <= 1) {
+                const auto q = disc.mesh.metrics.cellIjk(i / 5);
+                const auto& nc = disc.mesh.metrics.cells;
+                const int w = 3;
+                if (q.i < w || q.i >= nc[0] - w || q.j >= nc[1] - w || q.k >= nc[2] - w) continue;
+              }
+              if (std::fabs(d - Jv[i]) > err) {
+                err = std::fabs(d - Jv[i]);
+                at = i;
+              }
+              size = std::max(size, std::fabs(d));
+            }
+            const double rel = size > 0 ? err / size : err;
+            if (rel < best[r]) {
+              best[r] = rel;
+              where[r] = at;
+            }
+          }
+        }
+        for (std::size_t r = 0; r < blocks.size(); ++r) {
+          std::string cell;
+          if (where[r] < sys.volumeOffset()) {
+            const auto ijk = disc.mesh.metrics.cellIjk(where[r] / 5);
+            cell = fmt::format(" at cell ({}, {}, {}) of {} x {} x {}", ijk.i, ijk.j, ijk.k,
+                               disc.mesh.metrics.cells[0], disc.mesh.metrics.cells[1], disc.mesh.metrics.cells[2]);
+          }
+          BOOST_TEST_MESSAGE("rows " << names[r] << ", columns " << names[b] << ": relative error " << best[r] << cell);
+          BOOST_TEST_INFO("rows " << names[r] << ", columns " << names[b]);
+          // Measured: 2.5e-4 for the fluid rows in the fluid and volume columns three layers away
+          // from the far-field faces, at most 9.3e-6 for every other block. Within those layers the
+          // difference reaches 5.8e-2: the characteristic far field switches between inflow and
+          // outflow on the sign of the normal velocity, which is zero at the steady state on faces
+          // along the stream (the spanwise far field, the C's lateral boundary), so the residual
+          // is not differentiable there (a smoothed switch brings it to 7e-4; docs/linear-flutter.md).
+          BOOST_TEST(best[r] < (r == 0 && b <= 1 ? 1e-3 : 3e-5));
+        }
+      }
+    }
+    return 0;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(assembled_wing_jacobian_against_differences) {
+  const auto c = coarseWing();
+  analysis::withDiscretization(c, [&](const auto& disc) { return checkWingJacobian(c, disc); });
 }

@@ -888,3 +888,41 @@ BOOST_AUTO_TEST_CASE(wing_mesh_deformed_by_the_modes) {
     checkOneLineError(e);
   }
 }
+
+// `aeromol flutter` on a wing (issue 15 item 9): the root locus in Q/Q_ref of the four
+// finite-element modes by the iterative shifted solves (the 3-D default), with the speed index
+// V* = 0.37 sqrt(Q/Q_ref) and the documented outputs. (Iterative against direct solves:
+// tests/analysis/test_linear_flutter.cpp; a cheap reduced model here, for the time.)
+BOOST_AUTO_TEST_CASE(wing_linear_flutter_root_locus) {
+  TempDir dir;
+  const std::string wing = sourceDir() + "/models/agard445_6.toml";
+  const fs::path out = dir.path / "wing_flutter";
+  const auto r = run(dir, withSets({"flutter", wing, "--out", out.string()},
+                                   {"mesh.coarsening=4", "flutter.q_ratio_first=0.8", "flutter.q_ratio_last=1.2",
+                                    "flutter.q_ratio_step=0.2", "flutter.reduced_moments=2", "flutter.shift_ratio=3",
+                                    "flutter.classical=false"}));
+  BOOST_TEST(r.code == 0, r.err);
+  const auto s = readJson(out / "flutter.json");
+  BOOST_TEST(s["parameter"].get<std::string>() == "q_ratio");
+  BOOST_TEST(s.contains("q_ratio_flutter"));
+  BOOST_TEST(s["statistics"]["linear_solver"].get<std::string>() == "iterative");
+  BOOST_TEST(s["statistics"]["krylov"]["solves"].get<long>() > 0);
+  BOOST_TEST(s["statistics"]["krylov"]["worst_relative_residual"].get<double>() <= 1e-8);
+  BOOST_TEST(fs::exists(out / "root_locus.svg"));
+  BOOST_TEST(slurp(out / "root_locus.csv").rfind("q_ratio,", 0) == 0u);
+  BOOST_REQUIRE(s["modes"].size() == 4u);
+  for (std::size_t m = 0; m < 4; ++m) {
+    const auto& b = s["modes"][m];
+    BOOST_REQUIRE(b["q_ratio"].size() == 3u);
+    BOOST_TEST(b["q_ratio"][1].get<double>() == 1.0);
+    // Each branch is followed from its wind-off mode (the table's 9.545, 40.35, 50.22, 97.67 Hz;
+    // omega_alpha 239.3 rad/s) and keeps the branches' order.
+    const double wind_off[] = {0.2506, 1.0594, 1.3186, 2.5644};
+    const double w = b["omega_over_omega_alpha"][0].get<double>();
+    BOOST_TEST_INFO("mode " << m + 1);
+    BOOST_TEST(std::fabs(w / wind_off[m] - 1.0) < 0.8);
+    if (m > 0) BOOST_TEST(w > s["modes"][m - 1]["omega_over_omega_alpha"][0].get<double>());
+  }
+  for (const auto& x : s["crossings"])
+    BOOST_TEST(std::fabs(x["speed_index"].get<double>() - 0.3700 * std::sqrt(x["q_ratio"].get<double>())) < 1e-4);
+}
