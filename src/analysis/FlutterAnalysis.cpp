@@ -465,6 +465,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
         std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(nf), Jv);
       };
     }
+    so.gmres.interrupt = [&control] { return control.stop && control.stop->load() != 0; };
     so.gmres.tolerance = c.real("flutter.linear_tolerance");
     so.gmres.restart = static_cast<int>(c.integer("flutter.krylov_restart"));
     so.gmres.max_iterations = static_cast<int>(c.integer("flutter.krylov_max_iterations"));

@@ -345,6 +345,9 @@ private:
         for (std::size_t a = 0; a < B; ++a) out[o.cell_order[r] * B + a] = permuted[r * B + a];
     };
     const auto r = time::complexGmres(nw, A, M, b.data(), w.data(), o.gmres);
+    if (r.interrupted)
+      throw std::runtime_error(fmt::format("linear flutter: lambda I - J_ff at lambda = {:.6g}{:+.6g}i: stopped",
+                                           lambda_.real(), lambda_.imag()));
     s_.krylov_solves_ += 1;
     s_.krylov_iterations_ += r.iterations;
     long long bits;
@@ -937,7 +940,11 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
       }
     }
   } catch (const std::runtime_error& e) {
-    r.failure = e.what();  // everything computed so far is kept
+    // A solve interrupted by a stop request ends as the stop it is, not as a failure.
+    if (o.stop_requested && o.stop_requested())
+      r.stopped = true;
+    else
+      r.failure = e.what();  // everything computed so far is kept
   } catch (const Stopped&) {
     r.stopped = true;
   }

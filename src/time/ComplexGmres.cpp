@@ -50,6 +50,11 @@ ComplexGmresResult complexGmres(std::size_t n, const ComplexOperator& A, const C
     H.setZero();
     int k = 0;
     for (; k < m && res.iterations < o.max_iterations; ++k) {
+      if (o.interrupt && o.interrupt()) {
+        res.interrupted = true;
+        res.relative_residual = std::abs(g(k)) / bnorm;
+        return res;
+      }
       ++res.iterations;
       preconditioner(V.col(k).data(), z.data());
       A(z.data(), w.data());

@@ -13,12 +13,15 @@ struct ComplexGmresOptions {
   double tolerance = 1e-9;  // on |b - A x| / |b|
   int restart = 80;         // Krylov vectors per cycle
   int max_iterations = 3000;
+  // Polled every iteration: true ends the solve at once (`interrupted`), e.g. on a stop signal.
+  std::function<bool()> interrupt;
 };
 
 struct ComplexGmresResult {
   int iterations = 0;
   double relative_residual = 0.0;  // |b - A x| / |b| at the end (recomputed, not the recurrence)
   bool converged = false;
+  bool interrupted = false;
 };
 
 using ComplexOperator = std::function<void(const std::complex<double>* in, std::complex<double>* out)>;

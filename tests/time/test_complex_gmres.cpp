@@ -100,6 +100,16 @@ BOOST_AUTO_TEST_CASE(reports_a_run_that_does_not_converge) {
   BOOST_TEST(r.iterations == 7);
   BOOST_TEST(r.relative_residual > 1e-12);
   BOOST_TEST(std::abs(r.relative_residual - (b - A * x).norm() / b.norm()) <= 1e-14);
+  // An interrupt ends the solve at once.
+  int polls = 0;
+  o.max_iterations = 100;
+  o.interrupt = [&polls] { return ++polls > 3; };
+  x.setZero();
+  const auto stopped = time::complexGmres(n, multiply(A), identity, b.data(), x.data(), o);
+  BOOST_TEST(stopped.interrupted);
+  BOOST_TEST(!stopped.converged);
+  BOOST_TEST(stopped.iterations == 3);
+  o.interrupt = nullptr;
   // A zero right-hand side gives x = 0 at once.
   const Eigen::VectorXcd zero = Eigen::VectorXcd::Zero(n);
   const auto z = time::complexGmres(n, multiply(A), identity, zero.data(), x.data(), o);
