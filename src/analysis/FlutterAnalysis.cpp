@@ -32,12 +32,9 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The root-locus points of `prefix`_first .. _last in steps of _step (prefix "flutter.qbar" or
-// "flutter.q_ratio").
+// "flutter.q_ratio"; an ascending range is already required when the case is read, CaseKeys).
 std::vector<double> locusPoints(const io::Case& c, const std::string& prefix) {
   const double first = c.real(prefix + "_first"), last = c.real(prefix + "_last"), step = c.real(prefix + "_step");
-  if (last < first)
-    throw std::invalid_argument(fmt::format("{}: {}_last = {} is below {}_first = {}: expected an ascending range",
-                                            c.source(), prefix, last, prefix, first));
   const long n = std::lround(std::floor((last - first) / step + 1e-9));
   if (n > 10000)
     throw std::invalid_argument(fmt::format("{}: {}_first..{}_last in steps of {}_step gives {} points: expected at "
@@ -309,9 +306,10 @@ template <int Dim> FlutterStructure<Dim> flutterStructure(const io::Case& c, con
       WingStructure w = wing;
       w.q_ratio = q;
       const WingScales sc = wingScales(w, mach, area);
+      const structure::StateSpace ss = wingStateSpace(w, sc);
       StructuralRows r;
-      r.A = wingStateSpace(w, sc).A;
-      r.L = wingStateSpace(w, sc).B * sc.load_scale;
+      r.A = ss.A;
+      r.L = ss.B * sc.load_scale;
       r.omega_alpha_flow = sc.omega_alpha_flow;
       return r;
     };
