@@ -32,7 +32,11 @@ struct Synthetic {
       for (int j = 0; j < 2 * m; ++j) Jfs(i, j) = u(rng);
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < nf; ++j) Gf(i, j) = 0.2 * u(rng);
-    Gs = 0.05 * Eigen::MatrixXd::Random(m, 2 * m);
+    // From the same generator (not Eigen's Random, whose global state would make the system depend
+    // on how many were built before it, i.e. on the order of the tests).
+    Gs = Eigen::MatrixXd::Zero(m, 2 * m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < 2 * m; ++j) Gs(i, j) = 0.05 * u(rng);
   }
   analysis::StructuralRows rows(double qbar) const {
     analysis::StructuralRows r;
