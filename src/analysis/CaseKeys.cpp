@@ -610,6 +610,24 @@ io::Schema buildSchema() {
           "2m solves each with the shift's LU).")
           .atLeast(1)
           .atMost(8));
+  add(Def("flutter.reduced_basis", kText, std::string("auto"),
+          "aeromol flutter: how the reduced model's basis is built: moments (shifts on the imaginary axis "
+          "flutter.shift_ratio apart, 2m responses times flutter.reduced_moments at each), greedy (one solve per "
+          "tangent: the responses to the wind-off eigenvectors at the first and last point, then round by "
+          "round at the root-locus points of largest predicted error, full-system residual times the eigenvalue "
+          "change per unit residual seen so far, until enriching a branch moves its eigenvalue by at most "
+          "flutter.greedy_tolerance), auto (moments with direct solves, greedy with iterative ones).")
+          .oneOf({"auto", "moments", "greedy"}));
+  add(Def("flutter.greedy_tolerance", kReal, 1e-4,
+          "aeromol flutter, greedy basis: a branch is done when enriching the model at its worst point moves "
+          "that eigenvalue by at most this (the change of lambda in modulus, per omega_alpha).")
+          .above(0)
+          .atMost(0.1));
+  add(Def("flutter.greedy_max_solves", kInt, I{120},
+          "aeromol flutter, greedy basis: most solves spent on the basis before the crossings are refined (the "
+          "rounds stop there and flutter.json says not converged).")
+          .atLeast(1)
+          .atMost(100000));
   add(Def("flutter.linear_solver", kText, std::string("auto"),
           "aeromol flutter: how the shifted flow systems (lambda I - J) are solved: direct (one complex sparse "
           "LU each, exact), iterative (GMRES on the fluid block with its block ILU(0), after eliminating the "

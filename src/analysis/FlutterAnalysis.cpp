@@ -483,6 +483,11 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.reduced_model = c.flag("flutter.reduced_model");
   lo.shift_ratio = c.real("flutter.shift_ratio");
   lo.moments = static_cast<int>(c.integer("flutter.reduced_moments"));
+  const std::string basis_key = c.text("flutter.reduced_basis");
+  lo.basis = basis_key == "greedy" || (basis_key == "auto" && linear.iterative()) ? LinearFlutterOptions::Basis::greedy
+                                                                                  : LinearFlutterOptions::Basis::moments;
+  lo.greedy_tolerance = c.real("flutter.greedy_tolerance");
+  lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
   lo.parameters = fs.parameters;
   lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
@@ -494,6 +499,11 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     }
   });
   const double locus_seconds = since(t_locus);
+  if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy && !r.greedy_converged && !r.stopped &&
+      r.failure.empty())
+    fmt::print(stderr, "{}: M {}: warning: the greedy reduced model reached flutter.greedy_max_solves = {} before "
+                       "every branch was within flutter.greedy_tolerance (the crossings are still refined exactly)\n",
+               c.source(), mach, lo.greedy_max_solves);
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& br : r.branches) {
     nlohmann::json jm{{P, nlohmann::json::array()},
@@ -530,6 +540,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     s["sensitivities"] = js;
   }
   s["statistics"] = {{"unknowns", pattern.rows()},
+                     {"reduced_basis_kind", !r.reduced ? "none" : lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy" : "moments"},
                      {"jacobian_nonzeros", pattern.nonzeros()},
                      {"jacobian_seconds", jacobian_seconds},
                      {"root_locus_seconds", locus_seconds},
@@ -540,8 +551,23 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                         for (const auto& z : r.shifts) w.push_back(z.imag());
                         return w;
                       }()},
+                     {"reduced_shifts_real", [&] {
+                        std::vector<double> w;
+                        for (const auto& z : r.shifts) w.push_back(z.real());
+                        return w;
+                      }()},
+                     {"reduced_solves", r.reduced_solves},
                      {"lu_nonzeros", linear.luNonzeros()},
                      {"linear_solver", linear.iterative() ? "iterative" : "direct"}};
+  if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy) {
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const auto& g : r.greedy_rounds)
+      rounds.push_back({{"basis", g.basis},
+                        {"worst_residual", finiteOrNull(g.worst_residual)},
+                        {"worst_change", finiteOrNull(g.worst_change)}});
+    s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"converged", r.greedy_converged},
+                                 {"rounds", rounds}};
+  }
   if (linear.iterative())
     s["statistics"]["krylov"] = {{"solves", linear.krylovSolves()},
                                  {"iterations", linear.krylovIterations()},

@@ -229,7 +229,7 @@ public:
     s.lu_nonzeros_ = lu_.luNonzeros();
     woodbury_ = std::make_unique<WoodburySolver>(lu_, s.low_rank_, -1.0);  // (lambda I - J_sparse) - P Q^T
   }
-  void solve(Complex* X, std::size_t cols) const override { woodbury_->solve(X, cols); }
+  void solve(Complex* X, std::size_t cols, const Complex* = nullptr) const override { woodbury_->solve(X, cols); }
 
 private:
   time::ComplexKluSolver lu_;
@@ -264,14 +264,14 @@ public:
     ++s.factorizations_;
   }
 
-  void solve(Complex* X, std::size_t cols) const override {
+  void solve(Complex* X, std::size_t cols, const Complex* guess = nullptr) const override {
     const int n = static_cast<int>(cols);
     std::vector<std::string> error(cols);
 #pragma omp parallel for schedule(dynamic, 1) if (!omp_in_parallel()) \
     num_threads(std::max(1, std::min(n, time::threadCount())))
     for (int c = 0; c < n; ++c) {
       try {
-        solveOne(X + static_cast<std::size_t>(c) * s_.nf_);
+        solveOne(X + static_cast<std::size_t>(c) * s_.nf_, guess ? guess + static_cast<std::size_t>(c) * s_.nf_ : nullptr);
       } catch (const std::exception& e) {
         error[static_cast<std::size_t>(c)] = e.what();
       }
@@ -281,14 +281,14 @@ public:
   }
 
 private:
-  void solveOne(Complex* x) const {
+  void solveOne(Complex* x, const Complex* guess) const {
     const auto& o = s_.shifted_;
     const auto& p = s_.jff_pattern_;
     const std::size_t nw = o.cells * static_cast<std::size_t>(o.block), nv = nw + o.cells;
     auto diagonal = [&](std::size_t i) { return s_.jff_[s_.jff_diagonal_[i]]; };
     for (std::size_t i = nv; i < s_.nf_; ++i) x[i] /= lambda_ - diagonal(i);  // mesh
     if (o.flow_product) {
-      solveMatrixFree(x);
+      solveMatrixFree(x, guess);
       return;
     }
     for (std::size_t i = nw; i < nv; ++i) {                                   // cell volumes
@@ -300,6 +300,7 @@ private:
       x[i] = sum / (lambda_ - diagonal(i));
     }
     std::vector<Complex> b(nw), w(nw, Complex(0.0));
+    if (guess) std::copy(guess, guess + nw, w.begin());
     for (std::size_t i = 0; i < nw; ++i) {  // the fluid's right-hand side
       Complex sum = x[i];
       for (auto k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
@@ -385,7 +386,7 @@ private:
   }
 
   // The elimination and the fluid solve with matrix-free products (x_d already solved in x).
-  void solveMatrixFree(Complex* x) const {
+  void solveMatrixFree(Complex* x, const Complex* guess) const {
     const auto& o = s_.shifted_;
     const std::size_t n = s_.nf_, nw = o.cells * static_cast<std::size_t>(o.block), nv = nw + o.cells;
     std::vector<Complex> v(n, Complex(0.0)), y;
@@ -394,6 +395,7 @@ private:
     for (std::size_t i = nw; i < nv; ++i) v[i] = x[i] = (x[i] + y[i]) / lambda_;  // J_VV = 0 (checked)
     product(v, y);
     std::vector<Complex> b(nw), w(nw, Complex(0.0));
+    if (guess) std::copy(guess, guess + nw, w.begin());
     for (std::size_t i = 0; i < nw; ++i) b[i] = x[i] + y[i];
     std::vector<Complex> full(n, Complex(0.0)), out;
     const time::ComplexOperator A = [&](const Complex* in, Complex* res) {
@@ -479,25 +481,60 @@ Transfer CombinedModes::evaluate(Complex lambda, bool derivative) {
   return t;
 }
 
-void ReducedAeroTransfer::addShifts(const std::vector<Complex>& shifts) {
+void ReducedAeroTransfer::addShifts(const std::vector<Complex>& shifts, int moments) {
   const int n = static_cast<int>(shifts.size());
   std::vector<std::vector<Eigen::MatrixXcd>> X(shifts.size());
   std::vector<std::string> error(shifts.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
   for (int k = 0; k < n; ++k) {
     try {
-      X[static_cast<std::size_t>(k)] = full_.responses(shifts[static_cast<std::size_t>(k)], moments_);
+      X[static_cast<std::size_t>(k)] = full_.responses(shifts[static_cast<std::size_t>(k)], moments);
     } catch (const std::exception& e) {
       error[static_cast<std::size_t>(k)] = e.what();
     }
   }
   for (const auto& e : error)
     if (!e.empty()) throw std::runtime_error(e);
-  for (std::size_t k = 0; k < shifts.size(); ++k) {
-    shifts_.push_back(shifts[k]);
+  shifts_.insert(shifts_.end(), shifts.begin(), shifts.end());
+  solves_ += static_cast<long>(shifts.size()) * moments * full_.flowToStructure().cols();
+  extend(X);
+}
+
+void ReducedAeroTransfer::addTangents(const std::vector<Tangent>& tangents) {
+  const int n = static_cast<int>(tangents.size());
+  std::vector<std::vector<Eigen::MatrixXcd>> X(tangents.size());
+  std::vector<std::string> error(tangents.size());
+  const Eigen::MatrixXcd jfs = full_.flowToStructure().cast<Complex>();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
+  for (int k = 0; k < n; ++k) {
+    const auto& t = tangents[static_cast<std::size_t>(k)];
+    try {
+      Eigen::MatrixXcd x = jfs * t.direction;
+      // The model's own solution as the iterative solve's start: it already has a small residual
+      // there (ReducedAeroTransfer::residual), so GMRES has less to reduce.
+      Eigen::VectorXcd guess;
+      if (V_.cols() > 0) {
+        const Eigen::Index r = V_.cols();
+        guess = V_ * (t.lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * t.direction);
+      }
+      full_.shiftedSolver(t.lambda)->solve(x.data(), 1, guess.size() ? guess.data() : nullptr);
+      X[static_cast<std::size_t>(k)] = {std::move(x)};
+    } catch (const std::exception& e) {
+      error[static_cast<std::size_t>(k)] = e.what();
+    }
+  }
+  for (const auto& e : error)
+    if (!e.empty()) throw std::runtime_error(e);
+  for (const auto& t : tangents) shifts_.push_back(t.lambda);
+  solves_ += n;
+  extend(X);
+}
+
+void ReducedAeroTransfer::extend(const std::vector<std::vector<Eigen::MatrixXcd>>& X) {
+  for (const auto& responses : X) {
     // Orthonormal extension of the basis (Gram-Schmidt twice per column; dependent columns dropped).
     std::vector<Eigen::VectorXcd> kept;
-    for (const auto& Xk : X[k])
+    for (const auto& Xk : responses)
       for (Eigen::Index c = 0; c < Xk.cols(); ++c) {
         Eigen::VectorXcd w = Xk.col(c);
         const double norm0 = w.norm();
@@ -527,6 +564,16 @@ void ReducedAeroTransfer::addShifts(const std::vector<Complex>& shifts) {
   }
   br_ = V_.adjoint() * full_.flowToStructure().cast<Complex>();
   cr_ = full_.forceOfFlow().cast<Complex>() * V_;
+}
+
+double ReducedAeroTransfer::residual(Complex lambda, const Eigen::VectorXcd& direction) const {
+  if (V_.cols() == 0) throw std::logic_error("reduced aerodynamic model without shifts");
+  const Eigen::VectorXcd b = full_.flowToStructure().cast<Complex>() * direction;
+  const Eigen::Index r = V_.cols();
+  const Eigen::VectorXcd y = (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * direction);
+  const Eigen::MatrixXcd x = V_ * y;
+  const Eigen::VectorXcd res = b - lambda * x + full_.multiplyFlow(x);
+  return res.norm() / std::max(b.norm(), 1e-300);
 }
 
 Transfer ReducedAeroTransfer::evaluate(Complex lambda, bool derivative) {
@@ -681,6 +728,7 @@ RootLocusPoint locusPoint(double qbar, const AeroelasticEigenvalue& e, double w_
   p.omega = e.lambda.imag() / w_alpha;
   p.modal_content = modalContent(e.right, m);
   p.iterations = e.iterations;
+  p.right = e.right;
   return p;
 }
 
@@ -724,6 +772,7 @@ FlutterCrossing locateCrossing(AeroTransfer& model, const StructuralFamily& fami
     c.lambda = e.lambda;
     c.omega = e.lambda.imag() / s.omega_alpha_flow;
     c.modal_content = modalContent(e.right, m);
+    c.right = e.right;
     if (std::abs(sigma) <= o.crossing_tolerance) return c;
     if ((sigma > 0) == onset) hi = q; else lo = q;
     const auto [dA, dL] = structuralDerivative(family, q);
@@ -831,6 +880,191 @@ std::vector<Complex> windOff(const Eigen::MatrixXd& A) {
 
 namespace {
 
+// The iterative solves so far, for progress lines (empty for direct solves).
+std::string krylovNote(const LinearizedAeroelasticSystem& system) {
+  if (!system.iterative() || system.krylovSolves() == 0) return {};
+  return fmt::format(" ({} GMRES solves so far, {:.0f} iterations each, worst residual {:.1e})", system.krylovSolves(),
+                     double(system.krylovIterations()) / double(system.krylovSolves()), system.worstKrylovResidual());
+}
+
+// A branch whose eigenvalue did not converge at a Qbar point: where and from what guess (the
+// greedy basis enriches the model there and tries again).
+struct BranchNotConverged : std::runtime_error {
+  BranchNotConverged(const std::string& what, Complex g, Eigen::VectorXcd d)
+      : std::runtime_error(what), guess(g), direction(std::move(d)) {}
+  Complex guess;
+  Eigen::VectorXcd direction;
+};
+
+// Every branch over o.qbar on `model`, continued in Qbar from the wind-off eigenpairs `start`
+// (appended to `branches`, so what was done is kept if a point fails).
+void followBranches(AeroTransfer& model, const StructuralFamily& family, const LinearFlutterOptions& o,
+                    const std::vector<Complex>& start, const std::vector<Eigen::VectorXcd>& start_vectors,
+                    std::size_t m, std::vector<std::vector<RootLocusPoint>>& branches,
+                    const std::function<void(const std::string&)>& progress) {
+  branches.assign(m, {});
+  for (std::size_t k = 0; k < o.qbar.size(); ++k) {
+    const double qbar = o.qbar[k];
+    const StructuralRows s = family(qbar);
+    std::string line = fmt::format("Qbar {:.5g}:", qbar);
+    for (std::size_t b = 0; b < m; ++b) {
+      auto& br = branches[b];
+      // Guess: the previous points' normalized eigenvalue, extrapolated linearly in Qbar.
+      Complex guess;
+      if (br.empty())
+        guess = start[b];
+      else if (br.size() == 1)
+        guess = Complex(br.back().sigma, br.back().omega) * s.omega_alpha_flow;
+      else {
+        const auto& p1 = br[br.size() - 1];
+        const auto& p0 = br[br.size() - 2];
+        const Complex z1(p1.sigma, p1.omega), z0(p0.sigma, p0.omega);
+        guess = (z1 + (z1 - z0) * (qbar - p1.qbar) / (p1.qbar - p0.qbar)) * s.omega_alpha_flow;
+      }
+      const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
+      if (!e.converged)
+        throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: branch {} did not converge in {} Newton "
+                                             "iterations (last lambda/omega_alpha = {:.6g}{:+.6g}i)",
+                                             qbar, b + 1, e.iterations, e.lambda.real() / s.omega_alpha_flow,
+                                             e.lambda.imag() / s.omega_alpha_flow),
+                                 guess, br.empty() ? start_vectors[b] : br.back().right);
+      br.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
+      line += fmt::format(" mode {} sigma/w_a {:+.5f} w/w_a {:.5f};", b + 1, br.back().sigma, br.back().omega);
+    }
+    for (std::size_t b = 1; b < m; ++b)
+      for (std::size_t c = 0; c < b; ++c)
+        if (std::abs(branches[b].back().lambda - branches[c].back().lambda) < 1e-6 * s.omega_alpha_flow)
+          throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
+                                               "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1));
+    if (progress) progress(line);
+  }
+}
+
+// The oscillatory eigenpairs of A (Im lambda > 0), by frequency.
+std::vector<std::pair<Complex, Eigen::VectorXcd>> windOffPairs(const Eigen::MatrixXd& A) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<std::pair<Complex, Eigen::VectorXcd>> w;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
+    if (es.eigenvalues()(i).imag() > 0) w.emplace_back(es.eigenvalues()(i), es.eigenvectors().col(i).normalized());
+  std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first.imag() < b.first.imag(); });
+  return w;
+}
+
+// The greedy basis (LinearFlutterOptions::Basis::greedy): see there.
+void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model, const StructuralFamily& family,
+                      const LinearFlutterOptions& o, const std::vector<Complex>& start,
+                      const std::vector<Eigen::VectorXcd>& start_vectors, std::size_t m, LinearFlutterResult& r,
+                      const std::function<void()>& checkStop,
+                      const std::function<void(const std::string&)>& progress) {
+  std::vector<ReducedAeroTransfer::Tangent> initial;
+  for (double q : {o.qbar.front(), o.qbar.back()})
+    for (const auto& [lambda, v] : windOffPairs(family(q).A)) {
+      // (A wing's A does not change with Q/Q_ref: its wind-off pairs are the same at both ends.)
+      const bool known = std::any_of(initial.begin(), initial.end(), [&](const auto& t) {
+        return std::abs(t.lambda - lambda) <= 1e-12 * std::abs(lambda);
+      });
+      if (!known) initial.push_back({lambda, v});
+    }
+  checkStop();
+  rom.addTangents(initial);
+  if (progress)
+    progress(fmt::format("greedy reduced model: {} wind-off tangents, basis {}{}", initial.size(), rom.basisSize(),
+                         krylovNote(system)));
+  const auto group = static_cast<std::size_t>(std::max(1, time::threadCount()));
+  std::vector<bool> done(m, false);
+  std::vector<double> gain(m, NAN), last_change(m, INFINITY);
+  r.greedy_converged = false;
+  while (true) {
+    checkStop();
+    std::vector<std::vector<RootLocusPoint>> branches;
+    try {
+      followBranches(model, family, o, start, start_vectors, m, branches, {});
+    } catch (const BranchNotConverged& f) {
+      // The model is too poor there to follow the branch: enrich it at the guess.
+      if (rom.solves() + 1 > o.greedy_max_solves) throw;
+      rom.addTangents({{f.guess, f.direction}});
+      r.greedy_rounds.push_back({rom.basisSize(), NAN, NAN});
+      if (progress) progress(fmt::format("greedy reduced model: {} (enriched there), basis {}", f.what(), rom.basisSize()));
+      continue;
+    }
+    // Each branch's worst point by the full-system residual of the reduced solution, and its
+    // predicted eigenvalue error: the residual times the branch's gain (the eigenvalue change per
+    // unit residual its last enrichment showed; unknown before its first one).
+    struct Candidate {
+      double residual, predicted;
+      std::size_t branch, point;
+    };
+    std::vector<Candidate> candidates, seconds;
+    for (std::size_t b = 0; b < m; ++b) {
+      const auto& br = branches[b];
+      std::vector<double> res(br.size());
+      const int n = static_cast<int>(br.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
+      for (int k = 0; k < n; ++k)
+        res[static_cast<std::size_t>(k)] = rom.residual(br[static_cast<std::size_t>(k)].lambda,
+                                                        br[static_cast<std::size_t>(k)].right);
+      const auto worst = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
+      const double predicted = std::isfinite(gain[b]) ? gain[b] * res[worst] : INFINITY;
+      done[b] = last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance;
+      if (done[b]) continue;
+      candidates.push_back({res[worst], predicted, b, worst});
+      // Its worst point at least two points away from the first: to keep every thread busy when
+      // fewer branches than threads are left.
+      std::size_t second = br.size();
+      for (std::size_t k = 0; k < br.size(); ++k)
+        if ((k + 2 <= worst || k >= worst + 2) && (second == br.size() || res[k] > res[second])) second = k;
+      if (second < br.size())
+        seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
+    }
+    if (candidates.empty()) {
+      r.greedy_converged = true;
+      break;
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+      return a.predicted != b.predicted ? a.predicted > b.predicted : a.residual > b.residual;
+    });
+    auto byPriority = [](const Candidate& a, const Candidate& b) {
+      return a.predicted != b.predicted ? a.predicted > b.predicted : a.residual > b.residual;
+    };
+    std::sort(seconds.begin(), seconds.end(), byPriority);
+    for (const auto& c : seconds)
+      if (candidates.size() < group) candidates.push_back(c);
+    if (candidates.size() > group) candidates.resize(group);
+    if (rom.solves() + static_cast<long>(candidates.size()) > o.greedy_max_solves) break;
+    std::vector<ReducedAeroTransfer::Tangent> t;
+    for (const auto& c : candidates) {
+      const auto& p = branches[c.branch][c.point];
+      t.push_back({p.lambda, p.right});
+    }
+    rom.addTangents(t);
+    LinearFlutterResult::GreedyRound gr;
+    gr.basis = rom.basisSize();
+    std::string line;
+    // A branch picked twice in a round keeps the larger change and gain.
+    for (const auto& c : candidates) {
+      last_change[c.branch] = 0.0;
+      gain[c.branch] = NAN;
+    }
+    for (const auto& c : candidates) {
+      const auto& p = branches[c.branch][c.point];
+      const StructuralRows s = family(p.qbar);
+      const auto e = solveAeroelasticEigenvalue(model, s, p.lambda, o.eigen);
+      const double change = e.converged ? std::abs(e.lambda - p.lambda) / s.omega_alpha_flow : INFINITY;
+      last_change[c.branch] = std::max(last_change[c.branch], change);
+      if (c.residual > 0 && std::isfinite(change))
+        gain[c.branch] = std::isfinite(gain[c.branch]) ? std::max(gain[c.branch], change / c.residual)
+                                                       : change / c.residual;
+      gr.worst_residual = std::max(gr.worst_residual, c.residual);
+      gr.worst_change = std::max(gr.worst_change, change);
+      line += fmt::format(" mode {} at Qbar {:.5g} (residual {:.1e}) moved {:.1e};", c.branch + 1, p.qbar, c.residual,
+                          change);
+    }
+    r.greedy_rounds.push_back(gr);
+    if (progress)
+      progress(fmt::format("greedy reduced model: basis {}:{}{}", rom.basisSize(), line, krylovNote(system)));
+  }
+}
+
 // The root locus on `exact` (system: the linearized system it is, for the reduced model and the
 // factorization count; null for any other model, e.g. tabulated forces: no reduced model then).
 LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* system, std::size_t m,
@@ -853,8 +1087,13 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
     if (o.stop_requested && o.stop_requested()) throw Stopped{};
   };
   r.branches.assign(m, {});
+  std::vector<Eigen::VectorXcd> start_vectors;
+  for (const auto& w : windOffPairs(family(o.qbar.front()).A)) start_vectors.push_back(w.second);
+  const bool greedy = o.reduced_model && o.basis == LinearFlutterOptions::Basis::greedy;
   try {
-    if (o.reduced_model) {
+    if (greedy) {
+      buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, checkStop, progress);
+    } else if (o.reduced_model) {
       const auto shifts = coveringShifts(start, windOff(family(o.qbar.back()).A), o.shift_ratio);
       // In groups of the thread count, so that a stop request is seen between groups.
       const std::size_t group = static_cast<std::size_t>(std::max(1, time::threadCount()));
@@ -865,49 +1104,10 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
         rom->addShifts(g);
         std::string w;
         for (const auto& z : g) w += fmt::format(" {:.5f}i", z.imag());
-        std::string krylov;
-        if (system->iterative() && system->krylovSolves() > 0)
-          krylov = fmt::format(" ({} GMRES solves so far, {:.0f} iterations each, worst residual {:.1e})",
-                               system->krylovSolves(),
-                               double(system->krylovIterations()) / double(system->krylovSolves()),
-                               system->worstKrylovResidual());
-        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}{}", w, rom->basisSize(), krylov));
+        if (progress) progress(fmt::format("reduced model: shifts{}, basis {}{}", w, rom->basisSize(), krylovNote(*system)));
       }
     }
-    for (std::size_t k = 0; k < o.qbar.size(); ++k) {
-      const double qbar = o.qbar[k];
-      const StructuralRows s = family(qbar);
-      std::string line = fmt::format("Qbar {:.5g}:", qbar);
-      for (std::size_t b = 0; b < m; ++b) {
-        auto& br = r.branches[b];
-        // Guess: the previous points' normalized eigenvalue, extrapolated linearly in Qbar.
-        Complex guess;
-        if (br.empty())
-          guess = start[b];
-        else if (br.size() == 1)
-          guess = Complex(br.back().sigma, br.back().omega) * s.omega_alpha_flow;
-        else {
-          const auto& p1 = br[br.size() - 1];
-          const auto& p0 = br[br.size() - 2];
-          const Complex z1(p1.sigma, p1.omega), z0(p0.sigma, p0.omega);
-          guess = (z1 + (z1 - z0) * (qbar - p1.qbar) / (p1.qbar - p0.qbar)) * s.omega_alpha_flow;
-        }
-        const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
-        if (!e.converged)
-          throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branch {} did not converge in {} Newton "
-                                               "iterations (last lambda/omega_alpha = {:.6g}{:+.6g}i)",
-                                               qbar, b + 1, e.iterations, e.lambda.real() / s.omega_alpha_flow,
-                                               e.lambda.imag() / s.omega_alpha_flow));
-        br.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
-        line += fmt::format(" mode {} sigma/w_a {:+.5f} w/w_a {:.5f};", b + 1, br.back().sigma, br.back().omega);
-      }
-      for (std::size_t b = 1; b < m; ++b)
-        for (std::size_t c = 0; c < b; ++c)
-          if (std::abs(r.branches[b].back().lambda - r.branches[c].back().lambda) < 1e-6 * s.omega_alpha_flow)
-            throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
-                                                 "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1));
-      if (progress) progress(line);
-    }
+    followBranches(model, family, o, start, start_vectors, m, r.branches, progress);
     // Crossings: located on the model; with the reduced model, refined by adding the crossing's own
     // frequency as a shift (Gamma and Gamma' then exact there) until it no longer moves.
     for (std::size_t b = 0; b < m; ++b) {
@@ -922,7 +1122,10 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
         if (o.reduced_model) {
           for (int pass = 0; pass < 6; ++pass) {
             checkStop();
-            rom->addShift(Complex(0.0, c.lambda.imag()));
+            if (greedy)
+              rom->addTangents({{c.lambda, c.right}});
+            else
+              rom->addShift(Complex(0.0, c.lambda.imag()));
             const FlutterCrossing next =
                 locateCrossing(model, family, b, lo, hi, onset, c.qbar, Complex(0.0, c.omega), o, m);
             const std::pair<double, double> change{std::abs(next.qbar - c.qbar), std::abs(next.omega - c.omega)};
@@ -957,6 +1160,13 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
     }
   if (r.flutter && r.failure.empty() && !r.stopped) {
     try {
+      // The sensitivities need Gamma at the flutter point in every direction (the modes change with
+      // the parameter) and Gamma' along the eigenvector: a tangential basis has neither, so the
+      // flutter point's full responses and first moments are added (4m solves).
+      if (greedy && !o.parameters.empty()) {
+        checkStop();
+        rom->addShifts({r.flutter->lambda}, 2);
+      }
       for (const auto& par : o.parameters) {
         r.sensitivities.push_back(flutterSensitivity(model, family, *r.flutter, par, o, m));
         const auto& x = r.sensitivities.back();
@@ -974,6 +1184,7 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
   }
   r.factorizations = system ? system->factorizations() - f0 : 0;
   r.reduced_basis = rom ? rom->basisSize() : 0;
+  r.reduced_solves = rom ? rom->solves() : 0;
   if (rom) r.shifts = rom->shifts();
   r.reduced = rom;
   return r;

@@ -149,10 +149,12 @@ public:
   double worstKrylovResidual() const;
 
   // Solves (lambda I - J_ff) X = B in place (nf x cols, column-major) by the configured method.
+  // `guess` (nf x cols, or null): an approximate solution the iterative method starts from (the
+  // direct one ignores it).
   class ShiftedSolver {
   public:
     virtual ~ShiftedSolver() = default;
-    virtual void solve(Complex* X, std::size_t cols) const = 0;
+    virtual void solve(Complex* X, std::size_t cols, const Complex* guess = nullptr) const = 0;
   };
   std::unique_ptr<ShiftedSolver> shiftedSolver(Complex lambda) const;
 
@@ -183,20 +185,41 @@ private:
 //   Gamma_r(lambda) = G_s + (G_f V) (lambda I - V^H J_ff V)^-1 V^H J_fs
 // matches Gamma and Gamma' at every shift (two moments each). One complex LU per shift; every
 // evaluation after that is dense algebra of the basis size (4m per shift).
+//
+// Tangential shifts (addTangents): the response to one motion direction s only,
+// x = (lambda I - J_ff)^-1 J_fs s, one solve instead of 2m per moment. If x lies in the basis, the
+// reduced Gamma_r(lambda) s equals Gamma(lambda) s (Galerkin: (lambda - V^H J V) y = V^H b has the
+// exact solution's coordinates), so an eigenpair (lambda, s) of the full model at which the model
+// was enriched is one of the reduced model too. That is what the greedy basis of the root locus
+// builds on (LinearFlutterOptions::basis).
 class ReducedAeroTransfer final : public AeroTransfer {
 public:
   ReducedAeroTransfer(LinearizedAeroelasticSystem& full, int moments) : full_(full), moments_(moments) {}
   void addShift(Complex s) { addShifts({s}); }
   // The shifts' LUs run concurrently on the run's threads (time::threadCount()); the basis is
   // extended in the order given, so the model does not depend on the thread count.
-  void addShifts(const std::vector<Complex>& s);
+  void addShifts(const std::vector<Complex>& s) { addShifts(s, moments_); }
+  void addShifts(const std::vector<Complex>& s, int moments);
+  struct Tangent {
+    Complex lambda;
+    Eigen::VectorXcd direction;  // 2m: (q, q')
+  };
+  // One solve per tangent, concurrently as addShifts.
+  void addTangents(const std::vector<Tangent>& t);
+  // The reduced solution's relative residual in the full flow system at (lambda, s):
+  // |J_fs s - (lambda I - J_ff) V y| / |J_fs s|, y the reduced solution. One product with J_ff, no
+  // solve: the greedy basis' error indicator.
+  double residual(Complex lambda, const Eigen::VectorXcd& direction) const;
   const std::vector<Complex>& shifts() const { return shifts_; }
   std::size_t basisSize() const { return static_cast<std::size_t>(V_.cols()); }
+  long solves() const { return solves_; }  // right-hand sides solved with the full flow block
   Transfer evaluate(Complex lambda, bool derivative) override;
 
 private:
+  void extend(const std::vector<std::vector<Eigen::MatrixXcd>>& responses);
   LinearizedAeroelasticSystem& full_;
   int moments_;
+  long solves_ = 0;
   std::vector<Complex> shifts_;
   Eigen::MatrixXcd V_, Jr_, br_, cr_;
 };
@@ -250,6 +273,7 @@ struct RootLocusPoint {
   double sigma = 0.0, omega = 0.0;   // per omega_alpha
   std::vector<double> modal_content;  // |q_i| / max_j |q_j| of the eigenvector
   int iterations = 0;
+  Eigen::VectorXcd right;  // the eigenvector (q, q')
 };
 
 struct FlutterCrossing {
@@ -262,6 +286,7 @@ struct FlutterCrossing {
   std::vector<double> modal_content;
   // Reduced model: how far the last enrichment moved the crossing (Qbar; omega per omega_alpha).
   double refinement_qbar_change = 0.0, refinement_omega_change = 0.0;
+  Eigen::VectorXcd right;  // the eigenvector (q, q')
 };
 
 // A structural parameter p whose effect on the flutter point is wanted: the structural rows at
@@ -299,8 +324,23 @@ struct LinearFlutterOptions {
   // adding its own frequency as a shift until it moves less than the tolerances (so that the
   // crossing is that of the exact Gamma). false: the exact Gamma at every Newton iteration.
   bool reduced_model = true;
+  // How the reduced model's basis is built:
+  // - moments: shifts on the imaginary axis covering every branch (shift_ratio apart), the 2m
+  //   responses and their moments at each (2m * moments solves per shift);
+  // - greedy: tangential shifts (ReducedAeroTransfer::addTangents, one solve each, started from
+  //   the model's own solution) at the wind-off eigenpairs of the first and the last Qbar; then,
+  //   round after round, at the root-locus points of largest predicted error: each branch's point
+  //   of largest full-system residual (ReducedAeroTransfer::residual) times the branch's gain, the
+  //   eigenvalue change per unit residual its last enrichment caused. A branch is done when its
+  //   last enrichment moved the eigenvalue, and its predicted error, by at most greedy_tolerance
+  //   (|d lambda| / omega_alpha). Each round enriches one point per thread. Far fewer solves than
+  //   the moments when each is expensive (3-D); the crossings are then refined by tangents too.
+  enum class Basis { moments, greedy };
+  Basis basis = Basis::moments;
   double shift_ratio = 1.5;
   int moments = 4;  // per shift: Gamma and its first moments-1 derivatives are matched there
+  double greedy_tolerance = 1e-4;
+  int greedy_max_solves = 120;  // the greedy rounds stop there (reported as not converged)
   // Sensitivities of the first onset (LinearFlutterResult::sensitivities), checked by finite
   // differences of the re-located crossing if `sensitivity_check`.
   std::vector<StructuralParameter> parameters;
@@ -319,6 +359,16 @@ struct LinearFlutterResult {
   // The reduced model as refined at the crossings (null: exact Gamma); it refers to the system.
   std::shared_ptr<ReducedAeroTransfer> reduced;
   std::vector<FlutterSensitivity> sensitivities;  // of `flutter`, per options.parameters
+  // Greedy basis: per round, the basis size after it, the largest residual found and the largest
+  // eigenvalue change its enrichment caused (per omega_alpha); converged: every branch within the
+  // tolerance before the solve limit.
+  struct GreedyRound {
+    std::size_t basis = 0;
+    double worst_residual = 0.0, worst_change = 0.0;
+  };
+  std::vector<GreedyRound> greedy_rounds;
+  bool greedy_converged = false;
+  long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
   bool stopped = false;  // by stop_requested
 };

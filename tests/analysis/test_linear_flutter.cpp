@@ -14,6 +14,7 @@
 #include "coupling/MonolithicAeroelasticSystem.hpp"
 #include "flow/Jacobian.hpp"
 
+#include <iomanip>
 #include <random>
 
 using namespace aeromol;
@@ -142,14 +143,41 @@ BOOST_AUTO_TEST_CASE(reduced_model_matches_the_moments_at_its_shifts) {
   BOOST_TEST((red2.dgamma - exact2.dgamma).norm() / exact2.dgamma.norm() < 1e-9);
 }
 
+// A tangential shift (one solve) makes the reduced model exact along its direction at its shift,
+// and only there: the greedy basis' premise.
+BOOST_AUTO_TEST_CASE(tangential_shift_is_exact_along_its_direction) {
+  const Synthetic s;
+  auto lin = s.linearized(0.5);
+  analysis::ReducedAeroTransfer rom(*lin, 4);
+  const Complex l0(-0.02, 0.45);
+  Eigen::VectorXcd d(2 * s.m);
+  for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = Complex(1.0 + 0.3 * double(i), 0.2 - 0.1 * double(i));
+  rom.addTangents({{l0, d}});
+  BOOST_TEST(rom.basisSize() == 1u);
+  BOOST_TEST(rom.solves() == 1);
+  const Eigen::VectorXcd exact = lin->evaluate(l0, false).gamma * d;
+  BOOST_TEST((rom.evaluate(l0, false).gamma * d - exact).norm() / exact.norm() < 1e-10);
+  BOOST_TEST(rom.residual(l0, d) < 1e-10);
+  // Another direction at the same shift, and the same direction elsewhere, are not exact.
+  Eigen::VectorXcd other = Eigen::VectorXcd::Zero(2 * s.m);
+  other(0) = 1.0;
+  const Eigen::VectorXcd exact_other = lin->evaluate(l0, false).gamma * other;
+  BOOST_TEST((rom.evaluate(l0, false).gamma * other - exact_other).norm() / exact_other.norm() > 1e-6);
+  BOOST_TEST(rom.residual(l0, other) > 1e-6);
+  BOOST_TEST(rom.residual(Complex(0.0, 1.2), d) > 1e-6);
+}
+
 BOOST_AUTO_TEST_CASE(crossing_is_where_the_whole_jacobian_has_an_imaginary_eigenvalue) {
   const Synthetic s;
   auto lin = s.linearized(0.5);
   analysis::LinearFlutterOptions o;
   for (int k = 1; k <= 30; ++k) o.qbar.push_back(0.1 * k);
-  for (bool reduced : {false, true}) {
+  for (int variant : {0, 1, 2}) {
+    const bool reduced = variant > 0;
     o.reduced_model = reduced;
+    o.basis = variant == 2 ? analysis::LinearFlutterOptions::Basis::greedy : analysis::LinearFlutterOptions::Basis::moments;
     const auto r = analysis::linearFlutter(*lin, [&](double q) { return s.rows(q); }, o);
+    if (variant == 2) BOOST_TEST(r.greedy_converged);
     BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
     BOOST_TEST_REQUIRE(!r.crossings.empty(), "the synthetic system has no crossing in Qbar 0.1 ... 3");
     for (const auto& c : r.crossings) {
@@ -227,6 +255,42 @@ BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
   BOOST_TEST((red.dgamma - exact.dgamma).norm() / exact.dgamma.norm() < 1e-7);
 }
 
+// The greedy basis on the coarse flow case: the root locus of every branch within the greedy
+// tolerance of the full model's (no reduced model) at every point, with fewer than half the solves
+// of the moment-matching basis (measured 26 against 176).
+BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
+  testing::CoarseCase cc;
+  analysis::SectionAeroelasticOptions so;
+  auto lin = coarseLinearized(cc, so.section);
+  const analysis::StructuralFamily family = [&](double q) {
+    return analysis::structuralRows(analysis::sectionStructure(so.section, so.damping_ratio, q, cc.fs.mach));
+  };
+  analysis::LinearFlutterOptions o;
+  for (int k = 1; k <= 12; ++k) o.qbar.push_back(0.25 * k);
+  o.reduced_model = false;
+  const auto full = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(full.failure.empty(), full.failure);
+  o.reduced_model = true;
+  const auto moments = analysis::linearFlutter(*lin, family, o);
+  o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  const auto greedy = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(greedy.failure.empty(), greedy.failure);
+  BOOST_TEST(greedy.greedy_converged);
+  BOOST_TEST_MESSAGE("greedy " << greedy.reduced_solves << " solves, moments " << moments.reduced_solves << "; "
+                               << full.crossings.size() << " crossings");
+  BOOST_TEST(greedy.reduced_solves < moments.reduced_solves / 2);
+  for (std::size_t b = 0; b < full.branches.size(); ++b)
+    for (std::size_t k = 0; k < full.branches[b].size(); ++k) {
+      const auto &f = full.branches[b][k], &g = greedy.branches[b][k];
+      BOOST_TEST(std::abs(Complex(f.sigma - g.sigma, f.omega - g.omega)) < o.greedy_tolerance,
+                 "branch " << b + 1 << " Qbar " << f.qbar << ": full " << f.sigma << " " << f.omega << ", greedy "
+                           << g.sigma << " " << g.omega);
+    }
+  // (At M 0.5 the section does not flutter below Qbar 3; the synthetic test above checks the
+  // greedy basis' crossings.)
+  BOOST_TEST(greedy.crossings.size() == full.crossings.size());
+}
+
 namespace {
 
 // The synthetic system with its modes replaced by combinations C of the assembled ones, assembled
@@ -273,15 +337,19 @@ BOOST_AUTO_TEST_CASE(flutter_sensitivity_matches_whole_analyses_of_the_perturbed
   analysis::LinearFlutterOptions o;
   for (int k = 1; k <= 30; ++k) o.qbar.push_back(0.1 * k);
   o.parameters = {par};
-  for (bool reduced : {false, true}) {
+  for (int variant : {0, 1, 2}) {
+    const bool reduced = variant > 0;
     o.reduced_model = reduced;
+    o.basis = variant == 2 ? analysis::LinearFlutterOptions::Basis::greedy : analysis::LinearFlutterOptions::Basis::moments;
     const auto r = analysis::linearFlutter(*lin, [&](double q) { return s.rows(q); }, o);
+    if (variant == 2) BOOST_TEST(r.greedy_converged);
     BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
     BOOST_TEST_REQUIRE(r.flutter.has_value());
     BOOST_TEST_REQUIRE(r.sensitivities.size() == 1u);
     const auto& x = r.sensitivities[0];
     BOOST_TEST(std::abs(x.dqbar) > 1e-3, "the parameter must move the flutter point: " << x.dqbar);
-    BOOST_TEST(std::abs(x.dqbar - x.dqbar_check) < 1e-6 * std::abs(x.dqbar), x.dqbar << " vs " << x.dqbar_check);
+    BOOST_TEST(std::abs(x.dqbar - x.dqbar_check) < 1e-6 * std::abs(x.dqbar),
+               "variant " << variant << ": " << std::setprecision(10) << x.dqbar << " vs " << x.dqbar_check);
     BOOST_TEST(std::abs(x.domega - x.domega_check) < 1e-6 * std::max(1e-3, std::abs(x.domega)),
                x.domega << " vs " << x.domega_check);
     if (reduced) continue;
