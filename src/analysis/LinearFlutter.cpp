@@ -504,28 +504,38 @@ void ReducedAeroTransfer::addTangents(const std::vector<Tangent>& tangents) {
   const int n = static_cast<int>(tangents.size());
   std::vector<std::vector<Eigen::MatrixXcd>> X(tangents.size());
   std::vector<std::string> error(tangents.size());
+  std::vector<Complex> used(tangents.size());
   const Eigen::MatrixXcd jfs = full_.flowToStructure().cast<Complex>();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
   for (int k = 0; k < n; ++k) {
     const auto& t = tangents[static_cast<std::size_t>(k)];
-    try {
+    auto solveAt = [&](Complex lambda) {
       Eigen::MatrixXcd x = jfs * t.direction;
       // The model's own solution as the iterative solve's start: it already has a small residual
       // there (ReducedAeroTransfer::residual), so GMRES has less to reduce.
       Eigen::VectorXcd guess;
       if (V_.cols() > 0) {
         const Eigen::Index r = V_.cols();
-        guess = V_ * (t.lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * t.direction);
+        guess = V_ * (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * t.direction);
       }
-      full_.shiftedSolver(t.lambda)->solve(x.data(), 1, guess.size() ? guess.data() : nullptr);
+      full_.shiftedSolver(lambda)->solve(x.data(), 1, guess.size() ? guess.data() : nullptr);
       X[static_cast<std::size_t>(k)] = {std::move(x)};
+      used[static_cast<std::size_t>(k)] = lambda;
+    };
+    try {
+      try {
+        solveAt(t.lambda);
+      } catch (const std::runtime_error&) {
+        if (!t.axis_fallback || t.lambda.real() == 0.0) throw;
+        solveAt(Complex(0.0, t.lambda.imag()));  // on the axis, where the flow block is best conditioned
+      }
     } catch (const std::exception& e) {
       error[static_cast<std::size_t>(k)] = e.what();
     }
   }
   for (const auto& e : error)
     if (!e.empty()) throw std::runtime_error(e);
-  for (const auto& t : tangents) shifts_.push_back(t.lambda);
+  for (const auto& l : used) shifts_.push_back(l);
   solves_ += n;
   extend(X);
 }
@@ -934,8 +944,9 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
     for (std::size_t b = 1; b < m; ++b)
       for (std::size_t c = 0; c < b; ++c)
         if (std::abs(branches[b].back().lambda - branches[c].back().lambda) < 1e-6 * s.omega_alpha_flow)
-          throw std::runtime_error(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
-                                               "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1));
+          throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
+                                               "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1),
+                                   branches[b].back().lambda, branches[b].back().right);
     if (progress) progress(line);
   }
 }
@@ -949,6 +960,10 @@ std::vector<std::pair<Complex, Eigen::VectorXcd>> windOffPairs(const Eigen::Matr
   std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first.imag() < b.first.imag(); });
   return w;
 }
+
+// Largest -Re/Im lambda at which the greedy basis enriches (strongly damped points are enriched
+// at this ratio instead).
+constexpr double kGreedyDampingRatio = 0.3;
 
 // The greedy basis (LinearFlutterOptions::Basis::greedy): see there.
 void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model, const StructuralFamily& family,
@@ -980,9 +995,12 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     try {
       followBranches(model, family, o, start, start_vectors, m, branches, {});
     } catch (const BranchNotConverged& f) {
-      // The model is too poor there to follow the branch: enrich it at the guess.
+      // The model is too poor there to follow the branch (or two branches fell onto one eigenvalue
+      // of it): enrich it there, unless that adds nothing new.
       if (rom.solves() + 1 > o.greedy_max_solves) throw;
+      const std::size_t before = rom.basisSize();
       rom.addTangents({{f.guess, f.direction}});
+      if (rom.basisSize() == before) throw;
       r.greedy_rounds.push_back({rom.basisSize(), NAN, NAN});
       if (progress) progress(fmt::format("greedy reduced model: {} (enriched there), basis {}", f.what(), rom.basisSize()));
       continue;
@@ -1034,7 +1052,12 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     std::vector<ReducedAeroTransfer::Tangent> t;
     for (const auto& c : candidates) {
       const auto& p = branches[c.branch][c.point];
-      t.push_back({p.lambda, p.right});
+      // Strongly damped points are enriched nearer the imaginary axis: deep in the left half-plane
+      // lambda I - J_ff approaches the fluid's own spectrum, and GMRES stalls there (measured: at
+      // M 0.499 on the coarse wing a first-round point at Re/Im lambda = -0.79 stopped at 2e-2).
+      t.push_back({Complex(std::max(p.lambda.real(), -kGreedyDampingRatio * std::abs(p.lambda.imag())),
+                           p.lambda.imag()),
+                   p.right, true});
     }
     rom.addTangents(t);
     LinearFlutterResult::GreedyRound gr;

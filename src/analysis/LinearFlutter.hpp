@@ -203,6 +203,8 @@ public:
   struct Tangent {
     Complex lambda;
     Eigen::VectorXcd direction;  // 2m: (q, q')
+    // If the solve at lambda fails (GMRES does not reach its tolerance), solve at i Im lambda.
+    bool axis_fallback = false;
   };
   // One solve per tangent, concurrently as addShifts.
   void addTangents(const std::vector<Tangent>& t);

@@ -890,17 +890,18 @@ BOOST_AUTO_TEST_CASE(wing_mesh_deformed_by_the_modes) {
 }
 
 // `aeromol flutter` on a wing (issue 15 item 9): the root locus in Q/Q_ref of the four
-// finite-element modes by the iterative shifted solves (the 3-D default), with the speed index
-// V* = 0.37 sqrt(Q/Q_ref) and the documented outputs. (Iterative against direct solves:
-// tests/analysis/test_linear_flutter.cpp; a cheap reduced model here, for the time.)
+// finite-element modes by the iterative shifted solves and the greedy reduced model (the 3-D
+// defaults), with the speed index V* = 0.37 sqrt(Q/Q_ref) and the documented outputs. (Iterative
+// against direct solves, greedy against the full model: tests/analysis/test_linear_flutter.cpp.)
+// The small wing's mode-1 damping at Q_ref is the one the moment-matching model gave on
+// 2026-12-17 (-0.0013 omega_alpha, docs/linear-flutter.md), an independent basis.
 BOOST_AUTO_TEST_CASE(wing_linear_flutter_root_locus) {
   TempDir dir;
   const std::string wing = sourceDir() + "/models/agard445_6.toml";
   const fs::path out = dir.path / "wing_flutter";
   const auto r = run(dir, withSets({"flutter", wing, "--out", out.string()},
                                    {"mesh.coarsening=4", "flutter.q_ratio_first=0.8", "flutter.q_ratio_last=1.2",
-                                    "flutter.q_ratio_step=0.2", "flutter.reduced_moments=2", "flutter.shift_ratio=3",
-                                    "flutter.classical=false"}));
+                                    "flutter.q_ratio_step=0.2", "flutter.classical=false"}));
   BOOST_TEST(r.code == 0, r.err);
   const auto s = readJson(out / "flutter.json");
   BOOST_TEST(s["parameter"].get<std::string>() == "q_ratio");
@@ -908,6 +909,12 @@ BOOST_AUTO_TEST_CASE(wing_linear_flutter_root_locus) {
   BOOST_TEST(s["statistics"]["linear_solver"].get<std::string>() == "iterative");
   BOOST_TEST(s["statistics"]["krylov"]["solves"].get<long>() > 0);
   BOOST_TEST(s["statistics"]["krylov"]["worst_relative_residual"].get<double>() <= 1e-8);
+  BOOST_TEST(s["statistics"]["reduced_basis_kind"].get<std::string>() == "greedy");
+  BOOST_TEST(s["statistics"]["greedy"]["converged"].get<bool>());
+  BOOST_TEST(std::fabs(s["modes"][0]["sigma_over_omega_alpha"][1].get<double>() - (-0.0013)) < 5e-4);
+  BOOST_REQUIRE(s["q_ratio_flutter"].is_number());
+  BOOST_TEST(s["q_ratio_flutter"].get<double>() > 1.0);
+  BOOST_TEST(s["q_ratio_flutter"].get<double>() < 1.2);
   BOOST_TEST(fs::exists(out / "root_locus.svg"));
   BOOST_TEST(slurp(out / "root_locus.csv").rfind("q_ratio,", 0) == 0u);
   BOOST_REQUIRE(s["modes"].size() == 4u);
