@@ -514,10 +514,7 @@ void ReducedAeroTransfer::addTangents(const std::vector<Tangent>& tangents) {
       // The model's own solution as the iterative solve's start: it already has a small residual
       // there (ReducedAeroTransfer::residual), so GMRES has less to reduce.
       Eigen::VectorXcd guess;
-      if (V_.cols() > 0) {
-        const Eigen::Index r = V_.cols();
-        guess = V_ * (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * t.direction);
-      }
+      if (V_.cols() > 0) guess = reducedSolution(lambda, t.direction);
       full_.shiftedSolver(lambda)->solve(x.data(), 1, guess.size() ? guess.data() : nullptr);
       X[static_cast<std::size_t>(k)] = {std::move(x)};
       used[static_cast<std::size_t>(k)] = lambda;
@@ -576,12 +573,15 @@ void ReducedAeroTransfer::extend(const std::vector<std::vector<Eigen::MatrixXcd>
   cr_ = full_.forceOfFlow().cast<Complex>() * V_;
 }
 
+Eigen::VectorXcd ReducedAeroTransfer::reducedSolution(Complex lambda, const Eigen::VectorXcd& direction) const {
+  const Eigen::Index r = V_.cols();
+  return V_ * (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * direction);
+}
+
 double ReducedAeroTransfer::residual(Complex lambda, const Eigen::VectorXcd& direction) const {
   if (V_.cols() == 0) throw std::logic_error("reduced aerodynamic model without shifts");
   const Eigen::VectorXcd b = full_.flowToStructure().cast<Complex>() * direction;
-  const Eigen::Index r = V_.cols();
-  const Eigen::VectorXcd y = (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * direction);
-  const Eigen::MatrixXcd x = V_ * y;
+  const Eigen::VectorXcd x = reducedSolution(lambda, direction);
   const Eigen::VectorXcd res = b - lambda * x + full_.multiplyFlow(x);
   return res.norm() / std::max(b.norm(), 1e-300);
 }

@@ -219,6 +219,8 @@ public:
 
 private:
   void extend(const std::vector<std::vector<Eigen::MatrixXcd>>& responses);
+  // The reduced model's flow response V (lambda I - J_r)^-1 V^H J_fs s (nf), for the basis so far.
+  Eigen::VectorXcd reducedSolution(Complex lambda, const Eigen::VectorXcd& direction) const;
   LinearizedAeroelasticSystem& full_;
   int moments_;
   long solves_ = 0;
