@@ -257,6 +257,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   const WingAeroelasticOptions wo = wing ? wingOptionsFromCase(c, o) : WingAeroelasticOptions{};
   const double t_end = c.real("aeroelastic.duration");
   const long steps = std::lround(t_end / o.march.dt);
+  requireStableExplicitStep(c, disc, o.march.dt, "aeroelastic.dt");
   const long checkpoint_every = c.integer("aeroelastic.checkpoint_every");
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
   SteadyOptions steady_options = steadyOptionsFromCase(c);
@@ -273,6 +274,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
     return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {} (its last state is in {}/state.bin)", c.source(),
                                                   steady.failure, out_dir)};
   }
+  for (const auto& r : steady.restarts) fmt::print(stderr, "aeromol: steady start: {}\n", r);
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   // The structural model: the typical section, or a wing's finite-element modes.
@@ -416,7 +418,9 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
                      {"substeps", st.substeps}};
   s["wall_seconds"] = wall;
   s["march_wall_seconds"] = loop_wall;
-  s["steady"] = {{"iterations", steady.history.back().iteration}, {"residual_drop_orders", steady.drop_orders}};
+  s["steady"] = {{"iterations", steady.history.back().iteration},
+                 {"residual_drop_orders", steady.drop_orders},
+                 {"restarts", steady.restarts}};
   if (!failure.empty()) s["failure"] = failure;
   if (stopped) s["stopped"] = "signal";
   s["mesh"] = m.toJson();

@@ -128,6 +128,14 @@ void crossKeyRules(const io::Case& c) {
   const bool coupled = stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
                        StagePreconditioner::CoupledKlu;
   const auto integrator = time::integratorNames().parse(c.text("time.integrator"), "time.integrator");
+  // Minmod's kinks (at every sign change and wherever |a| = b|b|) make R piecewise smooth, and at
+  // the shocks and extrema some are active at the solution: the steady Newton iteration stalls at
+  // 3-6 orders and every implicit step fails its first Newton iteration (docs/reliability.md).
+  if (type != AnalysisType::Steady && c.text("scheme.limiter") == "minmod")
+    throw io::CaseError(fmt::format("{}: scheme.limiter = \"minmod\"{} with analysis.type = \"{}\": minmod is not "
+                                    "differentiable, so the steady start stalls and every implicit step fails its "
+                                    "Newton iteration; use van-albada (docs/reliability.md)",
+                                    src, c.describeOrigin("scheme.limiter"), c.text("analysis.type")));
   if ((type == AnalysisType::Forced || type == AnalysisType::Pulse) && (klu_direct || coupled))
     throw io::CaseError(src + ": " +
                         (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
@@ -142,6 +150,13 @@ void crossKeyRules(const io::Case& c) {
     throw io::CaseError(src +
                         ": coupling.scheme = \"subiterated\" repeats each flow step and needs an "
                         "ARKODE time.integrator, not \"cvode-bdf\"");
+  // monolithic-imex always integrates with ARKODE's additive (IMEX) pair; another integrator
+  // would be silently replaced.
+  if (scheme == coupling::CouplingSchemeKind::MonolithicImex && integrator != time::IntegratorKind::ArkodeDirk)
+    throw io::CaseError(fmt::format("{}: time.integrator = \"{}\"{} with coupling.scheme = \"monolithic-imex\": that "
+                                    "scheme integrates with ARKODE's IMEX pair (its implicit half is the DIRK table, "
+                                    "time.table); for another integrator use coupling.scheme = \"monolithic-implicit\"",
+                                    src, c.text("time.integrator"), c.describeOrigin("time.integrator")));
   const std::string& table = c.text("time.table");
   if (scheme == coupling::CouplingSchemeKind::MonolithicImex && !table.empty() &&
       (table.rfind("ARKODE_ARK", 0) != 0 || table.find("_DIRK_") == std::string::npos))
@@ -310,7 +325,8 @@ io::Schema buildSchema() {
           .atMost(1));
   add(Def("scheme.limiter", kText, std::string("van-albada"),
           "Slope limiter applied to the MUSCL reconstruction (none gives the unlimited scheme, "
-          "suitable only for flows without shocks).")
+          "suitable only for flows without shocks; minmod is not differentiable, which defeats Newton's "
+          "method, so only steady analyses accept it).")
           .oneOf(flow::limiterNames().names()));
   add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
           "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
@@ -340,6 +356,11 @@ io::Schema buildSchema() {
           "counts as converged.")
           .above(0));
   add(Def("steady.cfl_initial", kReal, 5.0, "CFL number of the first iteration.").above(0));
+  add(Def("steady.positivity_restarts", kInt, I{2},
+          "Restarts from the initial state, each with steady.cfl_initial divided by 5, after an update that "
+          "leaves a cell's density or pressure negative even when relaxed (the output says so).")
+          .atLeast(0)
+          .atMost(5));
   add(Def("steady.cfl_max", kReal, 1.0e12, "Upper limit of the CFL number as it grows.").above(0));
   add(Def("steady.ser_exponent", kReal, 1.0,
           "Switched-evolution-relaxation exponent p in CFL = cfl_initial * (R0/R)^p, with R0 the "
@@ -408,7 +429,9 @@ io::Schema buildSchema() {
   // [time]
   add(Def("time.integrator", kText, std::string("arkode-dirk"),
           "SUNDIALS time integrator: arkode-dirk (ARKODE, diagonally implicit Runge-Kutta), "
-          "arkode-erk (ARKODE, explicit Runge-Kutta) or cvode-bdf (CVODE, variable-order BDF).")
+          "arkode-erk (ARKODE, explicit Runge-Kutta; with fixed steps refused beyond CFL 4 in the smallest "
+          "cell) or cvode-bdf (CVODE, variable-order BDF). coupling.scheme = monolithic-imex takes only "
+          "arkode-dirk (the implicit half of its IMEX pair).")
           .oneOf(caseIntegratorNames()));
   add(Def("time.table", kText, std::string(""),
           "ARKODE Butcher table name (e.g. ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_SDIRK_2_1_2, "
@@ -706,6 +729,10 @@ std::vector<std::string> caseWarnings(const io::Case& c) {
   if (std::abs(alpha) > 10)
     w.push_back(fmt::format("{}: flow.alpha_deg = {}: beyond 10 degrees the inviscid (Euler) answer is rarely "
                             "physical", c.source(), alpha));
+  if (c.text("scheme.limiter") == "minmod" && c.real("steady.residual_drop") > 4)
+    w.push_back(fmt::format("{}: scheme.limiter = minmod is not differentiable: Newton's method typically stalls "
+                            "at 3-6 orders with it (steady.residual_drop = {}; docs/reliability.md)",
+                            c.source(), c.real("steady.residual_drop")));
   if (c.text("analysis.type") == "aeroelastic" && qbar > 2)
     w.push_back(fmt::format("{}: aeroelastic.qbar = {} is above the validated range (up to 2)", c.source(), qbar));
   return w;

@@ -7,6 +7,9 @@
 #include "analysis/Setup.hpp"
 #include "flow/EulerResidual.hpp"
 
+#include <fmt/format.h>
+
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -40,6 +43,48 @@ template <int Dim> std::unique_ptr<FlowDiscretization<Dim>> makeDiscretization(c
   if (Dim == 3 && scheme.far_field == flow::FarFieldState::PointVortex)
     throw std::invalid_argument(c.source() + ": scheme.far_field = point-vortex is a 2-D far field, but the mesh is 3-D");
   return std::make_unique<FlowDiscretization<Dim>>(std::move(mesh), freeStreamFromCase(c), scheme);
+}
+
+// Explicit Runge-Kutta steps are stable only up to a CFL number of order one on the local time
+// step V / sum_d(|u.S_d| + a|S_d|) of the smallest cell (the MUSCL operator's spectrum reaches
+// about that radius; ARKODE's explicit tables are stable to about 2-3 times it on the axes). On
+// the clustered C-mesh that step is ~1e-4 c/a_inf, so a fixed-step arkode-erk run at an implicit
+// scheme's step blows up within its first steps. Refused before the steady start, from the
+// free-stream state: beyond kMaxExplicitCfl no explicit table is stable.
+inline constexpr double kMaxExplicitCfl = 4.0;
+
+struct ExplicitStepLimit {
+  double dt = 0.0;  // the local time step at CFL 1 of the most restrictive cell
+  mesh::CellIndex cell;
+};
+
+template <int Dim> ExplicitStepLimit explicitStepLimit(const FlowDiscretization<Dim>& disc) {
+  std::vector<double> lambda;
+  disc.residual.spectralRadius(disc.mesh.metrics, disc.residual.freeStreamState().data(), lambda);
+  ExplicitStepLimit lim{std::numeric_limits<double>::infinity(), {}};
+  for (std::size_t c = 0; c < lambda.size(); ++c) {
+    const double dt = disc.mesh.metrics.volume[c] / lambda[c];
+    if (dt < lim.dt) lim = {dt, disc.mesh.metrics.cellIjk(c)};
+  }
+  return lim;
+}
+
+// Throws io::CaseError if the case marches a fixed-step explicit integrator with step dt (case key
+// dt_key) beyond kMaxExplicitCfl times the explicit limit.
+template <int Dim>
+void requireStableExplicitStep(const io::Case& c, const FlowDiscretization<Dim>& disc, double dt,
+                               const std::string& dt_key) {
+  const time::IntegratorOptions o = integratorOptionsFromCase(c);
+  if (o.kind != time::IntegratorKind::ArkodeErk || !o.fixed_step) return;
+  const ExplicitStepLimit lim = explicitStepLimit(disc);
+  const double cfl = dt / lim.dt;
+  if (cfl <= kMaxExplicitCfl) return;
+  throw io::CaseError(fmt::format(
+      "{}: time.integrator = \"arkode-erk\" with fixed steps: {} = {:.6g} is CFL {:.3g} in cell (i={}, j={}{}), "
+      "where explicit Runge-Kutta steps are stable up to CFL 1-3; use a step of at most "
+      "{:.3g} (CFL 1), time.adaptive = true, or an implicit time.integrator",
+      c.source(), dt_key, dt, cfl, lim.cell.i, lim.cell.j, Dim == 3 ? fmt::format(", k={}", lim.cell.k) : "",
+      lim.dt));
 }
 
 // Builds the case's mesh and calls f(const FlowDiscretization<Dim>&) at the mesh's dimension (the

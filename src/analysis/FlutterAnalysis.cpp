@@ -416,7 +416,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                        steady_options);
   s["steady"] = {{"iterations", steady.history.empty() ? 0 : steady.history.back().iteration},
                  {"residual_drop_orders", steady.drop_orders},
-                 {"wall_seconds", steady.wall_seconds}};
+                 {"wall_seconds", steady.wall_seconds},
+                 {"restarts", steady.restarts}};
   if (!steady.converged) {
     writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
     s["failure"] = "steady state: " + steady.failure;
@@ -424,6 +425,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     return finish(steady.stopped ? 130 : 2, fmt::format("{}: M {}: steady state: {} (its last state is in "
                                                         "{}/state.bin)", c.source(), mach, steady.failure, out_dir));
   }
+  for (const auto& r : steady.restarts) fmt::print(stderr, "aeromol: steady start: {}\n", r);
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   // The exact Jacobian of the fully implicit monolithic system at the steady state (q = q' = 0).

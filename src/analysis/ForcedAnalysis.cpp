@@ -66,6 +66,16 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   const flow::SpatialScheme& scheme = disc.scheme;
   const auto& r2 = disc.residual;
   const auto& r1 = disc.first_order;
+  if (analysisTypeFromCase(c) == AnalysisType::Pulse) {
+    requireStableExplicitStep(c, disc, c.real("time.pulse_dt"), "time.pulse_dt");
+  } else {
+    // The harmonic runs' smallest step, at the highest reduced frequency (runHarmonic's dt).
+    const auto ks = c.reals("motion.reduced_frequencies");
+    const double k_max = ks.empty() ? 0.0 : *std::max_element(ks.begin(), ks.end());
+    if (k_max > 0.0)
+      requireStableExplicitStep(c, disc, 2.0 * M_PI / (2.0 * k_max * fs.mach) / double(c.integer("time.steps_per_cycle")),
+                                "the step of time.steps_per_cycle at the largest motion.reduced_frequencies");
+  }
   SteadyOptions sopt = steadyOptionsFromCase(c);
   sopt.stop = control.stop;
   if (verbose) fmt::print("mesh: {} ({} cells); steady start ...\n", m.origin, m.metrics.cellCount());
@@ -73,6 +83,7 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   if (!steady.converged) {
     return {steady.stopped ? 130 : 2, fmt::format("{}: steady start: {}", c.source(), steady.failure)};
   }
+  for (const auto& r : steady.restarts) fmt::print(stderr, "aeromol: steady start: {}\n", r);
   if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
   // Displaced-mesh solutions restart from the steady state and are measured against its initial
   // residual. 6 orders below it suffice for the k = 0 derivative (forces then change by < 1e-6 of
@@ -224,7 +235,9 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   s["gaf"] = gaf;
   s["runs"] = runs;
   s["mesh_motion"] = toString(movement);
-  s["steady"] = {{"iterations", steady.history.back().iteration}, {"residual_drop_orders", steady.drop_orders}};
+  s["steady"] = {{"iterations", steady.history.back().iteration},
+                 {"residual_drop_orders", steady.drop_orders},
+                 {"restarts", steady.restarts}};
   s["wall_seconds"] = wall;
   s["mesh"] = m.toJson();
   s["case"] = c.toJson();

@@ -224,6 +224,7 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   o.max_iterations = static_cast<int>(c.integer("steady.max_iterations"));
   o.residual_drop = c.real("steady.residual_drop");
   o.cfl_initial = c.real("steady.cfl_initial");
+  o.positivity_restarts = static_cast<int>(c.integer("steady.positivity_restarts"));
   o.cfl_max = c.real("steady.cfl_max");
   o.ser_exponent = c.real("steady.ser_exponent");
   o.linear_solver = steadyLinearSolverNames().parse(c.text("steady.linear_solver"), "steady.linear_solver");

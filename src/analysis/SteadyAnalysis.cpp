@@ -67,6 +67,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   const SteadyResult result =
       solveSteady<Dim>(residual, disc.first_order, m.metrics, residual.freeStreamState(), options, progress);
   history.close();
+  for (const auto& r : result.restarts) fmt::print(stderr, "aeromol: {}\n", r);
 
   const auto surface = flow::surfacePressure<Dim>(residual, m.metrics, result.state.data());
   const auto forces = flow::integrateForces(surface, fs, 0.25, 0.0, forceReferenceArea(m));
@@ -89,6 +90,7 @@ RunOutcome runSteadyAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   s["residual_drop_orders"] = result.drop_orders;
   s["converged"] = result.converged;
   s["failure"] = result.failure;
+  s["restarts"] = result.restarts;
   s["wall_seconds"] = wall;
   s["solver_seconds"] = result.wall_seconds;
   const auto& st = result.stats;

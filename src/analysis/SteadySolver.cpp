@@ -100,14 +100,12 @@ std::size_t firstNonFinite(const std::vector<double>& v, int nv) {
   return std::string::npos;
 }
 
-}  // namespace
 
 template <int Dim>
-SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                         const mesh::BlockMetrics& geom, std::vector<double> U, const SteadyOptions& opt,
-                         const SteadyProgress& progress) {
+SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                             const mesh::BlockMetrics& geom, std::vector<double> U, const SteadyOptions& opt,
+                             const SteadyProgress& progress, int iteration_offset, Clock::time_point t_start) {
   constexpr int Nv = Dim + 2;
-  const auto t_start = Clock::now();
   const std::size_t ncell = residual.cellCount();
   const std::size_t N = residual.size();
   const double gamma = residual.freeStream().gamma;
@@ -169,11 +167,12 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   out.state = U;
   for (int it = 0;; ++it) {
     SteadyIteration rec;
-    rec.iteration = it;
+    rec.iteration = iteration_offset + it;
     rec.residual = res;
     rec.drop_orders = res > 0.0 ? std::log10(res0 / res) : 16.0;
     if (!std::isfinite(res)) {
       const std::size_t bad = firstNonFinite(R, Nv);
+      out.non_physical = true;
       out.failure = fmt::format("non-finite residual at iteration {} in {}", it,
                                 bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       break;
@@ -287,6 +286,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
       }
       if (ok) break;
       if (halving == 12) {
+        out.non_physical = true;
         out.failure = fmt::format(
             "update at iteration {} gives negative density or pressure (or NaN) in {} even "
             "when relaxed by 1/4096",
@@ -302,6 +302,7 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
     const double res_new = evalResidual(U);
     if (!std::isfinite(res_new)) {
       const std::size_t bad = firstNonFinite(R, Nv);
+      out.non_physical = true;
       out.failure = fmt::format("non-finite residual after iteration {} in {}", it,
                                 bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       rec.wall_seconds = since(t_start);
@@ -317,6 +318,31 @@ SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::E
   out.drop_orders = out.history.empty() ? 0.0 : out.history.back().drop_orders;
   out.wall_seconds = since(t_start);
   return out;
+}
+
+}  // namespace
+
+template <int Dim>
+SteadyResult solveSteady(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
+                         const mesh::BlockMetrics& geom, std::vector<double> U, const SteadyOptions& opt,
+                         const SteadyProgress& progress) {
+  const auto t_start = Clock::now();
+  SteadyOptions attempt = opt;
+  std::vector<std::string> restarts;
+  int offset = 0;
+  for (int k = 0;; ++k) {
+    SteadyResult out = solveSteadyOnce<Dim>(residual, first_order, geom, U, attempt, progress, offset, t_start);
+    if (out.converged || out.stopped || !out.non_physical || k >= opt.positivity_restarts) {
+      out.restarts = std::move(restarts);
+      out.wall_seconds = since(t_start);
+      return out;
+    }
+    // The iterations so far are in the progress log; the restart's continue their numbering.
+    offset = out.history.empty() ? offset + 1 : out.history.back().iteration + 1;
+    attempt.cfl_initial /= 5.0;
+    restarts.push_back(fmt::format("{}; restarted from the initial state at steady.cfl_initial = {:g}", out.failure,
+                                   attempt.cfl_initial));
+  }
 }
 
 template SteadyResult solveSteady<2>(const flow::EulerResidual<2>&, const flow::EulerResidual<2>&,

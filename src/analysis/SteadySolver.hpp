@@ -59,6 +59,11 @@ struct SteadyOptions {
   // Residual the drop is measured against (0: the initial residual). A restart from a nearly
   // converged state (e.g. on a slightly displaced mesh) passes the original run's initial residual.
   double reference_residual = 0.0;
+  // A start whose pseudo-time path reaches a non-physical state (an update that leaves rho or p
+  // negative even when relaxed by 1/4096) is retried from the initial state with cfl_initial
+  // divided by 5, up to this many times: the impulsive start of the unlimited Roe scheme with the
+  // far field at 100 chords passes near vacuum at CFL 5 and converges at CFL 1.
+  int positivity_restarts = 2;
   // Nonzero (set by a SIGINT/SIGTERM handler): stop after the current iteration, keeping the state.
   const std::atomic<int>* stop = nullptr;
 };
@@ -93,6 +98,10 @@ struct SteadyResult {
   bool converged = false;
   std::string failure;  // empty, or why the run stopped early (non-finite state, ...)
   bool stopped = false;  // by the stop flag (SteadyOptions::stop)
+  bool non_physical = false;  // the failure is a non-physical update or a non-finite residual
+  // One line per restart from the initial state (SteadyOptions::positivity_restarts): why, and the
+  // CFL number it restarted with. The history and statistics are the last attempt's.
+  std::vector<std::string> restarts;
   double drop_orders = 0.0;
   double wall_seconds = 0.0;
 };

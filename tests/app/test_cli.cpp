@@ -697,6 +697,101 @@ BOOST_AUTO_TEST_CASE(fixed_step_transients_survive_stage_newton_failures) {
   BOOST_TEST(lineCount(r.out) == 1u, r.out);
 }
 
+// Issue 13 item 10's remaining combinations. Refused up front (exit 1, one line, before the steady
+// start): minmod in an implicit analysis, and a fixed-step explicit integrator beyond its
+// stability limit (CFL 36 here: it blew up at step 2). Run: the explicit integrator at CFL 1, the
+// unlimited scheme and CVODE as the flow integrator of the partitioned schemes, and a steady start
+// that reaches a non-physical state is restarted at a lower CFL number.
+std::string shortReal(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+BOOST_AUTO_TEST_CASE(remaining_combinations_run_or_are_refused_up_front) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const std::vector<std::string> small = {"mesh.ni=41", "mesh.nj=13", "aeroelastic.initial_velocity=2,2"};
+  auto sets = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), small.begin(), small.end());
+    return extra;
+  };
+  const auto minmod = run(dir, withSets({"run", isogai, "--out", (dir.path / "minmod").string()},
+                                        sets({"scheme.limiter=minmod"})));
+  checkOneLineError(minmod);
+  BOOST_TEST(minmod.err.find("scheme.limiter = \"minmod\"") != std::string::npos, minmod.err);
+  BOOST_TEST(minmod.out.find("steady") == std::string::npos, minmod.out);
+  // A steady run with minmod is allowed, with a warning.
+  const auto steady = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "steady").string(), "-q"},
+                                        {"scheme.limiter=minmod", "mesh.ni=41", "mesh.nj=13",
+                                         "steady.residual_drop=2"}));
+  BOOST_TEST(steady.code == 0, steady.err);
+  BOOST_TEST(steady.err.find("warning") == std::string::npos, steady.err);
+  // Asked for more than minmod reaches, it warns first and stops at the iteration limit (exit 2).
+  const auto stall = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "stall").string(), "-q"},
+                                       {"scheme.limiter=minmod", "mesh.ni=41", "mesh.nj=13"}));
+  BOOST_TEST(stall.code == 2, stall.err);
+  BOOST_TEST(stall.err.find("warning: ") != std::string::npos, stall.err);
+  BOOST_TEST(stall.err.find("minmod is not differentiable") != std::string::npos, stall.err);
+
+  const auto erk = run(dir, withSets({"run", isogai, "--out", (dir.path / "erk").string()},
+                                     sets({"time.integrator=arkode-erk"})));
+  checkOneLineError(erk);
+  BOOST_TEST(erk.err.find("aeroelastic.dt = 0.1 is CFL") != std::string::npos, erk.err);
+  BOOST_TEST(erk.out.find("steady") == std::string::npos, erk.out);
+  // The limit it names is the step that runs (here 150 steps at CFL 1).
+  const auto at = erk.err.find("at most ");
+  BOOST_REQUIRE(at != std::string::npos);
+  const double limit = std::stod(erk.err.substr(at + 8));
+  BOOST_TEST((limit > 1e-4 && limit < 0.1), erk.err);
+  const auto erk_ok = run(dir, withSets({"run", isogai, "--out", (dir.path / "erk_ok").string(), "-q"},
+                                        sets({"time.integrator=arkode-erk", "aeroelastic.dt=" + shortReal(limit),
+                                              "aeroelastic.duration=" + shortReal(150 * limit)})));
+  BOOST_TEST(erk_ok.code == 0, erk_ok.err + erk_ok.out);
+  // monolithic-imex integrates with ARKODE's IMEX pair: another integrator is refused, not ignored.
+  const auto imex = run(dir, withSets({"run", isogai, "--out", (dir.path / "imex").string()},
+                                      sets({"coupling.scheme=monolithic-imex", "time.integrator=cvode-bdf"})));
+  checkOneLineError(imex);
+  BOOST_TEST(imex.err.find("monolithic-implicit") != std::string::npos, imex.err);
+  // Pulse runs are checked on their own step.
+  const auto pulse = run(dir, withSets({"run", sourceDir() + "/models/naca0012_pulse.toml", "--out",
+                                        (dir.path / "pulse").string()},
+                                       {"time.integrator=arkode-erk", "mesh.ni=41", "mesh.nj=13"}));
+  checkOneLineError(pulse);
+  BOOST_TEST(pulse.err.find("time.pulse_dt") != std::string::npos, pulse.err);
+
+  // The unlimited Roe scheme's impulsive start with the far field at 100 chords passes near vacuum
+  // at cell (107, 0) of the paper's 159x49 mesh at CFL 5 (the transient stopped in its steady
+  // start); restarted at CFL 1 it converges, and says so.
+  const std::vector<std::string> roe_none = {"scheme.flux=roe", "scheme.limiter=none", "mesh.far_field_chords=100"};
+  auto no_restart = roe_none;
+  no_restart.push_back("steady.positivity_restarts=0");
+  const auto stuck = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "stuck").string(), "-q"}, no_restart));
+  BOOST_TEST(stuck.code == 2, stuck.err + stuck.out);
+  BOOST_TEST(stuck.out.find("negative density or pressure") != std::string::npos, stuck.out);
+  const auto restarted = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "restarted").string(), "-q"},
+                                           roe_none));
+  BOOST_TEST(restarted.code == 0, restarted.err + restarted.out);
+  BOOST_TEST(restarted.err.find("restarted from the initial state at steady.cfl_initial = 1") != std::string::npos,
+             restarted.err);
+  if (restarted.code == 0) BOOST_TEST(readJson(dir.path / "restarted" / "summary.json")["restarts"].size() == 1u);
+
+  int n = 0;
+  for (const auto& extra : std::vector<std::vector<std::string>>{
+           {"scheme.limiter=none", "coupling.scheme=stm", "scheme.flux=roe"},
+           {"scheme.limiter=none", "coupling.scheme=monolithic-imex"},
+           {"coupling.scheme=stm", "time.integrator=cvode-bdf"},
+           {"coupling.scheme=staggered", "time.integrator=cvode-bdf", "mesh.far_field_chords=100"}}) {
+    auto all = sets(extra);
+    all.push_back("aeroelastic.duration=3");
+    const fs::path out = dir.path / ("run" + std::to_string(n++));
+    const auto r = run(dir, withSets({"run", isogai, "--out", out.string(), "-q"}, all));
+    BOOST_TEST(r.code == 0, extra[0] << " " << extra[1] << ": " << r.err << r.out);
+    if (r.code == 0) BOOST_TEST(readJson(out / "summary.json")["steps"].get<long>() == 30);
+  }
+}
+
 // A grid that is not a CFL3D 2-D grid (a 2x2 block, two planes that are not a constant offset
 // apart) is refused in one line that names the file, with exit 1.
 BOOST_AUTO_TEST_CASE(bad_two_plane_grids_name_the_file) {
