@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Verification: linear flutter (aeromol flutter) against time marching, Isogai Case A on NACA 0012, M 0.8.
 
-usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ]   (default 81 25)
+usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--far-field-chords D] [--qbar 0.2,0.5,0.8]
+       (default 81 25, the model's 15 chords, Qbar 0.2, 0.5, 0.8)
 
 1. `aeromol flutter` on the mesh: root locus at Qbar 0.2, 0.5, 0.8 (every branch) and the flutter point.
 2. Monolithic fully implicit transients (ESDIRK3) at the same Qbar, small amplitude (mode i started
@@ -41,16 +42,32 @@ def nearest(modes, omega):
     return min(modes, key=lambda m: abs(m["omega_over_omega_alpha"] - omega))
 
 
+def option(args, name, default):
+    if name not in args:
+        return default
+    k = args.index(name)
+    value = args[k + 1]
+    del args[k:k + 2]
+    return value
+
+
 def main():
-    exe, src, out = sys.argv[1:4]
-    ni, nj = (int(sys.argv[4]), int(sys.argv[5])) if len(sys.argv) > 5 else (81, 25)
+    global QBAR
+    args = sys.argv[1:]
+    chords = option(args, "--far-field-chords", None)
+    QBAR = [float(q) for q in option(args, "--qbar", "0.2,0.5,0.8").split(",")]
+    exe, src, out = args[:3]
+    ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
     case = os.path.join(src, "models", "isogai_case_a.toml")
     mesh = ["--set", f"mesh.ni={ni}", "--set", f"mesh.nj={nj}"]
+    if chords is not None:
+        mesh += ["--set", f"mesh.far_field_chords={chords}"]
     fl = os.path.join(out, "flutter")
+    step = QBAR[1] - QBAR[0] if len(QBAR) > 1 else 0.3
     subprocess.run([exe, "flutter", case, "-q", "--out", fl] + mesh +
-                   ["--set", "flutter.qbar_first=0.2", "--set", "flutter.qbar_last=0.8",
-                    "--set", "flutter.qbar_step=0.3"], check=True)
+                   ["--set", f"flutter.qbar_first={QBAR[0]}", "--set", f"flutter.qbar_last={QBAR[-1]}",
+                    "--set", f"flutter.qbar_step={step}"], check=True)
     with open(os.path.join(fl, "flutter.json")) as f:
         lin = json.load(f)
     # The full locus for the plot (reduced model, 0.1 ... 1).
@@ -91,8 +108,9 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    summary = {"mesh": f"{ni}x{nj}", "qbar_flutter_linear": lin["qbar_flutter"],
-               "omega_flutter_linear": lin["omega_flutter_over_omega_alpha"],
+    summary = {"mesh": f"{ni}x{nj}", "far_field_chords": float(chords) if chords else 15.0,
+               "qbar_flutter_linear": lin.get("qbar_flutter"),
+               "omega_flutter_linear": lin.get("omega_flutter_over_omega_alpha"),
                "linear_wall_seconds": lin["wall_seconds"], "points": rows, "all_within_bounds": ok}
     with open(os.path.join(out, "linear_flutter.json"), "w") as f:
         json.dump(summary, f, indent=2)
@@ -106,7 +124,7 @@ def main():
         ax[b].axhline(0.0, color="k", lw=0.6)
         ax[b].set_xlabel("Qbar")
         ax[b].set_ylabel("sigma / omega_alpha")
-        ax[b].set_title(f"Isogai A, NACA 0012 M 0.8, {ni}x{nj}: mode {b + 1} damping")
+        ax[b].set_title(f"Isogai A, NACA 0012 M 0.8, {ni}x{nj}, {chords or 15} chords: mode {b + 1} damping")
         ax[b].grid(True, lw=0.3)
     if locus.get("qbar_flutter") is not None:
         ax[0].plot([locus["qbar_flutter"]], [0.0], "r*", ms=12,
@@ -114,7 +132,7 @@ def main():
     ax[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "linear_flutter.png"), dpi=120)
-    print(f"linear flutter Qbar {lin['qbar_flutter']} ({lin['wall_seconds']:.1f} s); all within bounds: {ok}")
+    print(f"linear flutter Qbar {lin.get('qbar_flutter')} ({lin['wall_seconds']:.1f} s); all within bounds: {ok}")
     sys.exit(0 if ok else 1)
 
 
