@@ -114,3 +114,9 @@ add_test(NAME verification_wing_coupling
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/coupling.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_coupling)
 set_tests_properties(verification_wing_coupling PROPERTIES LABELS verification TIMEOUT 600)
+# Issue 13 item 10: the Isogai transient on 159x49 with the scheme, integrator, flux, limiter and
+# far-field combinations not in docs/reliability.md's first table (about 25 min on 2 cores).
+add_test(NAME verification_robustness_transients
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/transients.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/robustness_transients)
+set_tests_properties(verification_robustness_transients PROPERTIES LABELS verification TIMEOUT 7200)
