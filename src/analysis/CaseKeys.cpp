@@ -60,6 +60,10 @@ void crossKeyRules(const io::Case& c) {
       throw io::CaseError(fmt::format("{}: {} = {} is below {} = {}: expected an ascending range", src, last,
                                       c.real(last), first, c.real(first)));
   }
+  if (c.integer("flutter.krylov_deflation") >= c.integer("flutter.krylov_restart"))
+    throw io::CaseError(fmt::format("{}: flutter.krylov_deflation = {}{} must be below flutter.krylov_restart = {}",
+                                    src, c.integer("flutter.krylov_deflation"),
+                                    c.describeOrigin("flutter.krylov_deflation"), c.integer("flutter.krylov_restart")));
   const bool wing_mesh = c.text("mesh.type") == "c-h";
   const char* planes_key = wing_mesh ? "mesh.nk" : "mesh.span_planes";
   const double points = double(ni) * double(c.integer("mesh.nj")) * double(c.integer(planes_key));
@@ -674,6 +678,11 @@ io::Schema buildSchema() {
   add(Def("flutter.krylov_restart", kInt, I{100}, "aeromol flutter, iterative solves: GMRES restart length.")
           .atLeast(5)
           .atMost(1000));
+  add(Def("flutter.krylov_deflation", kInt, I{0},
+          "aeromol flutter, iterative solves: harmonic Ritz vectors kept at each GMRES restart (GMRES-DR; "
+          "0: plain restarted GMRES). Must be below flutter.krylov_restart.")
+          .atLeast(0)
+          .atMost(500));
   add(Def("flutter.krylov_max_iterations", kInt, I{4000},
           "aeromol flutter, iterative solves: GMRES iterations allowed per right-hand side.")
           .atLeast(10)

@@ -468,6 +468,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     so.gmres.interrupt = [&control] { return control.stop && control.stop->load() != 0; };
     so.gmres.tolerance = c.real("flutter.linear_tolerance");
     so.gmres.restart = static_cast<int>(c.integer("flutter.krylov_restart"));
+    so.gmres.deflation = static_cast<int>(c.integer("flutter.krylov_deflation"));
     so.gmres.max_iterations = static_cast<int>(c.integer("flutter.krylov_max_iterations"));
   }
   LinearizedAeroelasticSystem linear(pattern, values, system.structureOffset(), assembled,

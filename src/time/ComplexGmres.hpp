@@ -13,6 +13,10 @@ struct ComplexGmresOptions {
   double tolerance = 1e-9;  // on |b - A x| / |b|
   int restart = 80;         // Krylov vectors per cycle
   int max_iterations = 3000;
+  // GMRES-DR (Morgan 2002): each restart keeps this many harmonic Ritz vectors of the cycle's
+  // Hessenberg matrix (the approximate eigenvectors of the smallest eigenvalues of A M^-1), so the
+  // slowly converging components are not lost at every restart. 0: plain restarted GMRES.
+  int deflation = 0;
   // Polled every iteration: true ends the solve at once (`interrupted`), e.g. on a stop signal.
   std::function<bool()> interrupt;
 };

@@ -195,7 +195,8 @@ namespace {
 // Jacobian of the fully implicit monolithic system at the steady state).
 std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const testing::CoarseCase& cc,
                                                                         const structure::TypicalSection& section,
-                                                                        bool iterative = false, bool muscl = false) {
+                                                                        bool iterative = false, bool muscl = false,
+                                                                        int restart = 0, int deflation = 0) {
   analysis::SectionAeroelasticOptions o;
   o.section = section;
   o.qbar = 0.5;
@@ -214,6 +215,8 @@ std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const te
   if (iterative) {
     so = analysis::iterativeShiftedSolve<2>(*cc.r1_, *cc.r2_, cc.geom, cc.steady.state, muscl);
     so.gmres.tolerance = 1e-11;
+    if (restart > 0) so.gmres.restart = restart;
+    so.gmres.deflation = deflation;
   }
   return std::make_unique<analysis::LinearizedAeroelasticSystem>(
       pattern, values, system.structureOffset(),
@@ -448,4 +451,26 @@ BOOST_AUTO_TEST_CASE(iterative_shifted_solves_match_the_direct_lu) {
   }
   // Measured 102 and 62: the full stencil's ILU is the closer preconditioner.
   BOOST_TEST(per_solve[1] < 0.8 * per_solve[0]);
+}
+
+// GMRES-DR in the shifted solves (flutter.krylov_deflation): the same answers as the direct LU,
+// and with a short restart fewer iterations than plain restarted GMRES.
+BOOST_AUTO_TEST_CASE(deflated_gmres_shifted_solves_match_the_direct_lu) {
+  testing::CoarseCase cc;
+  analysis::SectionAeroelasticOptions o;
+  auto direct = coarseLinearized(cc, o.section);
+  double per_solve[2] = {0.0, 0.0};
+  for (const int deflation : {0, 6}) {
+    auto iterative = coarseLinearized(cc, o.section, true, false, 20, deflation);
+    for (const Complex lambda : {Complex(0.0, 0.3), Complex(-0.02, 0.05)}) {
+      const auto a = direct->evaluate(lambda, true), b = iterative->evaluate(lambda, true);
+      BOOST_TEST_INFO("lambda " << lambda << ", deflation " << deflation);
+      BOOST_TEST((a.gamma - b.gamma).norm() / a.gamma.norm() < 1e-8);
+      BOOST_TEST((a.dgamma - b.dgamma).norm() / a.dgamma.norm() < 1e-7);
+    }
+    BOOST_TEST(iterative->worstKrylovResidual() <= 1e-11);
+    per_solve[deflation > 0] = double(iterative->krylovIterations()) / double(iterative->krylovSolves());
+    BOOST_TEST_MESSAGE("GMRES(20), deflation " << deflation << ": iterations per solve " << per_solve[deflation > 0]);
+  }
+  BOOST_TEST(per_solve[1] < per_solve[0]);
 }
