@@ -124,7 +124,7 @@ def main():
         ax[b].axhline(0.0, color="k", lw=0.6)
         ax[b].set_xlabel("Qbar")
         ax[b].set_ylabel("sigma / omega_alpha")
-        ax[b].set_title(f"Isogai A, NACA 0012 M 0.8, {ni}x{nj}, {chords or 15} chords: mode {b + 1} damping")
+        ax[b].set_title(f"Isogai A, M 0.8, {ni}x{nj}, {chords or 15} chords: mode {b + 1}", fontsize=10)
         ax[b].grid(True, lw=0.3)
     if locus.get("qbar_flutter") is not None:
         ax[0].plot([locus["qbar_flutter"]], [0.0], "r*", ms=12,
