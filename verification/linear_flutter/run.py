@@ -2,7 +2,9 @@
 """Verification: linear flutter (aeromol flutter) against time marching, Isogai Case A on NACA 0012, M 0.8.
 
 usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--far-field-chords D] [--qbar 0.2,0.5,0.8]
-       (default 81 25, the model's 15 chords, Qbar 0.2, 0.5, 0.8)
+              [--duration T]
+       (default 81 25, the model's 15 chords, Qbar 0.2, 0.5, 0.8, transients of T = 80 c/a_inf;
+       on 159x49 mode 1 needs T = 300 to meet the bounds, docs/verification.md)
 
 1. `aeromol flutter` on the mesh: root locus at Qbar 0.2, 0.5, 0.8 (every branch) and the flutter point.
 2. Monolithic fully implicit transients (ESDIRK3) at the same Qbar, small amplitude (mode i started
@@ -24,12 +26,16 @@ import matplotlib.pyplot as plt
 QBAR = [0.2, 0.5, 0.8]
 
 
+DURATION = 80.0
+
+
 def transient(exe, case, out, mesh, qbar, dt, velocity):
-    d = os.path.join(out, f"transient_q{qbar}_dt{dt}_v{velocity[0]}_{velocity[1]}")
+    tag = "" if DURATION == 80.0 else f"_T{DURATION:g}"
+    d = os.path.join(out, f"transient_q{qbar}_dt{dt}_v{velocity[0]}_{velocity[1]}{tag}")
     if not os.path.exists(os.path.join(d, "summary.json")):
         subprocess.run([exe, "run", case, "-q", "--out", d] + mesh +
                        ["--set", "coupling.scheme=monolithic-implicit", "--set", f"aeroelastic.qbar={qbar}",
-                        "--set", f"aeroelastic.dt={dt}", "--set", "aeroelastic.duration=80",
+                        "--set", f"aeroelastic.dt={dt}", "--set", f"aeroelastic.duration={DURATION:g}",
                         "--set", f"aeroelastic.initial_velocity={velocity[0]},{velocity[1]}",
                         "--set", "analysis.threads=1", "--set", "output.vtk=false"], check=True)
     with open(os.path.join(d, "summary.json")) as f:
@@ -52,9 +58,10 @@ def option(args, name, default):
 
 
 def main():
-    global QBAR
+    global QBAR, DURATION
     args = sys.argv[1:]
     chords = option(args, "--far-field-chords", None)
+    DURATION = float(option(args, "--duration", "80"))
     QBAR = [float(q) for q in option(args, "--qbar", "0.2,0.5,0.8").split(",")]
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
@@ -109,6 +116,7 @@ def main():
         w.writeheader()
         w.writerows(rows)
     summary = {"mesh": f"{ni}x{nj}", "far_field_chords": float(chords) if chords else 15.0,
+               "transient_duration": DURATION,
                "qbar_flutter_linear": lin.get("qbar_flutter"),
                "omega_flutter_linear": lin.get("omega_flutter_over_omega_alpha"),
                "linear_wall_seconds": lin["wall_seconds"], "points": rows, "all_within_bounds": ok}
