@@ -47,7 +47,7 @@ template <int Dim> std::unique_ptr<FlowDiscretization<Dim>> makeDiscretization(c
 
 // Explicit Runge-Kutta steps are stable only up to a CFL number of order one on the local time
 // step V / sum_d(|u.S_d| + a|S_d|) of the smallest cell (the MUSCL operator's spectrum reaches
-// about that radius; ARKODE's explicit tables are stable to about 2-3 times it on the axes). On
+// about that radius; ARKODE's explicit tables were measured stable up to CFL 2-4, docs/reliability.md). On
 // the clustered C-mesh that step is ~1e-4 c/a_inf, so a fixed-step arkode-erk run at an implicit
 // scheme's step blows up within its first steps. Refused before the steady start, from the
 // free-stream state: beyond kMaxExplicitCfl no explicit table is stable.
@@ -81,7 +81,7 @@ void requireStableExplicitStep(const io::Case& c, const FlowDiscretization<Dim>&
   if (cfl <= kMaxExplicitCfl) return;
   throw io::CaseError(fmt::format(
       "{}: time.integrator = \"arkode-erk\" with fixed steps: {} = {:.6g} is CFL {:.3g} in cell (i={}, j={}{}), "
-      "where explicit Runge-Kutta steps are stable up to CFL 1-3; use a step of at most "
+      "where explicit Runge-Kutta steps are stable up to CFL 2-4 (by time.table); use a step of at most "
       "{:.3g} (CFL 1), time.adaptive = true, or an implicit time.integrator",
       c.source(), dt_key, dt, cfl, lim.cell.i, lim.cell.j, Dim == 3 ? fmt::format(", k={}", lim.cell.k) : "",
       lim.dt));

@@ -69,11 +69,12 @@ RunOutcome runForcedAnalysis(const io::Case& c, const FlowDiscretization<Dim>& d
   if (analysisTypeFromCase(c) == AnalysisType::Pulse) {
     requireStableExplicitStep(c, disc, c.real("time.pulse_dt"), "time.pulse_dt");
   } else {
-    // The harmonic runs' smallest step, at the highest reduced frequency (runHarmonic's dt).
+    // The harmonic runs' smallest step is at the highest reduced frequency.
     const auto ks = c.reals("motion.reduced_frequencies");
     const double k_max = ks.empty() ? 0.0 : *std::max_element(ks.begin(), ks.end());
     if (k_max > 0.0)
-      requireStableExplicitStep(c, disc, 2.0 * M_PI / (2.0 * k_max * fs.mach) / double(c.integer("time.steps_per_cycle")),
+      requireStableExplicitStep(c, disc,
+                                harmonicStep(k_max, fs.mach, static_cast<int>(c.integer("time.steps_per_cycle"))),
                                 "the step of time.steps_per_cycle at the largest motion.reduced_frequencies");
   }
   SteadyOptions sopt = steadyOptionsFromCase(c);

@@ -66,7 +66,7 @@ HarmonicResult runHarmonic(const flow::EulerResidual<Dim>& residual, const flow:
   const auto t_start = std::chrono::steady_clock::now();
   const flow::FreeStream& fs = residual.freeStream();
   const double omega = 2.0 * o.reduced_frequency * fs.mach;  // k = omega c / (2 U), c = 1, U = M
-  const double period = 2.0 * M_PI / omega, dt = period / o.steps_per_cycle;
+  const double dt = harmonicStep(o.reduced_frequency, fs.mach, o.steps_per_cycle);
   const double A = o.amplitude;
   motion::ShapeMotion motion(block, shape, [A, omega](double t) {
     return std::pair{A * std::sin(omega * t), A * omega * std::cos(omega * t)};

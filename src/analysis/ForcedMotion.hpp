@@ -8,6 +8,7 @@
 // response to the unit wall displacement of mode j (reference stiffness; "deforming") or the unit
 // displacement applied to every node ("rigid"). Pitch uses the linearized rotation, exact to
 // O(a^2) = 3e-6 relative for the paper's 0.1 degree.
+#include <cmath>
 #include "analysis/StepCallbacks.hpp"
 #include "base/NameTable.hpp"
 #include "coupling/AleFlowSystem.hpp"
@@ -45,6 +46,12 @@ const char* toString(MeshMovement m);
 // (0.25, 0)); the wall nodes of the C-mesh are those between the trailing-edge nodes of `layout`.
 std::vector<mesh::Vec3> modeShape(const mesh::StructuredBlock& block, const flow::BoundaryLayout& layout,
                                   RigidMode mode, MeshMovement movement, const motion::SpringOptions& springs);
+
+// Time step of a harmonic run: 1/steps_per_cycle of the period at reduced frequency
+// k = omega c / (2 U) (c = 1, U = M in flow units).
+inline double harmonicStep(double reduced_frequency, double mach, int steps_per_cycle) {
+  return 2.0 * M_PI / (2.0 * reduced_frequency * mach) / steps_per_cycle;
+}
 
 struct HarmonicOptions {
   double amplitude = 0.01;  // chords (plunge) or radians (pitch)

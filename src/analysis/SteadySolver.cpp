@@ -172,8 +172,8 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
     rec.drop_orders = res > 0.0 ? std::log10(res0 / res) : 16.0;
     if (!std::isfinite(res)) {
       const std::size_t bad = firstNonFinite(R, Nv);
-      out.non_physical = true;
-      out.failure = fmt::format("non-finite residual at iteration {} in {}", it,
+      out.non_physical = it > 0;  // at iteration 0 the start itself is bad: no CFL number helps
+      out.failure = fmt::format("non-finite residual at iteration {} in {}", rec.iteration,
                                 bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       break;
     }
@@ -290,7 +290,7 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
         out.failure = fmt::format(
             "update at iteration {} gives negative density or pressure (or NaN) in {} even "
             "when relaxed by 1/4096",
-            it, cellName(geom, bad));
+            rec.iteration, cellName(geom, bad));
         break;
       }
       omega *= 0.5;
@@ -303,7 +303,7 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
     if (!std::isfinite(res_new)) {
       const std::size_t bad = firstNonFinite(R, Nv);
       out.non_physical = true;
-      out.failure = fmt::format("non-finite residual after iteration {} in {}", it,
+      out.failure = fmt::format("non-finite residual after iteration {} in {}", rec.iteration,
                                 bad == std::string::npos ? std::string("?") : cellName(geom, bad));
       rec.wall_seconds = since(t_start);
       out.history.push_back(rec);

@@ -37,8 +37,10 @@ Rotation zeroing(Eigen::Index i, Complex a, Complex b) {
 // from k harmonic Ritz vectors and the residual, V_{k+1} = V_{m+1} Q with H_k = Q^H H_m Q, and extends them by m - k
 // Arnoldi steps. The least-squares problem keeps its QR by plane rotations: the full leading
 // (k+1) x k block is triangularized by (k+1)k/2 of them, the Hessenberg columns after it by one each.
-ComplexGmresResult deflatedGmres(std::size_t n, const ComplexOperator& A, const ComplexOperator& preconditioner,
-                                 const Complex* b_in, Complex* x_out, const ComplexGmresOptions& o) {
+}  // namespace
+
+ComplexGmresResult complexGmres(std::size_t n, const ComplexOperator& A, const ComplexOperator& preconditioner,
+                                const Complex* b_in, Complex* x_out, const ComplexGmresOptions& o) {
   const auto N = static_cast<Eigen::Index>(n);
   Eigen::Map<const Eigen::VectorXcd> b(b_in, N);
   Eigen::Map<Eigen::VectorXcd> x(x_out, N);
@@ -82,17 +84,12 @@ ComplexGmresResult deflatedGmres(std::size_t n, const ComplexOperator& A, const 
     Eigen::MatrixXcd R = H;
     Eigen::VectorXcd g = c;
     for (Eigen::Index j = 0; j < start; ++j) {
-      for (const auto& q : rot) {
-        Eigen::VectorXcd col = R.col(j);
-        q.apply(col);
-        R.col(j) = col;
-      }
+      auto col = R.col(j);
+      for (const auto& q : rot) q.apply(col);
       for (Eigen::Index i = start - 1; i >= j; --i) {
-        const Rotation q = zeroing(i, R(i, j), R(i + 1, j));
-        Eigen::VectorXcd col = R.col(j);
+        const Rotation q = zeroing(i, col(i), col(i + 1));
         q.apply(col);
-        R.col(j) = col;
-        R(i + 1, j) = 0.0;
+        col(i + 1) = 0.0;
         rot.push_back(q);
       }
     }
@@ -119,12 +116,12 @@ ComplexGmresResult deflatedGmres(std::size_t n, const ComplexOperator& A, const 
       }
       H(k + 1, k) = w.norm();
       if (std::abs(H(k + 1, k)) > 0.0) V.col(k + 1) = w / H(k + 1, k);
-      Eigen::VectorXcd col = H.col(k);
+      auto col = R.col(k);
+      col = H.col(k);
       for (const auto& q : rot) q.apply(col);
       const Rotation q = zeroing(k, col(k), col(k + 1));
       q.apply(col);
       col(k + 1) = 0.0;
-      R.col(k) = col;
       rot.push_back(q);
       q.apply(g);
       if (std::abs(g(k + 1)) / bnorm <= 0.5 * o.tolerance || std::abs(H(k + 1, k)) == 0.0) {
@@ -189,11 +186,5 @@ ComplexGmresResult deflatedGmres(std::size_t n, const ComplexOperator& A, const 
   return res;
 }
 
-}  // namespace
-
-ComplexGmresResult complexGmres(std::size_t n, const ComplexOperator& A, const ComplexOperator& preconditioner,
-                                const Complex* b_in, Complex* x_out, const ComplexGmresOptions& o) {
-  return deflatedGmres(n, A, preconditioner, b_in, x_out, o);
-}
 
 }  // namespace aeromol::time
