@@ -395,6 +395,11 @@ io::Schema buildSchema() {
           "block ILU(0) (cost linear in the cells; 4x faster than klu on 159x49), klu exactly (fill grows "
           "faster than the mesh). The other linear solvers always use KLU.")
           .oneOf(steadyPreconditionerNames().names()));
+  add(Def("steady.ilu_fill_level", kInt, I{0},
+          "Level of fill k of steady.preconditioner = ilu0 (block ILU(k) of the first-order Jacobian system; "
+          "0: no fill).")
+          .atLeast(0)
+          .atMost(4));
   add(Def("steady.jacobian_product", kText, std::string("finite-difference"),
           "Jacobian-vector products of newton-krylov: finite-difference (one residual evaluation) or "
           "complex-step (exact, about 5 residual evaluations).")
@@ -670,6 +675,19 @@ io::Schema buildSchema() {
           "the exact Jacobian's values (ilu0-muscl) or on the first-order stencil with the first-order "
           "Jacobian (ilu0: less memory and cost per iteration, more iterations).")
           .oneOf({"ilu0", "ilu0-muscl"}));
+  add(Def("flutter.krylov_fill_level", kInt, I{2},
+          "aeromol flutter, iterative solves: level of fill k of the block ILU(k) preconditioner (0: ILU(0) on "
+          "the stencil of flutter.krylov_preconditioner; each level keeps more of the coupling across the "
+          "cell order's slower directions, at more memory and cost per iteration). With "
+          "flutter.krylov_pseudo_cfl = 300, level 2 took the coarse wing at M 0.499 from 2750 to 63 GMRES "
+          "iterations per solve (docs/performance.md).")
+          .atLeast(0)
+          .atMost(4));
+  add(Def("flutter.krylov_pseudo_cfl", kReal, 300.0,
+          "aeromol flutter, iterative solves: the preconditioner factors lambda I - J_WW + diag(1/dtau), with "
+          "dtau the local pseudo-time step at this CFL number (the residual's spectral radius): more diagonal "
+          "dominance, hence stabler incomplete factors (fill without it made GMRES fail); 0: no such term.")
+          .atLeast(0));
   add(Def("flutter.krylov_products", kText, std::string("assembled"),
           "aeromol flutter, iterative solves: the flow block's products from the assembled exact Jacobian "
           "(assembled) or from one-sided differences of the right-hand side with per-cell increments, as the "

@@ -343,9 +343,17 @@ template <int Dim> FlutterStructure<Dim> flutterStructure(const io::Case& c, con
 template <int Dim>
 ShiftedSolveOptions iterativeShiftedSolve(const flow::EulerResidual<Dim>& first_order,
                                           const flow::EulerResidual<Dim>& residual, const mesh::BlockMetrics& geometry,
-                                          const std::vector<double>& U, bool muscl) {
+                                          const std::vector<double>& U, bool muscl, double pseudo_cfl) {
   constexpr int Nv = Dim + 2;
   ShiftedSolveOptions so;
+  if (pseudo_cfl > 0.0) {
+    // 1/dtau = lambda_c / (V_c CFL): the local pseudo-time step in W = V U unknowns.
+    std::vector<double> radius;
+    residual.spectralRadius(geometry, U.data(), radius);
+    so.preconditioner_shift.resize(geometry.cellCount());
+    for (std::size_t c = 0; c < so.preconditioner_shift.size(); ++c)
+      so.preconditioner_shift[c] = radius[c] / (geometry.volume[c] * pseudo_cfl);
+  }
   so.iterative = true;
   so.cells = geometry.cellCount();
   so.block = Nv;
@@ -450,7 +458,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   const std::string solver_key = c.text("flutter.linear_solver");
   if (solver_key == "iterative" || (solver_key == "auto" && Dim == 3)) {
     so = iterativeShiftedSolve<Dim>(disc.first_order, disc.residual, m.metrics, steady.state,
-                                    c.text("flutter.krylov_preconditioner") == "ilu0-muscl");
+                                    c.text("flutter.krylov_preconditioner") == "ilu0-muscl",
+                                    c.real("flutter.krylov_pseudo_cfl"));
     if (c.text("flutter.krylov_products") == "differences") {
       auto f0 = std::make_shared<std::vector<double>>(system.size());
       system.implicitPart(0.0, y0.data(), f0->data());
@@ -467,6 +476,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     }
     so.gmres.interrupt = [&control] { return control.stop && control.stop->load() != 0; };
     so.gmres.tolerance = c.real("flutter.linear_tolerance");
+    so.fill_level = static_cast<int>(c.integer("flutter.krylov_fill_level"));
     so.gmres.restart = static_cast<int>(c.integer("flutter.krylov_restart"));
     so.gmres.deflation = static_cast<int>(c.integer("flutter.krylov_deflation"));
     so.gmres.max_iterations = static_cast<int>(c.integer("flutter.krylov_max_iterations"));
@@ -577,7 +587,10 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                  {"iterations_per_solve", linear.krylovSolves() ? double(linear.krylovIterations()) /
                                                                                       double(linear.krylovSolves())
                                                                                 : 0.0},
-                                 {"worst_relative_residual", linear.worstKrylovResidual()}};
+                                 {"worst_relative_residual", linear.worstKrylovResidual()},
+                                 {"preconditioner_fill_level", c.integer("flutter.krylov_fill_level")},
+                                 {"preconditioner_pseudo_cfl", c.real("flutter.krylov_pseudo_cfl")},
+                                 {"preconditioner_nonzeros", linear.luNonzeros()}};
   writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach), axis);
   if (r.stopped) {
     s["stopped"] = "signal";
@@ -713,9 +726,9 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
 }
 
 template ShiftedSolveOptions iterativeShiftedSolve<2>(const flow::EulerResidual<2>&, const flow::EulerResidual<2>&,
-                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool);
+                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool, double);
 template ShiftedSolveOptions iterativeShiftedSolve<3>(const flow::EulerResidual<3>&, const flow::EulerResidual<3>&,
-                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool);
+                                                       const mesh::BlockMetrics&, const std::vector<double>&, bool, double);
 template FlutterOutcome runFlutterAnalysis<2>(const io::Case&, const FlowDiscretization<2>&, const std::string&, bool,
                                               const RunControl&);
 template FlutterOutcome runFlutterAnalysis<3>(const io::Case&, const FlowDiscretization<3>&, const std::string&, bool,

@@ -43,7 +43,7 @@ Eigen::MatrixXd sectionPlungePitchBasis(const structure::TypicalSection& section
 template <int Dim>
 ShiftedSolveOptions iterativeShiftedSolve(const flow::EulerResidual<Dim>& first_order,
                                           const flow::EulerResidual<Dim>& residual, const mesh::BlockMetrics& geometry,
-                                          const std::vector<double>& U, bool muscl);
+                                          const std::vector<double>& U, bool muscl, double pseudo_cfl = 0.0);
 
 template <int Dim>
 FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Dim>& disc, const std::string& out_dir,

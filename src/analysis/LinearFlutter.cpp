@@ -173,6 +173,8 @@ void LinearizedAeroelasticSystem::prepareIterative() {
       pre_pattern_.row_start.push_back(static_cast<std::int64_t>(pre_pattern_.column.size()));
     }
   }
+  if (!shifted_.preconditioner_shift.empty() && shifted_.preconditioner_shift.size() != nc)
+    throw std::invalid_argument("linear flutter: the preconditioner's diagonal shift does not fit the cells");
   if (!shifted_.preconditioner_values.empty() && shifted_.preconditioner_values.size() != pre_pattern_.nonzeros())
     throw std::invalid_argument(fmt::format("linear flutter: {} preconditioner values for {} entries of its blocks",
                                             shifted_.preconditioner_values.size(), pre_pattern_.nonzeros()));
@@ -251,15 +253,18 @@ public:
           a[e] = -o.preconditioner_values[k];
         else
           a[e] = p >= 0 ? Complex(-s.jff_[static_cast<std::size_t>(p)]) : Complex(0.0);
-        if (P.column[e] == static_cast<std::int64_t>(i)) a[e] += lambda;
+        if (P.column[e] == static_cast<std::int64_t>(i))
+          a[e] += lambda + (o.preconditioner_shift.empty() ? 0.0 : o.preconditioner_shift[o.cell_order[i / o.block]]);
       }
     const std::size_t rows = P.rows();
     if (o.block == 5) {
-      ilu5_ = std::make_unique<time::BlockIlu0<5, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells);
+      ilu5_ = std::make_unique<time::BlockIlu<5, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells, o.fill_level);
       ilu5_->factorize(a.data());
+      s.lu_nonzeros_ = static_cast<long>(ilu5_->blockNonzeros()) * 25;
     } else {
-      ilu4_ = std::make_unique<time::BlockIlu0<4, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells);
+      ilu4_ = std::make_unique<time::BlockIlu<4, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells, o.fill_level);
       ilu4_->factorize(a.data());
+      s.lu_nonzeros_ = static_cast<long>(ilu4_->blockNonzeros()) * 16;
     }
     ++s.factorizations_;
   }
@@ -408,8 +413,8 @@ private:
 
   const LinearizedAeroelasticSystem& s_;
   Complex lambda_;
-  std::unique_ptr<time::BlockIlu0<5, Complex>> ilu5_;
-  std::unique_ptr<time::BlockIlu0<4, Complex>> ilu4_;
+  std::unique_ptr<time::BlockIlu<5, Complex>> ilu5_;
+  std::unique_ptr<time::BlockIlu<4, Complex>> ilu4_;
 };
 
 std::unique_ptr<LinearizedAeroelasticSystem::ShiftedSolver> LinearizedAeroelasticSystem::shiftedSolver(

@@ -76,9 +76,11 @@ struct LowRankFlow {
 // reads W), so
 //   x_d = b_d / (lambda - J_dd),  x_V = (b_V + J_Vd x_d) / lambda,
 //   (lambda I - J_WW) x_W = b_W + J_WV x_V + J_Wd x_d,
-// and only the fluid block is solved by GMRES, right-preconditioned by the block ILU(0) of
-// lambda I - J_WW kept to the first-order (nearest-neighbour) blocks of the exact Jacobian: no
-// fill, cost linear in the cells.
+// and only the fluid block is solved by GMRES, right-preconditioned by a block ILU(k) of
+// lambda I - J_WW + diag(1/dtau) on the kept blocks (the full stencil or the first-order one): a
+// pseudo-time term and level-k fill, cost and memory linear in the cells. Without the pseudo-time
+// term lambda I - J_WW is far from diagonally dominant at small |lambda| and its incomplete factors
+// are unstable: fill alone then makes GMRES worse, not better (docs/performance.md).
 struct ShiftedSolveOptions {
   bool iterative = false;
   std::size_t cells = 0;  // J_ff = [W: cells x block | V: cells | d]
@@ -92,6 +94,14 @@ struct ShiftedSolveOptions {
   // order). ILU(0) is exact along the direction that varies fastest, so putting the stiff
   // wall-normal direction first makes it a near line solve there.
   std::vector<std::size_t> cell_order;
+  // Level of fill of the block ILU (0: ILU(0), the kept blocks' own pattern). Fill captures the
+  // coupling that ILU(0) drops across the slower directions; each level costs memory and time
+  // per iteration (docs/performance.md).
+  int fill_level = 0;
+  // Added to the diagonal of the preconditioner's cells (per cell, all its unknowns; empty: none):
+  // a pseudo-time term 1/dtau that makes the factored matrix more diagonally dominant, so that its
+  // incomplete factors stay stable where lambda I - J alone is far from dominant.
+  std::vector<double> preconditioner_shift;
   // Matrix-free products y = J_ff v (v and y over the nf flow unknowns, real) used in place of the
   // assembled flow block for everything but the preconditioner and the mesh rows' diagonal, e.g.
   // differences of the right-hand side as the time-marching Newton iterations use them. Empty:
@@ -141,7 +151,7 @@ public:
   std::vector<RitzValue> nearestEigenvalues(const StructuralRows& rows, Complex shift, int count, int krylov = 40);
 
   long factorizations() const { return factorizations_; }
-  long luNonzeros() const { return lu_nonzeros_; }  // of the last LU of lambda I - J_ff
+  long luNonzeros() const { return lu_nonzeros_; }  // of the last LU of lambda I - J_ff (iterative: ILU factors)
   bool iterative() const { return shifted_.iterative; }
   // Iterative solves: how many, their GMRES iterations, the worst final relative residual.
   long krylovSolves() const { return krylov_solves_; }

@@ -233,6 +233,7 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   o.krylov_max_iterations = static_cast<int>(c.integer("steady.krylov_max_iterations"));
   o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
   o.preconditioner = steadyPreconditionerNames().parse(c.text("steady.preconditioner"), "steady.preconditioner");
+  o.ilu_fill_level = static_cast<int>(c.integer("steady.ilu_fill_level"));
   o.exact_jacobian_products =
       coupling::exactJacobianProductNames().parse(c.text("steady.jacobian_product"), "steady.jacobian_product");
   return o;

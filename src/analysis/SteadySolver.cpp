@@ -30,7 +30,7 @@ template <int Dim> struct NewtonSystem {
   const std::vector<double>& R;     // R(U), for finite-difference products
   bool exact_products = true;
   time::KluSolver* klu = nullptr;
-  time::BlockIlu0<Nv>* ilu = nullptr;
+  time::BlockIlu<Nv>* ilu = nullptr;
   time::SparseMatrix* precond = nullptr;
   time::Vector* scratch = nullptr;
   SteadyStatistics* stats = nullptr;
@@ -124,9 +124,9 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
   const bool use_ilu = opt.linear_solver == SteadyLinearSolver::NewtonKrylov &&
                        opt.preconditioner == SteadyPreconditioner::BlockIlu0;
   std::unique_ptr<time::KluSolver> klu;
-  std::unique_ptr<time::BlockIlu0<Nv>> ilu;
+  std::unique_ptr<time::BlockIlu<Nv>> ilu;
   if (use_ilu)
-    ilu = std::make_unique<time::BlockIlu0<Nv>>(*M, ncell);
+    ilu = std::make_unique<time::BlockIlu<Nv>>(*M, ncell, opt.ilu_fill_level);
   else
     klu = std::make_unique<time::KluSolver>(*M, x, "steady KLU", time::KluOrdering::Amd);
 

@@ -53,6 +53,7 @@ struct SteadyOptions {
   int krylov_max_iterations = 60;
   int preconditioner_lag = 5;
   SteadyPreconditioner preconditioner = SteadyPreconditioner::BlockIlu0;
+  int ilu_fill_level = 0;  // ILU(k) of the block ILU preconditioner
   // Jacobian-vector products of GMRES: exact by complex step (about 5 residual evaluations each)
   // or by a one-sided finite difference (one residual evaluation).
   bool exact_jacobian_products = false;

@@ -56,7 +56,7 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
     if (kind_ == PreconditionerKind::Klu) {
       klu_ = std::make_unique<time::KluSolver>(*pre_, *rvec_, "KLU preconditioner", time::KluOrdering::Amd);
     } else {
-      ilu_ = std::make_unique<time::BlockIlu0<Nv>>(*pre_, ncells_);
+      ilu_ = std::make_unique<time::BlockIlu<Nv>>(*pre_, ncells_);
     }
   }
   const bool recompute = reassemble || !have_jacobian_;

@@ -65,7 +65,7 @@ private:
   std::unique_ptr<time::Vector> rvec_, zvec_;
   std::unique_ptr<time::KluSolver> klu_;
   PreconditionerKind kind_;
-  std::unique_ptr<time::BlockIlu0<Nv>> ilu_;
+  std::unique_ptr<time::BlockIlu<Nv>> ilu_;
   std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
   bool have_jacobian_ = false;
   long jacobian_count_ = 0;

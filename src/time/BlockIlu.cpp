@@ -3,42 +3,64 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <set>
 #include <stdexcept>
 #include <string>
 
 namespace aeromol::time {
 
 template <int B, class Scalar>
-BlockIlu0<B, Scalar>::BlockIlu0(const std::int64_t* rp, const std::int64_t* ci, std::size_t rows, std::size_t nblocks)
-    : nb_(nblocks) {
+BlockIlu<B, Scalar>::BlockIlu(const std::int64_t* rp, const std::int64_t* ci, std::size_t rows, std::size_t nblocks,
+                              int fill_level)
+    : nb_(nblocks), fill_level_(fill_level) {
   static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "64-bit SUNDIALS indices");
   if (rows < nb_ * B)
-    throw std::invalid_argument("BlockIlu0: matrix has fewer rows than blocks x block size");
+    throw std::invalid_argument("BlockIlu: matrix has fewer rows than blocks x block size");
+  if (fill_level < 0) throw std::invalid_argument("BlockIlu: the level of fill must be >= 0");
   row_ptr_.assign(nb_ + 1, 0);
   diag_.assign(nb_, 0);
+  // Levels of the upper part (columns > row) of the rows already analysed: what later rows fill from.
+  std::vector<std::vector<std::pair<std::size_t, int>>> upper(fill_level > 0 ? nb_ : 0);
+  std::vector<int> level(nb_, -1);  // level of column j in the current row, -1 if absent
+  std::set<std::size_t> row;
   for (std::size_t i = 0; i < nb_; ++i) {
     // Block columns of block row i from its first scalar row; the other B-1 rows must match.
-    std::vector<std::size_t> blocks;
-    for (std::int64_t k = rp[i * B]; k < rp[i * B + 1]; ++k) blocks.push_back(static_cast<std::size_t>(ci[k]) / B);
-    std::sort(blocks.begin(), blocks.end());
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    row.clear();
+    for (std::int64_t k = rp[i * B]; k < rp[i * B + 1]; ++k) row.insert(static_cast<std::size_t>(ci[k]) / B);
     for (int a = 0; a < B; ++a) {
       const std::size_t r = i * B + a;
-      if (static_cast<std::size_t>(rp[r + 1] - rp[r]) != blocks.size() * B)
-        throw std::invalid_argument("BlockIlu0: row " + std::to_string(r) + " is not made of whole " +
+      if (static_cast<std::size_t>(rp[r + 1] - rp[r]) != row.size() * B)
+        throw std::invalid_argument("BlockIlu: row " + std::to_string(r) + " is not made of whole " +
                                     std::to_string(B) + "x" + std::to_string(B) + " blocks");
     }
-    bool has_diag = false;
-    for (std::size_t j : blocks) {
-      if (j >= nb_)
-        throw std::invalid_argument("BlockIlu0: column outside the blocked part in block row " + std::to_string(i));
-      if (j == i) {
-        diag_[i] = cols_.size();
-        has_diag = true;
+    if (!row.count(i)) throw std::invalid_argument("BlockIlu: block row " + std::to_string(i) + " has no diagonal block");
+    if (*row.rbegin() >= nb_)
+      throw std::invalid_argument("BlockIlu: column outside the blocked part in block row " + std::to_string(i));
+    if (fill_level > 0) {
+      for (std::size_t j : row) level[j] = 0;
+      // Eliminate with the pivot rows m < i in increasing order; fill enters behind m, so the
+      // ordered set's iteration meets it in turn.
+      for (auto it = row.begin(); *it < i; ++it) {
+        const std::size_t m = *it;
+        if (level[m] >= fill_level) continue;  // lev(i,m) + lev(m,j) + 1 > fill_level
+        for (const auto& [j, lmj] : upper[m]) {
+          const int l = level[m] + lmj + 1;
+          if (l > fill_level) continue;
+          if (level[j] < 0) {
+            row.insert(j);
+            level[j] = l;
+          } else if (l < level[j]) {
+            level[j] = l;
+          }
+        }
       }
+      for (auto it = row.upper_bound(i); it != row.end(); ++it) upper[i].emplace_back(*it, level[*it]);
+      for (std::size_t j : row) level[j] = -1;
+    }
+    for (std::size_t j : row) {
+      if (j == i) diag_[i] = cols_.size();
       cols_.push_back(j);
     }
-    if (!has_diag) throw std::invalid_argument("BlockIlu0: block row " + std::to_string(i) + " has no diagonal block");
     row_ptr_[i + 1] = cols_.size();
   }
   // Where each CSR entry goes among the blocks.
@@ -55,7 +77,7 @@ BlockIlu0<B, Scalar>::BlockIlu0(const std::int64_t* rp, const std::int64_t* ci, 
   values_.assign(cols_.size() * BB, Scalar(0));
 }
 
-template <int B, class Scalar> void BlockIlu0<B, Scalar>::factorize(const Scalar* av) {
+template <int B, class Scalar> void BlockIlu<B, Scalar>::factorize(const Scalar* av) {
   using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
   std::fill(values_.begin(), values_.end(), Scalar(0));
   for (std::size_t k = 0; k < scatter_.size(); ++k) values_[scatter_[k]] = av[k];
@@ -74,13 +96,13 @@ template <int B, class Scalar> void BlockIlu0<B, Scalar>::factorize(const Scalar
     }
     const Eigen::FullPivLU<Block> lu(block(diag_[i]));
     if (!lu.isInvertible())
-      throw std::runtime_error("BlockIlu0: singular pivot block in block row " + std::to_string(i));
+      throw std::runtime_error("BlockIlu: singular pivot block in block row " + std::to_string(i));
     block(diag_[i]) = lu.inverse();
     for (std::size_t p = row_ptr_[i]; p < row_ptr_[i + 1]; ++p) where[cols_[p]] = -1;
   }
 }
 
-template <int B, class Scalar> void BlockIlu0<B, Scalar>::solve(const Scalar* r, Scalar* z) const {
+template <int B, class Scalar> void BlockIlu<B, Scalar>::solve(const Scalar* r, Scalar* z) const {
   using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
   using Vec = Eigen::Matrix<Scalar, B, 1>;
   auto block = [&](std::size_t pos) { return Eigen::Map<const Block>(values_.data() + pos * BB); };
@@ -101,9 +123,9 @@ template <int B, class Scalar> void BlockIlu0<B, Scalar>::solve(const Scalar* r,
   }
 }
 
-template class BlockIlu0<4>;
-template class BlockIlu0<5>;
-template class BlockIlu0<4, std::complex<double>>;
-template class BlockIlu0<5, std::complex<double>>;
+template class BlockIlu<4>;
+template class BlockIlu<5>;
+template class BlockIlu<4, std::complex<double>>;
+template class BlockIlu<5, std::complex<double>>;
 
 }  // namespace aeromol::time

@@ -67,9 +67,12 @@ BOOST_AUTO_TEST_CASE(every_linear_solver_reaches_the_same_solution) {
     SteadyLinearSolver solver;
     SteadyPreconditioner pre;
     bool exact;
+    int fill = 0;
   };
   for (const Variant& v : {Variant{"ilu0, complex step", SteadyLinearSolver::NewtonKrylov,
                                    SteadyPreconditioner::BlockIlu0, true},
+                           Variant{"ilu(1), finite difference", SteadyLinearSolver::NewtonKrylov,
+                                   SteadyPreconditioner::BlockIlu0, false, 1},
                            Variant{"klu, finite difference", SteadyLinearSolver::NewtonKrylov,
                                    SteadyPreconditioner::Klu, false},
                            Variant{"klu, complex step", SteadyLinearSolver::NewtonKrylov, SteadyPreconditioner::Klu,
@@ -79,6 +82,7 @@ BOOST_AUTO_TEST_CASE(every_linear_solver_reaches_the_same_solution) {
     o.linear_solver = v.solver;
     o.preconditioner = v.pre;
     o.exact_jacobian_products = v.exact;
+    o.ilu_fill_level = v.fill;
     const auto r = c.solve(o);
     BOOST_TEST_CONTEXT(v.name) {
       BOOST_TEST(r.converged);
@@ -119,4 +123,20 @@ BOOST_AUTO_TEST_CASE(ilu0_preconditioner_stores_only_the_matrix_pattern) {
   const long ncell = static_cast<long>(c.geom.cellCount());
   BOOST_TEST(ilu.stats.lu_nonzeros <= 5 * 16 * ncell);
   BOOST_TEST(klu.stats.lu_nonzeros > 2 * ilu.stats.lu_nonzeros);
+}
+
+BOOST_AUTO_TEST_CASE(fill_in_the_ilu_preconditioner_saves_krylov_iterations) {
+  // ILU(1) keeps the two diagonals of level-1 fill of the 5-point stencil (7 blocks per row), a
+  // closer factorization of the same first-order system: fewer GMRES iterations to the same state.
+  const auto& c = transonic();
+  analysis::SteadyOptions o;
+  const auto ilu0 = c.solve(o);
+  o.ilu_fill_level = 1;
+  const auto ilu1 = c.solve(o);
+  BOOST_REQUIRE(ilu0.converged);
+  BOOST_REQUIRE(ilu1.converged);
+  const long ncell = static_cast<long>(c.geom.cellCount());
+  BOOST_TEST(ilu1.stats.lu_nonzeros > ilu0.stats.lu_nonzeros);
+  BOOST_TEST(ilu1.stats.lu_nonzeros <= 7 * 16 * ncell);
+  BOOST_TEST(ilu1.stats.linear_iterations < ilu0.stats.linear_iterations);
 }

@@ -1,5 +1,6 @@
-// Block ILU(0): exact LU where the pattern has no fill (block tridiagonal), a good approximation
-// otherwise, and clear errors for malformed patterns.
+// Block ILU(k): exact LU where the pattern has no fill (block tridiagonal) or all of it is kept, a
+// good approximation otherwise that improves with the level of fill, the level-1 fill of the
+// 5-point stencil where theory puts it, and clear errors for malformed patterns.
 #define BOOST_TEST_MODULE block_ilu
 #include <boost/test/unit_test.hpp>
 
@@ -39,7 +40,7 @@ std::unique_ptr<time::SparseMatrix> blockMatrix(const std::vector<std::vector<st
   return A;
 }
 
-double solveError(const time::SparseMatrix& A, const time::BlockIlu0<B>& ilu, std::size_t n) {
+double solveError(const time::SparseMatrix& A, const time::BlockIlu<B>& ilu, std::size_t n) {
   std::vector<double> x(n), b(n), z(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(1.0 + i);
   A.multiply(x.data(), b.data());
@@ -60,7 +61,7 @@ BOOST_AUTO_TEST_CASE(block_tridiagonal_factor_is_exact) {
     if (i + 1 < nb) pattern[i].push_back(i + 1);
   }
   auto A = blockMatrix(pattern, ctx, 1);
-  time::BlockIlu0<B> ilu(*A, nb);
+  time::BlockIlu<B> ilu(*A, nb);
   ilu.factorize(*A);
   BOOST_TEST(solveError(*A, ilu, nb * B) < 1e-12);
   // In place (z aliases r) gives the same.
@@ -70,12 +71,8 @@ BOOST_AUTO_TEST_CASE(block_tridiagonal_factor_is_exact) {
   for (double v : r) BOOST_TEST(std::fabs(v - 1.0) < 1e-12);
 }
 
-BOOST_AUTO_TEST_CASE(five_point_pattern_is_approximate_but_close) {
-  // 2-D 5-point block pattern (fill is dropped): the ILU(0) solve is not exact, but for a
-  // diagonally dominant matrix it reduces the error of the zero guess by a large factor.
-  time::Context ctx;
-  const std::size_t ni = 12, nj = 9, nb = ni * nj;
-  std::vector<std::vector<std::size_t>> pattern(nb);
+std::vector<std::vector<std::size_t>> fivePoint(std::size_t ni, std::size_t nj) {
+  std::vector<std::vector<std::size_t>> pattern(ni * nj);
   for (std::size_t j = 0; j < nj; ++j)
     for (std::size_t i = 0; i < ni; ++i) {
       auto& p = pattern[j * ni + i];
@@ -85,30 +82,64 @@ BOOST_AUTO_TEST_CASE(five_point_pattern_is_approximate_but_close) {
       if (i + 1 < ni) p.push_back(j * ni + i + 1);
       if (j + 1 < nj) p.push_back((j + 1) * ni + i);
     }
-  auto A = blockMatrix(pattern, ctx, 2);
-  time::BlockIlu0<B> ilu(*A, nb);
+  return pattern;
+}
+
+BOOST_AUTO_TEST_CASE(five_point_pattern_is_approximate_but_close) {
+  // 2-D 5-point block pattern (fill is dropped): the ILU(0) solve is not exact, but for a
+  // diagonally dominant matrix it reduces the error of the zero guess by a large factor.
+  time::Context ctx;
+  const std::size_t ni = 12, nj = 9, nb = ni * nj;
+  auto A = blockMatrix(fivePoint(ni, nj), ctx, 2);
+  time::BlockIlu<B> ilu(*A, nb);
   ilu.factorize(*A);
   const double e = solveError(*A, ilu, nb * B);
   BOOST_TEST(e > 1e-10);  // not exact: fill was dropped
   BOOST_TEST(e < 0.05);   // |x| ~ 1
 }
 
+BOOST_AUTO_TEST_CASE(fill_levels_add_the_expected_blocks_and_converge_to_the_exact_lu) {
+  time::Context ctx;
+  const std::size_t ni = 12, nj = 9, nb = ni * nj;
+  auto pattern = fivePoint(ni, nj);
+  auto A = blockMatrix(pattern, ctx, 2);
+  std::size_t own = 0;
+  for (const auto& r : pattern) own += r.size();
+  // Level 1 of the lexicographic 5-point stencil: row (i, j) eliminates with (i-1, j) and (i, j-1),
+  // whose upper parts reach (i-1, j+1) and (i+1, j-1): two more diagonals, (ni-1)(nj-1) blocks each.
+  std::vector<double> error;
+  for (int level : {0, 1, 2, 3}) {
+    time::BlockIlu<B> ilu(*A, nb, level);
+    BOOST_TEST(ilu.fillLevel() == level);
+    if (level == 0) BOOST_TEST(ilu.blockNonzeros() == own);
+    if (level == 1) BOOST_TEST(ilu.blockNonzeros() == own + 2 * (ni - 1) * (nj - 1));
+    ilu.factorize(*A);
+    error.push_back(solveError(*A, ilu, nb * B));
+  }
+  for (std::size_t l = 1; l < error.size(); ++l) BOOST_TEST(error[l] < 0.5 * error[l - 1]);
+  // With every level kept (the bandwidth is ni), the factors are the exact LU.
+  time::BlockIlu<B> full(*A, nb, static_cast<int>(2 * ni));
+  full.factorize(*A);
+  BOOST_TEST(solveError(*A, full, nb * B) < 1e-11);
+  BOOST_CHECK_THROW(time::BlockIlu<B>(*A, nb, -1), std::invalid_argument);
+}
+
 BOOST_AUTO_TEST_CASE(malformed_patterns_are_rejected) {
   time::Context ctx;
   // Missing diagonal block.
   auto A = blockMatrix({{1}, {0, 1}}, ctx, 3);
-  BOOST_CHECK_THROW(time::BlockIlu0<B>(*A, 2), std::invalid_argument);
+  BOOST_CHECK_THROW(time::BlockIlu<B>(*A, 2), std::invalid_argument);
   // A row that is not made of whole blocks.
   auto C = blockMatrix({{0}, {1}}, ctx, 4);
   C->rowPointers()[1] -= 1;  // row 0 loses its last entry... and row 1 gains it
-  BOOST_CHECK_THROW(time::BlockIlu0<B>(*C, 2), std::invalid_argument);
+  BOOST_CHECK_THROW(time::BlockIlu<B>(*C, 2), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_CASE(singular_pivot_names_the_block_row) {
   time::Context ctx;
   auto A = blockMatrix({{0}, {1}}, ctx, 5);
   for (int k = B * B; k < 2 * B * B; ++k) A->values()[k] = 0.0;  // block row 1 all zero
-  time::BlockIlu0<B> ilu(*A, 2);
+  time::BlockIlu<B> ilu(*A, 2);
   try {
     ilu.factorize(*A);
     BOOST_FAIL("expected an exception");
