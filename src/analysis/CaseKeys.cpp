@@ -683,6 +683,10 @@ io::Schema buildSchema() {
           "iterations per solve (docs/performance.md).")
           .atLeast(0)
           .atMost(4));
+  add(Def("flutter.krylov_preconditioner_precision", kText, std::string("double"),
+          "aeromol flutter, iterative solves: precision the block ILU factors are stored in (computed in double "
+          "either way): single halves their memory and the bandwidth of each preconditioner solve.")
+          .oneOf({"double", "single"}));
   add(Def("flutter.krylov_pseudo_cfl", kReal, 300.0,
           "aeromol flutter, iterative solves: the preconditioner factors lambda I - J_WW + diag(1/dtau), with "
           "dtau the local pseudo-time step at this CFL number (the residual's spectral radius): more diagonal "

@@ -477,6 +477,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     so.gmres.interrupt = [&control] { return control.stop && control.stop->load() != 0; };
     so.gmres.tolerance = c.real("flutter.linear_tolerance");
     so.fill_level = static_cast<int>(c.integer("flutter.krylov_fill_level"));
+    so.single_precision_preconditioner = c.text("flutter.krylov_preconditioner_precision") == "single";
     so.gmres.restart = static_cast<int>(c.integer("flutter.krylov_restart"));
     so.gmres.deflation = static_cast<int>(c.integer("flutter.krylov_deflation"));
     so.gmres.max_iterations = static_cast<int>(c.integer("flutter.krylov_max_iterations"));
@@ -590,7 +591,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                  {"worst_relative_residual", linear.worstKrylovResidual()},
                                  {"preconditioner_fill_level", c.integer("flutter.krylov_fill_level")},
                                  {"preconditioner_pseudo_cfl", c.real("flutter.krylov_pseudo_cfl")},
-                                 {"preconditioner_nonzeros", linear.luNonzeros()}};
+                                 {"preconditioner_nonzeros", linear.luNonzeros()},
+                                 {"preconditioner_precision", c.text("flutter.krylov_preconditioner_precision")}};
   writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach), axis);
   if (r.stopped) {
     s["stopped"] = "signal";

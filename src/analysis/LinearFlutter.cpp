@@ -238,6 +238,37 @@ private:
   std::unique_ptr<WoodburySolver> woodbury_;
 };
 
+namespace {
+
+// The block ILU of the iterative solves, for either block size and storage precision.
+struct ComplexIlu {
+  virtual ~ComplexIlu() = default;
+  virtual void factorize(const Complex* values) = 0;
+  virtual void solve(const Complex* r, Complex* z) const = 0;
+  virtual std::size_t blockNonzeros() const = 0;
+};
+
+template <int B, class Storage> struct ComplexIluOf final : ComplexIlu {
+  time::BlockIlu<B, Complex, Storage> ilu;
+  ComplexIluOf(const time::CsrPattern& P, std::size_t cells, int fill)
+      : ilu(P.row_start.data(), P.column.data(), P.rows(), cells, fill) {}
+  void factorize(const Complex* values) override { ilu.factorize(values); }
+  void solve(const Complex* r, Complex* z) const override { ilu.solve(r, z); }
+  std::size_t blockNonzeros() const override { return ilu.blockNonzeros(); }
+};
+
+std::unique_ptr<ComplexIlu> makeIlu(int block, bool single, const time::CsrPattern& P, std::size_t cells, int fill) {
+  using Single = std::complex<float>;
+  if (block == 5) {
+    if (single) return std::make_unique<ComplexIluOf<5, Single>>(P, cells, fill);
+    return std::make_unique<ComplexIluOf<5, Complex>>(P, cells, fill);
+  }
+  if (single) return std::make_unique<ComplexIluOf<4, Single>>(P, cells, fill);
+  return std::make_unique<ComplexIluOf<4, Complex>>(P, cells, fill);
+}
+
+}  // namespace
+
 // lambda I - J_ff by elimination of the mesh and volume rows and GMRES on the fluid block.
 class LinearizedAeroelasticSystem::IterativeSolver final : public LinearizedAeroelasticSystem::ShiftedSolver {
 public:
@@ -256,16 +287,9 @@ public:
         if (P.column[e] == static_cast<std::int64_t>(i))
           a[e] += lambda + (o.preconditioner_shift.empty() ? 0.0 : o.preconditioner_shift[o.cell_order[i / o.block]]);
       }
-    const std::size_t rows = P.rows();
-    if (o.block == 5) {
-      ilu5_ = std::make_unique<time::BlockIlu<5, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells, o.fill_level);
-      ilu5_->factorize(a.data());
-      s.lu_nonzeros_ = static_cast<long>(ilu5_->blockNonzeros()) * 25;
-    } else {
-      ilu4_ = std::make_unique<time::BlockIlu<4, Complex>>(P.row_start.data(), P.column.data(), rows, o.cells, o.fill_level);
-      ilu4_->factorize(a.data());
-      s.lu_nonzeros_ = static_cast<long>(ilu4_->blockNonzeros()) * 16;
-    }
+    ilu_ = makeIlu(o.block, o.single_precision_preconditioner, P, o.cells, o.fill_level);
+    ilu_->factorize(a.data());
+    s.lu_nonzeros_ = static_cast<long>(ilu_->blockNonzeros()) * o.block * o.block;
     ++s.factorizations_;
   }
 
@@ -345,8 +369,7 @@ private:
     const time::ComplexOperator M = [&](const Complex* in, Complex* out) {
       for (std::size_t r = 0; r < o.cells; ++r)
         for (std::size_t a = 0; a < B; ++a) permuted[r * B + a] = in[o.cell_order[r] * B + a];
-      if (ilu5_) ilu5_->solve(permuted.data(), permuted.data());
-      else ilu4_->solve(permuted.data(), permuted.data());
+      ilu_->solve(permuted.data(), permuted.data());
       for (std::size_t r = 0; r < o.cells; ++r)
         for (std::size_t a = 0; a < B; ++a) out[o.cell_order[r] * B + a] = permuted[r * B + a];
     };
@@ -413,8 +436,7 @@ private:
 
   const LinearizedAeroelasticSystem& s_;
   Complex lambda_;
-  std::unique_ptr<time::BlockIlu<5, Complex>> ilu5_;
-  std::unique_ptr<time::BlockIlu<4, Complex>> ilu4_;
+  std::unique_ptr<ComplexIlu> ilu_;
 };
 
 std::unique_ptr<LinearizedAeroelasticSystem::ShiftedSolver> LinearizedAeroelasticSystem::shiftedSolver(

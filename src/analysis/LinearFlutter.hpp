@@ -98,6 +98,8 @@ struct ShiftedSolveOptions {
   // coupling that ILU(0) drops across the slower directions; each level costs memory and time
   // per iteration (docs/performance.md).
   int fill_level = 0;
+  // Keep the ILU factors in single precision (computed in double): half the memory and bandwidth.
+  bool single_precision_preconditioner = false;
   // Added to the diagonal of the preconditioner's cells (per cell, all its unknowns; empty: none):
   // a pseudo-time term 1/dtau that makes the factored matrix more diagonally dominant, so that its
   // incomplete factors stay stable where lambda I - J alone is far from dominant.

@@ -9,8 +9,8 @@
 
 namespace aeromol::time {
 
-template <int B, class Scalar>
-BlockIlu<B, Scalar>::BlockIlu(const std::int64_t* rp, const std::int64_t* ci, std::size_t rows, std::size_t nblocks,
+template <int B, class Scalar, class Storage>
+BlockIlu<B, Scalar, Storage>::BlockIlu(const std::int64_t* rp, const std::int64_t* ci, std::size_t rows, std::size_t nblocks,
                               int fill_level)
     : nb_(nblocks), fill_level_(fill_level) {
   static_assert(sizeof(sunindextype) == sizeof(std::int64_t), "64-bit SUNDIALS indices");
@@ -74,38 +74,53 @@ BlockIlu<B, Scalar>::BlockIlu(const std::int64_t* rp, const std::int64_t* ci, st
         const std::size_t pos = static_cast<std::size_t>(std::lower_bound(first, last, col / B) - cols_.begin());
         scatter_[static_cast<std::size_t>(k)] = pos * BB + static_cast<std::size_t>(a) * B + col % B;
       }
-  values_.assign(cols_.size() * BB, Scalar(0));
+  entry_start_.resize(nb_ + 1);
+  for (std::size_t i = 0; i <= nb_; ++i) entry_start_[i] = static_cast<std::size_t>(rp[i * B]);
+  values_.assign(cols_.size() * BB, Storage(0));
 }
 
-template <int B, class Scalar> void BlockIlu<B, Scalar>::factorize(const Scalar* av) {
+template <int B, class Scalar, class Storage>
+void BlockIlu<B, Scalar, Storage>::factorize(const Scalar* av) {
   using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
-  std::fill(values_.begin(), values_.end(), Scalar(0));
-  for (std::size_t k = 0; k < scatter_.size(); ++k) values_[scatter_[k]] = av[k];
-  auto block = [&](std::size_t pos) { return Eigen::Map<Block>(values_.data() + pos * BB); };
+  using Stored = Eigen::Matrix<Storage, B, B, Eigen::RowMajor>;
+  auto stored = [&](std::size_t pos) { return Eigen::Map<Stored>(values_.data() + pos * BB); };
+  // Row i is eliminated in Scalar precision in `work`, then stored; the earlier rows it reads are
+  // the stored factors.
+  std::vector<Scalar> work;
   std::vector<std::ptrdiff_t> where(nb_, -1);  // block column -> position in the current row
   for (std::size_t i = 0; i < nb_; ++i) {
-    for (std::size_t p = row_ptr_[i]; p < row_ptr_[i + 1]; ++p) where[cols_[p]] = static_cast<std::ptrdiff_t>(p);
-    for (std::size_t p = row_ptr_[i]; p < diag_[i]; ++p) {
+    const std::size_t first = row_ptr_[i];
+    work.assign((row_ptr_[i + 1] - first) * BB, Scalar(0));
+    for (std::size_t k = entry_start_[i]; k < entry_start_[i + 1]; ++k) work[scatter_[k] - first * BB] = av[k];
+    auto block = [&](std::size_t pos) { return Eigen::Map<Block>(work.data() + (pos - first) * BB); };
+    for (std::size_t p = first; p < row_ptr_[i + 1]; ++p) where[cols_[p]] = static_cast<std::ptrdiff_t>(p);
+    for (std::size_t p = first; p < diag_[i]; ++p) {
       const std::size_t k = cols_[p];
       // L_ik = A_ik U_kk^{-1} (the diagonal block of row k already holds its inverse)
-      block(p) = (block(p) * block(diag_[k])).eval();
+      block(p) = (block(p) * stored(diag_[k]).template cast<Scalar>()).eval();
       for (std::size_t q = diag_[k] + 1; q < row_ptr_[k + 1]; ++q) {
         const std::ptrdiff_t t = where[cols_[q]];
-        if (t >= 0) block(static_cast<std::size_t>(t)).noalias() -= block(p) * block(q);
+        if (t >= 0) block(static_cast<std::size_t>(t)).noalias() -= block(p) * stored(q).template cast<Scalar>();
       }
     }
     const Eigen::FullPivLU<Block> lu(block(diag_[i]));
     if (!lu.isInvertible())
       throw std::runtime_error("BlockIlu: singular pivot block in block row " + std::to_string(i));
     block(diag_[i]) = lu.inverse();
-    for (std::size_t p = row_ptr_[i]; p < row_ptr_[i + 1]; ++p) where[cols_[p]] = -1;
+    for (std::size_t p = first; p < row_ptr_[i + 1]; ++p) {
+      stored(p) = block(p).template cast<Storage>();
+      where[cols_[p]] = -1;
+    }
   }
 }
 
-template <int B, class Scalar> void BlockIlu<B, Scalar>::solve(const Scalar* r, Scalar* z) const {
-  using Block = Eigen::Matrix<Scalar, B, B, Eigen::RowMajor>;
+template <int B, class Scalar, class Storage>
+void BlockIlu<B, Scalar, Storage>::solve(const Scalar* r, Scalar* z) const {
+  using Stored = Eigen::Matrix<Storage, B, B, Eigen::RowMajor>;
   using Vec = Eigen::Matrix<Scalar, B, 1>;
-  auto block = [&](std::size_t pos) { return Eigen::Map<const Block>(values_.data() + pos * BB); };
+  auto block = [&](std::size_t pos) {
+    return Eigen::Map<const Stored>(values_.data() + pos * BB).template cast<Scalar>();
+  };
   Vec s;
   // Forward: (unit block lower L) y = r
   for (std::size_t i = 0; i < nb_; ++i) {
@@ -127,5 +142,9 @@ template class BlockIlu<4>;
 template class BlockIlu<5>;
 template class BlockIlu<4, std::complex<double>>;
 template class BlockIlu<5, std::complex<double>>;
+template class BlockIlu<4, double, float>;
+template class BlockIlu<5, double, float>;
+template class BlockIlu<4, std::complex<double>, std::complex<float>>;
+template class BlockIlu<5, std::complex<double>, std::complex<float>>;
 
 }  // namespace aeromol::time

@@ -19,7 +19,10 @@
 
 namespace aeromol::time {
 
-template <int B, class Scalar = double> class BlockIlu {
+// Storage: the type the factors are kept in. Single precision (float, std::complex<float>) halves
+// their memory and the bandwidth of every solve, the preconditioner's cost in the shifted solves;
+// the factorization and the solves still compute in Scalar.
+template <int B, class Scalar = double, class Storage = Scalar> class BlockIlu {
 public:
   // Analyses the block pattern of a CSR matrix (rows [0, nblocks*B), 64-bit row starts and
   // columns) and adds the fill up to `fill_level`; throws if a row's pattern is not made of whole
@@ -50,7 +53,8 @@ private:
   int fill_level_;
   std::vector<std::size_t> row_ptr_, cols_, diag_;  // block CSR; diag_[i]: position of (i,i)
   std::vector<std::size_t> scatter_;                // CSR entry -> position in values_ (per entry)
-  std::vector<Scalar> values_;                      // factor blocks, row-major; diagonal: inverse
+  std::vector<std::size_t> entry_start_;            // first CSR entry of each block row
+  std::vector<Storage> values_;                     // factor blocks, row-major; diagonal: inverse
 };
 
 }  // namespace aeromol::time

@@ -197,7 +197,8 @@ std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const te
                                                                         const structure::TypicalSection& section,
                                                                         bool iterative = false, bool muscl = false,
                                                                         int restart = 0, int deflation = 0,
-                                                                        double pseudo_cfl = 0.0, int fill = 0) {
+                                                                        double pseudo_cfl = 0.0, int fill = 0,
+                                                                        bool single = false) {
   analysis::SectionAeroelasticOptions o;
   o.section = section;
   o.qbar = 0.5;
@@ -216,6 +217,7 @@ std::unique_ptr<analysis::LinearizedAeroelasticSystem> coarseLinearized(const te
   if (iterative) {
     so = analysis::iterativeShiftedSolve<2>(*cc.r1_, *cc.r2_, cc.geom, cc.steady.state, muscl, pseudo_cfl);
     so.fill_level = fill;
+    so.single_precision_preconditioner = single;
     so.gmres.tolerance = 1e-11;
     if (restart > 0) so.gmres.restart = restart;
     so.gmres.deflation = deflation;
@@ -477,9 +479,11 @@ BOOST_AUTO_TEST_CASE(deflated_gmres_shifted_solves_match_the_direct_lu) {
   BOOST_TEST(per_solve[1] < per_solve[0]);
 }
 
-// The pseudo-time term and fill in the preconditioner (flutter.krylov_pseudo_cfl,
-// flutter.krylov_fill_level) change only how fast GMRES gets there: the same answers as the direct
-// LU, in fewer iterations than plain ILU(0) of the full stencil.
+// The pseudo-time term, fill and single-precision factors in the preconditioner
+// (flutter.krylov_pseudo_cfl, flutter.krylov_fill_level, flutter.krylov_preconditioner_precision)
+// change only how fast GMRES gets there: the same answers as the direct LU, in fewer iterations
+// than plain ILU(0) of the full stencil, and single-precision factors within an iteration or two of
+// the double ones.
 BOOST_AUTO_TEST_CASE(stabilized_fill_preconditioner_matches_the_direct_lu_in_fewer_iterations) {
   testing::CoarseCase cc;
   analysis::SectionAeroelasticOptions o;
@@ -487,21 +491,23 @@ BOOST_AUTO_TEST_CASE(stabilized_fill_preconditioner_matches_the_direct_lu_in_few
   struct Variant {
     double cfl;
     int fill;
+    bool single = false;
   };
   std::vector<double> per_solve;
-  for (const Variant v : {Variant{0.0, 0}, Variant{100.0, 0}, Variant{100.0, 1}}) {
-    auto iterative = coarseLinearized(cc, o.section, true, true, 0, 0, v.cfl, v.fill);
+  for (const Variant v : {Variant{0.0, 0}, Variant{100.0, 0}, Variant{100.0, 1}, Variant{100.0, 1, true}}) {
+    auto iterative = coarseLinearized(cc, o.section, true, true, 0, 0, v.cfl, v.fill, v.single);
     for (const Complex lambda : {Complex(0.0, 0.3), Complex(-0.02, 0.05), Complex(0.01, 1.2)}) {
       const auto a = direct->evaluate(lambda, true), b = iterative->evaluate(lambda, true);
-      BOOST_TEST_INFO("lambda " << lambda << ", pseudo-CFL " << v.cfl << ", fill " << v.fill);
+      BOOST_TEST_INFO("lambda " << lambda << ", pseudo-CFL " << v.cfl << ", fill " << v.fill << ", single " << v.single);
       BOOST_TEST((a.gamma - b.gamma).norm() / a.gamma.norm() < 1e-8);
       BOOST_TEST((a.dgamma - b.dgamma).norm() / a.dgamma.norm() < 1e-7);
     }
     BOOST_TEST(iterative->worstKrylovResidual() <= 1e-11);
     per_solve.push_back(double(iterative->krylovIterations()) / double(iterative->krylovSolves()));
-    BOOST_TEST_MESSAGE("pseudo-CFL " << v.cfl << ", ILU(" << v.fill << "): GMRES iterations per solve "
-                                     << per_solve.back());
+    BOOST_TEST_MESSAGE("pseudo-CFL " << v.cfl << ", ILU(" << v.fill << (v.single ? "), single" : "), double")
+                                     << ": GMRES iterations per solve " << per_solve.back());
   }
   BOOST_TEST(per_solve[1] < per_solve[0]);
   BOOST_TEST(per_solve[2] < per_solve[1]);
+  BOOST_TEST(std::fabs(per_solve[3] - per_solve[2]) <= 2.0);
 }

@@ -147,3 +147,26 @@ BOOST_AUTO_TEST_CASE(singular_pivot_names_the_block_row) {
     BOOST_TEST(std::string(e.what()).find("block row 1") != std::string::npos);
   }
 }
+
+BOOST_AUTO_TEST_CASE(single_precision_factors_give_the_same_solve_to_float_accuracy) {
+  // Factors stored in float (the elimination and the solves in double): the preconditioner's
+  // output differs from the double-stored one's at the float round-off, relative to its size.
+  time::Context ctx;
+  const std::size_t ni = 12, nj = 9, nb = ni * nj, n = nb * B;
+  auto A = blockMatrix(fivePoint(ni, nj), ctx, 7);
+  time::BlockIlu<B> full(*A, nb, 1);
+  time::BlockIlu<B, double, float> single(*A, nb, 1);
+  full.factorize(*A);
+  single.factorize(A->values());
+  std::vector<double> r(n), a(n), b(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = std::cos(0.3 * i);
+  full.solve(r.data(), a.data());
+  single.solve(r.data(), b.data());
+  double diff = 0.0, size = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    diff = std::max(diff, std::fabs(a[i] - b[i]));
+    size = std::max(size, std::fabs(a[i]));
+  }
+  BOOST_TEST(diff > 0.0);  // it is stored in float
+  BOOST_TEST(diff < 1e-5 * size);
+}
