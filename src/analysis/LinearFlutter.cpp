@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -934,18 +935,28 @@ struct BranchNotConverged : std::runtime_error {
 };
 
 // Every branch over o.qbar on `model`, continued in Qbar from the wind-off eigenpairs `start`
-// (appended to `branches`, so what was done is kept if a point fails).
+// (appended to `branches`, so what was done is kept if a point fails). Where two branches pass
+// close to each other (bending and torsion nearing coalescence) a full step's guess can fall into
+// the other's basin: the step to that point is then halved, up to kMaxHalvings times, through
+// intermediate points that serve only as the guesses' history (and lengthened again after each
+// intermediate point reached).
 void followBranches(AeroTransfer& model, const StructuralFamily& family, const LinearFlutterOptions& o,
                     const std::vector<Complex>& start, const std::vector<Eigen::VectorXcd>& start_vectors,
                     std::size_t m, std::vector<std::vector<RootLocusPoint>>& branches,
                     const std::function<void(const std::string&)>& progress) {
+  constexpr int kMaxHalvings = 6;
   branches.assign(m, {});
-  for (std::size_t k = 0; k < o.qbar.size(); ++k) {
-    const double qbar = o.qbar[k];
+  std::vector<std::vector<RootLocusPoint>> track(m);  // every point reached, intermediate ones included
+  // All branches at qbar from their tracks' history; throws without changing anything if one fails.
+  // With `separated`, also if a branch moved by more than half its distance to the nearest other
+  // branch at the point it came from: a step that long may have jumped onto another branch's curve
+  // (where two curves veer apart, extrapolation can carry both across the gap, and they swap).
+  struct StepTooLong {};
+  auto stepTo = [&](double qbar, bool separated) {
     const StructuralRows s = family(qbar);
-    std::string line = fmt::format("Qbar {:.5g}:", qbar);
+    std::vector<RootLocusPoint> next;
     for (std::size_t b = 0; b < m; ++b) {
-      auto& br = branches[b];
+      const auto& br = track[b];
       // Guess: the previous points' normalized eigenvalue, extrapolated linearly in Qbar.
       Complex guess;
       if (br.empty())
@@ -965,15 +976,60 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
                                              qbar, b + 1, e.iterations, e.lambda.real() / s.omega_alpha_flow,
                                              e.lambda.imag() / s.omega_alpha_flow),
                                  guess, br.empty() ? start_vectors[b] : br.back().right);
-      br.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
-      line += fmt::format(" mode {} sigma/w_a {:+.5f} w/w_a {:.5f};", b + 1, br.back().sigma, br.back().omega);
+      next.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
     }
     for (std::size_t b = 1; b < m; ++b)
       for (std::size_t c = 0; c < b; ++c)
-        if (std::abs(branches[b].back().lambda - branches[c].back().lambda) < 1e-6 * s.omega_alpha_flow)
+        if (std::abs(next[b].lambda - next[c].lambda) < 1e-6 * s.omega_alpha_flow)
           throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: branches {} and {} converged to the same "
-                                               "eigenvalue (refine the Qbar points)", qbar, c + 1, b + 1),
-                                   branches[b].back().lambda, branches[b].back().right);
+                                               "eigenvalue (also with the step to it halved {} times: refine the "
+                                               "Qbar points)", qbar, c + 1, b + 1, kMaxHalvings),
+                                   next[b].lambda, next[b].right);
+    if (separated && !track[0].empty())
+      for (std::size_t b = 0; b < m; ++b) {
+        double gap = std::numeric_limits<double>::infinity();
+        for (std::size_t c = 0; c < m; ++c)
+          if (c != b) gap = std::min(gap, std::abs(track[b].back().lambda - track[c].back().lambda));
+        if (std::abs(next[b].lambda - track[b].back().lambda) > 0.5 * gap) throw StepTooLong{};
+      }
+    for (std::size_t b = 0; b < m; ++b) track[b].push_back(next[b]);
+  };
+  for (std::size_t k = 0; k < o.qbar.size(); ++k) {
+    const double target = o.qbar[k];
+    if (k == 0) {
+      stepTo(target, false);
+    } else {
+      double reached = o.qbar[k - 1], step = target - reached;
+      for (int halvings = 0; reached != target;) {
+        const double q = std::abs(target - reached) <= std::abs(step) * (1.0 + 1e-12) ? target : reached + step;
+        bool halve = false;
+        try {
+          // At the shortest step a branch may move farther than the gap (a fast, strongly damped
+          // branch): accepted then, as before the halving existed.
+          stepTo(q, halvings < kMaxHalvings);
+          reached = q;
+          if (halvings > 0) {  // past the close pass: lengthen the steps again
+            --halvings;
+            step *= 2;
+          }
+        } catch (const BranchNotConverged&) {
+          if (halvings == kMaxHalvings) throw;
+          halve = true;
+        } catch (const StepTooLong&) {
+          halve = true;
+        }
+        if (halve) {
+          ++halvings;
+          step /= 2;
+        }
+      }
+    }
+    std::string line = fmt::format("Qbar {:.5g}:", target);
+    for (std::size_t b = 0; b < m; ++b) {
+      branches[b].push_back(track[b].back());
+      line += fmt::format(" mode {} sigma/w_a {:+.5f} w/w_a {:.5f};", b + 1, track[b].back().sigma,
+                          track[b].back().omega);
+    }
     if (progress) progress(line);
   }
 }

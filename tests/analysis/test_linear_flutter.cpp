@@ -511,3 +511,44 @@ BOOST_AUTO_TEST_CASE(stabilized_fill_preconditioner_matches_the_direct_lu_in_few
   BOOST_TEST(per_solve[2] < per_solve[1]);
   BOOST_TEST(std::fabs(per_solve[3] - per_solve[2]) <= 2.0);
 }
+
+// Two branches that pass close to each other (frequencies veering apart 2 eps = 0.02 apart at
+// Qbar 0.6): from the points at 0.35 and 0.6 the linear extrapolation puts branch 1's guess at 0.85
+// into branch 2's basin, so both converged to branch 2's eigenvalue and the locus stopped. The
+// step is now halved where that happens: each branch stays on its own eigenvalue at every point.
+BOOST_AUTO_TEST_CASE(branches_are_followed_through_a_close_pass) {
+  struct NoAerodynamics final : analysis::AeroTransfer {
+    analysis::Transfer evaluate(Complex, bool derivative) override {
+      return {Eigen::MatrixXcd::Zero(2, 4), derivative ? Eigen::MatrixXcd::Zero(2, 4) : Eigen::MatrixXcd()};
+    }
+  } model;
+  const double eps = 0.01;
+  const analysis::StructuralFamily family = [eps](double q) {
+    Eigen::Matrix2d K;
+    K << 0.9 + q, eps, eps, 2.1 - q;
+    analysis::StructuralRows s;
+    s.A = Eigen::MatrixXd::Zero(4, 4);
+    s.A.topRightCorner(2, 2) = Eigen::Matrix2d::Identity();
+    s.A.bottomLeftCorner(2, 2) = -K;
+    s.A.bottomRightCorner(2, 2) = -0.02 * Eigen::Matrix2d::Identity();
+    s.L = Eigen::MatrixXd::Zero(4, 2);
+    return s;
+  };
+  analysis::LinearFlutterOptions o;
+  o.qbar = {0.1, 0.35, 0.6, 0.85, 1.1};
+  const auto r = analysis::linearFlutter(model, 2, family, o);
+  BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
+  BOOST_REQUIRE(r.branches.size() == 2u);
+  for (std::size_t k = 0; k < o.qbar.size(); ++k) {
+    Eigen::EigenSolver<Eigen::MatrixXd> es(family(o.qbar[k]).A);
+    std::vector<double> omega;
+    for (Eigen::Index i = 0; i < 4; ++i)
+      if (es.eigenvalues()(i).imag() > 0) omega.push_back(es.eigenvalues()(i).imag());
+    std::sort(omega.begin(), omega.end());
+    for (std::size_t b = 0; b < 2; ++b) {
+      BOOST_TEST_INFO("Qbar " << o.qbar[k] << ", branch " << b + 1);
+      BOOST_TEST(std::fabs(r.branches[b][k].omega - omega[b]) < 1e-8);
+      BOOST_TEST(r.branches[b][k].qbar == o.qbar[k]);
+    }
+  }
+}
