@@ -63,6 +63,13 @@ add_test(NAME verification_linear_flutter_far_field_point_vortex
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_point_vortex 159 49
           --distances 15,20,30,50 --far-field point-vortex)
+# The same with the shed wake kept resolved out to the outflow (mesh.wake_max_spacing = 1 chord),
+# drawn beside the plain geometric wake of the first test's reference.
+add_test(NAME verification_linear_flutter_far_field_wake
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_wake 159 49
+          --distances 15,20,30,50 --wake-max-spacing 1
+          --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_159x49.csv)
 # The steady lift against the far-field distance with and without the point vortex (issue 14 item 2).
 add_test(NAME verification_point_vortex_lift
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py
@@ -83,6 +90,7 @@ add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
 set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_far_field_point_vortex
+  verification_linear_flutter_far_field_wake
   verification_linear_flutter_boundary verification_linear_flutter_boundary_0012
   verification_linear_flutter_mesh verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)

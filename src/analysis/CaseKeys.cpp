@@ -224,6 +224,12 @@ io::Schema buildSchema() {
   add(Def("mesh.far_field_chords", kReal, 15.0, "Distance of the outer boundary from the airfoil, in chords.")
           .above(1));
   add(Def("mesh.wall_spacing", kReal, 0.004, "Height of the first cell at the wall, in chords.").above(0).below(0.1));
+  add(Def("mesh.wake_max_spacing", kReal, 0.0,
+          "Largest step along the wake cut of the generated C-mesh, in chords: the wake nodes grow "
+          "geometrically from the trailing-edge step up to this and then stay uniform, so that the shed "
+          "vorticity stays resolved out to the outflow (0: a plain geometric series to the far field, "
+          "whose last steps are several chords). Needs mesh.ni large enough; the error says how large.")
+          .atLeast(0));
   add(Def("mesh.smoothing_iterations", kInt, I{300},
           "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
           "keeps the algebraic mesh); if cells are still folded, sweeps are added until all are valid.")

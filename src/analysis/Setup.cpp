@@ -87,6 +87,7 @@ mesh::CMeshSpec sectionSpecFromCase(const io::Case& c) {
   spec.far_field = c.real("mesh.far_field_chords");
   spec.wall_spacing = c.real("mesh.wall_spacing");
   spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
+  spec.wake_max_spacing = c.real("mesh.wake_max_spacing");
   return spec;
 }
 

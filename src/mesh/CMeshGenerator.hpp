@@ -20,6 +20,7 @@ struct CMeshSpec {
   double far_field = 15.0;      // outer boundary distance in chords
   double wall_spacing = 0.004;  // first cell height at the wall, chords
   int smoothing_iterations = 300;
+  double wake_max_spacing = 0.0;  // largest step along the wake cut, chords (0: plain geometric)
 };
 
 StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);

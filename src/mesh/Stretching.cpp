@@ -1,6 +1,7 @@
 #include "mesh/Stretching.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -27,6 +28,36 @@ std::vector<double> geometricDistribution(double h, int n, double L) {
     x[m] = x[m - 1] + step;
     step *= r;
   }
+  for (int m = 1; m < n; ++m) x[m] *= L / x[n];
+  x[n] = L;
+  return x;
+}
+
+std::vector<double> cappedGeometricDistribution(double h, int n, double L, double hmax) {
+  if (!(h > 0.0 && hmax >= h && n >= 1 && L > 0.0))
+    throw std::runtime_error(fmt::format("mesh: a capped stretching needs 0 < first step {} <= cap {}", h, hmax));
+  if (h * n >= L) throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
+  if (h + (n - 1) * hmax <= L)
+    throw std::runtime_error(fmt::format("mesh: {} cells of at most {} cannot reach {} (need at least {})", n, hmax, L,
+                                         static_cast<int>(std::ceil((L - h) / hmax)) + 1));
+  auto steps = [&](double r, std::vector<double>* x) {
+    double step = h, sum = 0.0;
+    for (int m = 1; m <= n; ++m) {
+      sum += step;
+      if (x) (*x)[m] = sum;
+      step = std::min(step * r, hmax);
+    }
+    return sum;
+  };
+  // The sum grows monotonically with r, from n h (r = 1) towards h + (n - 1) hmax.
+  double lo = 1.0, hi = 2.0;
+  while (steps(hi, nullptr) < L) hi *= 2.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (steps(mid, nullptr) < L ? lo : hi) = mid;
+  }
+  std::vector<double> x(n + 1, 0.0);
+  steps(0.5 * (lo + hi), &x);
   for (int m = 1; m < n; ++m) x[m] *= L / x[n];
   x[n] = L;
   return x;

@@ -3,8 +3,8 @@
 
 // The built-in C-mesh generator (mesh/CMeshGenerator.hpp) and the airfoil sections
 // (mesh/Airfoil.hpp): topology (wake cut, trailing and leading edge nodes), outer boundary,
-// positivity and closure of the cell areas, mirror symmetry of symmetric sections, section shapes
-// and error messages.
+// positivity and closure of the cell areas, mirror symmetry of symmetric sections, section shapes,
+// the wake with a capped step (mesh.wake_max_spacing) and error messages.
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +19,7 @@
 #include "mesh/Airfoil.hpp"
 #include "mesh/CMeshGenerator.hpp"
 #include "mesh/Metrics.hpp"
+#include "mesh/Stretching.hpp"
 
 using namespace aeromol::mesh;
 
@@ -343,4 +344,61 @@ BOOST_AUTO_TEST_CASE(bad_specs_are_reported) {
     const std::string msg = messageOf([&] { generateCMesh(af, s); });
     BOOST_TEST_CONTEXT(msg) { BOOST_TEST(msg.rfind("mesh:", 0) == 0); }
   }
+}
+
+BOOST_AUTO_TEST_CASE(capped_stretching_grows_geometrically_then_stays_at_the_cap) {
+  const double h = 0.01, cap = 0.5, L = 15.0;
+  const int n = 50;
+  const auto x = cappedGeometricDistribution(h, n, L, cap);
+  BOOST_TEST(x.size() == std::size_t(n + 1));
+  BOOST_TEST(x.front() == 0.0);
+  BOOST_TEST(x.back() == L);
+  BOOST_TEST(std::fabs(x[1] - h) < 1e-9);
+  // One ratio while growing, then the cap: every step is the previous one times r, or the cap.
+  const double r = (x[2] - x[1]) / (x[1] - x[0]);
+  BOOST_TEST(r > 1.0);
+  int capped = 0;
+  for (int m = 2; m <= n; ++m) {
+    const double step = x[m] - x[m - 1], prev = x[m - 1] - x[m - 2];
+    BOOST_TEST(step <= cap * (1.0 + 1e-9));
+    const bool at_cap = std::fabs(step - cap) < 1e-9 * cap;
+    if (at_cap) ++capped;
+    else BOOST_TEST(std::fabs(step / prev - r) < 1e-9);
+  }
+  BOOST_TEST(capped >= 10);  // most of the 15 chords are covered at the cap
+  // Unreachable: 20 steps of at most 0.5 cannot reach 15; a cap below the first step.
+  const std::string msg = messageOf([&] { cappedGeometricDistribution(h, 20, L, cap); });
+  BOOST_TEST(msg.find("cannot reach") != std::string::npos);
+  BOOST_TEST(msg.find("at least 31") != std::string::npos);
+  BOOST_CHECK_THROW(cappedGeometricDistribution(h, n, L, 0.5 * h), std::runtime_error);
+}
+
+BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
+  CMeshSpec spec;
+  spec.ni = 147;
+  spec.nj = 25;
+  spec.airfoil_points = 57;
+  spec.wake_max_spacing = 0.5;
+  const auto b = generateCMesh(airfoil("naca0012"), spec);
+  const int te = trailingEdgeIndex(spec);
+  double largest = 0.0;
+  for (int i = 0; i < te; ++i) {
+    BOOST_TEST(b.at(i, 0)[0] == b.at(spec.ni - 1 - i, 0)[0]);  // the cut's two sides still coincide
+    BOOST_TEST(b.at(i, 0)[1] == 0.0);
+    largest = std::max(largest, b.at(i, 0)[0] - b.at(i + 1, 0)[0]);
+  }
+  BOOST_TEST(largest <= 0.5 * (1.0 + 1e-9));
+  BOOST_TEST(largest > 0.49);
+  BOOST_TEST(std::fabs(b.at(0, 0)[0] - 16.0) < 1e-12);
+  // The trailing-edge step is the uncapped mesh's: the surface and its first wake step are kept.
+  CMeshSpec plain = spec;
+  plain.wake_max_spacing = 0.0;
+  const auto p = generateCMesh(airfoil("naca0012"), plain);
+  BOOST_TEST(std::fabs((b.at(te - 1, 0)[0] - 1.0) - (p.at(te - 1, 0)[0] - 1.0)) < 1e-12);
+  BOOST_CHECK_NO_THROW(requirePositiveVolumes(computeMetrics(b), "capped wake"));
+  // Too few wake points for the cap: the message names the key and the mesh.ni needed.
+  spec.ni = 81;
+  const std::string msg = messageOf([&] { generateCMesh(airfoil("naca0012"), spec); });
+  BOOST_TEST(msg.find("mesh.wake_max_spacing = 0.5") != std::string::npos);
+  BOOST_TEST(msg.find("mesh.ni >= 119") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 
 usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
                     [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
+                    [--wake-max-spacing H]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -14,6 +15,10 @@ last Newton step still reaches 10.4 orders, and the same flutter point).
 `--far-field` selects scheme.far_field (the exterior state of the characteristic far field: the
 free stream, or the free stream plus the point vortex of the airfoil's lift); `--compare` draws
 another run's rows (e.g. the other far field) on the same axes.
+`--wake-max-spacing H` keeps the shed wake resolved as D grows: the wake nodes grow from the
+trailing-edge step by about 1.2 per cell up to H chords and then stay at H out to the outflow
+(mesh.wake_max_spacing), and NI grows with D while the airfoil keeps NI's surface points. Without
+it NI is kept, so the wake's last cells grow with D (3.6 chords at 15 chords on 159x49).
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -74,6 +79,23 @@ def extrapolate(d, q):
     return q3 - c * d3 ** -p, p
 
 
+def trailing_edge_step(airfoil_points):
+    """The first wake step of the C-mesh generator: its surface clustering's last step at the
+    trailing edge (src/mesh/CMeshGenerator.cpp)."""
+    u = 1.0 - 2.0 / (airfoil_points - 1)
+    x = 0.8 * 0.5 * (1.0 - math.cos(math.pi * u)) + 0.2 * (1.0 - math.cos(0.5 * math.pi * u))
+    return 1.0 - x
+
+
+def wake_points(airfoil_points, distance, cap, growth=1.2):
+    """mesh.ni for a wake that grows by about `growth` per cell from the trailing-edge step to
+    `cap` and then covers the rest of `distance` in steps of `cap`."""
+    te = trailing_edge_step(airfoil_points)
+    grow = math.ceil(math.log(cap / te) / math.log(growth))
+    covered = te * (growth ** grow - 1.0) / (growth - 1.0)
+    return airfoil_points + 2 * (grow + max(1, math.ceil((distance - covered) / cap)))
+
+
 def option(name, default):
     if name not in sys.argv:
         return default
@@ -81,18 +103,20 @@ def option(name, default):
 
 
 def main():
-    values = {option(o, None) for o in ("--distances", "--far-field", "--compare")}
+    values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing")}
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
     far_field = option("--far-field", "free-stream")
     compare = option("--compare", None)
+    wake_cap = float(option("--wake-max-spacing", "0"))
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
     case = os.path.join(src, "models", "isogai_case_a.toml")
     spacing = 0.004  # mesh.wall_spacing's default
     ratio = growth_ratio(spacing, nj - 1, 15.0)
-    common = ["--set", f"mesh.ni={ni}", "--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
+    airfoil_points = 2 * int(0.35 * ni) + 1  # mesh.airfoil_points' default for NI
+    common = ["--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
               "--set", "flutter.classical=false", "--set", "steady.residual_drop=8",
               "--set", "steady.max_iterations=2000", "--set", f"scheme.far_field={far_field}"]
     runs = []
@@ -102,18 +126,23 @@ def main():
     runs.append(("same nj", 20.0, nj))
     rows = []
     for kind, d, nj_d in runs:
-        tag = f"D{d:g}_nj{nj_d}"
+        ni_d = wake_points(airfoil_points, d, wake_cap) if wake_cap > 0 else ni
+        tag = f"D{d:g}_nj{nj_d}" + (f"_ni{ni_d}_wake{wake_cap:g}" if wake_cap > 0 else "")
+        wake = ["--set", f"mesh.airfoil_points={airfoil_points}", "--set", f"mesh.wake_max_spacing={wake_cap!r}"]
         s = flutter(exe, case, os.path.join(out, tag),
-                    common + ["--set", f"mesh.nj={nj_d}", "--set", f"mesh.far_field_chords={d!r}"])
+                    common + ["--set", f"mesh.ni={ni_d}", "--set", f"mesh.nj={nj_d}",
+                              "--set", f"mesh.far_field_chords={d!r}"] + (wake if wake_cap > 0 else []))
         s1, w1 = at_qbar(s, 0, 0.5)
-        rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni, "nj": nj_d, "cells": s["mesh"]["cells"],
+        rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni_d, "nj": nj_d,
+                     "wake_max_spacing": wake_cap, "cells": s["mesh"]["cells"],
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
-        print(f"{kind:20s} D {d:5g} nj {nj_d:3d}: Qbar_f {r['qbar_flutter']:.5f} w_f/w_a {r['omega_flutter_over_omega_alpha']:.5f}"
+        print(f"{kind:20s} D {d:5g} ni {ni_d:3d} nj {nj_d:3d}: Qbar_f {r['qbar_flutter']:.5f} w_f/w_a {r['omega_flutter_over_omega_alpha']:.5f}"
               f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
     kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
-    summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "rows": rows}
+    summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "wake_max_spacing": wake_cap,
+               "rows": rows}
     if len(kept) >= 3:
         d3 = [r["far_field_chords"] for r in kept[-3:]]
         for key in ("qbar_flutter", "sigma1_at_qbar_0.5"):
@@ -131,17 +160,20 @@ def main():
         json.dump(summary, f, indent=1)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     x = [1.0 / r["far_field_chords"] for r in kept]
-    ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{far_field}: near-wall mesh kept (j-lines added)")
-    ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{far_field}: near-wall mesh kept")
+    wake_label = lambda cap: f", wake steps <= {cap:g}" if cap > 0 else ", geometric wake"
+    own = f"{far_field}{wake_label(wake_cap)}"
+    ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{own}: near-wall mesh kept (j-lines added)")
+    ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{own}: near-wall mesh kept")
     same = [r for r in rows if r["kind"] == "same nj"]
     ax[0].plot([1 / r["far_field_chords"] for r in same], [r["qbar_flutter"] for r in same], "s",
-               label=f"{far_field}: nj {nj} kept")
+               label=f"{own}: nj {nj} kept")
     ax[1].plot([1 / r["far_field_chords"] for r in same], [r["sigma1_at_qbar_0.5"] for r in same], "s",
-               label=f"{far_field}: nj {nj} kept")
+               label=f"{own}: nj {nj} kept")
     if compare:
         with open(compare) as f:
             other = [r for r in csv.DictReader(f) if r["kind"] == "kept near-wall mesh"]
-        name = other[0].get("far_field", "free-stream") if other else "other"
+        name = (other[0].get("far_field", "free-stream") + wake_label(float(other[0].get("wake_max_spacing") or 0))
+                if other else "other")
         xo = [1.0 / float(r["far_field_chords"]) for r in other]
         ax[0].plot(xo, [float(r["qbar_flutter"]) for r in other], "^--", color="gray", label=f"{name}: near-wall mesh kept")
         ax[1].plot(xo, [float(r["sigma1_at_qbar_0.5"]) for r in other], "^--", color="gray", label=f"{name}")
@@ -156,7 +188,8 @@ def main():
     for a in ax:
         a.set_xlim(left=0)
         a.legend(fontsize=8)
-    fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords: linear flutter vs far-field distance")
+    wake_note = f", wake steps <= {wake_cap:g} chord" if wake_cap > 0 else ""
+    fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords{wake_note}: linear flutter vs far-field distance")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "far_field.png"), dpi=110)
 
