@@ -661,6 +661,13 @@ io::Schema buildSchema() {
           "that eigenvalue by at most this (the change of lambda in modulus, per omega_alpha).")
           .above(0)
           .atMost(0.1));
+  add(Def("flutter.greedy_damping_ratio_limit", kReal, 0.2,
+          "aeromol flutter, greedy basis: root-locus points whose damping ratio -Re(lambda)/abs(lambda) exceeds "
+          "this are neither enrichment targets nor held to flutter.greedy_tolerance (they are still followed "
+          "and reported, less accurately). So damped a branch is not near a crossing, and a strongly damped "
+          "branch merged with the fluid's own modes has no single eigenvalue to converge to; 1 holds every point.")
+          .above(0)
+          .atMost(1));
   add(Def("flutter.greedy_max_solves", kInt, I{120},
           "aeromol flutter, greedy basis: most solves spent on the basis before the crossings are refined (the "
           "rounds stop there and flutter.json says not converged).")

@@ -517,6 +517,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                                                                   : LinearFlutterOptions::Basis::moments;
   lo.greedy_tolerance = c.real("flutter.greedy_tolerance");
   lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
+  lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
   lo.parameters = fs.parameters;
   lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
@@ -594,7 +595,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
       rounds.push_back({{"basis", g.basis},
                         {"worst_residual", finiteOrNull(g.worst_residual)},
                         {"worst_change", finiteOrNull(g.worst_change)}});
-    s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"converged", r.greedy_converged},
+    s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
+                                 {"converged", r.greedy_converged},
                                  {"rounds", rounds}};
   }
   if (linear.iterative())

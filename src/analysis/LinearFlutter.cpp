@@ -1112,13 +1112,22 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     std::vector<Candidate> candidates, seconds;
     for (std::size_t b = 0; b < m; ++b) {
       const auto& br = branches[b];
-      std::vector<double> res(br.size());
+      // Residuals of the points within the damping-ratio limit only (-1: not a target).
+      std::vector<double> res(br.size(), -1.0);
+      std::vector<char> target(br.size());
+      for (std::size_t k = 0; k < br.size(); ++k)
+        target[k] = -br[k].lambda.real() <= o.greedy_damping_ratio_limit * std::abs(br[k].lambda);
       const int n = static_cast<int>(br.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
-      for (int k = 0; k < n; ++k)
-        res[static_cast<std::size_t>(k)] = rom.residual(br[static_cast<std::size_t>(k)].lambda,
-                                                        br[static_cast<std::size_t>(k)].right);
+      for (int k = 0; k < n; ++k) {
+        const auto& p = br[static_cast<std::size_t>(k)];
+        if (target[static_cast<std::size_t>(k)]) res[static_cast<std::size_t>(k)] = rom.residual(p.lambda, p.right);
+      }
       const auto worst = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
+      if (br.empty() || res[worst] < 0.0) {  // the whole branch is damped beyond the limit
+        done[b] = true;
+        continue;
+      }
       const double predicted = std::isfinite(gain[b]) ? gain[b] * res[worst] : INFINITY;
       done[b] = last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance;
       if (done[b]) continue;
@@ -1128,7 +1137,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       std::size_t second = br.size();
       for (std::size_t k = 0; k < br.size(); ++k)
         if ((k + 2 <= worst || k >= worst + 2) && (second == br.size() || res[k] > res[second])) second = k;
-      if (second < br.size())
+      if (second < br.size() && res[second] >= 0.0)
         seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
     }
     if (candidates.empty()) {

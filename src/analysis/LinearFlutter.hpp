@@ -358,6 +358,11 @@ struct LinearFlutterOptions {
   int moments = 4;  // per shift: Gamma and its first moments-1 derivatives are matched there
   double greedy_tolerance = 1e-4;
   int greedy_max_solves = 120;  // the greedy rounds stop there (reported as not converged)
+  // Branch points with a damping ratio -Re(lambda)/|lambda| above this are neither enrichment
+  // targets nor held to greedy_tolerance: so damped a branch is not near a crossing, and a strongly
+  // damped structural branch that has merged with the fluid's own modes has no single eigenvalue
+  // to converge to (at M 0.678 on the wing such points took 90 of 120 solves). >= 1: every point.
+  double greedy_damping_ratio_limit = 0.2;
   // Sensitivities of the first onset (LinearFlutterResult::sensitivities), checked by finite
   // differences of the re-located crossing if `sensitivity_check`.
   std::vector<StructuralParameter> parameters;

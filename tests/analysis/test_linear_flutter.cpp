@@ -280,22 +280,44 @@ BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
   o.reduced_model = true;
   const auto moments = analysis::linearFlutter(*lin, family, o);
   o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  o.greedy_damping_ratio_limit = 1.0;  // every point a target
   const auto greedy = analysis::linearFlutter(*lin, family, o);
   BOOST_TEST_REQUIRE(greedy.failure.empty(), greedy.failure);
   BOOST_TEST(greedy.greedy_converged);
   BOOST_TEST_MESSAGE("greedy " << greedy.reduced_solves << " solves, moments " << moments.reduced_solves << "; "
                                << full.crossings.size() << " crossings");
   BOOST_TEST(greedy.reduced_solves < moments.reduced_solves / 2);
+  // With a damping-ratio limit, only the points within it are held to the tolerance. This
+  // section's branches stay below the default 0.2; at 0.05, branch 2 (sigma/omega_alpha down to
+  // -0.36 at omega/omega_alpha 4.7) is beyond it at the larger Qbar, and fewer solves suffice.
+  o.greedy_damping_ratio_limit = 0.05;
+  const auto floored = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(floored.failure.empty(), floored.failure);
+  BOOST_TEST(floored.greedy_converged);
+  BOOST_TEST_MESSAGE("with the damping-ratio limit " << o.greedy_damping_ratio_limit << ": " << floored.reduced_solves
+                                                      << " solves");
+  BOOST_TEST(floored.reduced_solves < greedy.reduced_solves);
+  int below = 0;
   for (std::size_t b = 0; b < full.branches.size(); ++b)
     for (std::size_t k = 0; k < full.branches[b].size(); ++k) {
-      const auto &f = full.branches[b][k], &g = greedy.branches[b][k];
+      const auto &f = full.branches[b][k], &g = greedy.branches[b][k], &h = floored.branches[b][k];
       BOOST_TEST(std::abs(Complex(f.sigma - g.sigma, f.omega - g.omega)) < o.greedy_tolerance,
                  "branch " << b + 1 << " Qbar " << f.qbar << ": full " << f.sigma << " " << f.omega << ", greedy "
                            << g.sigma << " " << g.omega);
+      // The limit applies to the model's own eigenvalue.
+      if (-h.sigma > o.greedy_damping_ratio_limit * std::hypot(h.sigma, h.omega)) {
+        ++below;
+        continue;
+      }
+      BOOST_TEST(std::abs(Complex(f.sigma - h.sigma, f.omega - h.omega)) < o.greedy_tolerance,
+                 "branch " << b + 1 << " Qbar " << f.qbar << ": full " << f.sigma << " " << f.omega
+                           << ", greedy with the floor " << h.sigma << " " << h.omega);
     }
+  BOOST_TEST(below > 0);  // the limit was exercised
   // (At M 0.5 the section does not flutter below Qbar 3; the synthetic test above checks the
   // greedy basis' crossings.)
   BOOST_TEST(greedy.crossings.size() == full.crossings.size());
+  BOOST_TEST(floored.crossings.size() == full.crossings.size());
 }
 
 namespace {
