@@ -38,12 +38,12 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
   const double te_step = 1.0 - b.at(ite + 1, 0)[0];
   if (ite > 0 && spec.wake_max_spacing > 0.0) {
     const double cap = spec.wake_max_spacing;
-    if (cap < te_step || te_step + (ite - 1) * cap <= R)
+    if (cap < te_step || ite < cappedStepsNeeded(te_step, R, cap))
       throw std::runtime_error(fmt::format(
           "mesh.wake_max_spacing = {}: {} wake intervals from the trailing-edge step {:.4g} cannot reach "
           "the far field at {} chords with steps of at most that; need mesh.wake_max_spacing >= {:.4g} and "
           "mesh.ni >= {} (mesh.airfoil_points = {})",
-          cap, ite, te_step, R, te_step, naf + 2 * (static_cast<int>(std::floor((R - te_step) / cap)) + 2), naf));
+          cap, ite, te_step, R, te_step, naf + 2 * cappedStepsNeeded(te_step, R, cap), naf));
     const std::vector<double> x = cappedGeometricDistribution(te_step, ite, R, cap);
     for (int m = 1; m <= ite; ++m) {
       b.at(ite - m, 0) = {1.0 + x[m], 0.0, 0.0};

@@ -33,13 +33,17 @@ std::vector<double> geometricDistribution(double h, int n, double L) {
   return x;
 }
 
+int cappedStepsNeeded(double h, double L, double hmax) {
+  return static_cast<int>(std::floor((L - h) / hmax)) + 2;
+}
+
 std::vector<double> cappedGeometricDistribution(double h, int n, double L, double hmax) {
   if (!(h > 0.0 && hmax >= h && n >= 1 && L > 0.0))
     throw std::runtime_error(fmt::format("mesh: a capped stretching needs 0 < first step {} <= cap {}", h, hmax));
   if (h * n >= L) throw std::runtime_error(fmt::format("mesh: first spacing {} too large for {} cells over {}", h, n, L));
-  if (h + (n - 1) * hmax <= L)
+  if (n < cappedStepsNeeded(h, L, hmax))
     throw std::runtime_error(fmt::format("mesh: {} cells of at most {} cannot reach {} (need at least {})", n, hmax, L,
-                                         static_cast<int>(std::ceil((L - h) / hmax)) + 1));
+                                         cappedStepsNeeded(h, L, hmax)));
   auto steps = [&](double r, std::vector<double>* x) {
     double step = h, sum = 0.0;
     for (int m = 1; m <= n; ++m) {

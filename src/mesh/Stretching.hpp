@@ -16,6 +16,10 @@ std::vector<double> geometricDistribution(double h, int n, double L);
 // downstream, where a plain geometric series makes cells of several chords.
 std::vector<double> cappedGeometricDistribution(double h, int n, double L, double hmax);
 
+// Fewest steps with which cappedGeometricDistribution(h, n, L, hmax) reaches L: the smallest n with
+// h + (n - 1) hmax > L.
+int cappedStepsNeeded(double h, double L, double hmax);
+
 // n + 1 node positions from 0 to L with the first step h0 and the last h1 (to round-off, where
 // reachable): Vinokur's two-sided tanh stretching (J. Comput. Phys. 50, 1983), which varies the
 // step smoothly, with its inputs corrected so that the end steps are the requested ones. The
