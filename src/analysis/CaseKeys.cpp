@@ -144,6 +144,12 @@ void crossKeyRules(const io::Case& c) {
     throw io::CaseError(src + ": " +
                         (klu_direct ? "time.linear_solver = \"klu\"" : "time.preconditioner = \"coupled-klu\"") +
                         " needs analysis.type = \"aeroelastic\" with a monolithic coupling.scheme");
+  if (c.integer("time.ilu_fill_level") > 0 &&
+      stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") != StagePreconditioner::Ilu0)
+    throw io::CaseError(fmt::format("{}: time.ilu_fill_level = {}{} is the fill of the block ILU and needs "
+                                    "time.preconditioner = \"ilu0\", not \"{}\"",
+                                    src, c.integer("time.ilu_fill_level"), c.describeOrigin("time.ilu_fill_level"),
+                                    c.text("time.preconditioner")));
   if (type != AnalysisType::Aeroelastic) return;
   if (!coupling::isMonolithic(scheme) && (coupled || klu_direct))
     throw io::CaseError(src + ": " +
@@ -477,6 +483,12 @@ io::Schema buildSchema() {
           "(monolithic schemes only: KLU of the assembled Jacobian of every block, flow, mesh and "
           "structure, with the first-order flow block; docs/monolithic.md).")
           .oneOf(stagePreconditionerNames().names()));
+  add(Def("time.ilu_fill_level", kInt, I{0},
+          "Level of fill k of time.preconditioner = ilu0: block ILU(k) of the first-order flow block (0: no "
+          "fill, the Jacobian's pattern). Fill costs memory and factorization time and buys fewer GMRES "
+          "iterations where ILU(0) is weak: the 3-D wing (docs/performance.md).")
+          .atLeast(0)
+          .atMost(4));
   add(Def("time.linear_solver", kText, std::string("gmres"),
           "Linear solver of the Newton iterations: gmres (matrix-free Jacobian products with "
           "time.preconditioner) or klu (monolithic schemes only: the exact assembled sparse Jacobian of "

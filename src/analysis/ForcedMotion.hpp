@@ -60,7 +60,7 @@ struct HarmonicOptions {
   int max_cycles = 8;
   double tolerance = 0.005;            // stop when A_1j and A_2j change less than this (relative) between cycles
   time::IntegratorOptions integrator;  // dt is set from steps_per_cycle
-  coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  coupling::FlowPreconditionerOptions preconditioner;
   bool exact_jacobian_products = false;
   double force_reference_area = 1.0;   // forces per unit dynamic pressure and this area
   StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step
@@ -94,7 +94,7 @@ struct PulseOptions {
   double duration = 60.0;   // simulated time (the forces must have decayed by then)
   double dt = 0.05;
   time::IntegratorOptions integrator;
-  coupling::PreconditionerKind preconditioner = coupling::PreconditionerKind::BlockIlu0;
+  coupling::FlowPreconditionerOptions preconditioner;
   bool exact_jacobian_products = false;
   double force_reference_area = 1.0;   // forces per unit dynamic pressure and this area
   StepCallbacks* callbacks = nullptr;  // side jobs (snapshots) at the start and after every step

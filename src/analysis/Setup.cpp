@@ -255,12 +255,12 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   return o;
 }
 
-coupling::PreconditionerKind preconditionerFromCase(const io::Case& c) {
-  // The flow block's factorization (coupled-klu: block ILU(0) of the flow block, unused then).
-  return stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
-                 StagePreconditioner::Klu
-             ? coupling::PreconditionerKind::Klu
-             : coupling::PreconditionerKind::BlockIlu0;
+coupling::FlowPreconditionerOptions preconditionerFromCase(const io::Case& c) {
+  // The flow block's factorization (coupled-klu: block ILU of the flow block, unused then).
+  const bool klu = stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
+                   StagePreconditioner::Klu;
+  if (klu) return {coupling::PreconditionerKind::Klu, 0};
+  return {coupling::PreconditionerKind::BlockIlu0, static_cast<int>(c.integer("time.ilu_fill_level"))};
 }
 
 bool exactJacobianProductsFromCase(const io::Case& c) {

@@ -77,7 +77,7 @@ flow::SpatialScheme schemeFromCase(const io::Case& c);
 SteadyOptions steadyOptionsFromCase(const io::Case& c);
 // [time]: the SUNDIALS integrator, the stage solves' preconditioner and Jacobian products.
 time::IntegratorOptions integratorOptionsFromCase(const io::Case& c);
-coupling::PreconditionerKind preconditionerFromCase(const io::Case& c);
+coupling::FlowPreconditionerOptions preconditionerFromCase(const io::Case& c);
 bool exactJacobianProductsFromCase(const io::Case& c);
 
 }  // namespace aeromol::analysis

@@ -75,7 +75,7 @@ struct MarchOptions {
 
 // Partitioned schemes: the flow system's solver and the paper's mesh and load options.
 struct PartitionedOptions {
-  PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;
+  FlowPreconditionerOptions preconditioner;
   bool exact_jacobian_products = false;
   // The wall pressure of u^{n+1} with the wall moving at the structure's predicted q'^{n+1}
   // instead of the step's mean grid speed (X^{n+1} - X^n)/dt (the paper's).

@@ -14,7 +14,7 @@ constexpr double kStep = 1.0e-30;
 
 template <int Dim>
 AleFlowSystem<Dim>::AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                                  const motion::MeshMotion& motion, PreconditionerKind preconditioner)
+                                  const motion::MeshMotion& motion, FlowPreconditionerOptions preconditioner)
     : residual_(residual),
       first_order_(first_order),
       motion_(motion),

@@ -45,7 +45,7 @@ public:
   static constexpr int Nv = Dim + 2;
 
   AleFlowSystem(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                const motion::MeshMotion& motion, PreconditionerKind preconditioner = PreconditionerKind::Klu);
+                const motion::MeshMotion& motion, FlowPreconditionerOptions preconditioner = PreconditionerKind::Klu);
   ~AleFlowSystem() override;
 
   std::size_t size() const override { return ncells_ * (Nv + 1); }

@@ -37,10 +37,13 @@ std::string describeFlowUnknown(const std::array<int, 3>& cells, int dim, std::s
 
 template <int Dim>
 FlowPreconditioner<Dim>::FlowPreconditioner(const flow::EulerResidual<Dim>& residual,
-                                            const flow::EulerResidual<Dim>& first_order, PreconditionerKind kind)
+                                            const flow::EulerResidual<Dim>& first_order,
+                                            FlowPreconditionerOptions options)
     : ncells_(residual.cellCount()),
-      assembler_(kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
-      kind_(kind) {}
+      assembler_(options.kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
+      options_(options) {
+  if (options.fill_level < 0) throw std::invalid_argument("flow preconditioner: the level of fill must be >= 0");
+}
 
 template <int Dim> FlowPreconditioner<Dim>::~FlowPreconditioner() = default;
 
@@ -53,10 +56,16 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
     pre_ = assembler_.createMatrix(ctx_);
     rvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
     zvec_ = std::make_unique<time::Vector>(static_cast<sunindextype>(n), ctx_);
-    if (kind_ == PreconditionerKind::Klu) {
+    if (options_.kind == PreconditionerKind::Klu) {
       klu_ = std::make_unique<time::KluSolver>(*pre_, *rvec_, "KLU preconditioner", time::KluOrdering::Amd);
     } else {
-      ilu_ = std::make_unique<time::BlockIlu<Nv>>(*pre_, ncells_);
+      if (options_.fill_level == 0) {
+        ilu_ = std::make_unique<time::BlockIlu<Nv>>(*pre_, ncells_);
+      } else {
+        buildEliminationOrder(geometry);
+        ilu_ = std::make_unique<time::BlockIlu<Nv>>(permuted_row_start_.data(), permuted_column_.data(), n, ncells_,
+                                                    options_.fill_level);
+      }
     }
   }
   const bool recompute = reassemble || !have_jacobian_;
@@ -77,8 +86,10 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
       const std::size_t col = static_cast<std::size_t>(ci[k]);
       pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
     }
-  if (ilu_)
+  if (ilu_ && order_.empty())
     ilu_->factorize(*pre_);
+  else if (ilu_)
+    ilu_->factorize([&](std::size_t k) { return pv[permuted_entry_[k]]; });
   else
     klu_->factor(*pre_);
   return recompute;
@@ -89,14 +100,58 @@ template <int Dim> void FlowPreconditioner<Dim>::solve(const double* r_W, const 
   double* rv = rvec_->data();
   for (std::size_t c = 0; c < ncells_; ++c)
     for (int a = 0; a < Nv; ++a) rv[c * Nv + a] = r_W[c * Nv + a] - col_state_[c * Nv + a] * z_V[c];
-  if (ilu_) {
+  if (ilu_ && order_.empty()) {
     ilu_->solve(rv, z_W);
+  } else if (ilu_) {
+    double* pr = permuted_rhs_.data();
+    for (std::size_t r = 0; r < ncells_; ++r)
+      for (int a = 0; a < Nv; ++a) pr[r * Nv + a] = rv[order_[r] * Nv + a];
+    ilu_->solve(pr, pr);
+    for (std::size_t r = 0; r < ncells_; ++r)
+      for (int a = 0; a < Nv; ++a) z_W[order_[r] * Nv + a] = pr[r * Nv + a];
   } else {
     klu_->solve(*pre_, *zvec_, *rvec_);
     std::copy(zvec_->data(), zvec_->data() + n, z_W);
   }
   for (std::size_t c = 0; c < ncells_; ++c)
     for (int a = 0; a < Nv; ++a) z_W[c * Nv + a] += col_state_[c * Nv + a] * z_V[c];
+}
+
+template <int Dim> void FlowPreconditioner<Dim>::buildEliminationOrder(const mesh::BlockMetrics& geometry) {
+  if (geometry.cellCount() != ncells_) throw std::invalid_argument("flow preconditioner: the geometry does not fit the residual");
+  order_.clear();
+  order_.reserve(ncells_);
+  for (int k = 0; k < geometry.cells[2]; ++k)
+    for (int i = 0; i < geometry.cells[0]; ++i)
+      for (int j = 0; j < geometry.cells[1]; ++j) order_.push_back(geometry.cell(i, j, k));
+  std::vector<std::size_t> position(ncells_);
+  for (std::size_t r = 0; r < ncells_; ++r) position[order_[r]] = r;
+  const sunindextype* rp = pre_->rowPointers();
+  const sunindextype* ci = pre_->columnIndices();
+  const std::size_t n = ncells_ * Nv;
+  permuted_row_start_.assign(1, 0);
+  permuted_row_start_.reserve(n + 1);
+  permuted_column_.clear();
+  permuted_entry_.clear();
+  permuted_column_.reserve(static_cast<std::size_t>(pre_->nnz()));
+  permuted_entry_.reserve(static_cast<std::size_t>(pre_->nnz()));
+  std::vector<std::pair<std::int64_t, std::size_t>> row;
+  for (std::size_t r = 0; r < ncells_; ++r)
+    for (int a = 0; a < Nv; ++a) {
+      const std::size_t old_row = order_[r] * Nv + static_cast<std::size_t>(a);
+      row.clear();
+      for (sunindextype k = rp[old_row]; k < rp[old_row + 1]; ++k) {
+        const std::size_t col = static_cast<std::size_t>(ci[k]);
+        row.emplace_back(static_cast<std::int64_t>(position[col / Nv] * Nv + col % Nv), static_cast<std::size_t>(k));
+      }
+      std::sort(row.begin(), row.end());
+      for (const auto& [col, k] : row) {
+        permuted_column_.push_back(col);
+        permuted_entry_.push_back(k);
+      }
+      permuted_row_start_.push_back(static_cast<std::int64_t>(permuted_column_.size()));
+    }
+  permuted_rhs_.assign(n, 0.0);
 }
 
 template <int Dim> typename FlowPreconditioner<Dim>::State FlowPreconditioner<Dim>::state() const {

@@ -8,7 +8,7 @@
 // Given z_V, the W block is solved in the form z_W = U z_V + w with P_WW w = r_W - U z_V (the
 // P_WV z_V terms cancel), so a uniform-flow-consistent r (r_W = U r_V) gives w = 0 exactly whatever
 // the accuracy of the P_WW solve: inexact stage solves keep the discrete GCL invariant.
-// P_WW is factored exactly by KLU or incompletely by block ILU(0) on the cells' Nv x Nv blocks.
+// P_WW is factored exactly by KLU or incompletely by block ILU(k) on the cells' Nv x Nv blocks.
 #include "flow/EulerResidual.hpp"
 #include "flow/Jacobian.hpp"
 #include "time/BlockIlu.hpp"
@@ -26,6 +26,19 @@ namespace aeromol::coupling {
 // block ILU(0) of the full (MUSCL) Jacobian system, closer to the true Jacobian, costlier to assemble.
 enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
 
+// The kind, and for the block ILU kinds the level of fill k of ILU(k) (0: the pattern of the
+// Jacobian). Fill matters in 3-D, where ILU(0) of the paper's wing mesh leaves 23 GMRES iterations
+// per Newton iteration against 7 on the coarse mesh (docs/performance.md). With fill the cells are
+// eliminated with j (wall-normal) fastest, then i, then k, so that the fill follows the stiff
+// wall-normal lines (for ILU(0) every lexicographic order gives the same factors, so it keeps the
+// natural one).
+struct FlowPreconditionerOptions {
+  FlowPreconditionerOptions(PreconditionerKind k = PreconditionerKind::BlockIlu0, int fill = 0)
+      : kind(k), fill_level(fill) {}
+  PreconditionerKind kind;
+  int fill_level;
+};
+
 // What unknown i of the [W (Nv per cell) | V (1 per cell)] layout is, on a block of `cells` cells:
 // "cell (i=3, j=0), energy", "the volume of cell (i=3, j=0)"; empty beyond the flow unknowns.
 std::string describeFlowUnknown(const std::array<int, 3>& cells, int dim, std::size_t i);
@@ -37,7 +50,7 @@ public:
 
   // residual: the full scheme; first_order: its first-order counterpart (used unless kind is ilu0-muscl).
   FlowPreconditioner(const flow::EulerResidual<Dim>& residual, const flow::EulerResidual<Dim>& first_order,
-                     PreconditionerKind kind);
+                     FlowPreconditionerOptions options);
   ~FlowPreconditioner();
 
   // Forms and factors P_WW for gamma; the Jacobian is reassembled at (geometry, U, V) if
@@ -64,8 +77,14 @@ private:
   std::unique_ptr<time::SparseMatrix> jac_, pre_;
   std::unique_ptr<time::Vector> rvec_, zvec_;
   std::unique_ptr<time::KluSolver> klu_;
-  PreconditionerKind kind_;
+  FlowPreconditionerOptions options_;
   std::unique_ptr<time::BlockIlu<Nv>> ilu_;
+  // With fill: the ILU's pattern in the elimination order, and for each of its entries the entry
+  // of pre_ it holds; order_[r] is the cell eliminated r-th (empty: the natural order).
+  std::vector<std::size_t> order_, permuted_entry_;
+  std::vector<std::int64_t> permuted_row_start_, permuted_column_;
+  std::vector<double> permuted_rhs_;
+  void buildEliminationOrder(const mesh::BlockMetrics& geometry);
   std::vector<double> col_volume_, col_state_;  // V and U at the Jacobian's state
   bool have_jacobian_ = false;
   long jacobian_count_ = 0;

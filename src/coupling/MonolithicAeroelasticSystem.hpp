@@ -58,7 +58,7 @@ enum class MonolithicSplit { FullyImplicit, StructureExplicit };
 struct MonolithicOptions {
   MonolithicSplit split = MonolithicSplit::FullyImplicit;
   double mesh_relaxation = 1.0;                                       // lambda (per c/a_inf)
-  PreconditionerKind preconditioner = PreconditionerKind::BlockIlu0;  // flow block of block Gauss-Seidel
+  FlowPreconditionerOptions preconditioner;  // flow block of block Gauss-Seidel
   bool coupled_preconditioner = false;  // KLU of I - gamma J~ over all blocks instead of block Gauss-Seidel
   // External generalized force added to u (a smooth pulse, for verification with a smooth start):
   // u_i += amplitude_i exp(-((t - 4 width) / width)^2).

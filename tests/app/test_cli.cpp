@@ -406,6 +406,20 @@ BOOST_AUTO_TEST_CASE(coupled_jacobian_solvers_need_a_monolithic_scheme) {
   }
 }
 
+// Fill is a property of the block ILU: with KLU it would be silently ignored, so it is refused.
+BOOST_AUTO_TEST_CASE(ilu_fill_needs_the_ilu_preconditioner) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "o").string()},
+                                   {"time.ilu_fill_level=2", "time.preconditioner=klu"}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("time.ilu_fill_level") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("ilu0") != std::string::npos, r.err);
+  const auto too_much = run(dir, withSets({"run", isogai, "--out", (dir.path / "p").string()}, {"time.ilu_fill_level=9"}));
+  checkOneLineError(too_much);
+  BOOST_TEST(too_much.err.find("time.ilu_fill_level") != std::string::npos, too_much.err);
+}
+
 // aeromol convergence / coupling: bad input is a one-line error before anything runs; a tiny
 // coupling study writes the documented summary.json (per scheme: sigma, omega, error vs reference,
 // wall time) and the monolithic scheme is closer to the reference than the staggered one.

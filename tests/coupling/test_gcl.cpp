@@ -43,7 +43,7 @@ struct Fixture {
 // Runs 100 steps to t = 1 (one motion period) and returns max |U - U_inf| and the largest
 // difference between integrated and geometric cell volumes (shows the mesh really deformed).
 std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flow::FluxScheme flux,
-                              coupling::PreconditionerKind pk = coupling::PreconditionerKind::Klu) {
+                              coupling::FlowPreconditionerOptions pk = coupling::PreconditionerKind::Klu) {
   flow::FreeStream fs;
   fs.mach = 0.8;
   fs.alpha_deg = 3.0;
@@ -90,6 +90,17 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
   o.dt = 0.01;
   const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0);
   BOOST_TEST(err <= 1e-12);
+}
+
+// With fill the preconditioner is still inexact, and the form z_W = U z_V + w keeps the GCL whatever
+// its accuracy (coupling/FlowPreconditioner.hpp).
+BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu2_preconditioner) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.dt = 0.01;
+  const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, {coupling::PreconditionerKind::BlockIlu0, 2});
+  BOOST_TEST(err <= 1e-12);
+  BOOST_TEST(dv > 1e-3);
 }
 
 // Known gap (see docs/unsteady.md): SDIRK2 keeps the flow uniform to round-off only when its stage
@@ -195,28 +206,17 @@ BOOST_FIXTURE_TEST_CASE(ale_jacobian_times_matches_finite_differences, Fixture) 
 // U = W/V), so it agrees with the exact complex-step product; one increment sized by the RMS of
 // W = V U, as before 2026-12-17, is far too large for the small cells (docs/wing.md).
 BOOST_AUTO_TEST_CASE(difference_products_hold_on_a_wing_volume_range) {
-  const auto spec = testing::smallWingSpec(41, 25, 9, 8, 4, 15.0, 0.3, 0.02);
-  const auto block = testing::smallWing(spec);
-  const auto geom = mesh::computeMetrics(block);
-  const auto layout = flow::detectCMesh(block, "small wing");
+  const testing::StillSmallWing wing(testing::smallWingSpec(41, 25, 9, 8, 4, 15.0, 0.3, 0.02), 11);
   double vmin = 1e300, vmax = 0.0;
-  for (std::size_t c = 0; c < geom.cellCount(); ++c) {
-    vmin = std::min(vmin, geom.volume[c]);
-    vmax = std::max(vmax, geom.volume[c]);
+  for (double v : wing.geometry.volume) {
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
   }
   BOOST_TEST_REQUIRE(vmax / vmin > 1e5);  // the case this test is about
-  flow::FreeStream fs;
-  fs.mach = 0.9;
-  flow::SpatialScheme scheme, first;
-  first.reconstruction.order = 1;
-  flow::EulerResidual<3> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
-  motion::ShapeMotion still(block, std::vector<mesh::Vec3>(block.nodeCount(), {0.0, 0.0, 0.0}),
-                            [](double) { return std::make_pair(0.0, 0.0); });
-  coupling::AleFlowSystem<3> sys(r2, r1, still, coupling::PreconditionerKind::BlockIlu0);
-  auto U = r2.freeStreamState();
-  std::mt19937 rng(11);
+  coupling::AleFlowSystem<3> sys(wing.second_order, wing.first_order, wing.still, coupling::PreconditionerKind::BlockIlu0);
+  const auto& U = wing.state;
+  std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-0.02, 0.02);
-  for (double& x : U) x *= 1.0 + u(rng);
   const auto y = sys.initialState(0.0, U);
   const std::size_t n = y.size(), nw = sys.cellCount() * 5;
   // v = P^-1 r for a random residual r, with P the stage preconditioner of a step of 0.3.
