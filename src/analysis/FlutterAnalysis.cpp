@@ -365,10 +365,7 @@ ShiftedSolveOptions iterativeShiftedSolve(const flow::EulerResidual<Dim>& first_
   so.iterative = true;
   so.cells = geometry.cellCount();
   so.block = Nv;
-  // Eliminated with j (wall-normal) fastest, then i, then k.
-  for (int k = 0; k < geometry.cells[2]; ++k)
-    for (int i = 0; i < geometry.cells[0]; ++i)
-      for (int j = 0; j < geometry.cells[1]; ++j) so.cell_order.push_back(geometry.cell(i, j, k));
+  so.cell_order = geometry.wallNormalFirstOrder();
   if (muscl) {
     so.preconditioner_blocks = flow::JacobianAssembler<Dim>(residual).blockRows();
     return so;

@@ -119,11 +119,7 @@ template <int Dim> void FlowPreconditioner<Dim>::solve(const double* r_W, const 
 
 template <int Dim> void FlowPreconditioner<Dim>::buildEliminationOrder(const mesh::BlockMetrics& geometry) {
   if (geometry.cellCount() != ncells_) throw std::invalid_argument("flow preconditioner: the geometry does not fit the residual");
-  order_.clear();
-  order_.reserve(ncells_);
-  for (int k = 0; k < geometry.cells[2]; ++k)
-    for (int i = 0; i < geometry.cells[0]; ++i)
-      for (int j = 0; j < geometry.cells[1]; ++j) order_.push_back(geometry.cell(i, j, k));
+  order_ = geometry.wallNormalFirstOrder();
   std::vector<std::size_t> position(ncells_);
   for (std::size_t r = 0; r < ncells_; ++r) position[order_[r]] = r;
   const sunindextype* rp = pre_->rowPointers();

@@ -37,6 +37,16 @@ public:
                (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
   }
   CellIndex cellIjk(std::size_t c) const;
+  // The cells with j (wall-normal) fastest, then i, then k: the elimination order of the block
+  // ILU(k) preconditioners, whose fill then follows the stiff wall-normal lines.
+  std::vector<std::size_t> wallNormalFirstOrder() const {
+    std::vector<std::size_t> order;
+    order.reserve(cellCount());
+    for (int k = 0; k < cells[2]; ++k)
+      for (int i = 0; i < cells[0]; ++i)
+        for (int j = 0; j < cells[1]; ++j) order.push_back(cell(i, j, k));
+    return order;
+  }
   // Number of faces along each index direction for faces normal to direction d.
   std::array<int, 3> faceDims(int d) const {
     std::array<int, 3> n = cells;
