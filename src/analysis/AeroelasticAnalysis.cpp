@@ -1,5 +1,6 @@
 #include "analysis/AeroelasticAnalysis.hpp"
 
+#include "analysis/CaseBinding.hpp"
 #include "analysis/SectionAeroelastic.hpp"
 #include "analysis/WingAeroelastic.hpp"
 #include "analysis/Setup.hpp"
@@ -69,65 +70,17 @@ void writeHistory(const std::string& path, const std::vector<coupling::Aeroelast
 // Keys a continuation may change: how long to run, how often to checkpoint, what to write and how
 // to identify the result. The steady start is redone on restart only for the mesh and the mode
 // shapes' face positions, which its keys do not change. Every other key binds a checkpoint.
-bool continuationMayChange(const std::string& key) {
-  for (const char* k : {"aeroelastic.duration", "aeroelastic.checkpoint_every", "aeroelastic.fit_start",
-                        "aeroelastic.identify_modes", "analysis.threads"})
-    if (key == k) return true;
-  return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
-}
-
-// "section.name = value" per line for every key that binds a checkpoint, in schema order.
-std::string boundCaseValues(const io::Case& c) {
-  const auto j = c.toJson();
-  std::string s;
-  for (const auto& d : c.schema()) {
-    if (continuationMayChange(d.key)) continue;
-    const auto dot = d.key.find('.');
-    s += d.key + " = " + j[d.key.substr(0, dot)][d.key.substr(dot + 1)].dump() + "\n";
-  }
-  return s;
-}
-
-std::map<std::string, std::string> parseBound(const std::string& text) {
-  std::map<std::string, std::string> m;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    const auto end = std::min(text.find('\n', at), text.size());
-    const std::string line = text.substr(at, end - at);
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 3);
-    at = end + 1;
-  }
-  return m;
-}
-
-// The checkpoint must continue this case: the first bound key whose value differs is named. A
-// key the checkpoint does not know (added to aeromol since) must hold its default.
-void requireSameCase(const io::CheckpointReader& r, const io::Case& c) {
-  if (!r.has("case_values"))
-    throw std::runtime_error(r.path() + ": checkpoint does not record its case (written by an older aeromol)");
-  const auto then = parseBound(r.text("case_values")), now = parseBound(boundCaseValues(c));
-  for (const auto& [key, value] : now) {
-    const auto it = then.find(key);
-    if (it == then.end()) {
-      if (!c.isSet(key)) continue;
-      throw std::runtime_error(fmt::format("{}: checkpoint was written before {} existed; the case sets it to {}: "
-                                           "a restart continues the same case",
-                                           r.path(), key, value));
-    }
-    if (it->second != value)
-      throw std::runtime_error(fmt::format("{}: checkpoint was written with {} = {}, {} has {}: a restart continues the "
-                                           "same case (only aeroelastic.duration, checkpoint_every, fit_start, "
-                                           "identify_modes, analysis.threads and the [output] and [steady] keys "
-                                           "may change)",
-                                           r.path(), key, it->second, c.source(), value));
-  }
-}
-
-// FNV-1a of the mesh's node coordinates: a grid file changed under the same name is caught too.
-std::int64_t meshHash(const mesh::StructuredBlock& b) {
-  std::string bytes(reinterpret_cast<const char*>(b.nodes().data()), b.nodes().size() * sizeof(mesh::Vec3));
-  return static_cast<std::int64_t>(io::fnv1a64(bytes));
+const ContinuationRule& transientContinuation() {
+  static const ContinuationRule rule{
+      [](const std::string& key) {
+        for (const char* k : {"aeroelastic.duration", "aeroelastic.checkpoint_every", "aeroelastic.fit_start",
+                              "aeroelastic.identify_modes", "analysis.threads"})
+          if (key == k) return true;
+        return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
+      },
+      "only aeroelastic.duration, checkpoint_every, fit_start, identify_modes, analysis.threads and the [output] "
+      "and [steady] keys may change"};
+  return rule;
 }
 
 }  // namespace
@@ -242,7 +195,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   std::unique_ptr<io::CheckpointReader> restart;
   if (!control.restart_dir.empty()) {
     restart = std::make_unique<io::CheckpointReader>(control.restart_dir + "/checkpoint.bin");
-    requireSameCase(*restart, c);
+    requireSameCase(*restart, c, transientContinuation());
     if (restart->integer("mesh_hash") != meshHash(disc.mesh.block))
       throw std::runtime_error(restart->path() + ": checkpoint was written on another mesh (the node coordinates "
                                "differ; mesh.file changed?)");
@@ -327,7 +280,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   callbacks.add(std::make_unique<CheckpointCallback>(checkpoint_every, [&] {
     io::CheckpointWriter w;
     w.text("aeromol_version", AEROMOL_VERSION);
-    w.text("case_values", boundCaseValues(c));
+    w.text("case_values", boundCaseValues(c, transientContinuation()));
     w.integer("mesh_hash", meshHash(m.block));
     march->writeState(w);
     w.write(checkpoint);

@@ -685,6 +685,12 @@ io::Schema buildSchema() {
           "rounds stop there and flutter.json says not converged).")
           .atLeast(1)
           .atMost(100000));
+  add(Def("flutter.checkpoint_interval", kReal, 600.0,
+          "aeromol flutter, greedy basis: seconds of wall time between writes of DIR/flutter_checkpoint.bin (the "
+          "steady state, the basis and its progress; also written when the analysis ends, a stop or a failure "
+          "included), which `aeromol flutter --restart DIR` continues from. 0: never written. On the paper's wing "
+          "the file holds 16 bytes per flow unknown and basis column (about 35 MB per column).")
+          .atLeast(0));
   add(Def("flutter.linear_solver", kText, std::string("auto"),
           "aeromol flutter: how the shifted flow systems (lambda I - J) are solved: direct (one complex sparse "
           "LU each, exact), iterative (GMRES on the fluid block with its block ILU(0), after eliminating the "

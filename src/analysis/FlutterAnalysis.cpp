@@ -1,6 +1,7 @@
 #include "analysis/FlutterAnalysis.hpp"
 
 #include "analysis/AeroelasticAnalysis.hpp"
+#include "analysis/CaseBinding.hpp"
 #include "analysis/ClassicalFlutter.hpp"
 #include "analysis/LinearFlutter.hpp"
 #include "analysis/SectionAeroelastic.hpp"
@@ -8,6 +9,7 @@
 #include "analysis/WingAeroelastic.hpp"
 #include "coupling/AeroelasticScheme.hpp"
 #include "flow/Jacobian.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/Output.hpp"
 #include "io/SvgPlot.hpp"
 #include "time/Threads.hpp"
@@ -30,6 +32,95 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+#ifndef AEROMOL_VERSION
+#define AEROMOL_VERSION "unknown"
+#endif
+
+// The greedy basis' checkpoint in the output folder (aeromol flutter --restart DIR reads DIR/...).
+constexpr const char* kFlutterCheckpoint = "flutter_checkpoint.bin";
+
+// Keys a continued flutter run may change: how it runs (threads, the solve limit, checkpointing),
+// what it writes, and what it computes after the root locus. The steady state comes from the
+// checkpoint, so the [steady] keys no longer matter. Every key that shapes the linearized system,
+// the root-locus points or the greedy rounds binds the checkpoint.
+const ContinuationRule& flutterContinuation() {
+  static const ContinuationRule rule{
+      [](const std::string& key) {
+        for (const char* k : {"analysis.threads", "aeroelastic.duration", "aeroelastic.checkpoint_every",
+                              "aeroelastic.fit_start", "aeroelastic.identify_modes", "flutter.greedy_max_solves",
+                              "flutter.checkpoint_interval", "flutter.sensitivities", "flutter.sensitivity_check",
+                              "flutter.arnoldi_check", "flutter.classical", "flutter.gaf_reduced_frequencies",
+                              "flutter.gaf_pitch_axis", "flutter.gaf_points"})
+          if (key == k) return true;
+        return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
+      },
+      "only analysis.threads, flutter.greedy_max_solves, checkpoint_interval, sensitivities, sensitivity_check, "
+      "arnoldi_check, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output] and [steady] "
+      "keys may change"};
+  return rule;
+}
+
+// The steady state and the greedy basis with its progress: what `aeromol flutter --restart`
+// continues from.
+void writeFlutterCheckpoint(const std::string& path, const io::Case& c, const mesh::StructuredBlock& block,
+                            const std::vector<double>& steady_state, const ReducedAeroTransfer& rom,
+                            const GreedyProgress& p) {
+  io::CheckpointWriter w;
+  w.text("aeromol_version", AEROMOL_VERSION);
+  w.text("case_values", boundCaseValues(c, flutterContinuation()));
+  w.integer("mesh_hash", meshHash(block));
+  w.reals("steady_state", steady_state);
+  const Eigen::MatrixXcd& V = rom.basis();
+  w.integer("flow_unknowns", V.rows());
+  w.integer("basis_columns", V.cols());
+  // std::complex<double> is two doubles (real, imaginary) in memory: the basis as 2 nf r reals.
+  w.reals("basis", reinterpret_cast<const double*>(V.data()), static_cast<std::size_t>(2 * V.size()));
+  std::vector<double> shifts;
+  for (const Complex& z : rom.shifts()) {
+    shifts.push_back(z.real());
+    shifts.push_back(z.imag());
+  }
+  w.reals("shifts", shifts);
+  w.integer("solves", rom.solves());
+  w.reals("gain", p.gain);
+  w.reals("last_change", p.last_change);
+  std::vector<std::int64_t> basis;
+  std::vector<double> residual, change;
+  for (const auto& g : p.rounds) {
+    basis.push_back(static_cast<std::int64_t>(g.basis));
+    residual.push_back(g.worst_residual);
+    change.push_back(g.worst_change);
+  }
+  w.integers("round_basis", basis);
+  w.reals("round_worst_residual", residual);
+  w.reals("round_worst_change", change);
+  w.write(path);
+}
+
+// The greedy basis and its progress as written by writeFlutterCheckpoint (the case and the mesh
+// already checked), for `modes` branches.
+std::shared_ptr<GreedyResume> readGreedyResume(const io::CheckpointReader& r, std::size_t modes) {
+  auto g = std::make_shared<GreedyResume>();
+  const auto rows = r.integer("flow_unknowns"), cols = r.integer("basis_columns");
+  if (rows <= 0 || cols <= 0)
+    throw std::runtime_error(fmt::format("{}: checkpoint basis of {} x {} is empty or corrupt", r.path(), rows, cols));
+  g->basis.resize(rows, cols);
+  r.reals("basis", reinterpret_cast<double*>(g->basis.data()), static_cast<std::size_t>(2 * rows * cols));
+  const auto shifts = r.reals("shifts");
+  if (shifts.size() % 2 != 0) throw std::runtime_error(r.path() + ": checkpoint shifts are corrupt (odd count)");
+  for (std::size_t k = 0; k < shifts.size(); k += 2) g->shifts.emplace_back(shifts[k], shifts[k + 1]);
+  g->solves = r.integer("solves");
+  g->progress.started = true;
+  g->progress.gain = r.reals("gain", modes);
+  g->progress.last_change = r.reals("last_change", modes);
+  const auto basis = r.integers("round_basis");
+  const auto residual = r.reals("round_worst_residual", basis.size());
+  const auto change = r.reals("round_worst_change", basis.size());
+  for (std::size_t k = 0; k < basis.size(); ++k)
+    g->progress.rounds.push_back({static_cast<std::size_t>(basis[k]), residual[k], change[k]});
+  return g;
+}
 
 // The root-locus points of `prefix`_first .. _last in steps of _step (prefix "flutter.qbar" or
 // "flutter.q_ratio"; an ascending range is already required when the case is read, CaseKeys).
@@ -423,28 +514,64 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     io::writeJson(out_dir + "/flutter.json", s);
     return FlutterOutcome{{code, line}, s};
   };
-  if (verbose) fmt::print("mesh: {} ({} cells); steady state at M {} ...\n", m.origin, m.metrics.cellCount(), mach);
-  SteadyOptions steady_options = steadyOptionsFromCase(c);
-  steady_options.stop = control.stop;
-  const auto steady = solveSteady<Dim>(disc.residual, disc.first_order, m.metrics, disc.residual.freeStreamState(),
-                                       steady_options);
-  s["steady"] = {{"iterations", steady.history.empty() ? 0 : steady.history.back().iteration},
-                 {"residual_drop_orders", steady.drop_orders},
-                 {"wall_seconds", steady.wall_seconds},
-                 {"restarts", steady.restarts}};
-  if (!steady.converged) {
-    writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
-    s["failure"] = "steady state: " + steady.failure;
-    if (steady.stopped) s["stopped"] = "signal";
-    return finish(steady.stopped ? 130 : 2, fmt::format("{}: M {}: steady state: {} (its last state is in "
-                                                        "{}/state.bin)", c.source(), mach, steady.failure, out_dir));
+  const std::string solver_key = c.text("flutter.linear_solver");
+  const bool iterative_solves = solver_key == "iterative" || (solver_key == "auto" && Dim == 3);
+  const std::string basis_key = c.text("flutter.reduced_basis");
+  const bool greedy_basis =
+      c.flag("flutter.reduced_model") && (basis_key == "greedy" || (basis_key == "auto" && iterative_solves));
+  // --restart: an earlier run's checkpoint of this case, refused before any work if it is of another
+  // case or mesh. Its steady state replaces the steady solve, its basis the wind-off start.
+  std::vector<double> steady_state;
+  std::shared_ptr<GreedyResume> resume;
+  const std::string checkpoint_path = out_dir + "/" + kFlutterCheckpoint;
+  if (!control.restart_dir.empty()) {
+    if (!greedy_basis)
+      throw std::invalid_argument(fmt::format("{}: --restart continues a greedy reduced basis, and this case builds "
+                                              "none (flutter.reduced_basis = \"{}\", flutter.reduced_model = {}, "
+                                              "flutter.linear_solver = \"{}\")", c.source(), basis_key,
+                                              c.flag("flutter.reduced_model"), solver_key));
+    const io::CheckpointReader restart(control.restart_dir + "/" + kFlutterCheckpoint);
+    requireSameCase(restart, c, flutterContinuation());
+    if (restart.integer("mesh_hash") != meshHash(m.block))
+      throw std::runtime_error(restart.path() + ": checkpoint was written on another mesh (the node coordinates "
+                               "differ; mesh.file changed?)");
+    if (restart.has("aeromol_version") && restart.text("aeromol_version") != AEROMOL_VERSION)
+      fmt::print(stderr, "aeromol: warning: {} was written by aeromol {}, this is {}\n", restart.path(),
+                 restart.text("aeromol_version"), AEROMOL_VERSION);
+    steady_state = restart.reals("steady_state", m.metrics.cellCount() * static_cast<std::size_t>(Dim + 2));
+    resume = readGreedyResume(restart, static_cast<std::size_t>(fs.family(qbar.front()).A.rows() / 2));
+    s["restart"] = {{"checkpoint", restart.path()},
+                    {"basis", resume->basis.cols()},
+                    {"rounds", resume->progress.rounds.size()},
+                    {"solves", resume->solves}};
+    if (verbose)
+      fmt::print("restart: {}: steady state and greedy basis {} ({} rounds, {} solves)\n", restart.path(),
+                 resume->basis.cols(), resume->progress.rounds.size(), resume->solves);
+  } else {
+    if (verbose) fmt::print("mesh: {} ({} cells); steady state at M {} ...\n", m.origin, m.metrics.cellCount(), mach);
+    SteadyOptions steady_options = steadyOptionsFromCase(c);
+    steady_options.stop = control.stop;
+    auto steady = solveSteady<Dim>(disc.residual, disc.first_order, m.metrics, disc.residual.freeStreamState(),
+                                   steady_options);
+    s["steady"] = {{"iterations", steady.history.empty() ? 0 : steady.history.back().iteration},
+                   {"residual_drop_orders", steady.drop_orders},
+                   {"wall_seconds", steady.wall_seconds},
+                   {"restarts", steady.restarts}};
+    if (!steady.converged) {
+      writeFlowState(out_dir + "/state.bin", steady.state, m.metrics.cellCount(), Dim + 2);
+      s["failure"] = "steady state: " + steady.failure;
+      if (steady.stopped) s["stopped"] = "signal";
+      return finish(steady.stopped ? 130 : 2, fmt::format("{}: M {}: steady state: {} (its last state is in "
+                                                          "{}/state.bin)", c.source(), mach, steady.failure, out_dir));
+    }
+    for (const auto& r : steady.restarts) fmt::print(stderr, "aeromol: steady start: {}\n", r);
+    if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
+    steady_state = std::move(steady.state);
   }
-  for (const auto& r : steady.restarts) fmt::print(stderr, "aeromol: steady start: {}\n", r);
-  if (verbose) fmt::print("steady: {:.2f} orders in {:.2f} s\n", steady.drop_orders, steady.wall_seconds);
 
   // The exact Jacobian of the fully implicit monolithic system at the steady state (q = q' = 0).
   const auto t_jac = Clock::now();
-  auto problem = fs.problem(steady.state);
+  auto problem = fs.problem(steady_state);
   coupling::MonolithicOptions mo = fs.monolithic;
   mo.split = coupling::MonolithicSplit::FullyImplicit;
   mo.force_reference_area = problem.force_reference_area;
@@ -452,7 +579,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                                     problem.node_shapes, problem.face_shapes, problem.structure,
                                                     problem.load_scale, mo);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * problem.modeCount()));
-  const std::vector<double> y0 = system.initialState(steady.state, x0);
+  const std::vector<double> y0 = system.initialState(steady_state, x0);
   // The pattern lives in the system's assembler, released below: no reference to it is kept.
   const std::size_t unknowns = system.jacobianPattern()->rows();
   const std::size_t jacobian_nonzeros = system.jacobianPattern()->nonzeros();
@@ -463,9 +590,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   assembled.A = problem.structure.A;
   assembled.L = problem.structure.B * problem.load_scale;
   ShiftedSolveOptions so;
-  const std::string solver_key = c.text("flutter.linear_solver");
-  if (solver_key == "iterative" || (solver_key == "auto" && Dim == 3)) {
-    so = iterativeShiftedSolve<Dim>(disc.first_order, disc.residual, m.metrics, steady.state,
+  if (iterative_solves) {
+    so = iterativeShiftedSolve<Dim>(disc.first_order, disc.residual, m.metrics, steady_state,
                                     preconditionerOnFullStencil<Dim>(c),
                                     c.real("flutter.krylov_pseudo_cfl"));
     if (c.text("flutter.krylov_products") == "differences") {
@@ -509,15 +635,33 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.reduced_model = c.flag("flutter.reduced_model");
   lo.shift_ratio = c.real("flutter.shift_ratio");
   lo.moments = static_cast<int>(c.integer("flutter.reduced_moments"));
-  const std::string basis_key = c.text("flutter.reduced_basis");
-  lo.basis = basis_key == "greedy" || (basis_key == "auto" && linear.iterative()) ? LinearFlutterOptions::Basis::greedy
-                                                                                  : LinearFlutterOptions::Basis::moments;
+  lo.basis = greedy_basis ? LinearFlutterOptions::Basis::greedy : LinearFlutterOptions::Basis::moments;
   lo.greedy_tolerance = c.real("flutter.greedy_tolerance");
   lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
   lo.parameters = fs.parameters;
   lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
+  lo.greedy_resume = std::move(resume);
+  // The greedy basis is the expensive part on a 3-D mesh (hours on the paper's wing): written every
+  // flutter.checkpoint_interval seconds of wall time and when the analysis ends, however it ends.
+  const double checkpoint_interval = c.real("flutter.checkpoint_interval");
+  auto last_checkpoint = Clock::now();
+  double checkpoint_seconds = 0.0;
+  long checkpoints = 0;
+  if (checkpoint_interval > 0)
+    lo.greedy_checkpoint = [&](const ReducedAeroTransfer& rom, const GreedyProgress& p, bool final) {
+      if (!final && since(last_checkpoint) < checkpoint_interval) return;
+      const auto t = Clock::now();
+      writeFlutterCheckpoint(checkpoint_path, c, m.block, steady_state, rom, p);
+      checkpoint_seconds += since(t);
+      ++checkpoints;
+      last_checkpoint = Clock::now();
+      if (verbose && !final) {
+        fmt::print("  checkpoint: {} (basis {}, {:.1f} s)\n", checkpoint_path, rom.basisSize(), since(t));
+        std::fflush(stdout);
+      }
+    };
   const auto t_locus = Clock::now();
   const LinearFlutterResult r = linearFlutter(linear, family, lo, [&](const std::string& line) {
     if (verbose) {
@@ -594,7 +738,12 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                         {"worst_change", finiteOrNull(g.worst_change)}});
     s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
                                  {"converged", r.greedy_converged},
-                                 {"rounds", rounds}};
+                                 {"rounds", rounds},
+                                 {"resumed_rounds", r.resumed_rounds},
+                                 {"resumed_solves", r.resumed_solves},
+                                 {"checkpoint", checkpoints ? nlohmann::json(checkpoint_path) : nlohmann::json()},
+                                 {"checkpoints_written", checkpoints},
+                                 {"checkpoint_seconds", checkpoint_seconds}};
   }
   if (linear.iterative())
     s["statistics"]["krylov"] = {{"solves", linear.krylovSolves()},
@@ -611,13 +760,15 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   writeLocus(out_dir, r, std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}", mach), axis);
   if (r.stopped) {
     s["stopped"] = "signal";
-    return finish(130, fmt::format("{}: M {}: stopped by a signal (the root locus so far is in {})", c.source(), mach,
-                                   out_dir));
+    return finish(130, fmt::format("{}: M {}: stopped by a signal (the root locus so far is in {}{})", c.source(), mach,
+                                   out_dir, checkpoints ? fmt::format("; continue with --restart {}", out_dir)
+                                                        : std::string()));
   }
   if (!r.failure.empty()) {
     s["failure"] = r.failure;
-    return finish(2, fmt::format("{}: M {}: {} (the root locus so far is in {})", c.source(), mach, r.failure,
-                                 out_dir));
+    return finish(2, fmt::format("{}: M {}: {} (the root locus so far is in {}{})", c.source(), mach, r.failure,
+                                 out_dir, checkpoints ? fmt::format(", the greedy basis in {}", checkpoint_path)
+                                                      : std::string()));
   }
   // The linear frequency-domain GAFs of plunge and pitch (paper Fig. 4), from the full model.
   const std::vector<double> gaf_k = c.reals("flutter.gaf_reduced_frequencies");

@@ -615,6 +615,23 @@ void ReducedAeroTransfer::extend(const std::vector<std::vector<Eigen::MatrixXcd>
   cr_ = full_.forceOfFlow().cast<Complex>() * V_;
 }
 
+void ReducedAeroTransfer::restore(Eigen::MatrixXcd basis, std::vector<Complex> shifts, long solves) {
+  if (basis.rows() != static_cast<Eigen::Index>(full_.flowSize()))
+    throw std::invalid_argument(fmt::format("reduced model: a basis of {} rows for {} flow unknowns", basis.rows(),
+                                            full_.flowSize()));
+  const Eigen::Index r = basis.cols();
+  const double departure = r == 0 ? 0.0 : (basis.adjoint() * basis - Eigen::MatrixXcd::Identity(r, r)).norm();
+  if (!(departure <= 1e-8))
+    throw std::invalid_argument(fmt::format("reduced model: the basis' columns are not orthonormal (|V^H V - I| = {:.1e})",
+                                            departure));
+  V_ = std::move(basis);
+  shifts_ = std::move(shifts);
+  solves_ = solves;
+  Jr_ = V_.adjoint() * full_.multiplyFlow(V_);
+  br_ = V_.adjoint() * full_.flowToStructure().cast<Complex>();
+  cr_ = full_.forceOfFlow().cast<Complex>() * V_;
+}
+
 Eigen::VectorXcd ReducedAeroTransfer::reducedSolution(Complex lambda, const Eigen::VectorXcd& direction) const {
   const Eigen::Index r = V_.cols();
   return V_ * (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * direction);
@@ -1066,25 +1083,40 @@ constexpr double kGreedyDampingRatio = 0.3;
 void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model, const StructuralFamily& family,
                       const LinearFlutterOptions& o, const std::vector<Complex>& start,
                       const std::vector<Eigen::VectorXcd>& start_vectors, std::size_t m, LinearFlutterResult& r,
-                      const std::function<void()>& checkStop,
+                      GreedyProgress& state, const std::function<void()>& checkStop,
                       const std::function<void(const std::string&)>& progress) {
-  std::vector<ReducedAeroTransfer::Tangent> initial;
-  for (double q : {o.qbar.front(), o.qbar.back()})
-    for (const auto& [lambda, v] : windOffPairs(family(q).A)) {
-      // (A wing's A does not change with Q/Q_ref: its wind-off pairs are the same at both ends.)
-      const bool known = std::any_of(initial.begin(), initial.end(), [&](const auto& t) {
-        return std::abs(t.lambda - lambda) <= 1e-12 * std::abs(lambda);
-      });
-      if (!known) initial.push_back({lambda, v});
-    }
-  checkStop();
-  rom.addTangents(initial);
-  if (progress)
-    progress(fmt::format("greedy reduced model: {} wind-off tangents, basis {}{}", initial.size(), rom.basisSize(),
-                         krylovNote(system)));
+  auto checkpoint = [&] {
+    state.rounds = r.greedy_rounds;
+    if (o.greedy_checkpoint) o.greedy_checkpoint(rom, state, false);
+  };
+  if (state.started) {
+    if (progress)
+      progress(fmt::format("greedy reduced model: resumed with basis {} after {} rounds and {} solves", rom.basisSize(),
+                           state.rounds.size(), rom.solves()));
+  } else {
+    std::vector<ReducedAeroTransfer::Tangent> initial;
+    for (double q : {o.qbar.front(), o.qbar.back()})
+      for (const auto& [lambda, v] : windOffPairs(family(q).A)) {
+        // (A wing's A does not change with Q/Q_ref: its wind-off pairs are the same at both ends.)
+        const bool known = std::any_of(initial.begin(), initial.end(), [&](const auto& t) {
+          return std::abs(t.lambda - lambda) <= 1e-12 * std::abs(lambda);
+        });
+        if (!known) initial.push_back({lambda, v});
+      }
+    checkStop();
+    rom.addTangents(initial);
+    state.started = true;
+    state.gain.assign(m, NAN);
+    state.last_change.assign(m, INFINITY);
+    if (progress)
+      progress(fmt::format("greedy reduced model: {} wind-off tangents, basis {}{}", initial.size(), rom.basisSize(),
+                           krylovNote(system)));
+    checkpoint();
+  }
   const auto group = static_cast<std::size_t>(std::max(1, time::threadCount()));
   std::vector<bool> done(m, false);
-  std::vector<double> gain(m, NAN), last_change(m, INFINITY);
+  std::vector<double>& gain = state.gain;
+  std::vector<double>& last_change = state.last_change;
   r.greedy_converged = false;
   while (true) {
     checkStop();
@@ -1100,6 +1132,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       if (rom.basisSize() == before) throw;
       r.greedy_rounds.push_back({rom.basisSize(), NAN, NAN});
       if (progress) progress(fmt::format("greedy reduced model: {} (enriched there), basis {}", f.what(), rom.basisSize()));
+      checkpoint();
       continue;
     }
     // Each branch's worst point by the full-system residual of the reduced solution, and its
@@ -1165,15 +1198,16 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
                            p.lambda.imag()),
                    p.right, true});
     }
-    rom.addTangents(t);
-    LinearFlutterResult::GreedyRound gr;
-    gr.basis = rom.basisSize();
-    std::string line;
-    // A branch picked twice in a round keeps the larger change and gain.
+    // A branch picked twice in a round keeps the larger change and gain. Reset before the solves:
+    // a run stopped after them and resumed does not take the old change for the new basis'.
     for (const auto& c : candidates) {
       last_change[c.branch] = 0.0;
       gain[c.branch] = NAN;
     }
+    rom.addTangents(t);
+    GreedyRound gr;
+    gr.basis = rom.basisSize();
+    std::string line;
     for (const auto& c : candidates) {
       const auto& p = branches[c.branch][c.point];
       const StructuralRows s = family(p.qbar);
@@ -1191,6 +1225,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     r.greedy_rounds.push_back(gr);
     if (progress)
       progress(fmt::format("greedy reduced model: basis {}:{}{}", rom.basisSize(), line, krylovNote(system)));
+    checkpoint();
   }
 }
 
@@ -1211,6 +1246,19 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
                                             "(overdamped modes are not followed)", start.size(), m));
   std::shared_ptr<ReducedAeroTransfer> rom;
   if (o.reduced_model) rom = std::make_shared<ReducedAeroTransfer>(*system, o.moments);
+  const bool greedy = o.reduced_model && o.basis == LinearFlutterOptions::Basis::greedy;
+  GreedyProgress greedy_state;
+  if (greedy && o.greedy_resume) {
+    GreedyResume& g = *o.greedy_resume;
+    if (g.progress.gain.size() != m || g.progress.last_change.size() != m)
+      throw std::invalid_argument(fmt::format("linear flutter: the greedy basis to resume has {} branches, the case {}",
+                                              g.progress.gain.size(), m));
+    rom->restore(std::move(g.basis), std::move(g.shifts), g.solves);
+    greedy_state = std::move(g.progress);
+    r.greedy_rounds = greedy_state.rounds;
+    r.resumed_rounds = greedy_state.rounds.size();
+    r.resumed_solves = rom->solves();
+  }
   StoppableTransfer model(o.reduced_model ? static_cast<AeroTransfer&>(*rom) : exact, o.stop_requested);
   auto checkStop = [&] {
     if (o.stop_requested && o.stop_requested()) throw Stopped{};
@@ -1218,10 +1266,9 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
   r.branches.assign(m, {});
   std::vector<Eigen::VectorXcd> start_vectors;
   for (const auto& w : windOffPairs(family(o.qbar.front()).A)) start_vectors.push_back(w.second);
-  const bool greedy = o.reduced_model && o.basis == LinearFlutterOptions::Basis::greedy;
   try {
     if (greedy) {
-      buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, checkStop, progress);
+      buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, greedy_state, checkStop, progress);
     } else if (o.reduced_model) {
       const auto shifts = coveringShifts(start, windOff(family(o.qbar.back()).A), o.shift_ratio);
       // In groups of the thread count, so that a stop request is seen between groups.
@@ -1310,6 +1357,10 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
     } catch (const Stopped&) {
       r.stopped = true;
     }
+  }
+  if (greedy && greedy_state.started && o.greedy_checkpoint) {
+    greedy_state.rounds = r.greedy_rounds;
+    o.greedy_checkpoint(*rom, greedy_state, true);
   }
   r.factorizations = system ? system->factorizations() - f0 : 0;
   r.reduced_basis = rom ? rom->basisSize() : 0;

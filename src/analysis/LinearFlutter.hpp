@@ -228,6 +228,12 @@ public:
   const std::vector<Complex>& shifts() const { return shifts_; }
   std::size_t basisSize() const { return static_cast<std::size_t>(V_.cols()); }
   long solves() const { return solves_; }  // right-hand sides solved with the full flow block
+  const Eigen::MatrixXcd& basis() const { return V_; }  // V (nf x basisSize), orthonormal columns
+  // Continues from a basis an earlier run built on the same system (a checkpoint): V is taken as
+  // it is (nf rows, orthonormal columns, else std::invalid_argument) and its projections
+  // V^H J_ff V, V^H J_fs, G_f V are computed anew from this system, so that the reduced model is
+  // exactly the Galerkin projection of this run's Jacobian onto that subspace.
+  void restore(Eigen::MatrixXcd basis, std::vector<Complex> shifts, long solves);
   Transfer evaluate(Complex lambda, bool derivative) override;
 
 private:
@@ -332,6 +338,29 @@ struct FlutterSensitivity {
   double dqbar_check = NAN, domega_check = NAN;
 };
 
+// One round of the greedy basis: the basis size after it, the largest residual found and the
+// largest eigenvalue change its enrichment caused (per omega_alpha).
+struct GreedyRound {
+  std::size_t basis = 0;
+  double worst_residual = 0.0, worst_change = 0.0;
+};
+
+// Where the greedy basis stands besides the basis itself: per branch the eigenvalue change per
+// unit residual its last enrichment showed (NaN: none yet) and that change (infinite: none yet),
+// and the rounds so far. With the model's basis, shifts and solve count, that is all a later run
+// needs to continue the greedy rounds where this one stopped (aeromol flutter --restart).
+struct GreedyProgress {
+  bool started = false;  // the wind-off tangents are in the basis
+  std::vector<double> gain, last_change;
+  std::vector<GreedyRound> rounds;
+};
+struct GreedyResume {
+  Eigen::MatrixXcd basis;  // nf x r, orthonormal
+  std::vector<Complex> shifts;
+  long solves = 0;
+  GreedyProgress progress;
+};
+
 struct LinearFlutterOptions {
   std::vector<double> qbar;  // root-locus points, ascending
   EigenOptions eigen;
@@ -369,6 +398,14 @@ struct LinearFlutterOptions {
   bool sensitivity_check = true;
   // Polled before every sparse LU and every Qbar point: true ends the analysis (`stopped`).
   std::function<bool()> stop_requested;
+  // Greedy basis: called with the model and its progress after the wind-off tangents, after every
+  // round (`final` false: the caller may skip it), and once when the analysis ends, however it ends
+  // (`final` true; the basis then includes the crossings' refinement). A stop or failure in the
+  // middle of a round leaves the model and the progress as the last whole round left them.
+  std::function<void(const ReducedAeroTransfer&, const GreedyProgress&, bool final)> greedy_checkpoint;
+  // Greedy basis: start from this instead of the wind-off tangents (moved from). Its progress must
+  // have one entry per branch.
+  std::shared_ptr<GreedyResume> greedy_resume;
 };
 
 struct LinearFlutterResult {
@@ -381,14 +418,11 @@ struct LinearFlutterResult {
   // The reduced model as refined at the crossings (null: exact Gamma); it refers to the system.
   std::shared_ptr<ReducedAeroTransfer> reduced;
   std::vector<FlutterSensitivity> sensitivities;  // of `flutter`, per options.parameters
-  // Greedy basis: per round, the basis size after it, the largest residual found and the largest
-  // eigenvalue change its enrichment caused (per omega_alpha); converged: every branch within the
-  // tolerance before the solve limit.
-  struct GreedyRound {
-    std::size_t basis = 0;
-    double worst_residual = 0.0, worst_change = 0.0;
-  };
+  // Greedy basis: per round (those of the run resumed from first), GreedyRound; converged: every
+  // branch within the tolerance before the solve limit.
   std::vector<GreedyRound> greedy_rounds;
+  std::size_t resumed_rounds = 0;  // of greedy_rounds, done by the run resumed from (options.greedy_resume)
+  long resumed_solves = 0;         // of reduced_solves, done by that run
   bool greedy_converged = false;
   long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)

@@ -19,6 +19,7 @@ namespace {
 analysis::FlutterOutcome runOne(const io::Case& c, const std::string& dir, const FlutterRequest& r) {
   analysis::RunControl control;
   control.stop = r.stop;
+  control.restart_dir = r.restart_dir;
   return analysis::withDiscretization(
       c, [&](const auto& disc) { return analysis::runFlutterAnalysis(c, disc, dir, r.verbose, control); });
 }

@@ -13,6 +13,7 @@ struct FlutterRequest {
   std::string case_path, out_dir;
   std::vector<std::string> overrides;
   std::vector<double> mach;  // empty: the case's flow.mach only
+  std::string restart_dir;   // continue the greedy basis of DIR/flutter_checkpoint.bin (one Mach number only)
   bool verbose = true;
   const std::atomic<int>* stop = nullptr;
 };

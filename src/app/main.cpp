@@ -196,6 +196,10 @@ int main(int argc, char** argv) {
   fluttercmd->add_option("--out", out_dir, "Output directory (default results/<case name>_flutter)");
   fluttercmd->add_option("--set", overrides, "Override a case key (repeatable)")->type_name("KEY=VALUE");
   fluttercmd->add_flag("-q,--quiet", quiet, "Print only the final line");
+  std::string flutter_restart_dir;
+  fluttercmd->add_option("--restart", flutter_restart_dir,
+                         "Continue the greedy reduced basis of an earlier run of this case from "
+                         "DIR/flutter_checkpoint.bin (its steady state too)");
 
   auto* keys = app.add_subcommand("keys",
                                   "Print every case key with its type, default, allowed values and meaning "
@@ -266,6 +270,10 @@ int main(int argc, char** argv) {
       fr.case_path = case_path;
       fr.overrides = overrides;
       if (!mach_text.empty()) fr.mach = app::parseNumberList(mach_text, "--mach");
+      if (!flutter_restart_dir.empty() && !fr.mach.empty())
+        throw std::invalid_argument("--restart continues one flutter point: give it without --mach (the point's "
+                                    "folder is DIR/mach_<M>)");
+      fr.restart_dir = flutter_restart_dir;
       fr.out_dir = out_dir.empty() ? defaultOutDir(case_path) + "_flutter" : out_dir;
       fr.verbose = !quiet;
       fr.stop = &g_stop_signal;

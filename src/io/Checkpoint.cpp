@@ -64,7 +64,7 @@ void CheckpointWriter::write(const std::string& path) const {
   append<std::uint32_t>(header, 0);
   append<std::uint64_t>(header, payload_.size());
   append<std::uint64_t>(header, fnv1a64(payload_));
-  writeFileAtomically(path, header + payload_, true);
+  writeFileAtomically(path, std::vector<std::string_view>{header, payload_}, true);
 }
 
 CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
@@ -144,9 +144,20 @@ std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, st
   return v;
 }
 
+std::size_t CheckpointReader::count(const std::string& name) const {
+  const auto it = sections_.find(name);
+  if (it == sections_.end()) throw std::runtime_error(fmt::format("{}: checkpoint has no section '{}'", path_, name));
+  return it->second.count;
+}
+
 std::string CheckpointReader::text(const std::string& name) const {
   const auto& s = find(name, kText, SIZE_MAX);
   return data_.substr(s.offset, s.count);
+}
+
+void CheckpointReader::reals(const std::string& name, double* out, std::size_t expected) const {
+  const auto& s = find(name, kReals, expected);
+  if (s.count) std::memcpy(out, data_.data() + s.offset, s.count * 8);
 }
 
 std::vector<double> CheckpointReader::reals(const std::string& name, std::size_t expected) const {

@@ -43,6 +43,11 @@ public:
   std::vector<std::int64_t> integers(const std::string& name, std::size_t expected = SIZE_MAX) const;
   std::int64_t integer(const std::string& name) const { return integers(name, 1)[0]; }
   std::vector<double> reals(const std::string& name, std::size_t expected = SIZE_MAX) const;
+  // Into `out` (room for exactly `expected` values, which the section must hold): no copy of a
+  // large section (a reduced basis) on the way.
+  void reals(const std::string& name, double* out, std::size_t expected) const;
+  // How many values the section holds (its kind unchecked); throws if absent.
+  std::size_t count(const std::string& name) const;
   double real(const std::string& name) const { return reals(name, 1)[0]; }
   std::string text(const std::string& name) const;
   const std::string& path() const { return path_; }

@@ -30,6 +30,10 @@ std::string reason() { return std::strerror(errno); }
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& content, bool sync) {
+  writeFileAtomically(path, std::vector<std::string_view>{content}, sync);
+}
+
+void writeFileAtomically(const std::string& path, const std::vector<std::string_view>& pieces, bool sync) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw IoError(fmt::format("{}: cannot open for writing ({})", path, reason()));
@@ -39,16 +43,18 @@ void writeFileAtomically(const std::string& path, const std::string& content, bo
     ::unlink(tmp.c_str());
     throw IoError(fmt::format("{}: {} failed ({})", path, what, why));
   };
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("writing");
+  for (const std::string_view piece : pieces) {
+    const char* p = piece.data();
+    std::size_t left = piece.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        fail("writing");
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
   }
   if (sync && ::fsync(fd) != 0) fail("flushing");
   if (::close(fd) != 0) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct IoError : std::runtime_error {
 // Writes `content` to path.tmp, checks every write and the close, then renames it to path: a file
 // is whole or absent. `sync`: also flush it to disk before the rename (checkpoints). Throws IoError.
 void writeFileAtomically(const std::string& path, const std::string& content, bool sync = false);
+// The same for content in pieces, written one after the other (no copy of the whole in memory).
+void writeFileAtomically(const std::string& path, const std::vector<std::string_view>& pieces, bool sync = false);
 
 // One run per output folder: an exclusive lock (flock) on DIR/.aeromol.lock, which holds the PID of
 // the run that has it. A second run into the same folder is refused (CaseError-like one line, exit

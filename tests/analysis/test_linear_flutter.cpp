@@ -262,18 +262,34 @@ BOOST_AUTO_TEST_CASE(coarse_flow_case_schur_against_arnoldi) {
   BOOST_TEST((red.dgamma - exact.dgamma).norm() / exact.dgamma.norm() < 1e-7);
 }
 
+namespace {
+
+// The coarse flow case linearized for the section, its structural rows over Qbar and root-locus
+// options over Qbar 0.25 ... 3: what the greedy-basis tests share.
+struct CoarseLocus {
+  testing::CoarseCase cc;
+  analysis::SectionAeroelasticOptions so;
+  std::unique_ptr<analysis::LinearizedAeroelasticSystem> lin = coarseLinearized(cc, so.section);
+  analysis::StructuralFamily family = [this](double q) {
+    return analysis::structuralRows(analysis::sectionStructure(so.section, so.damping_ratio, q, cc.fs.mach));
+  };
+  analysis::LinearFlutterOptions options() const {
+    analysis::LinearFlutterOptions o;
+    for (int k = 1; k <= 12; ++k) o.qbar.push_back(0.25 * k);
+    return o;
+  }
+};
+
+}  // namespace
+
 // The greedy basis on the coarse flow case: the root locus of every branch within the greedy
 // tolerance of the full model's (no reduced model) at every point, with fewer than half the solves
 // of the moment-matching basis (measured 26 against 176).
 BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
-  testing::CoarseCase cc;
-  analysis::SectionAeroelasticOptions so;
-  auto lin = coarseLinearized(cc, so.section);
-  const analysis::StructuralFamily family = [&](double q) {
-    return analysis::structuralRows(analysis::sectionStructure(so.section, so.damping_ratio, q, cc.fs.mach));
-  };
-  analysis::LinearFlutterOptions o;
-  for (int k = 1; k <= 12; ++k) o.qbar.push_back(0.25 * k);
+  CoarseLocus cl;
+  auto& lin = cl.lin;
+  const auto& family = cl.family;
+  analysis::LinearFlutterOptions o = cl.options();
   o.reduced_model = false;
   const auto full = analysis::linearFlutter(*lin, family, o);
   BOOST_TEST_REQUIRE(full.failure.empty(), full.failure);
@@ -318,6 +334,95 @@ BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
   // greedy basis' crossings.)
   BOOST_TEST(greedy.crossings.size() == full.crossings.size());
   BOOST_TEST(floored.crossings.size() == full.crossings.size());
+}
+
+// A greedy basis stopped after some rounds and continued from its checkpoint (the basis, the
+// shifts, the solve count and the progress) ends where the uninterrupted basis ends: the same
+// rounds, solves and root locus. A restored model equals the one it was saved from, and a basis
+// that is not orthonormal or has the wrong size is refused.
+BOOST_AUTO_TEST_CASE(greedy_basis_resumed_from_its_checkpoint_ends_as_the_uninterrupted_one) {
+  CoarseLocus cl;
+  auto& lin = cl.lin;
+  const auto& family = cl.family;
+  analysis::LinearFlutterOptions o = cl.options();
+  o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  o.greedy_damping_ratio_limit = 1.0;
+  int calls = 0;
+  o.greedy_checkpoint = [&](const analysis::ReducedAeroTransfer&, const analysis::GreedyProgress&, bool) { ++calls; };
+  const auto whole = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(whole.failure.empty(), whole.failure);
+  BOOST_TEST_REQUIRE(whole.greedy_converged);
+  BOOST_TEST_MESSAGE("uninterrupted: " << whole.greedy_rounds.size() << " rounds, " << whole.reduced_solves
+                                       << " solves, " << calls << " checkpoint calls");
+  BOOST_TEST_REQUIRE(whole.greedy_rounds.size() >= 3u);
+  // One call after the wind-off tangents, one per round, one at the end.
+  BOOST_TEST(calls == static_cast<int>(whole.greedy_rounds.size()) + 2);
+
+  // Stopped after the wind-off tangents and two rounds; the final call keeps that state.
+  int rounds_seen = 0;
+  bool stop = false;
+  auto saved = std::make_shared<analysis::GreedyResume>();
+  o.stop_requested = [&] { return stop; };
+  o.greedy_checkpoint = [&](const analysis::ReducedAeroTransfer& rom, const analysis::GreedyProgress& p, bool final) {
+    if (!final && ++rounds_seen == 3) stop = true;
+    if (final) *saved = {rom.basis(), rom.shifts(), rom.solves(), p};
+  };
+  const auto first = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST(first.stopped);
+  BOOST_TEST(saved->progress.rounds.size() == 2u);
+  BOOST_TEST_REQUIRE(saved->basis.cols() > 0);
+
+  // The restored model is the saved one.
+  {
+    analysis::ReducedAeroTransfer a(*lin, o.moments), b(*lin, o.moments);
+    a.restore(saved->basis, saved->shifts, saved->solves);
+    BOOST_TEST(a.basisSize() == static_cast<std::size_t>(saved->basis.cols()));
+    BOOST_TEST(a.solves() == saved->solves);
+    // A Galerkin model depends on the subspace only: another orthonormal basis of it (rotated by a
+    // random unitary matrix) gives the same Gamma and Gamma'.
+    const Eigen::Index r = saved->basis.cols();
+    std::mt19937 gen(7);
+    std::normal_distribution<double> nd;
+    Eigen::MatrixXcd X(r, r);
+    for (Eigen::Index i = 0; i < r; ++i)
+      for (Eigen::Index j = 0; j < r; ++j) X(i, j) = Complex(nd(gen), nd(gen));
+    const Eigen::MatrixXcd U = Eigen::HouseholderQR<Eigen::MatrixXcd>(X).householderQ();
+    b.restore(saved->basis * U, saved->shifts, saved->solves);
+    const Complex z(-0.01, 0.4);
+    const auto t = a.evaluate(z, true), u = b.evaluate(z, true);
+    BOOST_TEST((t.gamma - u.gamma).norm() <= 1e-9 * t.gamma.norm());
+    BOOST_TEST((t.dgamma - u.dgamma).norm() <= 1e-9 * t.dgamma.norm());
+    Eigen::MatrixXcd skewed = saved->basis;
+    skewed.col(0) *= 1.001;
+    BOOST_CHECK_THROW(a.restore(skewed, saved->shifts, saved->solves), std::invalid_argument);
+    BOOST_CHECK_THROW(a.restore(saved->basis.topRows(saved->basis.rows() - 1), saved->shifts, saved->solves),
+                      std::invalid_argument);
+  }
+
+  // Continued: the same rounds and solves as the uninterrupted basis, and its root locus.
+  stop = false;
+  o.greedy_checkpoint = {};
+  o.greedy_resume = saved;
+  const auto resumed = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(resumed.failure.empty(), resumed.failure);
+  BOOST_TEST(resumed.greedy_converged);
+  BOOST_TEST(resumed.resumed_rounds == 2u);
+  BOOST_TEST(resumed.greedy_rounds.size() == whole.greedy_rounds.size());
+  BOOST_TEST(resumed.reduced_solves == whole.reduced_solves);
+  BOOST_TEST(resumed.reduced_basis == whole.reduced_basis);
+  BOOST_TEST_REQUIRE(resumed.branches.size() == whole.branches.size());
+  for (std::size_t b = 0; b < whole.branches.size(); ++b)
+    for (std::size_t k = 0; k < whole.branches[b].size(); ++k) {
+      const auto &w = whole.branches[b][k], &r = resumed.branches[b][k];
+      BOOST_TEST(std::abs(w.lambda - r.lambda) <= 1e-9 * std::abs(w.lambda),
+                 "branch " << b + 1 << " Qbar " << w.qbar << ": " << w.lambda << " vs " << r.lambda);
+    }
+  BOOST_TEST(resumed.crossings.size() == whole.crossings.size());
+  // A progress of another number of branches is refused.
+  auto wrong = std::make_shared<analysis::GreedyResume>(*saved);
+  wrong->progress.gain.pop_back();
+  o.greedy_resume = wrong;
+  BOOST_CHECK_THROW(analysis::linearFlutter(*lin, family, o), std::invalid_argument);
 }
 
 namespace {

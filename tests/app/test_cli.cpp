@@ -1041,4 +1041,53 @@ BOOST_AUTO_TEST_CASE(wing_linear_flutter_root_locus) {
   }
   for (const auto& x : s["crossings"])
     BOOST_TEST(std::fabs(x["speed_index"].get<double>() - 0.3700 * std::sqrt(x["q_ratio"].get<double>())) < 1e-4);
+  BOOST_TEST(s["statistics"]["greedy"]["checkpoints_written"].get<long>() == 1);  // the final one
+  BOOST_TEST(s["statistics"]["greedy"]["resumed_rounds"].get<long>() == 0);
+
+  // The greedy basis continued from a checkpoint (aeromol flutter --restart): a first run limited
+  // to 8 solves ends unconverged (its crossings are refined on a poor model and may fail, exit 2)
+  // but writes DIR/flutter_checkpoint.bin; the second continues its rounds with the checkpoint's
+  // steady state (no steady solve) and ends at the uninterrupted run's flutter point. Only the
+  // crossings' refinement tangents of the first run make the two paths differ, by less than the
+  // refinement tolerance of 1e-7 Qbar (measured 1.2e-7 in Q/Q_ref and 2.6e-8 in omega_f/omega_alpha).
+  const std::vector<std::string> locus{"mesh.coarsening=4", "flutter.q_ratio_first=0.8", "flutter.q_ratio_last=1.2",
+                                       "flutter.q_ratio_step=0.2", "flutter.classical=false"};
+  std::vector<std::string> limited = locus;
+  limited.push_back("flutter.greedy_max_solves=8");
+  const fs::path first = dir.path / "wing_flutter_limited", second = dir.path / "wing_flutter_resumed";
+  const auto a = run(dir, withSets({"flutter", wing, "--out", first.string()}, limited));
+  BOOST_TEST((a.code == 0 || a.code == 2), a.err);
+  BOOST_TEST_REQUIRE(fs::exists(first / "flutter_checkpoint.bin"));
+  const auto sa = readJson(first / "flutter.json");
+  BOOST_TEST(!sa["statistics"]["greedy"]["converged"].get<bool>());
+  const auto b = run(dir, withSets({"flutter", wing, "--out", second.string(), "--restart", first.string()}, locus));
+  BOOST_TEST_REQUIRE(b.code == 0, b.err);
+  const auto sb = readJson(second / "flutter.json");
+  BOOST_TEST(sb.contains("restart"));
+  BOOST_TEST(!sb.contains("steady"));  // the steady state came from the checkpoint
+  BOOST_TEST(sb["restart"]["rounds"].get<std::size_t>() == sa["statistics"]["greedy"]["rounds"].size());
+  BOOST_TEST(sb["statistics"]["greedy"]["resumed_rounds"].get<std::size_t>() == sb["restart"]["rounds"].get<std::size_t>());
+  BOOST_TEST(sb["statistics"]["greedy"]["converged"].get<bool>());
+  BOOST_REQUIRE(sb["q_ratio_flutter"].is_number());
+  BOOST_TEST(std::fabs(sb["q_ratio_flutter"].get<double>() - s["q_ratio_flutter"].get<double>()) < 1e-6);
+  BOOST_TEST(std::fabs(sb["omega_flutter_over_omega_alpha"].get<double>() -
+                       s["omega_flutter_over_omega_alpha"].get<double>()) < 1e-6);
+  // Refused with one line and exit 1, before any work: a checkpoint of another case (the key
+  // named), a folder without one, and --restart with --mach.
+  std::vector<std::string> other = locus;
+  other.push_back("flow.mach=0.85");
+  const auto foreign = run(dir, withSets({"flutter", wing, "--out", (dir.path / "x").string(), "--restart",
+                                          first.string()}, other));
+  checkOneLineError(foreign);
+  BOOST_TEST(foreign.code == 1);
+  BOOST_TEST(foreign.err.find("flow.mach") != std::string::npos, foreign.err);
+  const auto none = run(dir, withSets({"flutter", wing, "--out", (dir.path / "y").string(), "--restart",
+                                       (dir.path / "nowhere").string()}, locus));
+  checkOneLineError(none);
+  BOOST_TEST(none.code == 1);
+  BOOST_TEST(none.err.find("flutter_checkpoint.bin") != std::string::npos, none.err);
+  const auto sweep = run(dir, withSets({"flutter", wing, "--mach", "0.9,0.95", "--out", (dir.path / "z").string(),
+                                        "--restart", first.string()}, locus));
+  checkOneLineError(sweep);
+  BOOST_TEST(sweep.code == 1);
 }
