@@ -42,8 +42,9 @@ constexpr const char* kFlutterCheckpoint = "flutter_checkpoint.bin";
 
 // Keys a continued flutter run may change: how it runs (threads, the solve limit, checkpointing),
 // what it writes, and what it computes after the root locus. The steady state comes from the
-// checkpoint, so the [steady] keys no longer matter. Every key that shapes the linearized system,
-// the root-locus points or the greedy rounds binds the checkpoint.
+// checkpoint, so the [steady] keys no longer matter, and the [time] keys set the transients'
+// integrator and stage preconditioner, which the exact Jacobian does not use. Every key that
+// shapes the linearized system, the root-locus points or the greedy rounds binds the checkpoint.
 const ContinuationRule& flutterContinuation() {
   static const ContinuationRule rule{
       [](const std::string& key) {
@@ -53,11 +54,11 @@ const ContinuationRule& flutterContinuation() {
                               "flutter.arnoldi_check", "flutter.classical", "flutter.gaf_reduced_frequencies",
                               "flutter.gaf_pitch_axis", "flutter.gaf_points"})
           if (key == k) return true;
-        return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0;
+        return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0 || key.rfind("time.", 0) == 0;
       },
       "only analysis.threads, flutter.greedy_max_solves, checkpoint_interval, sensitivities, sensitivity_check, "
-      "arnoldi_check, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output] and [steady] "
-      "keys may change"};
+      "arnoldi_check, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output], [steady] "
+      "and [time] keys may change"};
   return rule;
 }
 
