@@ -63,10 +63,6 @@ void writeHistory(const std::string& path, const std::vector<coupling::Aeroelast
   w.close();
 }
 
-#ifndef AEROMOL_VERSION
-#define AEROMOL_VERSION "unknown"
-#endif
-
 // Keys a continuation may change: how long to run, how often to checkpoint, what to write and how
 // to identify the result. The steady start is redone on restart only for the mesh and the mode
 // shapes' face positions, which its keys do not change. Every other key binds a checkpoint.
@@ -195,13 +191,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   std::unique_ptr<io::CheckpointReader> restart;
   if (!control.restart_dir.empty()) {
     restart = std::make_unique<io::CheckpointReader>(control.restart_dir + "/checkpoint.bin");
-    requireSameCase(*restart, c, transientContinuation());
-    if (restart->integer("mesh_hash") != meshHash(disc.mesh.block))
-      throw std::runtime_error(restart->path() + ": checkpoint was written on another mesh (the node coordinates "
-                               "differ; mesh.file changed?)");
-    if (restart->has("aeromol_version") && restart->text("aeromol_version") != AEROMOL_VERSION)
-      fmt::print(stderr, "aeromol: warning: {} was written by aeromol {}, this is {}\n", restart->path(),
-                 restart->text("aeromol_version"), AEROMOL_VERSION);
+    requireSameRun(*restart, c, disc.mesh.block, transientContinuation());
   }
   io::ensureDirectory(out_dir);
   const MeshSetup& m = disc.mesh;
@@ -279,9 +269,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   callbacks.add(std::make_unique<StopFlagCallback>(control.stop));
   callbacks.add(std::make_unique<CheckpointCallback>(checkpoint_every, [&] {
     io::CheckpointWriter w;
-    w.text("aeromol_version", AEROMOL_VERSION);
-    w.text("case_values", boundCaseValues(c, transientContinuation()));
-    w.integer("mesh_hash", meshHash(m.block));
+    writeCaseBinding(w, c, m.block, transientContinuation());
     march->writeState(w);
     w.write(checkpoint);
   }));

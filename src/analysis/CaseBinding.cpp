@@ -2,8 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <map>
 #include <stdexcept>
+
+#ifndef AEROMOL_VERSION
+#define AEROMOL_VERSION "unknown"
+#endif
 
 namespace aeromol::analysis {
 
@@ -57,6 +62,24 @@ void requireSameCase(const io::CheckpointReader& r, const io::Case& c, const Con
 std::int64_t meshHash(const mesh::StructuredBlock& b) {
   std::string bytes(reinterpret_cast<const char*>(b.nodes().data()), b.nodes().size() * sizeof(mesh::Vec3));
   return static_cast<std::int64_t>(io::fnv1a64(bytes));
+}
+
+void writeCaseBinding(io::CheckpointWriter& w, const io::Case& c, const mesh::StructuredBlock& b,
+                      const ContinuationRule& rule) {
+  w.text("aeromol_version", AEROMOL_VERSION);
+  w.text("case_values", boundCaseValues(c, rule));
+  w.integer("mesh_hash", meshHash(b));
+}
+
+void requireSameRun(const io::CheckpointReader& r, const io::Case& c, const mesh::StructuredBlock& b,
+                    const ContinuationRule& rule) {
+  requireSameCase(r, c, rule);
+  if (r.integer("mesh_hash") != meshHash(b))
+    throw std::runtime_error(r.path() + ": checkpoint was written on another mesh (the node coordinates "
+                             "differ; mesh.file changed?)");
+  if (r.has("aeromol_version") && r.text("aeromol_version") != AEROMOL_VERSION)
+    fmt::print(stderr, "aeromol: warning: {} was written by aeromol {}, this is {}\n", r.path(),
+               r.text("aeromol_version"), AEROMOL_VERSION);
 }
 
 }  // namespace aeromol::analysis

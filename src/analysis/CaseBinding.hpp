@@ -28,4 +28,12 @@ void requireSameCase(const io::CheckpointReader& r, const io::Case& c, const Con
 // FNV-1a of the mesh's node coordinates: a grid file changed under the same name is caught too.
 std::int64_t meshHash(const mesh::StructuredBlock& b);
 
+// The sections that bind a checkpoint: the aeromol version, the bound case values and the mesh hash.
+void writeCaseBinding(io::CheckpointWriter& w, const io::Case& c, const mesh::StructuredBlock& b,
+                      const ContinuationRule& rule);
+// The checkpoint continues this case on this mesh (requireSameCase and the mesh hash; throws
+// naming the file); another aeromol version is a warning on stderr.
+void requireSameRun(const io::CheckpointReader& r, const io::Case& c, const mesh::StructuredBlock& b,
+                    const ContinuationRule& rule);
+
 }  // namespace aeromol::analysis

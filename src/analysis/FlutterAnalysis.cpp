@@ -33,10 +33,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-#ifndef AEROMOL_VERSION
-#define AEROMOL_VERSION "unknown"
-#endif
-
 // The greedy basis' checkpoint in the output folder (aeromol flutter --restart DIR reads DIR/...).
 constexpr const char* kFlutterCheckpoint = "flutter_checkpoint.bin";
 
@@ -68,9 +64,7 @@ void writeFlutterCheckpoint(const std::string& path, const io::Case& c, const me
                             const std::vector<double>& steady_state, const ReducedAeroTransfer& rom,
                             const GreedyProgress& p) {
   io::CheckpointWriter w;
-  w.text("aeromol_version", AEROMOL_VERSION);
-  w.text("case_values", boundCaseValues(c, flutterContinuation()));
-  w.integer("mesh_hash", meshHash(block));
+  writeCaseBinding(w, c, block, flutterContinuation());
   w.reals("steady_state", steady_state);
   const Eigen::MatrixXcd& V = rom.basis();
   w.integer("flow_unknowns", V.rows());
@@ -532,13 +526,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                               "flutter.linear_solver = \"{}\")", c.source(), basis_key,
                                               c.flag("flutter.reduced_model"), solver_key));
     const io::CheckpointReader restart(control.restart_dir + "/" + kFlutterCheckpoint);
-    requireSameCase(restart, c, flutterContinuation());
-    if (restart.integer("mesh_hash") != meshHash(m.block))
-      throw std::runtime_error(restart.path() + ": checkpoint was written on another mesh (the node coordinates "
-                               "differ; mesh.file changed?)");
-    if (restart.has("aeromol_version") && restart.text("aeromol_version") != AEROMOL_VERSION)
-      fmt::print(stderr, "aeromol: warning: {} was written by aeromol {}, this is {}\n", restart.path(),
-                 restart.text("aeromol_version"), AEROMOL_VERSION);
+    requireSameRun(restart, c, m.block, flutterContinuation());
     steady_state = restart.reals("steady_state", m.metrics.cellCount() * static_cast<std::size_t>(Dim + 2));
     resume = readGreedyResume(restart, static_cast<std::size_t>(fs.family(qbar.front()).A.rows() / 2));
     s["restart"] = {{"checkpoint", restart.path()},
