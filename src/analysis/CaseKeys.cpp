@@ -521,8 +521,22 @@ io::Schema buildSchema() {
           "more steps).")
           .atLeast(0)
           .atMost(1));
-  add(Def("time.rtol", kReal, 1e-6, "Relative tolerance of the adaptive time integration.").above(0).below(1));
-  add(Def("time.atol", kReal, 1e-9, "Absolute tolerance of the adaptive time integration.").above(0));
+  add(Def("time.rtol", kReal, 1e-6,
+          "Relative tolerance of the time integration: the error test of adaptive steps and the stage "
+          "Newton test of fixed steps.")
+          .above(0)
+          .below(1));
+  add(Def("time.atol", kReal, 1e-9,
+          "Absolute tolerance of the time integration (error test of adaptive steps, stage Newton test "
+          "of fixed steps), per unknown as time.atol_scaling says.")
+          .above(0));
+  add(Def("time.atol_scaling", kText, std::string("none"),
+          "none: time.atol is one absolute tolerance for every unknown, so for W = V U it bounds U only to "
+          "atol / V, which is loose in the smallest cells of a fine mesh (docs/wing.md, transients need "
+          "a tighter atol). per-unknown: each unknown's tolerance is time.atol times its size at the "
+          "start (the cell volume for a cell's W and V, the shortest grid edge for a mesh node's "
+          "displacement, 1 for modal unknowns), so time.atol bounds U itself in every cell.")
+          .oneOf(time::atolScalingNames().names()));
 
   // [structure]
   add(Def("structure.a", kReal, -2.0,

@@ -247,6 +247,7 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.fixed_step = !c.flag("time.adaptive") && o.kind != time::IntegratorKind::CvodeBdf;
   o.rtol = c.real("time.rtol");
   o.atol = c.real("time.atol");
+  o.atol_per_unknown = time::atolScalingNames().parse(c.text("time.atol_scaling"), "time.atol_scaling");
   o.max_order = static_cast<int>(c.integer("time.bdf_max_order"));
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
   o.max_step_halvings = static_cast<int>(c.integer("time.max_step_halvings"));

@@ -69,6 +69,12 @@ template <int Dim> void AleFlowSystem<Dim>::rhs(double t, const double* y, doubl
   ++rhs_count_;
 }
 
+template <int Dim> bool AleFlowSystem<Dim>::unknownScales(const double* y, double* scale) const {
+  const std::size_t nw = ncells_ * Nv;
+  for (std::size_t i = 0; i < size(); ++i) scale[i] = std::abs(y[i < nw ? nw + i / Nv : i]);
+  return true;
+}
+
 template <int Dim>
 void AleFlowSystem<Dim>::jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) {
   const std::size_t n = size();

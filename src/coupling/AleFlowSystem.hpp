@@ -50,6 +50,8 @@ public:
 
   std::size_t size() const override { return ncells_ * (Nv + 1); }
   std::string describeUnknown(std::size_t i) const override { return describeFlowUnknown(geom_.cells, Dim, i); }
+  // Each cell's W and V at the size of its volume (time.atol_scaling = per-unknown).
+  bool unknownScales(const double* y, double* scale) const override;
   std::size_t cellCount() const { return ncells_; }
   void rhs(double t, const double* y, double* ydot) override;
   void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override;

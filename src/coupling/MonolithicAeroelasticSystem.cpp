@@ -261,15 +261,22 @@ void MonolithicAeroelasticSystem<Dim>::jacobianTimes(double t, const double* y, 
                                                      double* Jv) {
   // Each unknown at its own scale (cell volume for W and V, the node's shortest grid edge for d),
   // so that one increment is small for every cell and node of a mesh whose volumes span decades.
-  const std::size_t nw = volumeOffset(), nd = meshOffset();
   time::finiteDifferenceProduct(
       size(), y, fy, v, Jv, [&](const double* yy, double* ff) { implicitPart(t, yy, ff); }, yp_, fp_,
-      [&](std::size_t i) {
-        if (i < nw) return y[nw + i / Nv];
-        if (i < nd) return y[i];
-        if (i < structure_offset_) return node_scale_[(i - nd) / Dim];
-        return 1.0;
-      });
+      [&](std::size_t i) { return unknownScale(y, i); });
+}
+
+template <int Dim> double MonolithicAeroelasticSystem<Dim>::unknownScale(const double* y, std::size_t i) const {
+  const std::size_t nw = volumeOffset(), nd = meshOffset();
+  if (i < nw) return y[nw + i / Nv];
+  if (i < nd) return y[i];
+  if (i < structure_offset_) return node_scale_[(i - nd) / Dim];
+  return 1.0;
+}
+
+template <int Dim> bool MonolithicAeroelasticSystem<Dim>::unknownScales(const double* y, double* scale) const {
+  for (std::size_t i = 0; i < size(); ++i) scale[i] = std::abs(unknownScale(y, i));
+  return true;
 }
 
 template <int Dim>

@@ -86,6 +86,9 @@ public:
 
   std::size_t size() const override { return structure_offset_ + 2 * modes_; }
   std::string describeUnknown(std::size_t i) const override;
+  // W and V at the size of their cell's volume, d at its node's shortest grid edge, q and q' at 1
+  // (time.atol_scaling = per-unknown; the same sizes as the difference products').
+  bool unknownScales(const double* y, double* scale) const override;
   void rhs(double t, const double* y, double* ydot) override;
   void explicitPart(double t, const double* y, double* ydot) override;
   void implicitPart(double t, const double* y, double* ydot) override;
@@ -136,6 +139,8 @@ public:
   void restorePreconditionerState(const PreconditionerState& s);
 
 private:
+  // The natural size of unknown i at y: its cell's volume (W, V), its node's shortest edge (d), 1 (q, q').
+  double unknownScale(const double* y, std::size_t i) const;
   template <int> friend class CoupledJacobian;
   struct CoupledPreconditioner;
   const CoupledJacobian<Dim>& exactJacobian();

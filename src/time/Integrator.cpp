@@ -180,6 +180,7 @@ struct ArkStepApi {
   static constexpr auto setUserData = &ARKStepSetUserData;
   static constexpr auto setErrHandlerFn = &ARKStepSetErrHandlerFn;
   static constexpr auto sStolerances = &ARKStepSStolerances;
+  static constexpr auto sVtolerances = &ARKStepSVtolerances;
   static constexpr auto setMaxNumSteps = &ARKStepSetMaxNumSteps;
   static constexpr auto setInitStep = &ARKStepSetInitStep;
   static constexpr auto setMaxStep = &ARKStepSetMaxStep;
@@ -216,6 +217,7 @@ struct CvodeApi {
   static constexpr auto setUserData = &CVodeSetUserData;
   static constexpr auto setErrHandlerFn = &CVodeSetErrHandlerFn;
   static constexpr auto sStolerances = &CVodeSStolerances;
+  static constexpr auto sVtolerances = &CVodeSVtolerances;
   static constexpr auto setMaxNumSteps = &CVodeSetMaxNumSteps;
   static constexpr auto setInitStep = &CVodeSetInitStep;
   static constexpr auto setMaxStep = &CVodeSetMaxStep;
@@ -309,7 +311,16 @@ protected:
     checkCommon(Api::setErrHandlerFn(mem_, keepSundialsMessage, &bridge_), "SetErrHandlerFn");
   }
   void setTolerances() {
-    checkCommon(Api::sStolerances(mem_, opt_.rtol, opt_.atol), "SStolerances");
+    Vector scale(y_.size(), ctx_);
+    if (opt_.atol_per_unknown && bridge_.system->unknownScales(y_.data(), scale.data())) {
+      // SUNDIALS copies the vector; the sizes are those of the initial state (cell volumes and
+      // node spacings change by the small modal motion only).
+      double* s = scale.data();
+      for (sunindextype i = 0; i < scale.size(); ++i) s[i] *= opt_.atol;
+      checkCommon(Api::sVtolerances(mem_, opt_.rtol, scale.get()), "SVtolerances");
+    } else {
+      checkCommon(Api::sStolerances(mem_, opt_.rtol, opt_.atol), "SStolerances");
+    }
     checkCommon(Api::setMaxNumSteps(mem_, opt_.max_steps), "SetMaxNumSteps");
   }
   void setAdaptiveSteps() {

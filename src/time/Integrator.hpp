@@ -25,6 +25,9 @@ struct IntegratorOptions {
   bool fixed_step = true;  // ARKODE only (CVODE is always adaptive)
   double dt = 0.01;        // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
   double rtol = 1e-6, atol = 1e-9;
+  // Per-unknown absolute tolerances atol * s_i with the system's unknownScales at the initial
+  // state (time.atol_scaling); false, or a system without scales: one scalar atol.
+  bool atol_per_unknown = false;
   long max_steps = 100000;  // per advance() call
   int krylov_dimension = 30;
   int krylov_restarts = 2;               // GMRES restarts before a linear solve counts as failed
@@ -97,6 +100,11 @@ inline const NameTable<IntegratorKind>& integratorNames() {
                                            {IntegratorKind::ArkodeErk, "arkode-erk"},
                                            {IntegratorKind::CvodeBdf, "cvode-bdf"},
                                            {IntegratorKind::ArkodeImex, "arkode-imex"}};
+  return t;
+}
+// time.atol_scaling: one absolute tolerance for every unknown, or atol times each unknown's size.
+inline const NameTable<bool>& atolScalingNames() {
+  static const NameTable<bool> t{{false, "none"}, {true, "per-unknown"}};
   return t;
 }
 inline const NameTable<LinearSolverKind>& linearSolverNames() {

@@ -92,6 +92,30 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
   BOOST_TEST(err <= 1e-12);
 }
 
+// Per-unknown absolute tolerances (time.atol_scaling = per-unknown): the GCL holds the same way,
+// and each cell's W and V get the tolerance atol times the cell's volume.
+BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_per_unknown_atol) {
+  time::IntegratorOptions o;
+  o.kind = time::IntegratorKind::ArkodeDirk;
+  o.dt = 0.01;
+  o.atol_per_unknown = true;
+  const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0);
+  BOOST_TEST(err <= 1e-12);
+  flow::FreeStream fs;
+  flow::SpatialScheme scheme;
+  flow::EulerResidual<2> r(metrics, layout, fs, scheme);
+  coupling::AleFlowSystem<2> sys(r, r, *motion);
+  const auto y = sys.initialState(0.0, r.freeStreamState());
+  std::vector<double> scale(y.size());
+  BOOST_TEST_REQUIRE(sys.unknownScales(y.data(), scale.data()));
+  const std::size_t nw = sys.cellCount() * 4;
+  const auto& volume = sys.geometry(0.0).volume;  // the moving mesh at t = 0
+  for (std::size_t c = 0; c < sys.cellCount(); c += 37) {
+    BOOST_TEST(scale[c * 4 + 3] == volume[c]);
+    BOOST_TEST(scale[nw + c] == volume[c]);
+  }
+}
+
 // With fill the preconditioner is still inexact, and the form z_W = U z_V + w keeps the GCL whatever
 // its accuracy (coupling/FlowPreconditioner.hpp).
 BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu2_preconditioner) {

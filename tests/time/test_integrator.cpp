@@ -105,6 +105,28 @@ struct Oscillator final : time::OdeSystem {
   }
 };
 
+// The oscillator at amplitude 1e-8, which says so through unknownScales: a scalar atol of 1e-10
+// is then a loose 1 % of the state, a per-unknown one is not.
+struct TinyOscillator final : time::OdeSystem {
+  static constexpr double amplitude = 1e-8;
+  Oscillator unit;
+  std::size_t size() const override { return 2; }
+  void rhs(double t, const double* y, double* ydot) override { unit.rhs(t, y, ydot); }
+  void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override {
+    unit.jacobianTimes(t, y, fy, v, Jv);
+  }
+  bool preconditionerSetup(double t, const double* y, double g, bool ok) override {
+    return unit.preconditionerSetup(t, y, g, ok);
+  }
+  void preconditionerSolve(const double* r, double* z) override { unit.preconditionerSolve(r, z); }
+  const time::CsrPattern* jacobianPattern() override { return unit.jacobianPattern(); }
+  void jacobianMatrix(double t, const double* y, double* v) override { unit.jacobianMatrix(t, y, v); }
+  bool unknownScales(const double*, double* scale) const override {
+    scale[0] = scale[1] = amplitude;
+    return true;
+  }
+};
+
 time::IntegratorOptions options(time::IntegratorKind kind, time::LinearSolverKind ls = time::LinearSolverKind::Gmres) {
   time::IntegratorOptions o;
   o.kind = kind;
@@ -179,6 +201,33 @@ BOOST_AUTO_TEST_CASE(oscillator_accuracy) {
       BOOST_TEST(integ->time() == 1.0);
       BOOST_TEST(std::abs(y[0] - std::sin(1.0)) < 1e-5);
       BOOST_TEST(std::abs(y[1] - std::cos(1.0)) < 1e-5);
+    }
+  }
+}
+
+// time.atol_scaling = per-unknown: atol_i = atol s_i from the system's unknownScales (SVtolerances).
+BOOST_AUTO_TEST_CASE(per_unknown_absolute_tolerance_follows_the_unknowns_size) {
+  for (auto o : everyIntegrator()) {
+    BOOST_TEST_CONTEXT(time::toString(o.kind) << " " << time::toString(o.linear_solver)) {
+      o.fixed_step = false;
+      o.rtol = 1e-8;
+      o.atol = 1e-10;
+      double error[2];
+      for (int scaled = 0; scaled < 2; ++scaled) {
+        o.atol_per_unknown = scaled == 1;
+        TinyOscillator sys;
+        const double y0[2] = {0.0, TinyOscillator::amplitude};
+        auto integ = time::makeIntegrator(sys, 0.0, y0, o);
+        double y[2];
+        integ->advance(3.0, y);
+        error[scaled] = std::hypot(y[0] - TinyOscillator::amplitude * std::sin(3.0),
+                                   y[1] - TinyOscillator::amplitude * std::cos(3.0)) /
+                        TinyOscillator::amplitude;
+      }
+      BOOST_TEST_MESSAGE("relative error, scalar atol " << error[0] << ", per-unknown " << error[1]);
+      BOOST_TEST(error[0] > 1e-5);  // the scalar atol is 1 % of the state: loose
+      BOOST_TEST(error[1] < 1e-5);  // with atol 1e-18 the rtol of 1e-8 rules
+      BOOST_TEST(error[1] < error[0] / 10);
     }
   }
 }
