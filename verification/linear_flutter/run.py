@@ -3,14 +3,17 @@
 
 usage: run.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--far-field-chords D] [--qbar 0.2,0.5,0.8]
               [--duration T]
-       (default 81 25, the model's 15 chords, Qbar 0.2, 0.5, 0.8, transients of T = 80 c/a_inf;
-       on 159x49 mode 1 needs T = 300 to meet the bounds, docs/verification.md)
+       (default 81 25, the model's 15 chords, Qbar 0.2, 0.5, 0.8; mode 1's transients T = 300 c/a_inf,
+       the others 80)
 
 1. `aeromol flutter` on the mesh: root locus at Qbar 0.2, 0.5, 0.8 (every branch) and the flutter point.
 2. Monolithic fully implicit transients (ESDIRK3) at the same Qbar, small amplitude (mode i started
    with dq_i/dt(0) = 0.02, 1/100 of the paper's mode-1 start, the other mode with 1/100 of that),
    at dt 0.1 and 0.05; sigma and omega of mode i from the modal identification of q_i (two damped sinusoids from tau = 5; the fitted mode
-   nearest the linear frequency), Richardson-extrapolated to dt -> 0 with order 3.
+   nearest the linear frequency), Richardson-extrapolated to dt -> 0 with order 3. Mode 1's runs last
+   T = 300 c/a_inf (--duration; about 13 periods): in 80 (3.4 periods) the weakly damped fluid content
+   near its frequency has not decayed and biases the fit by up to 3e-4 (81x25) and 7e-4 (159x49), more
+   than the bound (docs/verification.md). Mode 2 (damped 10x faster) and the paper's start last 80.
 3. The same transient at the paper's amplitude (initial_velocity = [2, 0.01]) at dt 0.1: how far the
    finite-amplitude damping is from the linear one.
 Checks (the issue's bounds): |sigma_lin - sigma_dt->0| <= 2e-4 omega_alpha and
@@ -26,16 +29,17 @@ import matplotlib.pyplot as plt
 QBAR = [0.2, 0.5, 0.8]
 
 
-DURATION = 80.0
+DURATION = 300.0  # mode 1's small-amplitude runs
+SHORT = 80.0       # the others
 
 
-def transient(exe, case, out, mesh, qbar, dt, velocity):
-    tag = "" if DURATION == 80.0 else f"_T{DURATION:g}"
+def transient(exe, case, out, mesh, qbar, dt, velocity, duration):
+    tag = "" if duration == SHORT else f"_T{duration:g}"
     d = os.path.join(out, f"transient_q{qbar}_dt{dt}_v{velocity[0]}_{velocity[1]}{tag}")
     if not os.path.exists(os.path.join(d, "summary.json")):
         subprocess.run([exe, "run", case, "-q", "--out", d] + mesh +
                        ["--set", "coupling.scheme=monolithic-implicit", "--set", f"aeroelastic.qbar={qbar}",
-                        "--set", f"aeroelastic.dt={dt}", "--set", f"aeroelastic.duration={DURATION:g}",
+                        "--set", f"aeroelastic.dt={dt}", "--set", f"aeroelastic.duration={duration:g}",
                         "--set", f"aeroelastic.initial_velocity={velocity[0]},{velocity[1]}",
                         "--set", "analysis.threads=1", "--set", "output.vtk=false"], check=True)
     with open(os.path.join(d, "summary.json")) as f:
@@ -61,7 +65,7 @@ def main():
     global QBAR, DURATION
     args = sys.argv[1:]
     chords = option(args, "--far-field-chords", None)
-    DURATION = float(option(args, "--duration", "80"))
+    DURATION = float(option(args, "--duration", f"{DURATION:g}"))
     QBAR = [float(q) for q in option(args, "--qbar", "0.2,0.5,0.8").split(",")]
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
@@ -87,8 +91,11 @@ def main():
     # heavily damped mode 2 is identified only where it dominates its signal), and the paper's start.
     small = [(0.02, 0.0001), (0.0002, 0.02)]
     jobs = [(q, dt, v) for q in QBAR for dt in (0.1, 0.05) for v in small] + [(q, 0.1, (2.0, 0.01)) for q in QBAR]
+    length = {v: DURATION if v == small[0] else SHORT for v in small + [(2.0, 0.01)]}
+    # Longest first, so that the two workers finish together.
+    order = sorted(jobs, key=lambda j: -length[j[2]] / j[1])
     with ThreadPoolExecutor(max_workers=2) as pool:
-        res = dict(zip(jobs, pool.map(lambda j: transient(exe, case, out, mesh, *j), jobs)))
+        res = dict(zip(order, pool.map(lambda j: transient(exe, case, out, mesh, *j, length[j[2]]), order)))
     rows, ok = [], True
     for k, q in enumerate(QBAR):
         for b, mode in enumerate(lin["modes"]):
@@ -116,7 +123,7 @@ def main():
         w.writeheader()
         w.writerows(rows)
     summary = {"mesh": f"{ni}x{nj}", "far_field_chords": float(chords) if chords else 15.0,
-               "transient_duration": DURATION,
+               "transient_duration_mode_1": DURATION, "transient_duration_others": SHORT,
                "qbar_flutter_linear": lin.get("qbar_flutter"),
                "omega_flutter_linear": lin.get("omega_flutter_over_omega_alpha"),
                "linear_wall_seconds": lin["wall_seconds"], "points": rows, "all_within_bounds": ok}
