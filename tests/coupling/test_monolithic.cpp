@@ -164,6 +164,39 @@ double checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, c
   return worst_fluid;
 }
 
+// time.atol_scaling = per-unknown: each unknown's size is its cell's volume (W, V), its node's
+// shortest grid edge (d) or 1 (q, q'); marching with those tolerances gives the same motion as the
+// scalar atol to the tolerances' level, with the GCL kept.
+BOOST_FIXTURE_TEST_CASE(per_unknown_tolerance_sizes, CoarseCase) {
+  std::vector<double> q1[2];
+  for (int scaled = 0; scaled < 2; ++scaled) {
+    auto o = options(coupling::CouplingSchemeKind::MonolithicImex);
+    o.march.integrator.atol_per_unknown = scaled == 1;
+    auto march = analysis::makeSectionScheme<2>(*r2_, *r1_, block, layout, steady.state, o);
+    for (int n = 0; n < 3; ++n) {
+      march->step();
+      q1[scaled].push_back(march->state()[coupling::monolithicSystemOf(*march)->structureOffset()]);
+    }
+    if (!scaled) continue;
+    auto& sys = (*coupling::monolithicSystemOf(*march));
+    const std::vector<double> y = march->state();
+    std::vector<double> size(sys.size());
+    BOOST_TEST_REQUIRE(sys.unknownScales(y.data(), size.data()));
+    const std::size_t nv = sys.volumeOffset(), nd = sys.meshOffset(), ns = sys.structureOffset();
+    for (std::size_t i = 0; i < nv; i += 17) BOOST_TEST(size[i] == y[nv + i / 4]);
+    for (std::size_t i = nv; i < nd; i += 7) BOOST_TEST(size[i] == y[i]);
+    double hmin = 1e300, hmax = 0.0;
+    for (std::size_t i = nd; i < ns; ++i) hmin = std::min(hmin, size[i]), hmax = std::max(hmax, size[i]);
+    BOOST_TEST(hmin > 0.0);
+    BOOST_TEST(hmax < 30.0);  // grid edges, in chords (the far field is 15 chords away)
+    for (std::size_t i = ns; i < sys.size(); ++i) BOOST_TEST(size[i] == 1.0);
+  }
+  for (std::size_t n = 0; n < q1[0].size(); ++n) {
+    BOOST_TEST_MESSAGE("q1 " << q1[0][n] << " (scalar atol), " << q1[1][n] << " (per unknown)");
+    BOOST_TEST(std::fabs(q1[1][n] - q1[0][n]) <= 1e-5 * std::fabs(q1[0][n]) + 1e-12);
+  }
+}
+
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_matches_finite_differences, CoarseCase) {
   // On a moving state of the coarse case, both splits.
   for (auto scheme : {coupling::CouplingSchemeKind::MonolithicImplicit, coupling::CouplingSchemeKind::MonolithicImex}) {
