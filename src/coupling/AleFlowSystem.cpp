@@ -69,9 +69,10 @@ template <int Dim> void AleFlowSystem<Dim>::rhs(double t, const double* y, doubl
   ++rhs_count_;
 }
 
-template <int Dim> bool AleFlowSystem<Dim>::unknownScales(const double* y, double* scale) const {
+template <int Dim> bool AleFlowSystem<Dim>::unknownScales(double* scale) const {
+  if (reference_volume_.empty()) reference_volume_ = mesh::computeMetrics(motion_.reference()).volume;
   const std::size_t nw = ncells_ * Nv;
-  for (std::size_t i = 0; i < size(); ++i) scale[i] = std::abs(y[i < nw ? nw + i / Nv : i]);
+  for (std::size_t i = 0; i < size(); ++i) scale[i] = std::abs(reference_volume_[i < nw ? i / Nv : i - nw]);
   return true;
 }
 

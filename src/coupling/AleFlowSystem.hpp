@@ -50,8 +50,8 @@ public:
 
   std::size_t size() const override { return ncells_ * (Nv + 1); }
   std::string describeUnknown(std::size_t i) const override { return describeFlowUnknown(geom_.cells, Dim, i); }
-  // Each cell's W and V at the size of its volume (time.atol_scaling = per-unknown).
-  bool unknownScales(const double* y, double* scale) const override;
+  // Each cell's W and V at the size of its volume in the undeformed mesh (time.atol_scaling).
+  bool unknownScales(double* scale) const override;
   std::size_t cellCount() const { return ncells_; }
   void rhs(double t, const double* y, double* ydot) override;
   void jacobianTimes(double t, const double* y, const double* fy, const double* v, double* Jv) override;
@@ -95,6 +95,7 @@ private:
   double cached_t_ = 0.0;
   bool cached_ = false;
   mesh::BlockMetrics geom_;
+  mutable std::vector<double> reference_volume_;  // of the undeformed mesh, on first use (unknownScales)
   mesh::StructuredBlock block_;
   std::vector<mesh::Vec3> x_, xdot_;
   FlowPreconditioner<Dim> preconditioner_;

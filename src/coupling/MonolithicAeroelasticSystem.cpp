@@ -274,8 +274,15 @@ template <int Dim> double MonolithicAeroelasticSystem<Dim>::unknownScale(const d
   return 1.0;
 }
 
-template <int Dim> bool MonolithicAeroelasticSystem<Dim>::unknownScales(const double* y, double* scale) const {
-  for (std::size_t i = 0; i < size(); ++i) scale[i] = std::abs(unknownScale(y, i));
+template <int Dim> bool MonolithicAeroelasticSystem<Dim>::unknownScales(double* scale) const {
+  if (reference_volume_.empty()) reference_volume_ = mesh::computeMetrics(reference_).volume;
+  const std::size_t nw = volumeOffset(), nd = meshOffset();
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (i < nd)
+      scale[i] = std::abs(reference_volume_[i < nw ? i / Nv : i - nw]);
+    else
+      scale[i] = i < structure_offset_ ? node_scale_[(i - nd) / Dim] : 1.0;
+  }
   return true;
 }
 

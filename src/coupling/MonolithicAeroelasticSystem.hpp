@@ -86,9 +86,9 @@ public:
 
   std::size_t size() const override { return structure_offset_ + 2 * modes_; }
   std::string describeUnknown(std::size_t i) const override;
-  // W and V at the size of their cell's volume, d at its node's shortest grid edge, q and q' at 1
-  // (time.atol_scaling = per-unknown; the same sizes as the difference products').
-  bool unknownScales(const double* y, double* scale) const override;
+  // W and V at the size of their cell's volume, d at its node's shortest grid edge, q and q' at 1,
+  // all of the undeformed mesh (time.atol_scaling = per-unknown).
+  bool unknownScales(double* scale) const override;
   void rhs(double t, const double* y, double* ydot) override;
   void explicitPart(double t, const double* y, double* ydot) override;
   void implicitPart(double t, const double* y, double* ydot) override;
@@ -155,6 +155,7 @@ private:
   mesh::StructuredBlock reference_;
   std::size_t ncells_, modes_;
   std::vector<std::size_t> free_nodes_;  // representative free nodes, in d's order
+  mutable std::vector<double> reference_volume_;  // of the undeformed mesh, on first use (unknownScales)
   std::vector<double> node_scale_;       // per free node: its shortest grid edge (difference products)
   std::vector<long> free_slot_;          // per node: its d slot (its representative's), or -1
   structure::ModeShapes shapes_;         // S_j at every node

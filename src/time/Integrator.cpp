@@ -312,9 +312,7 @@ protected:
   }
   void setTolerances() {
     Vector scale(y_.size(), ctx_);
-    if (opt_.atol_per_unknown && bridge_.system->unknownScales(y_.data(), scale.data())) {
-      // SUNDIALS copies the vector; the sizes are those of the initial state (cell volumes and
-      // node spacings change by the small modal motion only).
+    if (opt_.atol_per_unknown && bridge_.system->unknownScales(scale.data())) {
       double* s = scale.data();
       for (sunindextype i = 0; i < scale.size(); ++i) s[i] *= opt_.atol;
       checkCommon(Api::sVtolerances(mem_, opt_.rtol, scale.get()), "SVtolerances");

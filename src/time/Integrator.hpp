@@ -25,8 +25,8 @@ struct IntegratorOptions {
   bool fixed_step = true;  // ARKODE only (CVODE is always adaptive)
   double dt = 0.01;        // fixed step, or initial step if adaptive (0: let SUNDIALS choose)
   double rtol = 1e-6, atol = 1e-9;
-  // Per-unknown absolute tolerances atol * s_i with the system's unknownScales at the initial
-  // state (time.atol_scaling); false, or a system without scales: one scalar atol.
+  // Per-unknown absolute tolerances atol * s_i with the system's unknownScales
+  // (time.atol_scaling); false, or a system without scales: one scalar atol.
   bool atol_per_unknown = false;
   long max_steps = 100000;  // per advance() call
   int krylov_dimension = 30;

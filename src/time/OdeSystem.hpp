@@ -39,12 +39,14 @@ public:
   virtual const CsrPattern* jacobianPattern() { return nullptr; }
   virtual void jacobianMatrix(double /*t*/, const double* /*y*/, double* /*values*/) {}
 
-  // The natural size s_i of each unknown at state y, for per-unknown absolute tolerances
-  // (atol_i = atol s_i, IntegratorOptions::atol_scaling): a state whose unknowns span decades
-  // (W = V U over cell volumes that span 5e8 on the wing) is badly served by one atol, which
-  // is loose for the smallest cells and meaningless for the largest. Returns false if the system
-  // has no such sizes (then one scalar atol is used).
-  virtual bool unknownScales(const double* /*y*/, double* /*scale*/) const { return false; }
+  // The natural size s_i of each unknown, for per-unknown absolute tolerances (atol_i = atol s_i,
+  // IntegratorOptions::atol_per_unknown): a state whose unknowns span decades (W = V U over cell
+  // volumes that span 5e8 on the wing) is badly served by one atol, which is loose for the
+  // smallest cells and needlessly tight for the largest. The sizes must not depend on the state
+  // (they come from the undeformed mesh), so that a run continued from a checkpoint uses the same
+  // tolerances as the uninterrupted one. Returns false if the system has no such sizes (then one
+  // scalar atol is used).
+  virtual bool unknownScales(double* /*scale*/) const { return false; }
 
   // What unknown i is, for messages ("cell (i=3, j=0), energy"); empty if the system cannot say.
   virtual std::string describeUnknown(std::size_t /*i*/) const { return ""; }

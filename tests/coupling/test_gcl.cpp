@@ -93,7 +93,8 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
 }
 
 // Per-unknown absolute tolerances (time.atol_scaling = per-unknown): the GCL holds the same way,
-// and each cell's W and V get the tolerance atol times the cell's volume.
+// and each cell's W and V get the tolerance atol times the cell's volume in the undeformed mesh
+// (not the moving one, so that a restart has the same tolerances).
 BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_per_unknown_atol) {
   time::IntegratorOptions o;
   o.kind = time::IntegratorKind::ArkodeDirk;
@@ -105,14 +106,12 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_per_unknown_atol) {
   flow::SpatialScheme scheme;
   flow::EulerResidual<2> r(metrics, layout, fs, scheme);
   coupling::AleFlowSystem<2> sys(r, r, *motion);
-  const auto y = sys.initialState(0.0, r.freeStreamState());
-  std::vector<double> scale(y.size());
-  BOOST_TEST_REQUIRE(sys.unknownScales(y.data(), scale.data()));
+  std::vector<double> scale(sys.size());
+  BOOST_TEST_REQUIRE(sys.unknownScales(scale.data()));
   const std::size_t nw = sys.cellCount() * 4;
-  const auto& volume = sys.geometry(0.0).volume;  // the moving mesh at t = 0
   for (std::size_t c = 0; c < sys.cellCount(); c += 37) {
-    BOOST_TEST(scale[c * 4 + 3] == volume[c]);
-    BOOST_TEST(scale[nw + c] == volume[c]);
+    BOOST_TEST(scale[c * 4 + 3] == metrics.volume[c]);
+    BOOST_TEST(scale[nw + c] == metrics.volume[c]);
   }
 }
 

@@ -164,9 +164,9 @@ double checkAssembledJacobian(coupling::MonolithicAeroelasticSystem<Dim>& sys, c
   return worst_fluid;
 }
 
-// time.atol_scaling = per-unknown: each unknown's size is its cell's volume (W, V), its node's
-// shortest grid edge (d) or 1 (q, q'); marching with those tolerances gives the same motion as the
-// scalar atol to the tolerances' level, with the GCL kept.
+// time.atol_scaling = per-unknown: each unknown's size is its cell's volume (W, V) or its node's
+// shortest grid edge (d) in the undeformed mesh, or 1 (q, q'); marching with those tolerances
+// gives the same motion as the scalar atol to the tolerances' level.
 BOOST_FIXTURE_TEST_CASE(per_unknown_tolerance_sizes, CoarseCase) {
   std::vector<double> q1[2];
   for (int scaled = 0; scaled < 2; ++scaled) {
@@ -179,12 +179,12 @@ BOOST_FIXTURE_TEST_CASE(per_unknown_tolerance_sizes, CoarseCase) {
     }
     if (!scaled) continue;
     auto& sys = (*coupling::monolithicSystemOf(*march));
-    const std::vector<double> y = march->state();
     std::vector<double> size(sys.size());
-    BOOST_TEST_REQUIRE(sys.unknownScales(y.data(), size.data()));
+    BOOST_TEST_REQUIRE(sys.unknownScales(size.data()));
     const std::size_t nv = sys.volumeOffset(), nd = sys.meshOffset(), ns = sys.structureOffset();
-    for (std::size_t i = 0; i < nv; i += 17) BOOST_TEST(size[i] == y[nv + i / 4]);
-    for (std::size_t i = nv; i < nd; i += 7) BOOST_TEST(size[i] == y[i]);
+    const auto& volume = mesh::computeMetrics(block).volume;  // the undeformed mesh
+    for (std::size_t i = 0; i < nv; i += 17) BOOST_TEST(size[i] == volume[i / 4]);
+    for (std::size_t i = nv; i < nd; i += 7) BOOST_TEST(size[i] == volume[i - nv]);
     double hmin = 1e300, hmax = 0.0;
     for (std::size_t i = nd; i < ns; ++i) hmin = std::min(hmin, size[i]), hmax = std::max(hmax, size[i]);
     BOOST_TEST(hmin > 0.0);

@@ -121,7 +121,7 @@ struct TinyOscillator final : time::OdeSystem {
   void preconditionerSolve(const double* r, double* z) override { unit.preconditionerSolve(r, z); }
   const time::CsrPattern* jacobianPattern() override { return unit.jacobianPattern(); }
   void jacobianMatrix(double t, const double* y, double* v) override { unit.jacobianMatrix(t, y, v); }
-  bool unknownScales(const double*, double* scale) const override {
+  bool unknownScales(double* scale) const override {
     scale[0] = scale[1] = amplitude;
     return true;
   }
