@@ -311,11 +311,15 @@ protected:
     checkCommon(Api::setErrHandlerFn(mem_, keepSundialsMessage, &bridge_), "SetErrHandlerFn");
   }
   void setTolerances() {
-    Vector scale(y_.size(), ctx_);
-    if (opt_.atol_per_unknown && bridge_.system->unknownScales(scale.data())) {
-      double* s = scale.data();
-      for (sunindextype i = 0; i < scale.size(); ++i) s[i] *= opt_.atol;
-      checkCommon(Api::sVtolerances(mem_, opt_.rtol, scale.get()), "SVtolerances");
+    std::unique_ptr<Vector> scale;  // only for per-unknown tolerances (SUNDIALS copies it)
+    if (opt_.atol_per_unknown) {
+      scale = std::make_unique<Vector>(y_.size(), ctx_);
+      if (!bridge_.system->unknownScales(scale->data())) scale.reset();
+    }
+    if (scale) {
+      double* s = scale->data();
+      for (sunindextype i = 0; i < scale->size(); ++i) s[i] *= opt_.atol;
+      checkCommon(Api::sVtolerances(mem_, opt_.rtol, scale->get()), "SVtolerances");
     } else {
       checkCommon(Api::sStolerances(mem_, opt_.rtol, opt_.atol), "SStolerances");
     }
