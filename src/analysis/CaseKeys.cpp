@@ -150,6 +150,16 @@ void crossKeyRules(const io::Case& c) {
                                     "time.preconditioner = \"ilu0\", not \"{}\"",
                                     src, c.integer("time.ilu_fill_level"), c.describeOrigin("time.ilu_fill_level"),
                                     c.text("time.preconditioner")));
+  if (c.integer("steady.multigrid_levels") > 1 && c.integer("steady.ilu_fill_level") > 0)
+    throw io::CaseError(fmt::format("{}: steady.multigrid_levels = {}{} smooths with block ILU(0) and needs "
+                                    "steady.ilu_fill_level = 0",
+                                    src, c.integer("steady.multigrid_levels"), c.describeOrigin("steady.multigrid_levels")));
+  if (c.integer("time.multigrid_levels") > 1 &&
+      (c.integer("time.ilu_fill_level") > 0 ||
+       stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") != StagePreconditioner::Ilu0))
+    throw io::CaseError(fmt::format("{}: time.multigrid_levels = {}{} smooths with block ILU(0) and needs "
+                                    "time.preconditioner = \"ilu0\" with time.ilu_fill_level = 0",
+                                    src, c.integer("time.multigrid_levels"), c.describeOrigin("time.multigrid_levels")));
   if (type != AnalysisType::Aeroelastic) return;
   if (!coupling::isMonolithic(scheme) && (coupled || klu_direct))
     throw io::CaseError(src + ": " +
@@ -412,6 +422,12 @@ io::Schema buildSchema() {
           "0: no fill).")
           .atLeast(0)
           .atMost(4));
+  add(Def("steady.multigrid_levels", kInt, I{1},
+          "Levels of the agglomeration multigrid V-cycle around steady.preconditioner = ilu0 (1: block ILU(0) "
+          "alone; the cycle as time.multigrid_levels, one ILU(0) smoothing before and after each coarse "
+          "correction). Needs steady.ilu_fill_level = 0.")
+          .atLeast(1)
+          .atMost(8));
   add(Def("steady.jacobian_product", kText, std::string("finite-difference"),
           "Jacobian-vector products of newton-krylov: finite-difference (one residual evaluation) or "
           "complex-step (exact, about 5 residual evaluations).")
@@ -488,6 +504,21 @@ io::Schema buildSchema() {
           "fill, the Jacobian's pattern). Fill costs memory and factorization time and buys fewer GMRES "
           "iterations where ILU(0) is weak: the 3-D wing (docs/performance.md).")
           .atLeast(0)
+          .atMost(4));
+  add(Def("time.multigrid_levels", kInt, I{1},
+          "Levels of the agglomeration multigrid V-cycle that preconditions the flow block with "
+          "time.preconditioner = ilu0 (1: block ILU(0) alone). Each level lumps 2 cells along every mesh "
+          "index direction; the coarse operators are Galerkin sums of the fine blocks, every level is "
+          "smoothed by block ILU(0) (docs/performance.md). Needs time.ilu_fill_level = 0.")
+          .atLeast(1)
+          .atMost(8));
+  add(Def("time.multigrid_pre_smoothings", kInt, I{1},
+          "ILU(0) smoothings before each coarse-grid correction of time.multigrid_levels > 1.")
+          .atLeast(0)
+          .atMost(4));
+  add(Def("time.multigrid_post_smoothings", kInt, I{1},
+          "ILU(0) smoothings after each coarse-grid correction of time.multigrid_levels > 1.")
+          .atLeast(1)
           .atMost(4));
   add(Def("time.linear_solver", kText, std::string("gmres"),
           "Linear solver of the Newton iterations: gmres (matrix-free Jacobian products with "

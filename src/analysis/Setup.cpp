@@ -235,6 +235,7 @@ SteadyOptions steadyOptionsFromCase(const io::Case& c) {
   o.preconditioner_lag = static_cast<int>(c.integer("steady.preconditioner_lag"));
   o.preconditioner = steadyPreconditionerNames().parse(c.text("steady.preconditioner"), "steady.preconditioner");
   o.ilu_fill_level = static_cast<int>(c.integer("steady.ilu_fill_level"));
+  o.multigrid_levels = static_cast<int>(c.integer("steady.multigrid_levels"));
   o.exact_jacobian_products =
       coupling::exactJacobianProductNames().parse(c.text("steady.jacobian_product"), "steady.jacobian_product");
   return o;
@@ -261,7 +262,12 @@ coupling::FlowPreconditionerOptions preconditionerFromCase(const io::Case& c) {
   const bool klu = stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
                    StagePreconditioner::Klu;
   if (klu) return {coupling::PreconditionerKind::Klu, 0};
-  return {coupling::PreconditionerKind::BlockIlu0, static_cast<int>(c.integer("time.ilu_fill_level"))};
+  coupling::FlowPreconditionerOptions o{coupling::PreconditionerKind::BlockIlu0,
+                                        static_cast<int>(c.integer("time.ilu_fill_level"))};
+  o.multigrid_levels = static_cast<int>(c.integer("time.multigrid_levels"));
+  o.multigrid_cycle.pre_smoothings = static_cast<int>(c.integer("time.multigrid_pre_smoothings"));
+  o.multigrid_cycle.post_smoothings = static_cast<int>(c.integer("time.multigrid_post_smoothings"));
+  return o;
 }
 
 bool exactJacobianProductsFromCase(const io::Case& c) {

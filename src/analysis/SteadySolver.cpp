@@ -1,5 +1,6 @@
 #include "analysis/SteadySolver.hpp"
 
+#include "coupling/FlowPreconditioner.hpp"
 #include "flow/Jacobian.hpp"
 #include "time/BlockIlu.hpp"
 #include "time/FiniteDifference.hpp"
@@ -31,6 +32,7 @@ template <int Dim> struct NewtonSystem {
   bool exact_products = true;
   time::KluSolver* klu = nullptr;
   time::BlockIlu<Nv>* ilu = nullptr;
+  time::BlockMultigrid<Nv>* multigrid = nullptr;
   time::SparseMatrix* precond = nullptr;
   time::Vector* scratch = nullptr;
   SteadyStatistics* stats = nullptr;
@@ -62,7 +64,10 @@ template <int Dim> struct NewtonSystem {
     // A failed solve is recoverable for GMRES, so no exception may cross its C frames.
     int flag = -1;
     try {
-      if (s->ilu) {
+      if (s->multigrid) {
+        s->multigrid->solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+        flag = SUNLS_SUCCESS;
+      } else if (s->ilu) {
         s->ilu->solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
         flag = SUNLS_SUCCESS;
       } else {
@@ -125,14 +130,18 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
                        opt.preconditioner == SteadyPreconditioner::BlockIlu0;
   std::unique_ptr<time::KluSolver> klu;
   std::unique_ptr<time::BlockIlu<Nv>> ilu;
-  if (use_ilu)
+  std::unique_ptr<time::BlockMultigrid<Nv>> multigrid;
+  if (use_ilu && opt.multigrid_levels > 1)
+    multigrid = std::make_unique<time::BlockMultigrid<Nv>>(
+        *M, coupling::structuredAggregates(geom.cells, opt.multigrid_levels), opt.multigrid_cycle);
+  else if (use_ilu)
     ilu = std::make_unique<time::BlockIlu<Nv>>(*M, ncell, opt.ilu_fill_level);
   else
     klu = std::make_unique<time::KluSolver>(*M, x, "steady KLU", time::KluOrdering::Amd);
 
   std::vector<double> diag(ncell), lambda, R(N), Unew(N);
   NewtonSystem<Dim> sys{residual, exact, geom, U, diag, R, opt.exact_jacobian_products, klu.get(), ilu.get(),
-                        M.get(), &x, &out.stats, {}, {}};
+                        multigrid.get(), M.get(), &x, &out.stats, {}, {}};
   time::LinearSolver gmres;
   if (opt.linear_solver == SteadyLinearSolver::NewtonKrylov) {
     gmres = time::LinearSolver(SUNLinSol_SPGMR(x.get(), SUN_PREC_RIGHT, opt.krylov_max_iterations, ctx.get()));
@@ -231,7 +240,9 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
       out.stats.jacobian_assemblies++;
       out.stats.seconds_assembly += since(t0);
       t0 = Clock::now();
-      if (ilu) {
+      if (multigrid) {
+        multigrid->factorize();
+      } else if (ilu) {
         ilu->factorize(*M);
         out.stats.lu_nonzeros = static_cast<long>(ilu->blockNonzeros()) * Nv * Nv;
       } else {

@@ -11,6 +11,7 @@
 //   defect-correction  KLU on the first-order Jacobian alone.
 #include "base/NameTable.hpp"
 #include "flow/EulerResidual.hpp"
+#include "time/BlockMultigrid.hpp"
 
 #include <atomic>
 #include <functional>
@@ -54,6 +55,9 @@ struct SteadyOptions {
   int preconditioner_lag = 5;
   SteadyPreconditioner preconditioner = SteadyPreconditioner::BlockIlu0;
   int ilu_fill_level = 0;  // ILU(k) of the block ILU preconditioner
+  // > 1: block ILU(0) smooths an agglomeration multigrid V-cycle of that many levels (time/BlockMultigrid)
+  int multigrid_levels = 1;
+  time::MultigridCycle multigrid_cycle;
   // Jacobian-vector products of GMRES: exact by complex step (about 5 residual evaluations each)
   // or by a one-sided finite difference (one residual evaluation).
   bool exact_jacobian_products = false;

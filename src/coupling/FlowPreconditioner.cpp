@@ -35,6 +35,27 @@ std::string describeFlowUnknown(const std::array<int, 3>& cells, int dim, std::s
   return cell + ", " + (dim == 2 ? names2 : names3)[i % nv];
 }
 
+std::vector<std::vector<std::size_t>> structuredAggregates(std::array<int, 3> cells, int levels) {
+  std::vector<std::vector<std::size_t>> maps;
+  for (int l = 1; l < levels; ++l) {
+    if (cells[0] <= 1 && cells[1] <= 1 && cells[2] <= 1) break;
+    std::array<int, 3> coarse{};
+    for (int d = 0; d < 3; ++d) coarse[d] = cells[d] > 1 ? cells[d] / 2 : 1;
+    std::vector<std::size_t> agg(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
+    for (int k = 0; k < cells[2]; ++k)
+      for (int j = 0; j < cells[1]; ++j)
+        for (int i = 0; i < cells[0]; ++i) {
+          const int I = std::min(i / 2, coarse[0] - 1), J = std::min(j / 2, coarse[1] - 1),
+                    K = cells[2] > 1 ? std::min(k / 2, coarse[2] - 1) : 0;
+          agg[static_cast<std::size_t>(i) + static_cast<std::size_t>(cells[0]) * (j + static_cast<std::size_t>(cells[1]) * k)] =
+              static_cast<std::size_t>(I) + static_cast<std::size_t>(coarse[0]) * (J + static_cast<std::size_t>(coarse[1]) * K);
+        }
+    maps.push_back(std::move(agg));
+    cells = coarse;
+  }
+  return maps;
+}
+
 template <int Dim>
 FlowPreconditioner<Dim>::FlowPreconditioner(const flow::EulerResidual<Dim>& residual,
                                             const flow::EulerResidual<Dim>& first_order,
@@ -43,6 +64,9 @@ FlowPreconditioner<Dim>::FlowPreconditioner(const flow::EulerResidual<Dim>& resi
       assembler_(options.kind == PreconditionerKind::BlockIlu0Muscl ? residual : first_order),
       options_(options) {
   if (options.fill_level < 0) throw std::invalid_argument("flow preconditioner: the level of fill must be >= 0");
+  if (options.multigrid_levels < 1) throw std::invalid_argument("flow preconditioner: multigrid levels must be >= 1");
+  if (options.multigrid_levels > 1 && (options.kind == PreconditionerKind::Klu || options.fill_level > 0))
+    throw std::invalid_argument("flow preconditioner: multigrid smooths with block ILU(0), without fill");
 }
 
 template <int Dim> FlowPreconditioner<Dim>::~FlowPreconditioner() = default;
@@ -59,7 +83,12 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
     if (options_.kind == PreconditionerKind::Klu) {
       klu_ = std::make_unique<time::KluSolver>(*pre_, *rvec_, "KLU preconditioner", time::KluOrdering::Amd);
     } else {
-      if (options_.fill_level == 0) {
+      if (options_.multigrid_levels > 1) {
+        if (geometry.cellCount() != ncells_)
+          throw std::invalid_argument("flow preconditioner: the geometry does not fit the residual");
+        multigrid_ = std::make_unique<time::BlockMultigrid<Nv>>(
+            *pre_, structuredAggregates(geometry.cells, options_.multigrid_levels), options_.multigrid_cycle);
+      } else if (options_.fill_level == 0) {
         ilu_ = std::make_unique<time::BlockIlu<Nv>>(*pre_, ncells_);
       } else {
         buildEliminationOrder(geometry);
@@ -86,7 +115,9 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
       const std::size_t col = static_cast<std::size_t>(ci[k]);
       pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
     }
-  if (ilu_ && order_.empty())
+  if (multigrid_)
+    multigrid_->factorize();
+  else if (ilu_ && order_.empty())
     ilu_->factorize(*pre_);
   else if (ilu_)
     ilu_->factorize([&](std::size_t k) { return pv[permuted_entry_[k]]; });
@@ -100,7 +131,9 @@ template <int Dim> void FlowPreconditioner<Dim>::solve(const double* r_W, const 
   double* rv = rvec_->data();
   for (std::size_t c = 0; c < ncells_; ++c)
     for (int a = 0; a < Nv; ++a) rv[c * Nv + a] = r_W[c * Nv + a] - col_state_[c * Nv + a] * z_V[c];
-  if (ilu_ && order_.empty()) {
+  if (multigrid_) {
+    multigrid_->solve(rv, z_W);
+  } else if (ilu_ && order_.empty()) {
     ilu_->solve(rv, z_W);
   } else if (ilu_) {
     double* pr = permuted_rhs_.data();

@@ -12,6 +12,7 @@
 #include "flow/EulerResidual.hpp"
 #include "flow/Jacobian.hpp"
 #include "time/BlockIlu.hpp"
+#include "time/BlockMultigrid.hpp"
 #include "time/KluSolver.hpp"
 #include "time/Sundials.hpp"
 
@@ -32,12 +33,23 @@ enum class PreconditionerKind { Klu, BlockIlu0, BlockIlu0Muscl };
 // eliminated with j (wall-normal) fastest, then i, then k, so that the fill follows the stiff
 // wall-normal lines (for ILU(0) every lexicographic order gives the same factors, so it keeps the
 // natural one).
+// multigrid_levels > 1 (block ILU(0) kinds, no fill): the ILU(0) becomes the smoother of an
+// agglomeration multigrid V-cycle over that many levels (time/BlockMultigrid), the cells lumped
+// 2 x 2 (x 2) by their (i, j, k) indices.
 struct FlowPreconditionerOptions {
   FlowPreconditionerOptions(PreconditionerKind k = PreconditionerKind::BlockIlu0, int fill = 0)
       : kind(k), fill_level(fill) {}
   PreconditionerKind kind;
   int fill_level;
+  int multigrid_levels = 1;
+  time::MultigridCycle multigrid_cycle;
 };
+
+// The aggregates of `levels - 1` successive coarsenings of a structured block of cells, each
+// lumping 2 cells along every index direction that has more than one (the last one of an odd
+// count joins the aggregate before it), for time::BlockMultigrid. Stops early where every direction
+// is down to one cell.
+std::vector<std::vector<std::size_t>> structuredAggregates(std::array<int, 3> cells, int levels);
 
 // What unknown i of the [W (Nv per cell) | V (1 per cell)] layout is, on a block of `cells` cells:
 // "cell (i=3, j=0), energy", "the volume of cell (i=3, j=0)"; empty beyond the flow unknowns.
@@ -79,6 +91,7 @@ private:
   std::unique_ptr<time::KluSolver> klu_;
   FlowPreconditionerOptions options_;
   std::unique_ptr<time::BlockIlu<Nv>> ilu_;
+  std::unique_ptr<time::BlockMultigrid<Nv>> multigrid_;
   // With fill: the ILU's pattern in the elimination order, and for each of its entries the entry
   // of pre_ it holds; order_[r] is the cell eliminated r-th (empty: the natural order).
   std::vector<std::size_t> order_, permuted_entry_;

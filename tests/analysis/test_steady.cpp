@@ -68,11 +68,14 @@ BOOST_AUTO_TEST_CASE(every_linear_solver_reaches_the_same_solution) {
     SteadyPreconditioner pre;
     bool exact;
     int fill = 0;
+    int levels = 1;
   };
   for (const Variant& v : {Variant{"ilu0, complex step", SteadyLinearSolver::NewtonKrylov,
                                    SteadyPreconditioner::BlockIlu0, true},
                            Variant{"ilu(1), finite difference", SteadyLinearSolver::NewtonKrylov,
                                    SteadyPreconditioner::BlockIlu0, false, 1},
+                           Variant{"multigrid, 3 levels", SteadyLinearSolver::NewtonKrylov,
+                                   SteadyPreconditioner::BlockIlu0, false, 0, 3},
                            Variant{"klu, finite difference", SteadyLinearSolver::NewtonKrylov,
                                    SteadyPreconditioner::Klu, false},
                            Variant{"klu, complex step", SteadyLinearSolver::NewtonKrylov, SteadyPreconditioner::Klu,
@@ -83,6 +86,7 @@ BOOST_AUTO_TEST_CASE(every_linear_solver_reaches_the_same_solution) {
     o.preconditioner = v.pre;
     o.exact_jacobian_products = v.exact;
     o.ilu_fill_level = v.fill;
+    o.multigrid_levels = v.levels;
     const auto r = c.solve(o);
     BOOST_TEST_CONTEXT(v.name) {
       BOOST_TEST(r.converged);
@@ -139,4 +143,19 @@ BOOST_AUTO_TEST_CASE(fill_in_the_ilu_preconditioner_saves_krylov_iterations) {
   BOOST_TEST(ilu1.stats.lu_nonzeros > ilu0.stats.lu_nonzeros);
   BOOST_TEST(ilu1.stats.lu_nonzeros <= 7 * 16 * ncell);
   BOOST_TEST(ilu1.stats.linear_iterations < ilu0.stats.linear_iterations);
+}
+
+BOOST_AUTO_TEST_CASE(multigrid_around_ilu0_saves_krylov_iterations) {
+  // The agglomeration V-cycle corrects the smooth error that ILU(0) leaves: the same state in
+  // fewer GMRES iterations (on 159x49 at M 0.8: 239 against 573, docs/performance.md).
+  const auto& c = transonic();
+  analysis::SteadyOptions o;
+  const auto ilu0 = c.solve(o);
+  o.multigrid_levels = 2;
+  const auto two = c.solve(o);
+  BOOST_REQUIRE(ilu0.converged);
+  BOOST_REQUIRE(two.converged);
+  BOOST_TEST_MESSAGE("GMRES: ILU(0) " << ilu0.stats.linear_iterations << ", two-level " << two.stats.linear_iterations);
+  BOOST_TEST(2 * two.stats.linear_iterations < 3 * ilu0.stats.linear_iterations);
+  BOOST_TEST(maxRelativeDifference(two.state, ilu0.state) < 1e-7);
 }

@@ -420,6 +420,21 @@ BOOST_AUTO_TEST_CASE(ilu_fill_needs_the_ilu_preconditioner) {
   BOOST_TEST(too_much.err.find("time.ilu_fill_level") != std::string::npos, too_much.err);
 }
 
+// The multigrid smooths with block ILU(0): with fill or KLU it is refused, naming the key.
+BOOST_AUTO_TEST_CASE(multigrid_needs_the_ilu0_preconditioner) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  for (const auto& sets : std::vector<std::vector<std::string>>{{"time.multigrid_levels=3", "time.preconditioner=klu"},
+                                                                {"time.multigrid_levels=3", "time.ilu_fill_level=1"},
+                                                                {"steady.multigrid_levels=2", "steady.ilu_fill_level=1"}}) {
+    const auto r = run(dir, withSets({"run", isogai, "--out", (dir.path / "o").string()}, sets));
+    checkOneLineError(r);
+    const std::string key = sets[0].substr(0, sets[0].find('='));
+    BOOST_TEST(r.err.find(key) != std::string::npos, r.err);
+    BOOST_TEST(r.err.find("ILU(0)") != std::string::npos, r.err);
+  }
+}
+
 // aeromol convergence / coupling: bad input is a one-line error before anything runs; a tiny
 // coupling study writes the documented summary.json (per scheme: sigma, omega, error vs reference,
 // wall time) and the monolithic scheme is closer to the reference than the staggered one.
