@@ -241,7 +241,7 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
       out.stats.seconds_assembly += since(t0);
       t0 = Clock::now();
       if (multigrid) {
-        multigrid->factorize();
+        multigrid->factorize(*M);
       } else if (ilu) {
         ilu->factorize(*M);
         out.stats.lu_nonzeros = static_cast<long>(ilu->blockNonzeros()) * Nv * Nv;

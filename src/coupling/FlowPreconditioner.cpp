@@ -116,7 +116,7 @@ bool FlowPreconditioner<Dim>::setup(const mesh::BlockMetrics& geometry, const do
       pv[k] = gamma * jv[k] / col_volume_[col / Nv] + (col == r ? 1.0 : 0.0);
     }
   if (multigrid_)
-    multigrid_->factorize();
+    multigrid_->factorize(*pre_);
   else if (ilu_ && order_.empty())
     ilu_->factorize(*pre_);
   else if (ilu_)

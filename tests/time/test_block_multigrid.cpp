@@ -80,7 +80,7 @@ BOOST_AUTO_TEST_CASE(one_level_is_block_ilu0) {
   time::Context ctx;
   auto A = diffusion(12, 0.1, ctx);
   time::BlockMultigrid<B> mg(*A, {}, {1, 1, 1});  // one level: coarse_sweeps ILU iterations
-  mg.factorize();
+  mg.factorize(*A);
   time::BlockIlu<B> ilu(*A, 144);
   ilu.factorize(*A);
   const std::size_t n = 144 * B;
@@ -112,7 +112,7 @@ BOOST_AUTO_TEST_CASE(cycle_is_linear_in_the_right_hand_side) {
   time::Context ctx;
   auto A = diffusion(16, 0.1, ctx);
   time::BlockMultigrid<B> mg(*A, coupling::structuredAggregates({16, 16, 1}, 4), {});
-  mg.factorize();
+  mg.factorize(*A);
   BOOST_TEST(mg.levels() == 4);
   BOOST_TEST(mg.cells(3) == 4u);
   const std::size_t n = 256 * B;
@@ -136,7 +136,7 @@ BOOST_AUTO_TEST_CASE(coarse_operator_is_the_galerkin_sum) {
   time::Context ctx;
   auto A = diffusion(2, 0.0, ctx);  // 4 cells, one aggregate: the coarse matrix is the sum of all 16 blocks
   time::BlockMultigrid<B> mg(*A, coupling::structuredAggregates({2, 2, 1}, 2), {0, 1, 1});
-  mg.factorize();
+  mg.factorize(*A);
   BOOST_TEST_REQUIRE(mg.levels() == 2);
   // b = A P x_c with x_c = e_a: the cycle must reproduce x = P x_c before the post-smoothing,
   // and the post-smoothing of an exact x leaves it unchanged.
@@ -160,7 +160,7 @@ BOOST_AUTO_TEST_CASE(convergence_rate_stays_flat_as_the_mesh_is_refined) {
     ilu.factorize(*A);
     ilu_its.push_back(stationaryIterations(*A, [&](const double* r, double* z) { ilu.solve(r, z); }));
     time::BlockMultigrid<B> mg(*A, coupling::structuredAggregates({n, n, 1}, 8), {1, 1, 2});
-    mg.factorize();
+    mg.factorize(*A);
     mg_its.push_back(stationaryIterations(*A, [&](const double* r, double* z) { mg.solve(r, z); }));
     BOOST_TEST_MESSAGE("n " << n << ": ILU(0) " << ilu_its.back() << " iterations, V-cycle " << mg_its.back());
   }
