@@ -422,10 +422,12 @@ io::Schema buildSchema() {
           "0: no fill).")
           .atLeast(0)
           .atMost(4));
-  add(Def("steady.multigrid_levels", kInt, I{1},
+  add(Def("steady.multigrid_levels", kInt, I{2},
           "Levels of the agglomeration multigrid V-cycle around steady.preconditioner = ilu0 (1: block ILU(0) "
           "alone; the cycle as time.multigrid_levels, one ILU(0) smoothing before and after each coarse "
-          "correction). Needs steady.ilu_fill_level = 0.")
+          "correction). Two levels cut the GMRES iterations by 45-75 % and the time by 1.1-2.5x on 159x49, "
+          "1.3x on the paper's wing mesh (docs/performance.md). Needs steady.ilu_fill_level = 0; with a fill "
+          "level set, set this to 1.")
           .atLeast(1)
           .atMost(8));
   add(Def("steady.jacobian_product", kText, std::string("finite-difference"),

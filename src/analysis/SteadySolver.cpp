@@ -131,6 +131,8 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
   std::unique_ptr<time::KluSolver> klu;
   std::unique_ptr<time::BlockIlu<Nv>> ilu;
   std::unique_ptr<time::BlockMultigrid<Nv>> multigrid;
+  if (use_ilu && opt.multigrid_levels > 1 && opt.ilu_fill_level > 0)
+    throw std::invalid_argument("steady solver: the multigrid smooths with block ILU(0), without fill");
   if (use_ilu && opt.multigrid_levels > 1)
     multigrid = std::make_unique<time::BlockMultigrid<Nv>>(
         *M, coupling::structuredAggregates(geom.cells, opt.multigrid_levels), opt.multigrid_cycle);

@@ -55,7 +55,9 @@ struct SteadyOptions {
   int preconditioner_lag = 5;
   SteadyPreconditioner preconditioner = SteadyPreconditioner::BlockIlu0;
   int ilu_fill_level = 0;  // ILU(k) of the block ILU preconditioner
-  // > 1: block ILU(0) smooths an agglomeration multigrid V-cycle of that many levels (time/BlockMultigrid)
+  // > 1: block ILU(0) smooths an agglomeration multigrid V-cycle of that many levels
+  // (time/BlockMultigrid); needs ilu_fill_level = 0. The case key steady.multigrid_levels defaults
+  // to 2; this struct keeps plain ILU(0) for the solver's own tests.
   int multigrid_levels = 1;
   time::MultigridCycle multigrid_cycle;
   // Jacobian-vector products of GMRES: exact by complex step (about 5 residual evaluations each)

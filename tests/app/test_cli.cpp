@@ -792,8 +792,11 @@ BOOST_AUTO_TEST_CASE(remaining_combinations_run_or_are_refused_up_front) {
 
   // The unlimited Roe scheme's impulsive start with the far field at 100 chords passes near vacuum
   // at cell (107, 0) of the paper's 159x49 mesh at CFL 5 (the transient stopped in its steady
-  // start); restarted at CFL 1 it converges, and says so.
-  const std::vector<std::string> roe_none = {"scheme.flux=roe", "scheme.limiter=none", "mesh.far_field_chords=100"};
+  // start); restarted at CFL 1 it converges, and says so. That is with the ILU(0) preconditioner:
+  // with the default two-level multigrid the same start converges directly (12.5 orders in 21
+  // iterations), so the restart path is exercised with steady.multigrid_levels = 1.
+  const std::vector<std::string> roe_none = {"scheme.flux=roe", "scheme.limiter=none", "mesh.far_field_chords=100",
+                                             "steady.multigrid_levels=1"};
   auto no_restart = roe_none;
   no_restart.push_back("steady.positivity_restarts=0");
   const auto stuck = run(dir, withSets({"run", caseFile(), "--out", (dir.path / "stuck").string(), "-q"}, no_restart));
