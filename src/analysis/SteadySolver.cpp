@@ -244,6 +244,7 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
       t0 = Clock::now();
       if (multigrid) {
         multigrid->factorize(*M);
+        out.stats.lu_nonzeros = static_cast<long>(multigrid->blockNonzeros()) * Nv * Nv;
       } else if (ilu) {
         ilu->factorize(*M);
         out.stats.lu_nonzeros = static_cast<long>(ilu->blockNonzeros()) * Nv * Nv;

@@ -46,7 +46,7 @@ std::vector<std::vector<std::size_t>> structuredAggregates(std::array<int, 3> ce
       for (int j = 0; j < cells[1]; ++j)
         for (int i = 0; i < cells[0]; ++i) {
           const int I = std::min(i / 2, coarse[0] - 1), J = std::min(j / 2, coarse[1] - 1),
-                    K = cells[2] > 1 ? std::min(k / 2, coarse[2] - 1) : 0;
+                    K = std::min(k / 2, coarse[2] - 1);
           agg[static_cast<std::size_t>(i) + static_cast<std::size_t>(cells[0]) * (j + static_cast<std::size_t>(cells[1]) * k)] =
               static_cast<std::size_t>(I) + static_cast<std::size_t>(coarse[0]) * (J + static_cast<std::size_t>(coarse[1]) * K);
         }

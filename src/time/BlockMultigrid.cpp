@@ -129,7 +129,10 @@ template <int B, class Scalar, class Storage> void BlockMultigrid<B, Scalar, Sto
       for (std::size_t k = 0; k < sum.size(); ++k) coarse.values[k] = static_cast<Storage>(sum[k]);
     }
     const Storage* lv = levels_[l].values.data();
-    levels_[l].ilu->factorize([lv](std::size_t k) { return static_cast<Scalar>(lv[k]); });
+    if constexpr (std::is_same_v<Scalar, Storage>)
+      levels_[l].ilu->factorize(lv);  // no per-entry call where no conversion is needed
+    else
+      levels_[l].ilu->factorize([lv](std::size_t k) { return static_cast<Scalar>(lv[k]); });
   }
 }
 
