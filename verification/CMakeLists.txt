@@ -122,6 +122,12 @@ add_test(NAME verification_wing_coupling
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/coupling.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_coupling)
 set_tests_properties(verification_wing_coupling PROPERTIES LABELS verification TIMEOUT 600)
+# The paper-mesh transient at the linear flutter point (M 0.901): identified from the committed
+# history, damping within 2e-4 omega_alpha of zero and frequency within 0.2 % of the linear one.
+add_test(NAME verification_wing_at_flutter_point
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wing/at_flutter_point.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/wing_at_flutter_point)
+set_tests_properties(verification_wing_at_flutter_point PROPERTIES LABELS verification TIMEOUT 600)
 # The wing's linearized flutter against time marching (M 0.901 sweep, M 0.678 at the linear point)
 # and the flutter boundary over Mach, from the committed results (with --run it reruns the
 # M 0.901 analysis on the coarse mesh, about 10 min).
