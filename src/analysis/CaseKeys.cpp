@@ -246,6 +246,13 @@ io::Schema buildSchema() {
           "vorticity stays resolved out to the outflow (0: a plain geometric series to the far field, "
           "whose last steps are several chords). Needs mesh.ni large enough; the error says how large.")
           .atLeast(0));
+  add(Def("mesh.normal_max_spacing", kReal, 0.0,
+          "Largest step along the outward lines of the generated C-mesh (and of the C-H mesh's sections), in chords: the nodes grow "
+          "geometrically from mesh.wall_spacing up to this (by arc length along each line) and then stay "
+          "uniform, so that waves stay resolved out to the far field (0: a plain geometric series, whose "
+          "outer cells are several chords). For far-field distance studies; needs mesh.nj large enough, "
+          "the error says how large.")
+          .atLeast(0));
   add(Def("mesh.smoothing_iterations", kInt, I{300},
           "Number of elliptic smoothing sweeps applied to the interior of the generated mesh (0 "
           "keeps the algebraic mesh); if cells are still folded, sweeps are added until all are valid.")

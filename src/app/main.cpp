@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -67,6 +68,9 @@ std::string defaultOutDir(const std::string& case_path) {
 
 int main(int argc, char** argv) {
   using namespace aeromol;
+  // Progress lines reach a redirected log as they are written: a paper-mesh run's log would
+  // otherwise stay empty for its first hour (stdio buffers files in blocks).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{
       "aeromol: computational aeroelasticity with the Euler equations on structured deforming meshes.\n"
       "Case files are TOML; every key is listed by `aeromol keys` (docs/case-reference.md)."};

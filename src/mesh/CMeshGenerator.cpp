@@ -113,7 +113,18 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
 
   // Normalized geometric distribution from the wall spacing: sets the smoothing weights.
   std::vector<double> s(nj, 0.0);
-  {
+  const double normal_cap = spec.normal_max_spacing;
+  if (normal_cap > 0.0) {
+    // The longest outward line runs from the leading edge to the far field, about R + 1 chords.
+    const int needed = cappedStepsNeeded(spec.wall_spacing, R + 1.0, normal_cap) + 1;
+    if (normal_cap < spec.wall_spacing || nj < needed)
+      throw std::runtime_error(fmt::format(
+          "mesh.normal_max_spacing = {}: {} outward intervals from the wall spacing {} cannot reach the far "
+          "field at {} chords with steps of at most that; need mesh.normal_max_spacing >= {} and mesh.nj >= {}",
+          normal_cap, nj - 1, spec.wall_spacing, R, spec.wall_spacing, needed));
+    const std::vector<double> x = cappedGeometricDistribution(spec.wall_spacing, nj - 1, R, normal_cap);
+    for (int j = 1; j < nj; ++j) s[j] = x[j] / R;
+  } else {
     const double r = geometricRatio(spec.wall_spacing, nj - 1, R);
     double h = spec.wall_spacing, acc = 0.0;
     for (int j = 1; j < nj; ++j) {
@@ -131,7 +142,32 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     // Near the wall the Hermite line advances |t0| per unit of its parameter, so the parameter's
     // first step is wall_spacing / |t0| (geometric growth to 1 over the line).
     std::vector<double> u_line(nj, 0.0);
-    {
+    auto hermite = [&](double u) {
+      const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
+      const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
+      return Vec3{h00 * p0[0] + h10 * t0[0] + h01 * p1[0] + h11 * t1[0],
+                  h00 * p0[1] + h10 * t0[1] + h01 * p1[1] + h11 * t1[1], 0.0};
+    };
+    if (normal_cap > 0.0) {
+      // Capped steps are physical lengths, so the nodes follow the line's arc length (tabulated
+      // finely and inverted piecewise linearly): the Hermite parameter's speed varies 5-fold.
+      constexpr int kSamples = 4000;
+      std::vector<double> arc_u(kSamples + 1, 0.0);
+      Vec3 prev = hermite(0.0);
+      for (int q = 1; q <= kSamples; ++q) {
+        const Vec3 x = hermite(double(q) / kSamples);
+        arc_u[q] = arc_u[q - 1] + std::hypot(x[0] - prev[0], x[1] - prev[1]);
+        prev = x;
+      }
+      const std::vector<double> d = cappedGeometricDistribution(spec.wall_spacing, nj - 1, arc_u[kSamples], normal_cap);
+      int q = 0;
+      for (int j = 1; j < nj; ++j) {
+        while (q < kSamples - 1 && arc_u[q + 1] < d[j]) ++q;
+        const double f = (d[j] - arc_u[q]) / (arc_u[q + 1] - arc_u[q]);
+        u_line[j] = (q + f) / kSamples;
+      }
+      u_line[nj - 1] = 1.0;
+    } else {
       const double first = spec.wall_spacing / (0.25 * L);
       const double r = geometricRatio(first, nj - 1, 1.0);
       double h = first, acc = 0.0;
@@ -142,13 +178,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
       }
       for (int j = 1; j < nj; ++j) u_line[j] /= u_line[nj - 1];
     }
-    for (int j = 1; j < nj; ++j) {
-      const double u = u_line[j];
-      const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
-      const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
-      b.at(i, j) = {h00 * p0[0] + h10 * t0[0] + h01 * p1[0] + h11 * t1[0],
-                    h00 * p0[1] + h10 * t0[1] + h01 * p1[1] + h11 * t1[1], 0.0};
-    }
+    for (int j = 1; j < nj; ++j) b.at(i, j) = hermite(u_line[j]);
   }
 
   if (spec.smoothing_iterations > 0 && nj > 2) {

@@ -21,6 +21,9 @@ struct CMeshSpec {
   double wall_spacing = 0.004;  // first cell height at the wall, chords
   int smoothing_iterations = 300;
   double wake_max_spacing = 0.0;  // largest step along the wake cut, chords (0: plain geometric)
+  // Largest step along the outward (j) lines, chords (0: plain geometric to the far field). With a
+  // cap the nodes are placed by arc length along each line, geometric from the wall spacing.
+  double normal_max_spacing = 0.0;
 };
 
 StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);

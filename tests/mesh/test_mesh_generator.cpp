@@ -373,6 +373,38 @@ BOOST_AUTO_TEST_CASE(capped_stretching_grows_geometrically_then_stays_at_the_cap
   BOOST_CHECK_THROW(cappedGeometricDistribution(h, n, L, 0.5 * h), std::runtime_error);
 }
 
+BOOST_AUTO_TEST_CASE(capped_outward_steps_reach_the_far_field_at_the_cap) {
+  // mesh.normal_max_spacing: every outward line grows from the wall spacing to the cap and keeps
+  // it to the far field (by arc length; checked on the algebraic grid, which smoothing then moves).
+  CMeshSpec spec;
+  spec.ni = 81;
+  spec.nj = 87;
+  spec.airfoil_points = 57;
+  spec.far_field = 50.0;
+  spec.normal_max_spacing = 1.0;
+  spec.smoothing_iterations = 0;
+  const auto b = generateCMesh(airfoil("naca0012"), spec);
+  for (int i = 0; i < spec.ni; ++i) {
+    double largest = 0.0;
+    for (int j = 0; j + 1 < spec.nj; ++j) {
+      const double step = std::hypot(b.at(i, j + 1)[0] - b.at(i, j)[0], b.at(i, j + 1)[1] - b.at(i, j)[1]);
+      largest = std::max(largest, step);
+    }
+    BOOST_TEST(largest <= 1.0 + 1e-5);  // the arc-length table's resolution
+    BOOST_TEST(largest > 0.95);
+    const double first = std::hypot(b.at(i, 1)[0] - b.at(i, 0)[0], b.at(i, 1)[1] - b.at(i, 0)[1]);
+    BOOST_TEST(std::fabs(first - spec.wall_spacing) < 1e-3 * spec.wall_spacing);
+  }
+  // Smoothed, the mesh stays valid.
+  spec.smoothing_iterations = 300;
+  BOOST_CHECK_NO_THROW(requirePositiveVolumes(computeMetrics(generateCMesh(airfoil("naca0012"), spec)), "capped"));
+  // Too few outward lines for the cap: the message names the key and the mesh.nj needed.
+  spec.nj = 49;
+  const std::string msg = messageOf([&] { generateCMesh(airfoil("naca0012"), spec); });
+  BOOST_TEST(msg.find("mesh.normal_max_spacing = 1") != std::string::npos);
+  BOOST_TEST(msg.find("mesh.nj >= ") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
   CMeshSpec spec;
   spec.ni = 147;

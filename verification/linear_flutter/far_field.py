@@ -3,7 +3,7 @@
 
 usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
                     [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
-                    [--wake-max-spacing H]
+                    [--wake-max-spacing H] [--normal-max-spacing H]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -19,6 +19,11 @@ another run's rows (e.g. the other far field) on the same axes.
 trailing-edge step by about 1.2 per cell up to H chords and then stay at H out to the outflow
 (mesh.wake_max_spacing), and NI grows with D while the airfoil keeps NI's surface points. Without
 it NI is kept, so the wake's last cells grow with D (3.6 chords at 15 chords on 159x49).
+`--normal-max-spacing H` keeps the outer field resolved as D grows: the outward steps grow at the
+15-chord mesh's ratio up to H chords and then stay at H out to D (mesh.normal_max_spacing), so NJ
+grows about as D / H. Without it the outer cells grow with D (3.6 chords at 15 chords, tens of
+chords at 100), coarser than the upstream acoustic wavelength at the flutter frequency (about
+5 chords), and the outer mesh rather than the distance can decide the flutter point.
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -37,6 +42,17 @@ def growth_ratio(spacing, cells, distance):
         else:
             lo = r
     return 0.5 * (lo + hi)
+
+
+def capped_cells(spacing, ratio, distance, cap):
+    """Outward cells that grow at `ratio` from `spacing` up to `cap` and then stay at `cap` until
+    they reach `distance` (mesh.normal_max_spacing then refits the ratio, which moves little)."""
+    total, step, cells = 0.0, spacing, 0
+    while step < cap and total + step < distance:
+        total += step
+        step *= ratio
+        cells += 1
+    return cells + max(0, math.ceil((distance - total) / cap))
 
 
 def flutter(exe, case, out, extra):
@@ -103,12 +119,14 @@ def option(name, default):
 
 
 def main():
-    values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing")}
+    values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing",
+                                        "--normal-max-spacing")}
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
     far_field = option("--far-field", "free-stream")
     compare = option("--compare", None)
     wake_cap = float(option("--wake-max-spacing", "0"))
+    normal_cap = float(option("--normal-max-spacing", "0"))
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
@@ -121,20 +139,26 @@ def main():
               "--set", "steady.max_iterations=2000", "--set", f"scheme.far_field={far_field}"]
     runs = []
     for d in distances:
-        cells = round(math.log(1 + d * (ratio - 1) / spacing) / math.log(ratio))
+        if normal_cap > 0:
+            cells = capped_cells(spacing, ratio, d, normal_cap)
+        else:
+            cells = round(math.log(1 + d * (ratio - 1) / spacing) / math.log(ratio))
         runs.append(("kept near-wall mesh", d, cells + 1))
-    runs.append(("same nj", 20.0, nj))
+    if normal_cap == 0:
+        runs.append(("same nj", 20.0, nj))
     rows = []
     for kind, d, nj_d in runs:
         ni_d = wake_points(airfoil_points, d, wake_cap) if wake_cap > 0 else ni
-        tag = f"D{d:g}_nj{nj_d}" + (f"_ni{ni_d}_wake{wake_cap:g}" if wake_cap > 0 else "")
+        tag = (f"D{d:g}_nj{nj_d}" + (f"_ni{ni_d}_wake{wake_cap:g}" if wake_cap > 0 else "")
+               + (f"_normal{normal_cap:g}" if normal_cap > 0 else ""))
+        normal = ["--set", f"mesh.normal_max_spacing={normal_cap!r}"] if normal_cap > 0 else []
         wake = ["--set", f"mesh.airfoil_points={airfoil_points}", "--set", f"mesh.wake_max_spacing={wake_cap!r}"]
         s = flutter(exe, case, os.path.join(out, tag),
                     common + ["--set", f"mesh.ni={ni_d}", "--set", f"mesh.nj={nj_d}",
-                              "--set", f"mesh.far_field_chords={d!r}"] + (wake if wake_cap > 0 else []))
+                              "--set", f"mesh.far_field_chords={d!r}"] + (wake if wake_cap > 0 else []) + normal)
         s1, w1 = at_qbar(s, 0, 0.5)
         rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni_d, "nj": nj_d,
-                     "wake_max_spacing": wake_cap, "cells": s["mesh"]["cells"],
+                     "wake_max_spacing": wake_cap, "normal_max_spacing": normal_cap, "cells": s["mesh"]["cells"],
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
@@ -142,6 +166,7 @@ def main():
               f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
     kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
     summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "wake_max_spacing": wake_cap,
+               "normal_max_spacing": normal_cap,
                "rows": rows}
     if len(kept) >= 3:
         d3 = [r["far_field_chords"] for r in kept[-3:]]
@@ -161,19 +186,19 @@ def main():
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     x = [1.0 / r["far_field_chords"] for r in kept]
     wake_label = lambda cap: f", wake steps <= {cap:g}" if cap > 0 else ", geometric wake"
-    own = f"{far_field}{wake_label(wake_cap)}"
+    normal_label = lambda cap: f", outward steps <= {cap:g}" if cap > 0 else ""
+    own = f"{far_field}{wake_label(wake_cap)}{normal_label(normal_cap)}"
     ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{own}: near-wall mesh kept (j-lines added)")
     ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{own}: near-wall mesh kept")
     same = [r for r in rows if r["kind"] == "same nj"]
-    ax[0].plot([1 / r["far_field_chords"] for r in same], [r["qbar_flutter"] for r in same], "s",
-               label=f"{own}: nj {nj} kept")
-    ax[1].plot([1 / r["far_field_chords"] for r in same], [r["sigma1_at_qbar_0.5"] for r in same], "s",
-               label=f"{own}: nj {nj} kept")
+    for a, key in ((ax[0], "qbar_flutter"), (ax[1], "sigma1_at_qbar_0.5")):
+        if same:
+            a.plot([1 / r["far_field_chords"] for r in same], [r[key] for r in same], "s", label=f"{own}: nj {nj} kept")
     if compare:
         with open(compare) as f:
             other = [r for r in csv.DictReader(f) if r["kind"] == "kept near-wall mesh"]
         name = (other[0].get("far_field", "free-stream") + wake_label(float(other[0].get("wake_max_spacing") or 0))
-                if other else "other")
+                + normal_label(float(other[0].get("normal_max_spacing") or 0)) if other else "other")
         xo = [1.0 / float(r["far_field_chords"]) for r in other]
         ax[0].plot(xo, [float(r["qbar_flutter"]) for r in other], "^--", color="gray", label=f"{name}: near-wall mesh kept")
         ax[1].plot(xo, [float(r["sigma1_at_qbar_0.5"]) for r in other], "^--", color="gray", label=f"{name}")
@@ -188,7 +213,8 @@ def main():
     for a in ax:
         a.set_xlim(left=0)
         a.legend(fontsize=8)
-    wake_note = f", wake steps <= {wake_cap:g} chord" if wake_cap > 0 else ""
+    wake_note = (f", wake steps <= {wake_cap:g} chord" if wake_cap > 0 else "") + \
+        (f", outward steps <= {normal_cap:g} chord" if normal_cap > 0 else "")
     fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords{wake_note}: linear flutter vs far-field distance")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "far_field.png"), dpi=110)
