@@ -70,6 +70,13 @@ add_test(NAME verification_linear_flutter_far_field_wake
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_wake 159 49
           --distances 15,20,30,50 --wake-max-spacing 1
           --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_159x49.csv)
+# The linear mode-1 eigenvalue at Qbar 0.5 against time marching with the far field at 100 chords
+# (item 6's second time-marching check; the first is at 20 chords), from the committed transient
+# (with --run it reruns the analysis and the 3000-step transient, about 25 min on one core).
+add_test(NAME verification_linear_flutter_far_field_time_marching
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field_time_marching.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_time_marching)
+set_tests_properties(verification_linear_flutter_far_field_time_marching PROPERTIES LABELS verification TIMEOUT 600)
 # The steady lift against the far-field distance with and without the point vortex (issue 14 item 2).
 add_test(NAME verification_point_vortex_lift
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py
