@@ -799,6 +799,18 @@ io::Schema buildSchema() {
   add(Def("flutter.arnoldi_check", kBool, true,
           "aeromol flutter: confirm the flutter eigenvalue by shift-invert Arnoldi on the full coupled "
           "Jacobian (one more sparse LU of every unknown) and list the eigenvalues nearest to it."));
+  add(Def("flutter.moments_residual_tolerance", kReal, 1e-6,
+          "aeromol flutter, moments basis: after the covering shifts, a branch with a root-locus point whose "
+          "model residual (the full flow system's relative residual of the reduced flow response) exceeds "
+          "this is refined by a shift at that point, round after round until its last refinement moved it "
+          "by at most flutter.greedy_tolerance (one LU per shift, at most flutter.greedy_max_solves shifts). "
+          "Negative: no refinement (the covering shifts alone)."));
+  add(Def("flutter.eigenvalue_checks", kList, List{},
+          "aeromol flutter: root-locus points (Qbar, or Q/Q_ref for wing cases; each one of the locus' points) "
+          "at which every branch's eigenvalue is checked against the full coupled Jacobian by shift-invert "
+          "Arnoldi (one shifted flow factorization or preconditioner per branch and point): the nearest "
+          "eigenvalues, their distance and modal fraction go to flutter.json, and a branch whose eigenvalue "
+          "is not one of the full Jacobian's is reported on stderr."));
   add(Def("flutter.gaf_reduced_frequencies", kList, List{},
           "aeromol flutter: reduced frequencies k = omega c / (2 U) > 0 at which the linear frequency-domain GAFs "
           "of plunge (up, per chord) and pitch (nose up, per radian, about flutter.gaf_pitch_axis) are written "

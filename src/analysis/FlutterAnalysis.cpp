@@ -47,13 +47,14 @@ const ContinuationRule& flutterContinuation() {
         for (const char* k : {"analysis.threads", "aeroelastic.duration", "aeroelastic.checkpoint_every",
                               "aeroelastic.fit_start", "aeroelastic.identify_modes", "flutter.greedy_max_solves",
                               "flutter.checkpoint_interval", "flutter.sensitivities", "flutter.sensitivity_check",
-                              "flutter.arnoldi_check", "flutter.classical", "flutter.gaf_reduced_frequencies",
+                              "flutter.arnoldi_check", "flutter.eigenvalue_checks", "flutter.classical",
+                              "flutter.gaf_reduced_frequencies",
                               "flutter.gaf_pitch_axis", "flutter.gaf_points"})
           if (key == k) return true;
         return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0 || key.rfind("time.", 0) == 0;
       },
       "only analysis.threads, flutter.greedy_max_solves, checkpoint_interval, sensitivities, sensitivity_check, "
-      "arnoldi_check, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output], [steady] "
+      "arnoldi_check, eigenvalue_checks, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output], [steady] "
       "and [time] keys may change"};
   return rule;
 }
@@ -492,6 +493,17 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                               "follows oscillatory branches (ratio < 1)", c.source(),
                                               wing ? "wing.damping_ratios" : "structure.damping_ratios",
                                               fmt::join(fs.damping_ratio, ", "), i + 1));
+  // flutter.eigenvalue_checks: refused before any work unless each is one of the locus' points.
+  std::vector<std::size_t> check_points;
+  for (double v : c.reals("flutter.eigenvalue_checks")) {
+    const auto it = std::find_if(qbar.begin(), qbar.end(),
+                                 [&](double q) { return std::abs(q - v) <= 1e-9 * std::max(1.0, std::abs(q)); });
+    if (it == qbar.end())
+      throw std::invalid_argument(fmt::format("{}: flutter.eigenvalue_checks: {} is not one of the root-locus points "
+                                              "({} to {} in steps of the case's {} step)", c.source(), v,
+                                              qbar.front(), qbar.back(), axis.label));
+    check_points.push_back(static_cast<std::size_t>(it - qbar.begin()));
+  }
   const std::string P = axis.parameter, L = axis.label;
   nlohmann::json s{{"analysis", "flutter"},
                    {"method", fmt::format("linearized monolithic Jacobian: Schur complement onto the modal unknowns, "
@@ -628,6 +640,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_tolerance = c.real("flutter.greedy_tolerance");
   lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
+  lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
+  if (lo.moments_residual_tolerance < 0) lo.moments_residual_tolerance = INFINITY;
   lo.parameters = fs.parameters;
   lo.sensitivity_check = c.flag("flutter.sensitivity_check");
   lo.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
@@ -659,22 +673,73 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     }
   });
   const double locus_seconds = since(t_locus);
-  if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy && !r.greedy_converged && !r.stopped &&
-      r.failure.empty())
-    fmt::print(stderr, "{}: M {}: warning: the greedy reduced model reached flutter.greedy_max_solves = {} before "
-                       "every branch was within flutter.greedy_tolerance (the crossings are still refined exactly)\n",
-               c.source(), mach, lo.greedy_max_solves);
+  const bool greedy_rounds = r.reduced && (lo.basis == LinearFlutterOptions::Basis::greedy ||
+                                           std::isfinite(lo.moments_residual_tolerance));
+  if (greedy_rounds && !r.greedy_converged && !r.stopped && r.failure.empty())
+    fmt::print(stderr, "{}: M {}: warning: the {} reached flutter.greedy_max_solves = {} before every branch was "
+                       "within flutter.greedy_tolerance (the crossings are still refined exactly)\n",
+               c.source(), mach,
+               lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
+               lo.greedy_max_solves);
+  // flutter.eigenvalue_checks: is each branch's eigenvalue one of the full coupled Jacobian's? The
+  // Schur-complement eigenvalues of a reduced model are only as good as its basis, and a branch
+  // continued in Qbar can step onto another eigenvalue where fluid eigenvalues lie close to it
+  // (docs/linear-flutter.md, far field): shift-invert Arnoldi at the branch eigenvalue is the
+  // independent answer. Distances per omega_alpha; a branch eigenvalue farther than 1e-4 from every
+  // eigenvalue found (or whose nearest one is not converged) is reported.
+  if (!check_points.empty() && !r.stopped) {
+    nlohmann::json jc = nlohmann::json::array();
+    const auto t_checks = Clock::now();
+    for (std::size_t k : check_points)
+      for (std::size_t b = 0; b < r.branches.size(); ++b) {
+        if (k >= r.branches[b].size()) continue;  // the locus ended before this point
+        const RootLocusPoint& p = r.branches[b][k];
+        const StructuralRows rows = family(p.qbar);
+        const double w = rows.omega_alpha_flow;
+        const auto ritz = linear.nearestEigenvalues(rows, p.lambda, 6);
+        nlohmann::json near = nlohmann::json::array();
+        for (const auto& v : ritz)
+          near.push_back({{"sigma_over_omega_alpha", v.lambda.real() / w},
+                          {"omega_over_omega_alpha", v.lambda.imag() / w},
+                          {"relative_residual", v.residual},
+                          {"modal_fraction", v.modal_fraction}});
+        const double distance = ritz.empty() ? NAN : std::abs(ritz.front().lambda - p.lambda) / w;
+        const bool confirmed = std::isfinite(distance) && distance <= 1e-4 && ritz.front().residual <= 1e-6;
+        jc.push_back({{P, p.qbar},
+                      {"mode", b + 1},
+                      {"sigma_over_omega_alpha", p.sigma},
+                      {"omega_over_omega_alpha", p.omega},
+                      {"distance_over_omega_alpha", finiteOrNull(distance)},
+                      {"confirmed", confirmed},
+                      {"nearest", near}});
+        std::string list;
+        for (const auto& v : ritz)
+          list += fmt::format(" {:+.5f}{:+.5f}i ({:.2f})", v.lambda.real() / w, v.lambda.imag() / w,
+                              v.modal_fraction);
+        if (verbose)
+          fmt::print("eigenvalue check at {} {:.6g}: mode {} {:+.5f}{:+.5f}i; full Jacobian's nearest (modal "
+                     "fraction):{}\n", L, p.qbar, b + 1, p.sigma, p.omega, list);
+        if (!confirmed)
+          fmt::print(stderr, "{}: M {}: warning: at {} {:.6g} mode {}'s eigenvalue {:+.5f}{:+.5f}i (per omega_alpha) "
+                             "is not one of the full coupled Jacobian's (the nearest is {:.2e} away): this point of "
+                             "the root locus is not to be trusted\n", c.source(), mach, L, p.qbar, b + 1, p.sigma,
+                     p.omega, distance);
+      }
+    s["eigenvalue_checks"] = {{"points", jc}, {"seconds", since(t_checks)}};
+  }
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& br : r.branches) {
     nlohmann::json jm{{P, nlohmann::json::array()},
                       {"sigma_over_omega_alpha", nlohmann::json::array()},
                       {"omega_over_omega_alpha", nlohmann::json::array()},
-                      {"modal_content", nlohmann::json::array()}};
+                      {"modal_content", nlohmann::json::array()},
+                      {"model_residual", nlohmann::json::array()}};
     for (const auto& p : br) {
       jm[P].push_back(p.qbar);
       jm["sigma_over_omega_alpha"].push_back(p.sigma);
       jm["omega_over_omega_alpha"].push_back(p.omega);
       jm["modal_content"].push_back(p.modal_content);
+      jm["model_residual"].push_back(finiteOrNull(p.model_residual));
     }
     modes.push_back(jm);
   }
@@ -733,6 +798,17 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                  {"checkpoint", checkpoints ? nlohmann::json(checkpoint_path) : nlohmann::json()},
                                  {"checkpoints_written", checkpoints},
                                  {"checkpoint_seconds", checkpoint_seconds}};
+  } else if (greedy_rounds) {
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const auto& g : r.greedy_rounds)
+      rounds.push_back({{"basis", g.basis},
+                        {"worst_residual", finiteOrNull(g.worst_residual)},
+                        {"worst_change", finiteOrNull(g.worst_change)}});
+    s["statistics"]["moments_refinement"] = {{"residual_tolerance", lo.moments_residual_tolerance},
+                                             {"tolerance", lo.greedy_tolerance},
+                                             {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
+                                             {"converged", r.greedy_converged},
+                                             {"rounds", rounds}};
   }
   if (linear.iterative())
     s["statistics"]["krylov"] = {{"solves", linear.krylovSolves()},

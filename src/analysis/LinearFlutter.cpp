@@ -1079,18 +1079,41 @@ std::vector<std::pair<Complex, Eigen::VectorXcd>> windOffPairs(const Eigen::Matr
 // at this ratio instead).
 constexpr double kGreedyDampingRatio = 0.3;
 
-// The greedy basis (LinearFlutterOptions::Basis::greedy): see there.
+// How the greedy rounds enrich the model at a point: the tangent (one solve along the point's
+// eigenvector: the greedy basis), or a shift there (one LU, every direction and its first moment:
+// the moments basis' refinement, where the LU is the cost and the solves are nearly free).
+enum class Enrichment { tangents, shifts };
+
+// The greedy basis (LinearFlutterOptions::Basis::greedy), or the moments basis' refinement
+// (LinearFlutterOptions::moments_residual_tolerance; the model then holds the covering shifts and
+// `state` is started): see there.
 void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model, const StructuralFamily& family,
                       const LinearFlutterOptions& o, const std::vector<Complex>& start,
                       const std::vector<Eigen::VectorXcd>& start_vectors, std::size_t m, LinearFlutterResult& r,
                       GreedyProgress& state, const std::function<void()>& checkStop,
-                      const std::function<void(const std::string&)>& progress) {
+                      const std::function<void(const std::string&)>& progress,
+                      Enrichment how = Enrichment::tangents, double residual_floor = 0.0) {
+  const char* name = how == Enrichment::tangents ? "greedy reduced model" : "reduced model refined";
   auto checkpoint = [&] {
     state.rounds = r.greedy_rounds;
-    if (o.greedy_checkpoint) o.greedy_checkpoint(rom, state, false);
+    if (o.greedy_checkpoint && how == Enrichment::tangents) o.greedy_checkpoint(rom, state, false);
+  };
+  // The enrichment budget (greedy_max_solves): right-hand sides for tangents (a resumed basis'
+  // included), shifts added by this refinement for shifts.
+  long shifts_added = 0;
+  auto used = [&] { return how == Enrichment::tangents ? rom.solves() : shifts_added; };
+  auto enrich = [&](const std::vector<ReducedAeroTransfer::Tangent>& t) {
+    shifts_added += static_cast<long>(t.size());
+    if (how == Enrichment::tangents) {
+      rom.addTangents(t);
+      return;
+    }
+    std::vector<Complex> at;
+    for (const auto& x : t) at.push_back(x.lambda);
+    rom.addShifts(at, 2);
   };
   if (state.started) {
-    if (progress)
+    if (progress && how == Enrichment::tangents)
       progress(fmt::format("greedy reduced model: resumed with basis {} after {} rounds and {} solves", rom.basisSize(),
                            state.rounds.size(), rom.solves()));
   } else {
@@ -1126,12 +1149,12 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     } catch (const BranchNotConverged& f) {
       // The model is too poor there to follow the branch (or two branches fell onto one eigenvalue
       // of it): enrich it there, unless that adds nothing new.
-      if (rom.solves() + 1 > o.greedy_max_solves) throw;
+      if (used() + 1 > o.greedy_max_solves) throw;
       const std::size_t before = rom.basisSize();
-      rom.addTangents({{f.guess, f.direction}});
+      enrich({{f.guess, f.direction}});
       if (rom.basisSize() == before) throw;
       r.greedy_rounds.push_back({rom.basisSize(), NAN, NAN});
-      if (progress) progress(fmt::format("greedy reduced model: {} (enriched there), basis {}", f.what(), rom.basisSize()));
+      if (progress) progress(fmt::format("{}: {} (enriched there), basis {}", name, f.what(), rom.basisSize()));
       checkpoint();
       continue;
     }
@@ -1162,7 +1185,8 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         continue;
       }
       const double predicted = std::isfinite(gain[b]) ? gain[b] * res[worst] : INFINITY;
-      done[b] = last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance;
+      done[b] = (residual_floor > 0.0 && res[worst] <= residual_floor) ||
+                (last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance);
       if (done[b]) continue;
       candidates.push_back({res[worst], predicted, b, worst});
       // Its worst point at least two points away from the first: to keep every thread busy when
@@ -1187,7 +1211,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     for (const auto& c : seconds)
       if (candidates.size() < group) candidates.push_back(c);
     if (candidates.size() > group) candidates.resize(group);
-    if (rom.solves() + static_cast<long>(candidates.size()) > o.greedy_max_solves) break;
+    if (used() + static_cast<long>(candidates.size()) > o.greedy_max_solves) break;
     std::vector<ReducedAeroTransfer::Tangent> t;
     for (const auto& c : candidates) {
       const auto& p = branches[c.branch][c.point];
@@ -1204,7 +1228,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       last_change[c.branch] = 0.0;
       gain[c.branch] = NAN;
     }
-    rom.addTangents(t);
+    enrich(t);
     GreedyRound gr;
     gr.basis = rom.basisSize();
     std::string line;
@@ -1224,7 +1248,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     }
     r.greedy_rounds.push_back(gr);
     if (progress)
-      progress(fmt::format("greedy reduced model: basis {}:{}{}", rom.basisSize(), line, krylovNote(system)));
+      progress(fmt::format("{}: basis {}:{}{}", name, rom.basisSize(), line, krylovNote(system)));
     checkpoint();
   }
 }
@@ -1282,8 +1306,26 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
         for (const auto& z : g) w += fmt::format(" {:.5f}i", z.imag());
         if (progress) progress(fmt::format("reduced model: shifts{}, basis {}{}", w, rom->basisSize(), krylovNote(*system)));
       }
+      if (std::isfinite(o.moments_residual_tolerance)) {
+        GreedyProgress refinement;
+        refinement.started = true;
+        refinement.gain.assign(m, NAN);
+        refinement.last_change.assign(m, INFINITY);
+        buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, refinement, checkStop, progress,
+                         Enrichment::shifts, o.moments_residual_tolerance);
+      }
     }
     followBranches(model, family, o, start, start_vectors, m, r.branches, progress);
+    // Each point's model residual: how far the reduced flow response is from the full system's.
+    if (o.reduced_model)
+      for (auto& br : r.branches) {
+        const int n = static_cast<int>(br.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
+        for (int k = 0; k < n; ++k) {
+          auto& p = br[static_cast<std::size_t>(k)];
+          p.model_residual = rom->residual(p.lambda, p.right);
+        }
+      }
     // Crossings: located on the model; with the reduced model, refined by adding the crossing's own
     // frequency as a shift (Gamma and Gamma' then exact there) until it no longer moves.
     for (std::size_t b = 0; b < m; ++b) {

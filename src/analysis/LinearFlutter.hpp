@@ -297,6 +297,9 @@ struct RootLocusPoint {
   std::vector<double> modal_content;  // |q_i| / max_j |q_j| of the eigenvector
   int iterations = 0;
   Eigen::VectorXcd right;  // the eigenvector (q, q')
+  // Reduced model: the full flow system's relative residual of its flow response at this
+  // eigenpair (ReducedAeroTransfer::residual); NaN with the exact Gamma.
+  double model_residual = NAN;
 };
 
 struct FlutterCrossing {
@@ -392,6 +395,15 @@ struct LinearFlutterOptions {
   // damped structural branch that has merged with the fluid's own modes has no single eigenvalue
   // to converge to (at M 0.678 on the wing such points took 90 of 120 solves). >= 1: every point.
   double greedy_damping_ratio_limit = 0.2;
+  // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
+  // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
+  // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after
+  // round as the greedy basis (the same greedy_tolerance and greedy_max_solves), until every such
+  // branch's last refinement moved it by at most greedy_tolerance. The covering shifts miss the
+  // weakly damped fluid eigenvalues of a large, resolved domain, and the model then has eigenvalues
+  // the full Jacobian has not (docs/linear-flutter.md, far field). 0: every branch is refined at
+  // least once; infinite: never (the covering shifts alone).
+  double moments_residual_tolerance = 1e-6;
   // Sensitivities of the first onset (LinearFlutterResult::sensitivities), checked by finite
   // differences of the re-located crossing if `sensitivity_check`.
   std::vector<StructuralParameter> parameters;

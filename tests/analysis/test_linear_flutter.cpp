@@ -336,6 +336,57 @@ BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
   BOOST_TEST(floored.crossings.size() == full.crossings.size());
 }
 
+// The moments basis' refinement (LinearFlutterOptions::moments_residual_tolerance): covering
+// shifts far too sparse for this case leave the reduced model's root locus away from the full
+// model's; refined by shifts at the points of large model residual, every branch point within
+// the greedy tolerance of the full model's, and every point's model residual reported.
+BOOST_AUTO_TEST_CASE(sparse_covering_shifts_are_refined_to_the_full_root_locus) {
+  CoarseLocus cl;
+  auto& lin = cl.lin;
+  const auto& family = cl.family;
+  analysis::LinearFlutterOptions o = cl.options();
+  o.greedy_damping_ratio_limit = 1.0;  // every point a target
+  o.reduced_model = false;
+  const auto full = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(full.failure.empty(), full.failure);
+  for (const auto& br : full.branches)
+    for (const auto& p : br) BOOST_TEST(std::isnan(p.model_residual));  // exact Gamma: no model
+  o.reduced_model = true;
+  o.shift_ratio = 50.0;
+  o.moments = 1;
+  auto worst = [&](const analysis::LinearFlutterResult& r) {
+    double d = 0.0;
+    for (std::size_t b = 0; b < full.branches.size(); ++b)
+      for (std::size_t k = 0; k < full.branches[b].size(); ++k) {
+        const auto &f = full.branches[b][k], &g = r.branches[b][k];
+        d = std::max(d, std::abs(Complex(f.sigma - g.sigma, f.omega - g.omega)));
+      }
+    return d;
+  };
+  o.moments_residual_tolerance = INFINITY;
+  const auto sparse = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(sparse.failure.empty(), sparse.failure);
+  BOOST_TEST_REQUIRE(sparse.branches.size() == full.branches.size());
+  const double sparse_error = worst(sparse);
+  double sparse_residual = 0.0;
+  for (const auto& br : sparse.branches)
+    for (const auto& p : br) sparse_residual = std::max(sparse_residual, p.model_residual);
+  BOOST_TEST_MESSAGE("covering shifts alone (" << sparse.shifts.size() << "): largest eigenvalue error "
+                                               << sparse_error << ", largest model residual " << sparse_residual);
+  BOOST_TEST(sparse_error > 10 * o.greedy_tolerance);  // the refinement has something to do
+  BOOST_TEST(sparse_residual > 1e-6);
+  o.moments_residual_tolerance = 1e-6;
+  const auto refined = analysis::linearFlutter(*lin, family, o);
+  BOOST_TEST_REQUIRE(refined.failure.empty(), refined.failure);
+  BOOST_TEST(refined.greedy_converged);
+  BOOST_TEST(refined.shifts.size() > sparse.shifts.size());
+  BOOST_TEST_MESSAGE("refined: " << refined.shifts.size() << " shifts, largest eigenvalue error " << worst(refined));
+  BOOST_TEST(worst(refined) < o.greedy_tolerance);
+  for (const auto& br : refined.branches)
+    for (const auto& p : br) BOOST_TEST(std::isfinite(p.model_residual));
+  BOOST_TEST(refined.crossings.size() == full.crossings.size());
+}
+
 // A greedy basis stopped after some rounds and continued from its checkpoint (the basis, the
 // shifts, the solve count and the progress) ends where the uninterrupted basis ends: the same
 // rounds, solves and root locus. A restored model equals the one it was saved from, and a basis

@@ -901,9 +901,19 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   const fs::path out = dir.path / "flutter";
   std::vector<std::string> first = small;
   first.push_back("flutter.gaf_reduced_frequencies=0.25,0.5");
+  first.push_back("flutter.eigenvalue_checks=0.3,0.5");
   const Result r = run(dir, withSets({"flutter", isogai, "-q", "--out", out.string()}, first));
   BOOST_TEST_REQUIRE(r.code == 0, r.err);
   const auto j = readJson(out / "flutter.json");
+  // Every branch's eigenvalue at the checked points is one of the full Jacobian's (the reduced
+  // model of this mesh is converged there: measured 2.5e-12 at most).
+  BOOST_TEST_REQUIRE(j["eigenvalue_checks"]["points"].size() == 4u);
+  for (const auto& p : j["eigenvalue_checks"]["points"]) {
+    BOOST_TEST(p["confirmed"].get<bool>());
+    BOOST_TEST(p["distance_over_omega_alpha"].get<double>() < 1e-8);
+    BOOST_TEST(p["nearest"].size() == 6u);
+  }
+  BOOST_TEST(r.err.find("not to be trusted") == std::string::npos);
   for (const char* k : {"qbar_flutter", "speed_index_flutter", "omega_flutter_over_omega_alpha", "wall_seconds",
                         "modes", "method", "crossings"})
     BOOST_TEST(j.contains(k), "flutter.json lacks " << k);
@@ -953,6 +963,11 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   BOOST_TEST(fs::exists(bout / "boundary.svg"));
 
   checkOneLineError(run(dir, {"flutter", caseFile(), "--out", (dir.path / "steady").string()}));
+  // An eigenvalue check off the locus' points is refused before the steady solve, naming the key.
+  const Result off = run(dir, withSets({"flutter", isogai, "--out", (dir.path / "off_locus").string()},
+                                       {"mesh.ni=41", "mesh.nj=13", "flutter.eigenvalue_checks=0.33"}));
+  checkOneLineError(off);
+  BOOST_TEST(off.err.find("flutter.eigenvalue_checks") != std::string::npos);
   // An overdamped mode has no branch to follow: refused before the steady solve, naming the key.
   const Result od = run(dir, withSets({"flutter", isogai, "--out", (dir.path / "overdamped").string()},
                                       {"mesh.ni=41", "mesh.nj=13", "structure.damping_ratios=2,0"}));
