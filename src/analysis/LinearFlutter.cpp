@@ -1185,8 +1185,11 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         continue;
       }
       const double predicted = std::isfinite(gain[b]) ? gain[b] * res[worst] : INFINITY;
-      done[b] = (residual_floor > 0.0 && res[worst] <= residual_floor) ||
-                (last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance);
+      // Below the residual floor (the moments basis' refinement) a branch needs no refinement,
+      // unless one already showed it gains more than the tolerance from a residual that small.
+      const bool below_floor =
+          residual_floor > 0.0 && res[worst] <= residual_floor && !(predicted > o.greedy_tolerance && std::isfinite(predicted));
+      done[b] = below_floor || (last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance);
       if (done[b]) continue;
       candidates.push_back({res[worst], predicted, b, worst});
       // Its worst point at least two points away from the first: to keep every thread busy when
