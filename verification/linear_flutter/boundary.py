@@ -53,9 +53,12 @@ def main():
                      "omega_flutter_over_omega_alpha": p["omega_flutter_over_omega_alpha"] if p else None,
                      "steady_drop_orders": s["steady"]["residual_drop_orders"], "note": "" if p else "no onset"})
     if missing:
+        # Single-level ILU(0) for the retry: with the steady multigrid (the default since
+        # 2026-12-23) the 64A010 at M 0.875 stalls at 4.92 orders in 600 iterations, where ILU(0)
+        # reaches 5.5 and the reference's Qbar_f 0.29480 (measured 2026-12-24).
         retry = flutter(exe, case, os.path.join(out, "retry"),
                         mesh + ["--mach", ",".join(f"{m:g}" for m in missing), "--set", "steady.residual_drop=5.5",
-                                "--set", "steady.max_iterations=600"])
+                                "--set", "steady.max_iterations=600", "--set", "steady.multigrid_levels=1"])
         again = {round(p["mach"], 3): p for p in retry.get("points", []) if p.get("qbar_flutter") is not None}
         for m in missing:
             with open(os.path.join(out, "retry", f"mach_{m:.4f}", "flutter.json")) as f:
