@@ -450,7 +450,9 @@ BOOST_AUTO_TEST_CASE(greedy_basis_resumed_from_its_checkpoint_ends_as_the_uninte
                       std::invalid_argument);
   }
 
-  // Continued: the same rounds and solves as the uninterrupted basis, and its root locus.
+  // Continued: the same rounds and solves as the uninterrupted basis, and its root locus. (The
+  // analysis moves from the resume it is given: the copy for the last check is taken first.)
+  auto wrong = std::make_shared<analysis::GreedyResume>(*saved);
   stop = false;
   o.greedy_checkpoint = {};
   o.greedy_resume = saved;
@@ -470,7 +472,7 @@ BOOST_AUTO_TEST_CASE(greedy_basis_resumed_from_its_checkpoint_ends_as_the_uninte
     }
   BOOST_TEST(resumed.crossings.size() == whole.crossings.size());
   // A progress of another number of branches is refused.
-  auto wrong = std::make_shared<analysis::GreedyResume>(*saved);
+  BOOST_TEST_REQUIRE(wrong->progress.gain.size() == whole.branches.size());
   wrong->progress.gain.pop_back();
   o.greedy_resume = wrong;
   BOOST_CHECK_THROW(analysis::linearFlutter(*lin, family, o), std::invalid_argument);
