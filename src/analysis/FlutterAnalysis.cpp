@@ -156,6 +156,27 @@ template <int Dim> struct FlutterStructure {
 
 nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
+// Eigenvalues of the full coupled Jacobian (shift-invert Arnoldi) in flutter.json, per omega_alpha.
+nlohmann::json ritzJson(const std::vector<LinearizedAeroelasticSystem::RitzValue>& ritz, double omega_alpha) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& v : ritz)
+    a.push_back({{"sigma_over_omega_alpha", v.lambda.real() / omega_alpha},
+                 {"omega_over_omega_alpha", v.lambda.imag() / omega_alpha},
+                 {"relative_residual", v.residual},
+                 {"modal_fraction", v.modal_fraction}});
+  return a;
+}
+
+// The greedy rounds (of the greedy basis or of the moments basis' refinement) in flutter.json.
+nlohmann::json roundsJson(const std::vector<GreedyRound>& rounds) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& g : rounds)
+    a.push_back({{"basis", g.basis},
+                 {"worst_residual", finiteOrNull(g.worst_residual)},
+                 {"worst_change", finiteOrNull(g.worst_change)}});
+  return a;
+}
+
 nlohmann::json crossingJson(const FlutterCrossing& x, const LocusAxis& axis) {
   return {{"mode", x.branch + 1},
           {axis.parameter, x.qbar},
@@ -697,12 +718,6 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
         const StructuralRows rows = family(p.qbar);
         const double w = rows.omega_alpha_flow;
         const auto ritz = linear.nearestEigenvalues(rows, p.lambda, 6);
-        nlohmann::json near = nlohmann::json::array();
-        for (const auto& v : ritz)
-          near.push_back({{"sigma_over_omega_alpha", v.lambda.real() / w},
-                          {"omega_over_omega_alpha", v.lambda.imag() / w},
-                          {"relative_residual", v.residual},
-                          {"modal_fraction", v.modal_fraction}});
         const double distance = ritz.empty() ? NAN : std::abs(ritz.front().lambda - p.lambda) / w;
         const bool confirmed = std::isfinite(distance) && distance <= 1e-4 && ritz.front().residual <= 1e-6;
         jc.push_back({{P, p.qbar},
@@ -711,7 +726,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                       {"omega_over_omega_alpha", p.omega},
                       {"distance_over_omega_alpha", finiteOrNull(distance)},
                       {"confirmed", confirmed},
-                      {"nearest", near}});
+                      {"nearest", ritzJson(ritz, w)}});
         std::string list;
         for (const auto& v : ritz)
           list += fmt::format(" {:+.5f}{:+.5f}i ({:.2f})", v.lambda.real() / w, v.lambda.imag() / w,
@@ -785,30 +800,20 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                      {"lu_nonzeros", linear.luNonzeros()},
                      {"linear_solver", linear.iterative() ? "iterative" : "direct"}};
   if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy) {
-    nlohmann::json rounds = nlohmann::json::array();
-    for (const auto& g : r.greedy_rounds)
-      rounds.push_back({{"basis", g.basis},
-                        {"worst_residual", finiteOrNull(g.worst_residual)},
-                        {"worst_change", finiteOrNull(g.worst_change)}});
     s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
                                  {"converged", r.greedy_converged},
-                                 {"rounds", rounds},
+                                 {"rounds", roundsJson(r.greedy_rounds)},
                                  {"resumed_rounds", r.resumed_rounds},
                                  {"resumed_solves", r.resumed_solves},
                                  {"checkpoint", checkpoints ? nlohmann::json(checkpoint_path) : nlohmann::json()},
                                  {"checkpoints_written", checkpoints},
                                  {"checkpoint_seconds", checkpoint_seconds}};
   } else if (greedy_rounds) {
-    nlohmann::json rounds = nlohmann::json::array();
-    for (const auto& g : r.greedy_rounds)
-      rounds.push_back({{"basis", g.basis},
-                        {"worst_residual", finiteOrNull(g.worst_residual)},
-                        {"worst_change", finiteOrNull(g.worst_change)}});
     s["statistics"]["moments_refinement"] = {{"residual_tolerance", lo.moments_residual_tolerance},
                                              {"tolerance", lo.greedy_tolerance},
                                              {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
                                              {"converged", r.greedy_converged},
-                                             {"rounds", rounds}};
+                                             {"rounds", roundsJson(r.greedy_rounds)}};
   }
   if (linear.iterative())
     s["statistics"]["krylov"] = {{"solves", linear.krylovSolves()},
@@ -934,14 +939,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     const auto t_arnoldi = Clock::now();
     const StructuralRows rf = family(r.flutter->qbar);
     const auto ritz = linear.nearestEigenvalues(rf, r.flutter->lambda, 6);
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& v : ritz)
-      a.push_back({{"sigma_over_omega_alpha", v.lambda.real() / rf.omega_alpha_flow},
-                   {"omega_over_omega_alpha", v.lambda.imag() / rf.omega_alpha_flow},
-                   {"relative_residual", v.residual},
-                   {"modal_fraction", v.modal_fraction}});
     const double distance = ritz.empty() ? NAN : std::abs(ritz.front().lambda - r.flutter->lambda) / rf.omega_alpha_flow;
-    s["arnoldi_check"] = {{"nearest", a}, {"distance_over_omega_alpha", distance}, {"seconds", since(t_arnoldi)}};
+    s["arnoldi_check"] = {{"nearest", ritzJson(ritz, rf.omega_alpha_flow)}, {"distance_over_omega_alpha", distance}, {"seconds", since(t_arnoldi)}};
     if (verbose)
       fmt::print("Arnoldi on the full Jacobian at {} {:.5f}: nearest eigenvalue {:+.3e}{:+.6f}i (per omega_alpha), "
                  "{:.2e} from the Schur-complement one\n",
