@@ -381,6 +381,25 @@ io::Schema buildSchema() {
           "included). It reduces the dependence of the lift on the far-field distance "
           "(docs/verification.md, \"Point-vortex far field\").")
           .oneOf(flow::farFieldStateNames().names()));
+  add(Def("scheme.sponge_length", kReal, 0.0,
+          "Thickness of the absorbing (sponge) layer in front of the far field, in chords (root chords "
+          "for a wing), measured along the grid lines from the far-field faces; 0: no layer. In the "
+          "layer the residual gains sigma(d) V (U - U_inf) with sigma = scheme.sponge_strength "
+          "((L - d) / L)^scheme.sponge_exponent, which damps the outgoing waves the characteristic "
+          "condition partly reflects (oblique incidence, the wake outflow). The free stream stays "
+          "an exact solution, but a steady field is relaxed towards it in the layer: keep the layer "
+          "well outside the region of interest (docs/linear-flutter.md, \"Sponge layer\"). Not with "
+          "scheme.far_field = point-vortex.")
+          .atLeast(0));
+  add(Def("scheme.sponge_strength", kReal, 0.5,
+          "Relaxation rate sigma of the sponge layer at the far-field faces, in a_inf / chord "
+          "(scheme.sponge_length > 0).")
+          .above(0));
+  add(Def("scheme.sponge_exponent", kReal, 2.0,
+          "Exponent of the sponge layer's ramp sigma ~ ((L - d) / L)^p: a smooth ramp (p >= 2) "
+          "reflects less at the layer's inner edge.")
+          .atLeast(0)
+          .atMost(8));
 
   // [steady]
   add(Def("steady.max_iterations", kInt, I{300}, "Maximum number of nonlinear (pseudo-time) iterations.").atLeast(1));

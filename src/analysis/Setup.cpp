@@ -214,6 +214,13 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
   s.entropy_fix = c.real("scheme.entropy_fix");
   s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
   s.far_field = flow::farFieldStateNames().parse(c.text("scheme.far_field"), "scheme.far_field");
+  s.sponge.length = c.real("scheme.sponge_length");
+  s.sponge.strength = c.real("scheme.sponge_strength");
+  s.sponge.exponent = c.real("scheme.sponge_exponent");
+  if (s.sponge.enabled() && s.far_field == flow::FarFieldState::PointVortex)
+    throw std::invalid_argument(fmt::format("{}: scheme.sponge_length > 0 relaxes the outer field towards the uniform "
+                                            "free stream: it cannot be combined with scheme.far_field = point-vortex",
+                                            c.source()));
   const double mach = c.real("flow.mach");
   if (s.far_field == flow::FarFieldState::PointVortex && !(mach > 0.0 && mach < 1.0))
     throw std::invalid_argument(fmt::format("{}: scheme.far_field = point-vortex needs a subsonic free stream, "

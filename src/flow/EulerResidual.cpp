@@ -3,10 +3,27 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
 namespace aeromol::flow {
+
+namespace {
+// Calls f(t) for every cell index t of a boundary segment's tangential range (t[dir] = 0).
+template <int Dim, class F> void forEachSegmentCell(const BoundarySegment& s, F&& f) {
+  std::array<int, 3> lo = s.lo, hi = s.hi;
+  lo[s.dir] = 0;
+  hi[s.dir] = 1;
+  for (int e = Dim; e < 3; ++e) {
+    lo[e] = 0;
+    hi[e] = 1;
+  }
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j)
+      for (int i = lo[0]; i < hi[0]; ++i) f(std::array<int, 3>{i, j, k});
+}
+}  // namespace
 
 template <int Dim>
 EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLayout layout, FreeStream free_stream,
@@ -28,55 +45,45 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
   for (const auto& s : layout_.segments) {
     const int d = s.dir;
     if (d >= Dim) continue;
-    std::array<int, 3> lo = s.lo, hi = s.hi;
-    lo[d] = 0;
-    hi[d] = 1;
-    for (int e = Dim; e < 3; ++e) {
-      lo[e] = 0;
-      hi[e] = 1;
-    }
-    for (int k = lo[2]; k < hi[2]; ++k)
-      for (int j = lo[1]; j < hi[1]; ++j)
-        for (int i = lo[0]; i < hi[0]; ++i) {
-          std::array<int, 3> t{i, j, k};
-          std::array<int, 3> fidx = t;
-          fidx[d] = s.side == 0 ? 0 : cells_[d];
-          const std::size_t face = metrics.face(d, fidx[0], fidx[1], fidx[2]);
-          if (s.kind == BoundaryKind::Wall) {
-            std::array<int, 3> c = t;
-            c[d] = s.side == 0 ? 0 : cells_[d] - 1;
-            wall_faces_.push_back({d, s.side, face, metrics.cell(c[0], c[1], c[2])});
-          }
-          for (int g = 1; g <= 2; ++g) {
-            std::array<int, 3> gi = t, di = t;
-            gi[d] = s.side == 0 ? -g : cells_[d] - 1 + g;
-            switch (s.kind) {
-              case BoundaryKind::Wall:
-              case BoundaryKind::Symmetry:
-                di[d] = s.side == 0 ? g - 1 : cells_[d] - g;
-                break;
-              case BoundaryKind::FarField:
-                di[d] = s.side == 0 ? 0 : cells_[d] - 1;
-                break;
-              case BoundaryKind::CMeshCut:
-                if (d != 1 || s.side != 0) throw std::invalid_argument("wake cut must lie on the j-min face");
-                di[0] = cells_[0] - 1 - i;
-                di[1] = g - 1;
-                break;
-            }
-            Ghost gh;
-            gh.padded = padded(gi[0], gi[1], gi[2]);
-            gh.donor = metrics.cell(di[0], di[1], di[2]);
-            gh.kind = s.kind;
-            gh.dir = d;
-            gh.face = face;
-            gh.outward = s.side == 0 ? -1.0 : 1.0;
-            if (covered[gh.padded]++)
-              throw std::invalid_argument(fmt::format("boundary segments overlap at a ghost of face {}", face));
-            ghost_donor_[gh.padded] = static_cast<long>(gh.donor);
-            ghosts_.push_back(gh);
-          }
+    forEachSegmentCell<Dim>(s, [&](const std::array<int, 3>& t) {
+      std::array<int, 3> fidx = t;
+      fidx[d] = s.side == 0 ? 0 : cells_[d];
+      const std::size_t face = metrics.face(d, fidx[0], fidx[1], fidx[2]);
+      if (s.kind == BoundaryKind::Wall) {
+        std::array<int, 3> c = t;
+        c[d] = s.side == 0 ? 0 : cells_[d] - 1;
+        wall_faces_.push_back({d, s.side, face, metrics.cell(c[0], c[1], c[2])});
+      }
+      for (int g = 1; g <= 2; ++g) {
+        std::array<int, 3> gi = t, di = t;
+        gi[d] = s.side == 0 ? -g : cells_[d] - 1 + g;
+        switch (s.kind) {
+          case BoundaryKind::Wall:
+          case BoundaryKind::Symmetry:
+            di[d] = s.side == 0 ? g - 1 : cells_[d] - g;
+            break;
+          case BoundaryKind::FarField:
+            di[d] = s.side == 0 ? 0 : cells_[d] - 1;
+            break;
+          case BoundaryKind::CMeshCut:
+            if (d != 1 || s.side != 0) throw std::invalid_argument("wake cut must lie on the j-min face");
+            di[0] = cells_[0] - 1 - t[0];
+            di[1] = g - 1;
+            break;
         }
+        Ghost gh;
+        gh.padded = padded(gi[0], gi[1], gi[2]);
+        gh.donor = metrics.cell(di[0], di[1], di[2]);
+        gh.kind = s.kind;
+        gh.dir = d;
+        gh.face = face;
+        gh.outward = s.side == 0 ? -1.0 : 1.0;
+        if (covered[gh.padded]++)
+          throw std::invalid_argument(fmt::format("boundary segments overlap at a ghost of face {}", face));
+        ghost_donor_[gh.padded] = static_cast<long>(gh.donor);
+        ghosts_.push_back(gh);
+      }
+    });
   }
   // Every boundary face must have been given a condition.
   for (int d = 0; d < Dim; ++d)
@@ -97,8 +104,9 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
   if (scheme_.far_field == FarFieldState::PointVortex) {
     if (Dim != 2) throw std::invalid_argument("scheme.far_field = point-vortex: the point vortex is a 2-D far field");
     if (!(free_stream_.mach > 0.0 && free_stream_.mach < 1.0))
-      throw std::invalid_argument(fmt::format(
-          "scheme.far_field = point-vortex needs a subsonic free stream, 0 < flow.mach < 1 (got {})", free_stream_.mach));
+      throw std::invalid_argument(
+          fmt::format("scheme.far_field = point-vortex needs a subsonic free stream, 0 < flow.mach < 1 (got {})",
+                      free_stream_.mach));
     if (wall_faces_.empty()) throw std::invalid_argument("scheme.far_field = point-vortex: the grid has no wall");
     // The circulation's derivatives are taken one wall-normal layer at a time: every wall face
     // must have its own cell.
@@ -107,7 +115,8 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
       cells.push_back(w.cell);
       // The lift must not read far-field ghosts (it is computed before them).
       if (cells_[w.dir] < 2)
-        throw std::invalid_argument("scheme.far_field = point-vortex: the grid needs two cells between wall and far field");
+        throw std::invalid_argument(
+            "scheme.far_field = point-vortex: the grid needs two cells between wall and far field");
     }
     std::sort(cells.begin(), cells.end());
     if (std::adjacent_find(cells.begin(), cells.end()) != cells.end())
@@ -126,6 +135,52 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
     vortex_.y = (*le)[1] + 0.25 * ((*te)[1] - (*le)[1]);
     vortex_.beta = std::sqrt(1.0 - free_stream_.mach * free_stream_.mach);
   }
+  {
+    const auto w = free_stream_.template primitive<Dim>();
+    primToCons<Dim>(w.data(), free_stream_.gamma, free_stream_conserved_.data());
+  }
+  if (scheme_.sponge.enabled()) buildSponge(metrics);
+}
+
+template <int Dim> void EulerResidual<Dim>::buildSponge(const mesh::BlockMetrics& metrics) {
+  const SpongeLayer& sp = scheme_.sponge;
+  if (!(sp.exponent >= 0.0))
+    throw std::invalid_argument(fmt::format("sponge layer: exponent must be >= 0 (got {})", sp.exponent));
+  if (scheme_.far_field == FarFieldState::PointVortex)
+    throw std::invalid_argument(
+        "sponge layer: it relaxes towards the uniform free stream, which the point-vortex far field does not impose");
+  // Distance of each cell from the far field along the grid lines that end on a far-field face:
+  // the face centre to the first cell centre, then centre to centre, inwards. The smallest over
+  // the far-field faces whose lines reach the cell (on a C-mesh the outer boundary's j-lines and
+  // the two outflow faces' i-lines).
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(ncells_, inf);
+  auto length = [](const mesh::Vec3& a, const mesh::Vec3& b) {
+    double s = 0.0;
+    for (int d = 0; d < 3; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
+    return std::sqrt(s);
+  };
+  for (const auto& s : layout_.segments) {
+    if (s.kind != BoundaryKind::FarField || s.dir >= Dim) continue;
+    const int d = s.dir;
+    forEachSegmentCell<Dim>(s, [&](std::array<int, 3> t) {
+      t[d] = s.side == 0 ? 0 : cells_[d];
+      const mesh::Vec3* previous = &metrics.face_center[d][metrics.face(d, t[0], t[1], t[2])];
+      double along = 0.0;
+      for (int m = 0; m < cells_[d]; ++m) {
+        t[d] = s.side == 0 ? m : cells_[d] - 1 - m;
+        const std::size_t c = metrics.cell(t[0], t[1], t[2]);
+        along += length(*previous, metrics.cell_center[c]);
+        if (along >= sp.length) break;
+        dist[c] = std::min(dist[c], along);
+        previous = &metrics.cell_center[c];
+      }
+    });
+  }
+  for (std::size_t c = 0; c < ncells_; ++c)
+    if (dist[c] < sp.length)
+      sponge_cells_.emplace_back(
+          c, sp.strength * std::pow((sp.length - dist[c]) / sp.length, sp.exponent) * metrics.volume[c]);
 }
 
 template <int Dim>
@@ -250,7 +305,7 @@ void EulerResidual<Dim>::circulationShares(const mesh::BlockMetrics& geom, const
     for (int d = 0; d < Dim; ++d) area += S[d] * S[d];
     area = std::sqrt(area);
     const double nx = -outward * S[0] / area, ny = -outward * S[1] / area;  // out of the body
-    const T pn = -(F[1] * nx + F[2] * ny);  // p_w |S|
+    const T pn = -(F[1] * nx + F[2] * ny);                                  // p_w |S|
     const T dp = pn - p_inf * area;
     share[w] = (dp * nx * std::sin(alpha) - dp * ny * std::cos(alpha)) / free_stream_.mach;  // rho_inf 1, U_inf M
   }
@@ -415,6 +470,9 @@ void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const T* U, T*
       }
     }
   }
+  // The sponge layer's relaxation towards the free stream (SpongeLayer).
+  for (const auto& [c, k] : sponge_cells_)
+    for (int v = 0; v < Nv; ++v) R[c * Nv + v] += k * (U[c * Nv + v] - free_stream_conserved_[v]);
 }
 
 template <int Dim> void EulerResidual<Dim>::evaluate(const mesh::BlockMetrics& geom, const double* U, double* R) const {

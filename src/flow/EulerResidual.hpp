@@ -13,6 +13,7 @@
 #include "flow/Reconstruction.hpp"
 #include "mesh/Metrics.hpp"
 
+#include <array>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -30,11 +31,29 @@ inline const NameTable<FarFieldState>& farFieldStateNames() {
   return t;
 }
 
+// Absorbing ("sponge") layer in front of the far field. The characteristic condition is exact
+// only for waves that meet the boundary head-on; oblique acoustic waves and the wake's outflow are
+// partly reflected, and a resolved outer field then has weakly damped acoustic modes that couple to
+// the structure (docs/linear-flutter.md, "Session 28"). In the cells whose distance d from a
+// far-field face, measured along the grid line that ends on it, is below `length`, the residual
+// gains the relaxation towards the free stream
+//     sigma(d) V0 (U - U_inf),   sigma(d) = strength ((length - d) / length)^exponent,
+// with V0 the cell's volume on the mesh as built (the outer field does not move), so R stays a
+// function of U and the geometry, the free stream stays an exact solution and the Jacobian picks the
+// term up by the complex step. Lengths in the mesh's unit (chords), strength in a_inf / chord.
+struct SpongeLayer {
+  double length = 0.0;    // 0: no layer
+  double strength = 0.0;  // sigma at the far-field face
+  double exponent = 2.0;
+  bool enabled() const { return length > 0.0 && strength > 0.0; }
+};
+
 struct SpatialScheme {
   FluxScheme flux = FluxScheme::VanLeer;
   Reconstruction reconstruction;
   double entropy_fix = 0.05;
   FarFieldState far_field = FarFieldState::FreeStream;
+  SpongeLayer sponge;
 };
 
 // Scratch space of one residual evaluation (padded primitive field). Not state: any content is
@@ -93,6 +112,9 @@ public:
   // Uniform free-stream state.
   std::vector<double> freeStreamState() const;
 
+  // The sponge layer's cells and their coefficients sigma(d) V0 (empty without a layer).
+  const std::vector<std::pair<std::size_t, double>>& spongeCells() const { return sponge_cells_; }
+
   // Which boundary faces contribute to the total boundary flux (wall, far field, symmetry).
   std::vector<double> boundaryFluxSum(const mesh::BlockMetrics& geom, const double* U) const;
 
@@ -130,6 +152,7 @@ private:
   };
   template <class T>
   void faceFlux(const mesh::BlockMetrics& geom, const T* W, int d, std::size_t f, std::size_t pl, T* F) const;
+  void buildSponge(const mesh::BlockMetrics& metrics);
 
   std::array<int, 3> cells_{1, 1, 1};
   std::size_t ncells_ = 0;
@@ -143,6 +166,8 @@ private:
   std::vector<WallFace> wall_faces_;
   std::vector<std::size_t> interior_padded_;  // cell -> padded index
   PointVortex vortex_;
+  std::vector<std::pair<std::size_t, double>> sponge_cells_;  // (cell, sigma V0), ascending cells
+  std::array<double, Nv> free_stream_conserved_{};
 };
 
 }  // namespace aeromol::flow

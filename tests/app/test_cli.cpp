@@ -205,6 +205,15 @@ BOOST_AUTO_TEST_CASE(point_vortex_far_field_needs_a_subsonic_2d_case) {
   BOOST_TEST(r3.err.find("2-D") != std::string::npos, r3.err);
 }
 
+BOOST_AUTO_TEST_CASE(sponge_layer_refuses_the_point_vortex_far_field) {
+  TempDir tmp;
+  const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()},
+                                   {"scheme.sponge_length=5", "scheme.far_field=point-vortex"}));
+  checkOneLineError(r);
+  BOOST_TEST(r.err.find("scheme.sponge_length") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find(caseFile()) != std::string::npos, r.err);
+}
+
 BOOST_AUTO_TEST_CASE(missing_case_file_is_named) {
   TempDir tmp;
   const std::string missing = (tmp.path / "no_such_case.toml").string();

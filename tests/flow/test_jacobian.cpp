@@ -85,11 +85,20 @@ struct Config {
   int order;
   Limiter limiter;
   const char* name;
+  double sponge_length = 0.0;  // chords; the small mesh's far field is 15 chords away
 };
 
 const Config kConfigs[] = {{FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2 van-albada"},
                            {FluxScheme::VanLeer, 1, Limiter::VanAlbada, "van-leer order 1"},
-                           {FluxScheme::Roe, 2, Limiter::VanAlbada, "roe order 2 van-albada"}};
+                           {FluxScheme::Roe, 2, Limiter::VanAlbada, "roe order 2 van-albada"},
+                           {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, 8-chord sponge layer", 8.0}};
+
+flow::SpatialScheme schemeOf(const Config& cfg) {
+  flow::SpatialScheme s = scheme(cfg.flux, cfg.order, cfg.limiter);
+  s.sponge.length = cfg.sponge_length;
+  s.sponge.strength = 2.0;  // large, so that the term is well above the finite differences' error
+  return s;
+}
 
 // Dense copy of a CSR matrix (small problem: 1760 x 1760).
 std::vector<double> dense(const time::SparseMatrix& J) {
@@ -108,7 +117,7 @@ BOOST_AUTO_TEST_CASE(assembled_columns_match_central_differences) {
   const Problem& P = problem();
   time::Context ctx;
   for (const Config& cfg : kConfigs) {
-    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, schemeOf(cfg));
     flow::JacobianAssembler<2> jac(res);
     auto J = jac.createMatrix(ctx);
     BOOST_REQUIRE_EQUAL(static_cast<std::size_t>(J->nnz()), jac.nonzeros());
@@ -157,7 +166,7 @@ BOOST_AUTO_TEST_CASE(matrix_free_product_matches_assembled_matrix) {
   const Problem& P = problem();
   time::Context ctx;
   for (const Config& cfg : kConfigs) {
-    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, scheme(cfg.flux, cfg.order, cfg.limiter));
+    flow::EulerResidual<2> res(P.geom, P.layout, P.fs, schemeOf(cfg));
     flow::JacobianAssembler<2> jac(res);
     auto J = jac.createMatrix(ctx);
     jac.assemble(P.geom, P.U.data(), nullptr, *J);

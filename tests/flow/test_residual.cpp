@@ -652,3 +652,111 @@ BOOST_AUTO_TEST_CASE(wing_residuals_sum_to_the_boundary_flux) {
     }
   }
 }
+
+// --------------------------------------------------------------------------------------------
+// (g) the sponge layer in front of the far field (flow::SpongeLayer)
+
+BOOST_AUTO_TEST_CASE(sponge_layer_relaxes_only_its_own_cells_towards_the_free_stream) {
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small C-mesh");
+  const auto fs = freeStream(0.8, 1.25);
+  const auto plain = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+  auto with_layer = plain;
+  with_layer.sponge.length = 6.0;
+  with_layer.sponge.strength = 0.5;
+  // The free stream stays an exact solution (without the wall, whose faces then carry a layer too):
+  // the layer adds exactly zero.
+  {
+    const flow::EulerResidual<2> r0(geom, withoutWall(layout), fs, plain), r1(geom, withoutWall(layout), fs, with_layer);
+    const auto U = r0.freeStreamState();
+    std::vector<double> R0(r0.size()), R1(r1.size());
+    r0.evaluate(geom, U.data(), R0.data());
+    r1.evaluate(geom, U.data(), R1.data());
+    BOOST_TEST(maxAbs(R0) / maxFaceArea(geom) < 1e-12);
+    BOOST_TEST(R0 == R1);
+  }
+  const flow::EulerResidual<2> r0(geom, layout, fs, plain), r1(geom, layout, fs, with_layer);
+  const auto& cells = r1.spongeCells();
+  BOOST_REQUIRE(!cells.empty());
+  BOOST_TEST(r0.spongeCells().empty());
+  const int nci = geom.cells[0], ncj = geom.cells[1];
+  std::vector<double> sigma(geom.cellCount(), 0.0);
+  for (const auto& [c, k] : cells) {
+    sigma[c] = k / geom.volume[c];
+    BOOST_TEST(sigma[c] > 0.0);
+    BOOST_TEST(sigma[c] <= with_layer.sponge.strength);
+  }
+  // Every cell on the outer boundary and on both outflow faces is in the layer; the cells at the
+  // wall are not (the far field is 15 chords away).
+  for (int i = 0; i < nci; ++i) BOOST_TEST(sigma[geom.cell(i, ncj - 1)] > 0.0);
+  for (int j = 0; j < ncj; ++j) {
+    BOOST_TEST(sigma[geom.cell(0, j)] > 0.0);
+    BOOST_TEST(sigma[geom.cell(nci - 1, j)] > 0.0);
+  }
+  for (int i = 0; i < nci; ++i) {
+    const mesh::Vec3& x = geom.cell_center[geom.cell(i, 0)];
+    if (std::hypot(x[0] - 0.5, x[1]) < 5.0) BOOST_TEST(sigma[geom.cell(i, 0)] == 0.0);
+  }
+  // Along each j-line that does not end on an outflow face the rate grows towards the far field,
+  // and follows the ramp: sigma(d) = strength ((L - d) / L)^2 with d the arc length from the face.
+  for (int i = nci / 4; i < 3 * nci / 4; ++i) {
+    double along = 0.0;
+    mesh::Vec3 previous = geom.face_center[1][geom.face(1, i, ncj, 0)];
+    for (int j = ncj - 1; j >= 0; --j) {
+      const mesh::Vec3& x = geom.cell_center[geom.cell(i, j)];
+      along += std::hypot(x[0] - previous[0], x[1] - previous[1]);
+      previous = x;
+      const double expected = along < 6.0 ? 0.5 * std::pow((6.0 - along) / 6.0, 2) : 0.0;
+      BOOST_TEST_CONTEXT("cell (" << i << ", " << j << ")") { BOOST_TEST(sigma[geom.cell(i, j)] == expected, boost::test_tools::tolerance(1e-12)); }
+    }
+  }
+  // For any state the layer adds sigma V0 (U - U_inf) in its cells and nothing elsewhere, and it
+  // damps: (U - U_inf) . (R1 - R0) >= 0.
+  const auto U = smoothState(geom, fs);
+  std::vector<double> R0(r0.size()), R1(r1.size());
+  r0.evaluate(geom, U.data(), R0.data());
+  r1.evaluate(geom, U.data(), R1.data());
+  const auto Uinf = r0.freeStreamState();
+  double work = 0.0, worst = 0.0;
+  for (std::size_t c = 0; c < geom.cellCount(); ++c)
+    for (int v = 0; v < 4; ++v) {
+      const std::size_t n = c * 4 + v;
+      const double expected = sigma[c] * geom.volume[c] * (U[n] - Uinf[n]);
+      worst = std::max(worst, std::fabs((R1[n] - R0[n]) - expected) / (std::fabs(R0[n]) + std::fabs(expected) + 1e-300));
+      if (sigma[c] == 0.0) BOOST_TEST(R1[n] == R0[n]);
+      work += (U[n] - Uinf[n]) * (R1[n] - R0[n]);
+    }
+  BOOST_TEST(worst < 1e-12);
+  BOOST_TEST(work > 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(sponge_layer_in_3d_covers_the_far_field_and_keeps_the_free_stream) {
+  const auto& block = smallWing();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small wing");
+  auto s = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+  s.sponge.length = 3.0;
+  s.sponge.strength = 1.0;
+  const flow::EulerResidual<3> res(geom, layout, freeStream(0.9, 0.0), s);
+  BOOST_TEST(!res.spongeCells().empty());
+  BOOST_TEST(res.spongeCells().size() < geom.cellCount());
+  const auto U = res.freeStreamState();
+  std::vector<double> R(res.size());
+  res.evaluate(geom, U.data(), R.data());
+  flow::EulerResidual<3> plain(geom, layout, freeStream(0.9, 0.0), scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada));
+  std::vector<double> R0(plain.size());
+  plain.evaluate(geom, U.data(), R0.data());
+  BOOST_TEST(R == R0);
+}
+
+BOOST_AUTO_TEST_CASE(sponge_layer_refuses_the_point_vortex_far_field) {
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  auto s = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+  s.far_field = flow::FarFieldState::PointVortex;
+  s.sponge.length = 3.0;
+  s.sponge.strength = 1.0;
+  BOOST_CHECK_THROW(flow::EulerResidual<2>(geom, flow::detectCMesh(block, "small C-mesh"), freeStream(0.5, 1.0), s),
+                    std::invalid_argument);
+}
