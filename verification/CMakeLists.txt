@@ -82,6 +82,12 @@ add_test(NAME verification_linear_flutter_far_field_capped_time_marching
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_capped_time_marching
           --domain capped30)
 set_tests_properties(verification_linear_flutter_far_field_capped_time_marching PROPERTIES LABELS verification TIMEOUT 600)
+# The same on that domain with a sponge layer in its outer 15 chords (scheme.sponge_length).
+add_test(NAME verification_linear_flutter_far_field_sponge_time_marching
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field_time_marching.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_sponge_time_marching
+          --domain sponge30)
+set_tests_properties(verification_linear_flutter_far_field_sponge_time_marching PROPERTIES LABELS verification TIMEOUT 600)
 # The steady lift against the far-field distance with and without the point vortex (issue 14 item 2).
 add_test(NAME verification_point_vortex_lift
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py

@@ -4,6 +4,7 @@
 usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
                     [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
                     [--wake-max-spacing H] [--normal-max-spacing H]
+                    [--sponge-fraction F [--sponge-strength S]]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -24,6 +25,10 @@ it NI is kept, so the wake's last cells grow with D (3.6 chords at 15 chords on 
 grows about as D / H. Without it the outer cells grow with D (3.6 chords at 15 chords, tens of
 chords at 100), coarser than the upstream acoustic wavelength at the flutter frequency (about
 5 chords), and the outer mesh rather than the distance can decide the flutter point.
+`--sponge-fraction F` puts an absorbing layer in the outer F of every domain
+(scheme.sponge_length = F D, relaxation rate scheme.sponge_strength = S a_inf/chord at the
+boundary, quadratic ramp): it damps the outgoing acoustic waves and the shed wake before they
+reach the characteristic far field, which reflects both partly.
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -120,13 +125,15 @@ def option(name, default):
 
 def main():
     values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing",
-                                        "--normal-max-spacing")}
+                                        "--normal-max-spacing", "--sponge-fraction", "--sponge-strength")}
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
     far_field = option("--far-field", "free-stream")
     compare = option("--compare", None)
     wake_cap = float(option("--wake-max-spacing", "0"))
     normal_cap = float(option("--normal-max-spacing", "0"))
+    sponge_fraction = float(option("--sponge-fraction", "0"))
+    sponge_strength = float(option("--sponge-strength", "0.5"))
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
@@ -150,15 +157,21 @@ def main():
     for kind, d, nj_d in runs:
         ni_d = wake_points(airfoil_points, d, wake_cap) if wake_cap > 0 else ni
         tag = (f"D{d:g}_nj{nj_d}" + (f"_ni{ni_d}_wake{wake_cap:g}" if wake_cap > 0 else "")
-               + (f"_normal{normal_cap:g}" if normal_cap > 0 else ""))
+               + (f"_normal{normal_cap:g}" if normal_cap > 0 else "")
+               + (f"_sponge{sponge_fraction:g}x{sponge_strength:g}" if sponge_fraction > 0 else ""))
         normal = ["--set", f"mesh.normal_max_spacing={normal_cap!r}"] if normal_cap > 0 else []
+        sponge_length = sponge_fraction * d
+        if sponge_fraction > 0:
+            normal += ["--set", f"scheme.sponge_length={sponge_length!r}", "--set", f"scheme.sponge_strength={sponge_strength!r}"]
         wake = ["--set", f"mesh.airfoil_points={airfoil_points}", "--set", f"mesh.wake_max_spacing={wake_cap!r}"]
         s = flutter(exe, case, os.path.join(out, tag),
                     common + ["--set", f"mesh.ni={ni_d}", "--set", f"mesh.nj={nj_d}",
                               "--set", f"mesh.far_field_chords={d!r}"] + (wake if wake_cap > 0 else []) + normal)
         s1, w1 = at_qbar(s, 0, 0.5)
         rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni_d, "nj": nj_d,
-                     "wake_max_spacing": wake_cap, "normal_max_spacing": normal_cap, "cells": s["mesh"]["cells"],
+                     "wake_max_spacing": wake_cap, "normal_max_spacing": normal_cap,
+                     "sponge_length": sponge_length, "sponge_strength": sponge_strength if sponge_fraction > 0 else 0.0,
+                     "cells": s["mesh"]["cells"],
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
@@ -166,7 +179,8 @@ def main():
               f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
     kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
     summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "wake_max_spacing": wake_cap,
-               "normal_max_spacing": normal_cap,
+               "normal_max_spacing": normal_cap, "sponge_fraction": sponge_fraction,
+               "sponge_strength": sponge_strength if sponge_fraction > 0 else 0.0,
                "rows": rows}
     if len(kept) >= 3:
         d3 = [r["far_field_chords"] for r in kept[-3:]]
@@ -187,7 +201,8 @@ def main():
     x = [1.0 / r["far_field_chords"] for r in kept]
     wake_label = lambda cap: f", wake steps <= {cap:g}" if cap > 0 else ", geometric wake"
     normal_label = lambda cap: f", outward steps <= {cap:g}" if cap > 0 else ""
-    own = f"{far_field}{wake_label(wake_cap)}{normal_label(normal_cap)}"
+    sponge_label = lambda frac, sig: f", sponge outer {frac:g} D, sigma {sig:g}" if frac > 0 else ""
+    own = f"{far_field}{wake_label(wake_cap)}{normal_label(normal_cap)}{sponge_label(sponge_fraction, sponge_strength)}"
     ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{own}: near-wall mesh kept (j-lines added)")
     ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{own}: near-wall mesh kept")
     same = [r for r in rows if r["kind"] == "same nj"]
@@ -197,8 +212,12 @@ def main():
     if compare:
         with open(compare) as f:
             other = [r for r in csv.DictReader(f) if r["kind"] == "kept near-wall mesh"]
+        def other_sponge(r):
+            length, d = float(r.get("sponge_length") or 0), float(r["far_field_chords"])
+            return sponge_label(length / d, float(r.get("sponge_strength") or 0)) if length > 0 else ""
         name = (other[0].get("far_field", "free-stream") + wake_label(float(other[0].get("wake_max_spacing") or 0))
-                + normal_label(float(other[0].get("normal_max_spacing") or 0)) if other else "other")
+                + normal_label(float(other[0].get("normal_max_spacing") or 0)) + other_sponge(other[0])
+                if other else "other")
         xo = [1.0 / float(r["far_field_chords"]) for r in other]
         ax[0].plot(xo, [float(r["qbar_flutter"]) for r in other], "^--", color="gray", label=f"{name}: near-wall mesh kept")
         ax[1].plot(xo, [float(r["sigma1_at_qbar_0.5"]) for r in other], "^--", color="gray", label=f"{name}")
@@ -214,7 +233,8 @@ def main():
         a.set_xlim(left=0)
         a.legend(fontsize=8)
     wake_note = (f", wake steps <= {wake_cap:g} chord" if wake_cap > 0 else "") + \
-        (f", outward steps <= {normal_cap:g} chord" if normal_cap > 0 else "")
+        (f", outward steps <= {normal_cap:g} chord" if normal_cap > 0 else "") + \
+        (f", sponge layer in the outer {sponge_fraction:g} D" if sponge_fraction > 0 else "")
     fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords{wake_note}: linear flutter vs far-field distance")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "far_field.png"), dpi=110)

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Verification: the linear flutter analysis against time marching on a large domain (issue 15 item 6).
 
-usage: far_field_time_marching.py AEROMOL_BIN SOURCE_DIR OUT_DIR [--run] [--domain plain100|capped30]
+usage: far_field_time_marching.py AEROMOL_BIN SOURCE_DIR OUT_DIR [--run] [--domain plain100|capped30|sponge30]
 
-Isogai Case A on NACA 0012, M 0.8, Qbar 0.5, on one of two large domains:
+Isogai Case A on NACA 0012, M 0.8, Qbar 0.5, on one of three large domains:
 - plain100 (the default): the outer boundary at 100 chords, 159x64 (the 159x49 mesh's wall spacing
   and growth ratio, j-lines added out to 100 chords, as far_field.py builds it);
 - capped30: the outer boundary at 30 chords with the outward steps capped at 1 chord
@@ -17,7 +17,8 @@ sigma 3e-3 too high, biased by the coupled modes decaying at nearly the same fre
 identified from tau = 5 and 10 by `aeromol identify` (two modes, eq. 9).
 
 Without --run it reads the committed reference (reference/far_field_time_marching_D100.{csv,json}
-or reference/far_field_capped_time_marching_D30.{csv,json}: q1, q2 of the transient and the linear
+, reference/far_field_capped_time_marching_D30.{csv,json} or
+reference/far_field_sponge_time_marching_D30.{csv,json}: q1, q2 of the transient and the linear
 analysis' values); with --run it reruns both first (plain100: about 15 min for the transient and
 8 min for the analysis on one core; capped30: 11 and 10 min) and compares those.
 Checks: sigma_1 within 2e-4 omega_alpha and omega_1 within 0.2 % of the linear value, for the fits
@@ -41,6 +42,11 @@ DOMAINS = {
                           "--set", "mesh.normal_max_spacing=1.0"],
                  "stem": "far_field_capped_time_marching_D30", "label": "30 chords, outward steps <= 1",
                  "title": "159x67 to 30 chords, outward steps <= 1 chord"},
+    "sponge30": {"mesh": ["--set", "mesh.ni=159", "--set", "mesh.nj=67", "--set", "mesh.far_field_chords=30.0",
+                          "--set", "mesh.normal_max_spacing=1.0", "--set", "scheme.sponge_length=15.0",
+                          "--set", "scheme.sponge_strength=0.5"],
+                 "stem": "far_field_sponge_time_marching_D30", "label": "30 chords, outward steps <= 1, sponge 15",
+                 "title": "159x67 to 30 chords, steps <= 1, sponge outer 15"},
 }
 
 
