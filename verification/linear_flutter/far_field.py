@@ -197,7 +197,7 @@ def main():
         w.writerows(rows)
     with open(os.path.join(out, "far_field.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
     x = [1.0 / r["far_field_chords"] for r in kept]
     wake_label = lambda cap: f", wake steps <= {cap:g}" if cap > 0 else ", geometric wake"
     normal_label = lambda cap: f", outward steps <= {cap:g}" if cap > 0 else ""
@@ -231,11 +231,12 @@ def main():
     ax[1].axhline(0, color="k", lw=0.5)
     for a in ax:
         a.set_xlim(left=0)
-        a.legend(fontsize=8)
+        a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     wake_note = (f", wake steps <= {wake_cap:g} chord" if wake_cap > 0 else "") + \
         (f", outward steps <= {normal_cap:g} chord" if normal_cap > 0 else "") + \
         (f", sponge layer in the outer {sponge_fraction:g} D" if sponge_fraction > 0 else "")
-    fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8, {ni}x{nj} at 15 chords{wake_note}: linear flutter vs far-field distance")
+    fig.suptitle(f"Isogai Case A, NACA 0012, M 0.8: linear flutter vs far-field distance\n"
+                 f"{ni}x{nj} at 15 chords{wake_note}", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "far_field.png"), dpi=110)
 
