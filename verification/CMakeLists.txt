@@ -72,13 +72,13 @@ add_test(NAME verification_linear_flutter_far_field_wake
           --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_159x49.csv)
 # The same with the outer field resolved (outward steps <= 1 chord) and a sponge layer in the outer
 # half of every domain (scheme.sponge_length = D/2), drawn beside the capped meshes without one
-# (about 80 min on one core, 36 of them for 100 chords).
+# (about 2.5 h on one core; 100 chords alone 36 min).
 add_test(NAME verification_linear_flutter_far_field_sponge
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_sponge 159 49
-          --distances 15,20,25,30,35,40,45,50,100 --normal-max-spacing 1 --sponge-fraction 0.5
+          --distances 15,20,25,30,35,40,45,50,60,70,80,100 --normal-max-spacing 1 --sponge-fraction 0.5
           --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_capped_159x49.csv)
-set_tests_properties(verification_linear_flutter_far_field_sponge PROPERTIES LABELS verification TIMEOUT 10800)
+set_tests_properties(verification_linear_flutter_far_field_sponge PROPERTIES LABELS verification TIMEOUT 14400)
 # The linear mode-1 eigenvalue at Qbar 0.5 against time marching with the far field at 100 chords
 # (item 6's second time-marching check; the first is at 20 chords), from the committed transient
 # (with --run it reruns the analysis and the 3000-step transient, about 25 min on one core).

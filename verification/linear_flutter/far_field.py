@@ -82,6 +82,9 @@ def at_qbar(summary, mode, qbar):
     return m["sigma_over_omega_alpha"][k], m["omega_over_omega_alpha"][k]
 
 
+MIN_ORDER = 0.5
+
+
 def extrapolate(d, q):
     """q(D) = q_inf + c D^-p through three points (D ascending): p by bisection."""
     (d1, d2, d3), (q1, q2, q3) = d, q
@@ -96,6 +99,8 @@ def extrapolate(d, q):
         else:
             lo = mid
     p = 0.5 * (lo + hi)
+    if p < MIN_ORDER:  # an error decaying more slowly than D^-1/2 is no asymptotic range to extrapolate
+        return None, p
     c = (q1 - q2) / (d1 ** -p - d2 ** -p)
     return q3 - c * d3 ** -p, p
 
@@ -189,6 +194,9 @@ def main():
             summary[f"{key}_extrapolated"] = {"value": q_inf, "order": p, "from_distances": d3}
             if q_inf is not None:
                 print(f"{key}: D -> infinity {q_inf:.5f} (error ~ D^-{p:.2f} from D = {d3})")
+            elif p is not None:
+                print(f"{key}: the power law through D = {d3} has order {p:.2f} < {MIN_ORDER} "
+                      "(not in an asymptotic range), no extrapolation")
             else:
                 print(f"{key}: no power law c D^-p fits D = {d3} (not in an asymptotic range), no extrapolation")
     with open(os.path.join(out, "far_field.csv"), "w", newline="") as f:
