@@ -585,11 +585,8 @@ void EulerResidual<Dim>::spectralRadius(const mesh::BlockMetrics& geom, const do
 
 template <int Dim> std::vector<double> EulerResidual<Dim>::freeStreamState() const {
   std::vector<double> U(size());
-  const auto w = free_stream_.template primitive<Dim>();
-  double u[Nv];
-  primToCons<Dim>(w.data(), free_stream_.gamma, u);
   for (std::size_t c = 0; c < ncells_; ++c)
-    for (int v = 0; v < Nv; ++v) U[c * Nv + v] = u[v];
+    for (int v = 0; v < Nv; ++v) U[c * Nv + v] = free_stream_conserved_[v];
   return U;
 }
 
