@@ -149,8 +149,8 @@ class Case {
 public:
   // Reads and validates a case file, then applies `overrides` ("key=value" strings) in order.
   // Errors from the file use `path` as given as their source; errors from overrides use
-  // "--set key=value". Relative paths in the case (see resolvePath) are relative to the
-  // directory of `path`.
+  // "--set key=value". Relative paths in the case file (see resolvePath) are relative to the
+  // directory of `path`, those of overrides to the working directory.
   static Case fromFile(const Schema& schema, const std::string& path, const std::vector<std::string>& overrides = {});
   // As fromFile, but from text in memory; `source_name` is used in messages. Relative paths in
   // the case stay relative to the current working directory.
@@ -183,8 +183,11 @@ public:
   std::string describeOrigin(const std::string& key) const;
 
   // The string value of `key` as a file path: empty stays empty, absolute stays as is, relative
-  // is taken relative to the directory of the case file (when read with fromFile).
+  // is taken relative to the directory of the case file (when read with fromFile) if the case file
+  // gave it, relative to the working directory if an override (--set) did.
   std::string resolvePath(const std::string& key) const;
+  // The same for a comma-separated list of paths (spaces around each trimmed; empty: none).
+  std::vector<std::string> resolvePathList(const std::string& key) const;
 
   // The effective case, every key including defaults: {"section": {"name": value}}. Integers are
   // JSON integers, reals JSON reals, lists of reals JSON arrays of reals.

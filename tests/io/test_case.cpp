@@ -597,6 +597,8 @@ BOOST_AUTO_TEST_CASE(files_and_paths) {
   BOOST_TEST(c.resolvePath("mesh.file") == (dir.path / "grids" / "naca.x").string());
 
   BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file=/abs/grid.x"}).resolvePath("mesh.file") == "/abs/grid.x");
+  // A relative path from the command line is the working directory's, as the shell's own paths.
+  BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file=grids/other.x"}).resolvePath("mesh.file") == "grids/other.x");
   BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file="}).resolvePath("mesh.file").empty());
   BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nfile = \"g.x\"\n", "mem").resolvePath("mesh.file") == "g.x");
 
