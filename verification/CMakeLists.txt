@@ -48,6 +48,13 @@ add_test(NAME verification_linear_flutter
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter)
 set_tests_properties(verification_linear_flutter PROPERTIES LABELS verification TIMEOUT 5400)
 
+# The p-k and g methods on GAF tables alone (flutter.gaf_tables): the linear analysis' own table
+# read back, coarser samplings of it, the pulse runs' tables of Fig. 4 (issue 15 item 4).
+add_test(NAME verification_linear_flutter_gaf_tables
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/gaf_tables.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_gaf_tables)
+set_tests_properties(verification_linear_flutter_gaf_tables PROPERTIES LABELS verification TIMEOUT 3600)
+
 # Flutter sensitivities against finite differences of whole analyses (docs/linear-flutter.md).
 add_test(NAME verification_flutter_sensitivity
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/flutter_sensitivity/run.py

@@ -210,7 +210,8 @@ io::Schema buildSchema() {
   // [mesh]
   add(Def("mesh.file", kText, std::string(""),
           "Plot3D grid file to use instead of the built-in C-mesh generator (relative paths are "
-          "relative to the case file's directory; empty means generate the mesh)."));
+          "relative to the case file's directory, to the working directory when given with --set; empty "
+          "means generate the mesh)."));
   add(Def("mesh.type", kText, std::string("c"),
           "Built-in mesh generator: \"c\", the 2-D C-mesh about the section; \"c-h\", the 3-D C-H mesh "
           "about a semispan wing on a symmetry wall (the [wing] planform, C-type about each section, "
@@ -302,7 +303,8 @@ io::Schema buildSchema() {
           .below(80));
   add(Def("wing.modes_file", kText, std::string(""),
           "Finite-element mode table of the wing (CSV: index, x, y, z, then dX, dY, dZ per mode; x "
-          "chordwise, y spanwise, z normal, metres; relative to the case file's directory), e.g. "
+          "chordwise, y spanwise, z normal, metres; relative to the case file's directory, to the working "
+          "directory when given with --set), e.g. "
           "agard445.6/agard_modes.csv. Needed by a wing's aeroelastic analysis."));
   add(Def("wing.modes", kInt, I{4}, "Number of the table's modes (the first ones) in the wing's modal model.")
           .atLeast(1)
@@ -839,7 +841,17 @@ io::Schema buildSchema() {
           .above(0)
           .sizeBetween(0, 100));
   add(Def("flutter.gaf_pitch_axis", kReal, 0.25,
-          "aeromol flutter: pitch axis of gaf_plunge_pitch.csv, chords from the leading edge (0.25: the paper's Fig. 4)."));
+          "aeromol flutter: pitch axis of gaf_plunge_pitch.csv and of the plunge/pitch tables read by "
+          "flutter.gaf_tables, chords from the leading edge (0.25: the paper's Fig. 4 and the forced and pulse "
+          "analyses)."));
+  add(Def("flutter.gaf_tables", kText, std::string(""),
+          "aeromol flutter: GAF tables computed elsewhere, comma-separated paths (relative to the case file's "
+          "directory, to the working directory when given with --set): "
+          "the flutter point by the p-k and g methods on them alone, with no flow solve. Either the section's "
+          "plunge and pitch A_ij(k) (the forced or pulse analysis' gaf.csv, a pulse run's transfer_plunge.csv "
+          "and transfer_pitch.csv, the flutter analysis' gaf_plunge_pitch.csv; merged, keeping the k given for "
+          "both modes, at the case's Mach number) or one flutter run's gaf_table.csv of the case's own modes. "
+          "Empty: the linearized system's eigenvalues (the default)."));
   add(Def("flutter.sensitivities", kBool, true,
           "aeromol flutter: derivatives of the flutter point (Qbar_f, V_f, omega_f/omega_alpha) with respect to "
           "x_alpha, r_alpha, a, omega_h/omega_alpha and mu from the flutter eigenvalue's left and right "

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -142,6 +143,126 @@ GafTable readGafTable(const std::string& path) {
     throw std::invalid_argument(path + ": " + e.what());
   }
   return t;
+}
+
+namespace {
+
+std::vector<std::string> csvHeader(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument(path + ": cannot open the GAF table");
+  std::string line;
+  if (!std::getline(f, line)) throw std::invalid_argument(path + ": empty GAF table");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<std::string> names;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) names.push_back(c);
+  return names;
+}
+
+struct PlungePitchRow {
+  double k;
+  Complex a1, a2;  // lift and moment coefficients per unit motion of the row's mode
+  std::string path;
+};
+
+}  // namespace
+
+GafTableSource readGafTables(const std::vector<std::string>& paths, double mach, const Eigen::MatrixXd* plunge_pitch) {
+  if (paths.empty()) throw std::invalid_argument("flutter.gaf_tables: no file");
+  if (!(mach > 0)) throw std::invalid_argument("GAF tables: the Mach number must be positive");
+  auto has = [](const std::vector<std::string>& h, const std::string& c) {
+    return std::find(h.begin(), h.end(), c) != h.end();
+  };
+  GafTableSource out;
+  std::vector<std::vector<PlungePitchRow>> rows(2);  // per mode: plunge, pitch
+  for (const std::string& path : paths) {
+    const auto header = csvHeader(path);
+    if (has(header, "re_gamma_1_1")) {
+      if (paths.size() != 1)
+        throw std::invalid_argument(fmt::format("{}: a table of Gamma in the case's modes (gaf_table.csv) is read "
+                                                "alone, not with other files", path));
+      out.table = readGafTable(path);
+      out.format = "modal";
+      for (double w : out.table.omega) out.k.push_back(w / (2.0 * mach));
+      return out;
+    }
+    for (const char* c : {"k", "A1j_re", "A1j_im", "A2j_re", "A2j_im"})
+      if (!has(header, c))
+        throw std::invalid_argument(fmt::format("{}: no column '{}': expected a GAF table of plunge and pitch (k, "
+                                                "[mode,] A1j_re, A1j_im, A2j_re, A2j_im) or a flutter run's "
+                                                "gaf_table.csv", path, c));
+    if (!plunge_pitch)
+      throw std::invalid_argument(fmt::format("{}: a table of plunge and pitch GAFs is for the typical section; "
+                                              "this case's tables are gaf_table.csv files of its own modes", path));
+    const bool mode_column = has(header, "mode");
+    int file_mode = 0;
+    if (!mode_column) {
+      const std::string stem = std::filesystem::path(path).stem().string();
+      if (stem.find("plunge") != std::string::npos)
+        file_mode = 1;
+      else if (stem.find("pitch") != std::string::npos)
+        file_mode = 2;
+      else
+        throw std::invalid_argument(fmt::format("{}: no 'mode' column, and the file name names neither plunge nor "
+                                                "pitch (as a pulse run's transfer_plunge.csv, transfer_pitch.csv)",
+                                                path));
+    }
+    std::vector<std::string> names{"k", "A1j_re", "A1j_im", "A2j_re", "A2j_im"};
+    if (mode_column) names.push_back("mode");
+    std::vector<std::vector<double>> cols;
+    try {
+      cols = io::readCsvColumns(path, names);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+    for (std::size_t r = 0; r < cols[0].size(); ++r) {
+      const int mode = mode_column ? static_cast<int>(std::lround(cols[5][r])) : file_mode;
+      if (mode != 1 && mode != 2)
+        throw std::invalid_argument(fmt::format("{}: row {}: mode {} (1: plunge, 2: pitch)", path, r + 2, cols[5][r]));
+      const double k = cols[0][r];
+      const Complex a1(cols[1][r], cols[2][r]), a2(cols[3][r], cols[4][r]);
+      if (!std::isfinite(k) || k < 0)
+        throw std::invalid_argument(fmt::format("{}: row {}: reduced frequency {} (expected >= 0)", path, r + 2, k));
+      if (!std::isfinite(std::abs(a1)) || !std::isfinite(std::abs(a2))) continue;  // a mode that was not run
+      auto& list = rows[static_cast<std::size_t>(mode - 1)];
+      for (const auto& other : list)
+        if (std::abs(other.k - k) <= 1e-9 * std::max(1.0, k))
+          throw std::invalid_argument(fmt::format("{}: row {}: {} at k = {} is also in {}", path, r + 2,
+                                                  mode == 1 ? "plunge" : "pitch", k, other.path));
+      list.push_back({k, a1, a2, path});
+    }
+  }
+  for (auto& list : rows)
+    std::sort(list.begin(), list.end(), [](const PlungePitchRow& a, const PlungePitchRow& b) { return a.k < b.k; });
+  const Eigen::MatrixXcd C = plunge_pitch->cast<Complex>();
+  const Eigen::MatrixXcd C_inverse = C.inverse();
+  out.format = "plunge-pitch";
+  std::size_t j = 0;
+  for (const auto& p : rows[0]) {
+    while (j < rows[1].size() && rows[1][j].k < p.k - 1e-9 * std::max(1.0, p.k)) ++j;
+    if (j == rows[1].size()) break;
+    if (std::abs(rows[1][j].k - p.k) > 1e-9 * std::max(1.0, p.k)) continue;
+    const PlungePitchRow& q = rows[1][j];
+    Eigen::Matrix2cd A;
+    A << p.a1, q.a1, p.a2, q.a2;  // column j: the forces of mode j
+    Eigen::MatrixXcd gamma = Eigen::MatrixXcd::Zero(2, 4);
+    gamma.leftCols(2) = C_inverse.transpose() * A * C_inverse;
+    out.k.push_back(p.k);
+    out.table.omega.push_back(2.0 * mach * p.k);
+    out.table.gamma.push_back(gamma);
+  }
+  std::string files;
+  for (const auto& p : paths) files += (files.empty() ? "" : ", ") + p;
+  if (out.k.size() < 4)
+    throw std::invalid_argument(fmt::format("{}: {} reduced frequencies with both plunge and pitch ({} plunge, {} "
+                                            "pitch rows); the p-k and g methods need at least 4", files,
+                                            out.k.size(), rows[0].size(), rows[1].size()));
+  try {
+    out.table.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(files + ": " + e.what());
+  }
+  return out;
 }
 
 const char* methodName(TabulatedMethod m) { return m == TabulatedMethod::PK ? "p-k" : "g"; }

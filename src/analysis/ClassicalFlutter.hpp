@@ -42,6 +42,26 @@ GafTable tabulateForces(AeroTransfer& model, const std::vector<double>& omega);
 void writeGafTable(const std::string& path, const GafTable& table, double mach);
 GafTable readGafTable(const std::string& path);
 
+// One table from GAF files computed elsewhere (flutter.gaf_tables; docs/linear-flutter.md):
+//  - a flutter run's gaf_table.csv, Gamma in the case's own modes (the only file then);
+//  - or tables of the section's plunge and pitch forces A_ij(k) (docs/gaf.md: plunge up per chord,
+//    pitch nose up per radian about the axis of `plunge_pitch`; lift and moment coefficients): the
+//    forced and pulse analyses' gaf.csv (a `mode` column, 1 plunge, 2 pitch), a pulse run's
+//    transfer_plunge*.csv and transfer_pitch*.csv (the mode from the file name), the flutter
+//    analysis' gaf_plunge_pitch.csv. Rows from all files are merged; the table keeps the reduced
+//    frequencies at which both modes are given (at least four), at omega = 2 M k.
+// With q = C xi (C = plunge_pitch, sectionPlungePitchBasis) the plunge/pitch forces A = C^T H C
+// give the modal ones H = C^-T A C^-1, the forces of harmonic motion q e^{i w t}; they are
+// stored as Gamma = [H, 0] (the q' columns zero: Gamma s = H q for s = [q; i w q]), and dGamma/dw
+// by finite differences of the table. plunge_pitch null (the wing): only gaf_table.csv files.
+// Throws std::invalid_argument naming the file and what is wrong.
+struct GafTableSource {
+  GafTable table;
+  std::string format;  // "modal" or "plunge-pitch"
+  std::vector<double> k;  // the reduced frequencies kept
+};
+GafTableSource readGafTables(const std::vector<std::string>& paths, double mach, const Eigen::MatrixXd* plunge_pitch);
+
 enum class TabulatedMethod { PK, G };
 const char* methodName(TabulatedMethod m);  // "p-k", "g"
 

@@ -236,6 +236,36 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
   io::writeSvgPlot(out_dir + "/root_locus.svg", panels);
 }
 
+// One tabulated method's root locus and flutter point in flutter.json ("classical"); with the
+// eigenvalue method's result, the difference of the flutter points.
+nlohmann::json tabulatedMethodJson(const LinearFlutterResult& rc, const LocusAxis& axis,
+                                   const LinearFlutterResult* eigenvalues) {
+  const std::string& P = axis.parameter;
+  nlohmann::json jm{{P + "_flutter", nullptr}, {"speed_index_flutter", nullptr}, {"omega_flutter_over_omega_alpha", nullptr}};
+  if (rc.flutter) {
+    jm[P + "_flutter"] = rc.flutter->qbar;
+    jm["speed_index_flutter"] = finiteOrNull(axis.speed_index(rc.flutter->qbar));
+    jm["omega_flutter_over_omega_alpha"] = rc.flutter->omega;
+    if (eigenvalues && eigenvalues->flutter)
+      jm["difference_from_eigenvalues"] = {{P, rc.flutter->qbar - eigenvalues->flutter->qbar},
+                                           {"omega_over_omega_alpha", rc.flutter->omega - eigenvalues->flutter->omega}};
+  }
+  if (!rc.failure.empty()) jm["failure"] = rc.failure;
+  jm["modes"] = nlohmann::json::array();
+  for (const auto& br : rc.branches) {
+    nlohmann::json b{{P, nlohmann::json::array()}, {"g", nlohmann::json::array()},
+                     {"sigma_over_omega_alpha", nlohmann::json::array()}, {"omega_over_omega_alpha", nlohmann::json::array()}};
+    for (const auto& p : br) {
+      b[P].push_back(p.qbar);
+      b["g"].push_back(2.0 * p.sigma / p.omega);
+      b["sigma_over_omega_alpha"].push_back(p.sigma);
+      b["omega_over_omega_alpha"].push_back(p.omega);
+    }
+    jm["modes"].push_back(b);
+  }
+  return jm;
+}
+
 // V-g and V-f (against the speed index, g = 2 sigma / omega) of every method on the same axes.
 void writeVg(const std::string& out_dir, const std::vector<std::pair<std::string, const LinearFlutterResult*>>& methods,
              const std::string& title, const LocusAxis& axis) {
@@ -441,7 +471,7 @@ template <int Dim> FlutterStructure<Dim> flutterStructure(const io::Case& c, con
     return sectionProblem<Dim>(disc.residual, disc.first_order, disc.mesh.block, disc.mesh.layout, steady, po);
   };
   if (c.flag("flutter.sensitivities")) f.parameters = sectionParameters(o.section, o.damping_ratio, mach);
-  if (!c.reals("flutter.gaf_reduced_frequencies").empty())
+  if (!c.reals("flutter.gaf_reduced_frequencies").empty() || !c.text("flutter.gaf_tables").empty())
     f.plunge_pitch = sectionPlungePitchBasis(o.section, c.real("flutter.gaf_pitch_axis"));
   return f;
 }
@@ -542,6 +572,105 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     io::writeJson(out_dir + "/flutter.json", s);
     return FlutterOutcome{{code, line}, s};
   };
+  // flutter.gaf_tables: the flutter engineer's methods on GAFs computed elsewhere (harmonic or pulse
+  // runs, another code), with no flow solve: only the structural rows come from the case.
+  if (!c.text("flutter.gaf_tables").empty()) {
+    if (!check_points.empty())
+      throw std::invalid_argument(fmt::format("{}: flutter.eigenvalue_checks needs the linearized system, and "
+                                              "flutter.gaf_tables replaces it by tables", c.source()));
+    if (!control.restart_dir.empty())
+      throw std::invalid_argument(fmt::format("{}: --restart continues a greedy reduced basis; with "
+                                              "flutter.gaf_tables there is none", c.source()));
+    const std::vector<std::string> files = c.resolvePathList("flutter.gaf_tables");
+    const GafTableSource src = readGafTables(files, mach, fs.plunge_pitch ? &*fs.plunge_pitch : nullptr);
+    const GafTable& table = src.table;
+    const auto modes = static_cast<std::size_t>(fs.family(qbar.front()).A.rows() / 2);
+    if (table.modeCount() != modes)
+      throw std::invalid_argument(fmt::format("{}: flutter.gaf_tables: {} holds {} modes, the case has {}",
+                                              c.source(), fmt::join(files, ", "), table.modeCount(), modes));
+    // The branches start at the wind-off frequencies, highest at the first point (omega c/a_inf ∝
+    // 1/sqrt(Qbar) for the section) and lowest at the last: refused before any work if the table does not
+    // reach them.
+    double w_lo = INFINITY, w_hi = 0.0;
+    for (double q : {qbar.front(), qbar.back()}) {
+      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(fs.family(q).A).eigenvalues();
+      for (Eigen::Index i = 0; i < ev.size(); ++i)
+        if (ev(i).imag() > 0) {
+          w_lo = std::min(w_lo, ev(i).imag());
+          w_hi = std::max(w_hi, ev(i).imag());
+        }
+    }
+    if (w_hi > table.omega.back() || w_lo < table.omega.front())
+      throw std::invalid_argument(fmt::format(
+          "{}: flutter.gaf_tables: the table covers k {:.5g} to {:.5g} (omega {:.5g} to {:.5g} c/a_inf at M {}), the "
+          "wind-off frequencies from {} {} to {} span k {:.5g} to {:.5g}: extend the table or narrow the root locus "
+          "({}_first, {}_last)", c.source(), src.k.front(), src.k.back(), table.omega.front(), table.omega.back(),
+          mach, L, qbar.front(), qbar.back(), w_lo / (2.0 * mach), w_hi / (2.0 * mach),
+          wing ? "flutter.q_ratio" : "flutter.qbar", wing ? "flutter.q_ratio" : "flutter.qbar"));
+    if (verbose)
+      fmt::print("GAF tables: {} ({} frequencies, k {:.4g} to {:.4g}); p-k and g over {} {} points ...\n",
+                 fmt::join(files, ", "), table.omega.size(), src.k.front(), src.k.back(), qbar.size(), L);
+    writeGafTable(out_dir + "/gaf_table.csv", table, mach);
+    LinearFlutterOptions co;
+    co.qbar = qbar;
+    co.reduced_model = false;
+    co.eigen.max_iterations = 200;  // linear convergence: the methods' forces are not analytic in lambda
+    co.stop_requested = [&] { return control.stop && control.stop->load() != 0; };
+    std::vector<LinearFlutterResult> results;
+    nlohmann::json jc{{"gaf_table", {{"files", files}, {"format", src.format}, {"points", table.omega.size()},
+                                      {"k_min", src.k.front()}, {"k_max", src.k.back()},
+                                      {"pitch_axis", src.format == "plunge-pitch" ? nlohmann::json(c.real("flutter.gaf_pitch_axis"))
+                                                                                  : nlohmann::json()}}}};
+    for (const TabulatedMethod method : {TabulatedMethod::PK, TabulatedMethod::G}) {
+      TabulatedAeroTransfer tm(table, method);
+      results.push_back(linearFlutter(tm, modes, fs.family, co, [&](const std::string& line) {
+        if (verbose) {
+          fmt::print("  {}: {}\n", methodName(method), line);
+          std::fflush(stdout);
+        }
+      }));
+      jc[methodName(method)] = tabulatedMethodJson(results.back(), axis, nullptr);
+      if (results.back().stopped) break;
+    }
+    const LinearFlutterResult& pk = results.front();
+    s["method"] = fmt::format("p-k (Hassig) on tabulated GAFs (flutter.gaf_tables), g (Chen) beside it; no flow solve; "
+                              "Newton per branch and {0}, Newton on Re lambda({0}) = 0 per crossing", L);
+    s["classical"] = jc;
+    nlohmann::json jm = tabulatedMethodJson(pk, axis, nullptr);
+    s["modes"] = jm["modes"];
+    s["crossings"] = nlohmann::json::array();
+    for (const auto& x : pk.crossings) s["crossings"].push_back(crossingJson(x, axis));
+    if (pk.flutter) {
+      s[P + "_flutter"] = pk.flutter->qbar;
+      s["speed_index_flutter"] = finiteOrNull(axis.speed_index(pk.flutter->qbar));
+      s["omega_flutter_over_omega_alpha"] = pk.flutter->omega;
+      s["flutter_mode"] = pk.flutter->branch + 1;
+    }
+    const std::string title = std::filesystem::path(c.source()).stem().string() + fmt::format(" M {}, GAF tables", mach);
+    writeLocus(out_dir, pk, title, axis);
+    if (results.size() == 2) writeVg(out_dir, {{"p-k", &results[0]}, {"g", &results[1]}}, title, axis);
+    if (std::any_of(results.begin(), results.end(), [](const LinearFlutterResult& x) { return x.stopped; })) {
+      s["stopped"] = "signal";
+      return finish(130, fmt::format("{}: M {}: stopped by a signal (the root locus so far is in {})", c.source(), mach,
+                                     out_dir));
+    }
+    for (std::size_t i = 0; i < results.size(); ++i)
+      if (!results[i].failure.empty()) {
+        s["failure"] = fmt::format("{} method: {}", i == 0 ? "p-k" : "g", results[i].failure);
+        return finish(2, fmt::format("{}: M {}: {} method on the GAF tables: {} (the root locus so far is in {})",
+                                     c.source(), mach, i == 0 ? "p-k" : "g", results[i].failure, out_dir));
+      }
+    std::string line = fmt::format("{}: M {}: p-k on the GAF tables: ", c.source(), mach);
+    if (pk.flutter)
+      line += fmt::format("flutter at {} = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}; g method "
+                          "{}", L, pk.flutter->qbar, axis.speed_index(pk.flutter->qbar), pk.flutter->omega,
+                          pk.flutter->branch + 1,
+                          results[1].flutter ? fmt::format("{:.5f}", results[1].flutter->qbar) : std::string("none"));
+    else
+      line += fmt::format("no flutter onset for {} {:.6g} to {:.6g}", L, qbar.front(), qbar.back());
+    line += fmt::format(" ({:.1f} s); results in {}", since(t_start), out_dir);
+    return finish(0, line);
+  }
   const std::string solver_key = c.text("flutter.linear_solver");
   const bool iterative_solves = solver_key == "iterative" || (solver_key == "auto" && Dim == 3);
   const std::string basis_key = c.text("flutter.reduced_basis");
@@ -899,30 +1028,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
       TabulatedAeroTransfer tm(table, method);
       classical.push_back(linearFlutter(tm, linear.modeCount(), family, co));
       const auto& rc = classical.back();
-      nlohmann::json jm{{P + "_flutter", nullptr}, {"speed_index_flutter", nullptr}, {"omega_flutter_over_omega_alpha", nullptr}};
-      if (rc.flutter) {
-        jm[P + "_flutter"] = rc.flutter->qbar;
-        jm["speed_index_flutter"] = finiteOrNull(axis.speed_index(rc.flutter->qbar));
-        jm["omega_flutter_over_omega_alpha"] = rc.flutter->omega;
-        if (r.flutter) {
-          jm["difference_from_eigenvalues"] = {{P, rc.flutter->qbar - r.flutter->qbar},
-                                               {"omega_over_omega_alpha", rc.flutter->omega - r.flutter->omega}};
-        }
-      }
-      if (!rc.failure.empty()) jm["failure"] = rc.failure;
-      jm["modes"] = nlohmann::json::array();
-      for (const auto& br : rc.branches) {
-        nlohmann::json b{{P, nlohmann::json::array()}, {"g", nlohmann::json::array()},
-                         {"sigma_over_omega_alpha", nlohmann::json::array()}, {"omega_over_omega_alpha", nlohmann::json::array()}};
-        for (const auto& p : br) {
-          b[P].push_back(p.qbar);
-          b["g"].push_back(2.0 * p.sigma / p.omega);
-          b["sigma_over_omega_alpha"].push_back(p.sigma);
-          b["omega_over_omega_alpha"].push_back(p.omega);
-        }
-        jm["modes"].push_back(b);
-      }
-      jc[methodName(method)] = jm;
+      jc[methodName(method)] = tabulatedMethodJson(rc, axis, &r);
       if (verbose && rc.flutter)
         fmt::print("{} method on the tabulated GAFs ({} frequencies): flutter at {} {:.6f}, w/w_a {:.6f} "
                    "({:+.1e}, {:+.1e} from the eigenvalues)\n", methodName(method), points, L, rc.flutter->qbar,

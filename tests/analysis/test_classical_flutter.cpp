@@ -91,6 +91,64 @@ BOOST_AUTO_TEST_CASE(table_round_trip_and_bad_tables) {
   std::filesystem::remove_all(dir);
 }
 
+// Plunge/pitch tables (the forced and pulse analyses' A_ij) become Gamma in the modes: with q = C xi,
+// A = C^T H C, so reading must give H = C^-T A C^-1 back in Gamma's q columns, zeros in its q'
+// columns, at omega = 2 M k; two files are merged on the reduced frequencies both modes have.
+BOOST_AUTO_TEST_CASE(plunge_pitch_tables_become_modal_gafs) {
+  Eigen::MatrixXd C(2, 2);
+  C << 0.7, -1.3, 0.4, 2.1;
+  auto modal = [](double k) {
+    Eigen::Matrix2cd H;
+    H << Complex(1.0, k), Complex(2.0, -0.5 * k), Complex(0.5, k * k), Complex(-0.3, -k);
+    return H;
+  };
+  const auto dir = std::filesystem::temp_directory_path() / "aeromol_plunge_pitch_test";
+  std::filesystem::create_directories(dir);
+  {
+    // plunge at k = 0, 0.1, ..., 0.9; pitch at 0, 0.2, ..., 1.0: common 0, 0.2, 0.4, 0.6, 0.8
+    std::ofstream plunge(dir / "transfer_plunge.csv"), pitch(dir / "x_pitch_run.csv");
+    for (auto* f : {&plunge, &pitch}) *f << "k,A1j_re,A1j_im,A2j_re,A2j_im,input_magnitude\n";
+    for (int i = 0; i <= 10; ++i) {
+      const double k = 0.1 * i;
+      const Eigen::Matrix2cd A = C.transpose().cast<Complex>() * modal(k) * C.cast<Complex>();
+      for (int mode = 0; mode < 2; ++mode) {
+        if ((mode == 0 && i == 10) || (mode == 1 && i % 2)) continue;
+        (mode == 0 ? plunge : pitch) << k << "," << A(0, mode).real() << "," << A(0, mode).imag() << ","
+                                     << A(1, mode).real() << "," << A(1, mode).imag() << ",1\n";
+      }
+    }
+  }
+  const auto src = analysis::readGafTables({(dir / "transfer_plunge.csv").string(), (dir / "x_pitch_run.csv").string()},
+                                           0.8, &C);
+  BOOST_TEST(src.format == "plunge-pitch");
+  BOOST_TEST_REQUIRE(src.k.size() == 5u);
+  BOOST_TEST(src.table.dgamma.empty());
+  for (std::size_t n = 0; n < src.k.size(); ++n) {
+    BOOST_TEST(std::abs(src.k[n] - 0.2 * static_cast<double>(n)) < 1e-12);
+    BOOST_TEST(std::abs(src.table.omega[n] - 1.6 * src.k[n]) < 1e-12);
+    const Eigen::MatrixXcd& g = src.table.gamma[n];
+    BOOST_TEST_REQUIRE(g.rows() == 2);
+    BOOST_TEST_REQUIRE(g.cols() == 4);
+    BOOST_TEST((g.leftCols(2) - modal(src.k[n])).norm() < 1e-9);
+    BOOST_TEST(g.rightCols(2).norm() == 0.0);
+  }
+  // The wing (no plunge/pitch basis) reads only tables of its own modes; fewer than four common
+  // frequencies are refused; so is a file of neither mode.
+  BOOST_CHECK_THROW(analysis::readGafTables({(dir / "transfer_plunge.csv").string()}, 0.8, nullptr),
+                    std::invalid_argument);
+  try {
+    analysis::readGafTables({(dir / "transfer_plunge.csv").string()}, 0.8, &C);
+    BOOST_FAIL("plunge alone must be refused");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()).find("at least 4") != std::string::npos, e.what());
+  }
+  std::filesystem::copy_file(dir / "x_pitch_run.csv", dir / "other.csv");
+  BOOST_CHECK_THROW(analysis::readGafTables({(dir / "transfer_plunge.csv").string(), (dir / "other.csv").string()},
+                                            0.8, &C),
+                    std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(pk_and_g_flutter_points_are_the_eigenvalue_methods) {
   const Synthetic s;
   auto lin = s.linearized(0.5);

@@ -993,6 +993,95 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
   BOOST_TEST(readJson(sout / "flutter.json")["stopped"].get<std::string>() == "signal");
 }
 
+// `aeromol flutter` with flutter.gaf_tables: the p-k and g methods on GAF tables alone (no flow
+// solve). The linear analysis' own plunge/pitch GAFs, tabulated at 100 reduced frequencies, give its
+// flutter point back to the table's interpolation error (measured on 41x13: 9e-6 in Qbar, 5e-6 in
+// omega); the same table split into a pulse run's two transfer files, and the modal gaf_table.csv
+// written by the run, give the same point. Tables that cannot be used are refused in one line.
+BOOST_AUTO_TEST_CASE(flutter_on_gaf_tables_reproduces_the_eigenvalue_flutter_point) {
+  TempDir dir;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  std::string k_list;
+  for (int i = 1; i <= 100; ++i) {
+    std::ostringstream k;
+    k << (i > 1 ? "," : "") << 0.015 * i;
+    k_list += k.str();
+  }
+  const std::vector<std::string> small = {"mesh.ni=41", "mesh.nj=13", "flutter.qbar_first=0.3",
+                                          "flutter.arnoldi_check=false", "flutter.sensitivities=false"};
+  std::vector<std::string> sets = small;
+  sets.push_back("flutter.gaf_reduced_frequencies=" + k_list);
+  const fs::path lin = dir.path / "linear";
+  const Result r = run(dir, withSets({"flutter", isogai, "-q", "--out", lin.string()}, sets));
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto jl = readJson(lin / "flutter.json");
+  BOOST_TEST_REQUIRE(jl["qbar_flutter"].is_number());
+  const double q_eig = jl["qbar_flutter"].get<double>(), w_eig = jl["omega_flutter_over_omega_alpha"].get<double>();
+
+  auto tables = [&](const std::string& name, const std::string& files, std::vector<std::string> extra = {}) {
+    std::vector<std::string> t = small;
+    t.push_back("flutter.gaf_tables=" + files);
+    t.insert(t.end(), extra.begin(), extra.end());
+    return run(dir, withSets({"flutter", isogai, "-q", "--out", (dir.path / name).string()}, t));
+  };
+  const Result pp = tables("plunge_pitch", (lin / "gaf_plunge_pitch.csv").string());
+  BOOST_TEST_REQUIRE(pp.code == 0, pp.err);
+  const auto jt = readJson(dir.path / "plunge_pitch" / "flutter.json");
+  BOOST_TEST_REQUIRE(jt["qbar_flutter"].is_number());
+  const double q_tab = jt["qbar_flutter"].get<double>(), w_tab = jt["omega_flutter_over_omega_alpha"].get<double>();
+  BOOST_TEST(std::abs(q_tab - q_eig) < 1e-4, q_tab << " vs eigenvalues " << q_eig);
+  BOOST_TEST(std::abs(w_tab - w_eig) < 1e-4, w_tab << " vs eigenvalues " << w_eig);
+  BOOST_TEST(std::abs(jt["classical"]["g"]["qbar_flutter"].get<double>() - q_tab) < 1e-6);
+  BOOST_TEST(jt["classical"]["gaf_table"]["points"].get<int>() == 100);
+  BOOST_TEST(jt["classical"]["gaf_table"]["format"].get<std::string>() == "plunge-pitch");
+  for (const char* f : {"root_locus.csv", "root_locus.svg", "vg.csv", "vg.svg", "gaf_table.csv"})
+    BOOST_TEST(fs::exists(dir.path / "plunge_pitch" / f), f);
+  BOOST_TEST(!fs::exists(dir.path / "plunge_pitch" / "state.bin"));  // no flow solve
+
+  // The same rows as a pulse run's two transfer files (no mode column: the mode from the name).
+  {
+    std::ifstream in(lin / "gaf_plunge_pitch.csv");
+    std::string line;
+    std::getline(in, line);
+    std::ofstream plunge(dir.path / "transfer_plunge.csv"), pitch(dir.path / "transfer_pitch.csv"),
+        unnamed(dir.path / "transfer.csv");
+    for (auto* o : {&plunge, &pitch, &unnamed}) *o << "k,A1j_re,A1j_im,A2j_re,A2j_im,input_magnitude\n";
+    while (std::getline(in, line)) {
+      std::vector<std::string> v;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
+      const std::string row = v[0] + "," + v[2] + "," + v[3] + "," + v[4] + "," + v[5] + ",1\n";
+      (std::stod(v[1]) == 1.0 ? plunge : pitch) << row;
+      unnamed << row;
+    }
+  }
+  const Result tr = tables("transfer", (dir.path / "transfer_plunge.csv").string() + ", " +
+                                           (dir.path / "transfer_pitch.csv").string());
+  BOOST_TEST_REQUIRE(tr.code == 0, tr.err);
+  BOOST_TEST(readJson(dir.path / "transfer" / "flutter.json")["qbar_flutter"].get<double>() == q_tab);
+  const Result modal = tables("modal", (dir.path / "plunge_pitch" / "gaf_table.csv").string());
+  BOOST_TEST_REQUIRE(modal.code == 0, modal.err);
+  BOOST_TEST(std::abs(readJson(dir.path / "modal" / "flutter.json")["qbar_flutter"].get<double>() - q_tab) < 1e-9);
+
+  // Refused in one line, exit 1: a table that does not reach the branches' frequencies (mode 2
+  // starts at k 2.19 at Qbar 0.1), a file that is no GAF table, a transfer file of no named mode,
+  // a frequency given twice, the eigenvalue checks (they need the linearized system).
+  const std::string pp_file = (lin / "gaf_plunge_pitch.csv").string();
+  const std::vector<std::pair<Result, std::string>> refused{
+      {tables("range", pp_file, {"flutter.qbar_first=0.1"}), "flutter.qbar_first"},
+      {tables("not_a_table", (lin / "root_locus.csv").string()), "root_locus.csv"},
+      {tables("unnamed", (dir.path / "transfer_plunge.csv").string() + "," + (dir.path / "transfer.csv").string()),
+       "transfer.csv"},
+      {tables("twice", pp_file + "," + pp_file), "also in"},
+      {tables("checks", pp_file, {"flutter.eigenvalue_checks=0.5"}), "flutter.eigenvalue_checks"},
+      {tables("missing", (dir.path / "none.csv").string()), "none.csv"}};
+  for (const auto& [res, word] : refused) {
+    checkOneLineError(res);
+    BOOST_TEST(res.code == 1, res.err);
+    BOOST_TEST(res.err.find(word) != std::string::npos, res.err);
+  }
+}
+
 // A wing sweep over Q/Q_ref (--q-ratio): one directory per point named by it, the case's
 // wing.q_ratio set per point, V* per point in sweep.json, q1 as the signal; --qbar and --q-ratio
 // exclude each other, and one of them is needed.

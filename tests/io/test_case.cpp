@@ -599,6 +599,15 @@ BOOST_AUTO_TEST_CASE(files_and_paths) {
   BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file=/abs/grid.x"}).resolvePath("mesh.file") == "/abs/grid.x");
   // A relative path from the command line is the working directory's, as the shell's own paths.
   BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file=grids/other.x"}).resolvePath("mesh.file") == "grids/other.x");
+  const std::string listed = dir.write("listed.toml", "[flutter]\ngaf_tables = \"a.csv, /abs/b.csv,,\"\n");
+  const auto paths = aeromol::analysis::readCase(listed).resolvePathList("flutter.gaf_tables");
+  BOOST_TEST_REQUIRE(paths.size() == 2u);
+  BOOST_TEST(paths[0] == (dir.path / "a.csv").string());
+  BOOST_TEST(paths[1] == "/abs/b.csv");
+  const auto typed = aeromol::analysis::readCase(listed, {"flutter.gaf_tables=x/a.csv,b.csv"}).resolvePathList("flutter.gaf_tables");
+  BOOST_TEST_REQUIRE(typed.size() == 2u);
+  BOOST_TEST(typed[0] == "x/a.csv");
+  BOOST_TEST(typed[1] == "b.csv");
   BOOST_TEST(aeromol::analysis::readCase(path, {"mesh.file="}).resolvePath("mesh.file").empty());
   BOOST_TEST(aeromol::analysis::readCaseString("[mesh]\nfile = \"g.x\"\n", "mem").resolvePath("mesh.file") == "g.x");
 
