@@ -86,6 +86,15 @@ add_test(NAME verification_linear_flutter_far_field_sponge
           --distances 15,20,25,30,35,40,45,50,60,70,80,100 --normal-max-spacing 1 --sponge-fraction 0.5
           --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_capped_159x49.csv)
 set_tests_properties(verification_linear_flutter_far_field_sponge PROPERTIES LABELS verification TIMEOUT 14400)
+# The same layer from 100 to 400 chords, by the iterative path (GMRES and the greedy basis; the
+# 100-chord point equals the direct path's to 1e-7), drawn beside the direct path's 15-100 chords.
+add_test(NAME verification_linear_flutter_far_field_sponge_large
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_sponge_large 159 49
+          --distances 100,150,200,300,400 --normal-max-spacing 1 --sponge-fraction 0.5 --linear-solver iterative
+          --qbar-range 0.35,0.55
+          --compare ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/reference/far_field_sponge_159x49.csv)
+set_tests_properties(verification_linear_flutter_far_field_sponge_large PROPERTIES LABELS verification TIMEOUT 10800)
 # The linear mode-1 eigenvalue at Qbar 0.5 against time marching with the far field at 100 chords
 # (item 6's second time-marching check; the first is at 20 chords), from the committed transient
 # (with --run it reruns the analysis and the 3000-step transient, about 25 min on one core).

@@ -4,7 +4,8 @@
 usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30,50,100]
                     [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
                     [--wake-max-spacing H] [--normal-max-spacing H]
-                    [--sponge-fraction F [--sponge-strength S]]
+                    [--sponge-fraction F [--sponge-strength S]] [--linear-solver iterative]
+                    [--qbar-range FIRST,LAST]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -29,6 +30,13 @@ chords at 100), coarser than the upstream acoustic wavelength at the flutter fre
 (scheme.sponge_length = F D, relaxation rate scheme.sponge_strength = S a_inf/chord at the
 boundary, quadratic ramp): it damps the outgoing acoustic waves and the shed wake before they
 reach the characteristic far field, which reflects both partly.
+`--linear-solver iterative` solves the shifted systems by GMRES with the greedy reduced basis
+(flutter.linear_solver), the wing's path: 6-10 times faster on these meshes, the same flutter point
+(at 100 chords with the sponge: 0.4561824 against 0.4561824 with the direct path's moments model).
+`--qbar-range FIRST,LAST` limits the root locus (flutter.qbar_first/last) to the flutter point's
+neighbourhood; Qbar 0.5 must be inside it. On the 300- and 400-chord meshes the greedy basis over
+the whole default range 0.1-1.0 did not converge at its ends in 37-49 solves (one GMRES solve
+stopped at a relative residual of 0.087); over 0.35-0.55 it needs 27-28.
 Writes OUT_DIR/far_field.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 against D,
 and an extrapolation to D -> infinity from the three largest D, assuming an error c D^-p."""
 import csv, json, math, os, subprocess, sys
@@ -130,7 +138,8 @@ def option(name, default):
 
 def main():
     values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing",
-                                        "--normal-max-spacing", "--sponge-fraction", "--sponge-strength")}
+                                        "--normal-max-spacing", "--sponge-fraction", "--sponge-strength",
+                                        "--linear-solver", "--qbar-range")}
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
     far_field = option("--far-field", "free-stream")
@@ -139,6 +148,8 @@ def main():
     normal_cap = float(option("--normal-max-spacing", "0"))
     sponge_fraction = float(option("--sponge-fraction", "0"))
     sponge_strength = float(option("--sponge-strength", "0.5"))
+    linear_solver = option("--linear-solver", "auto")
+    qbar_range = option("--qbar-range", None)
     exe, src, out = args[:3]
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
@@ -148,7 +159,11 @@ def main():
     airfoil_points = 2 * int(0.35 * ni) + 1  # mesh.airfoil_points' default for NI
     common = ["--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
               "--set", "flutter.classical=false", "--set", "steady.residual_drop=8",
-              "--set", "steady.max_iterations=2000", "--set", f"scheme.far_field={far_field}"]
+              "--set", "steady.max_iterations=2000", "--set", f"scheme.far_field={far_field}",
+              "--set", f"flutter.linear_solver={linear_solver}"]
+    if qbar_range:
+        first, last = qbar_range.split(",")
+        common += ["--set", f"flutter.qbar_first={first}", "--set", f"flutter.qbar_last={last}"]
     runs = []
     for d in distances:
         if normal_cap > 0:
@@ -163,7 +178,9 @@ def main():
         ni_d = wake_points(airfoil_points, d, wake_cap) if wake_cap > 0 else ni
         tag = (f"D{d:g}_nj{nj_d}" + (f"_ni{ni_d}_wake{wake_cap:g}" if wake_cap > 0 else "")
                + (f"_normal{normal_cap:g}" if normal_cap > 0 else "")
-               + (f"_sponge{sponge_fraction:g}x{sponge_strength:g}" if sponge_fraction > 0 else ""))
+               + (f"_sponge{sponge_fraction:g}x{sponge_strength:g}" if sponge_fraction > 0 else "")
+               + (f"_{linear_solver}" if linear_solver != "auto" else "")
+               + (f"_q{qbar_range.replace(',', '-')}" if qbar_range else ""))
         normal = ["--set", f"mesh.normal_max_spacing={normal_cap!r}"] if normal_cap > 0 else []
         sponge_length = sponge_fraction * d
         if sponge_fraction > 0:
@@ -176,7 +193,7 @@ def main():
         rows.append({"kind": kind, "far_field": far_field, "far_field_chords": d, "ni": ni_d, "nj": nj_d,
                      "wake_max_spacing": wake_cap, "normal_max_spacing": normal_cap,
                      "sponge_length": sponge_length, "sponge_strength": sponge_strength if sponge_fraction > 0 else 0.0,
-                     "cells": s["mesh"]["cells"],
+                     "cells": s["mesh"]["cells"], "linear_solver": s.get("statistics", {}).get("linear_solver"),
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
@@ -210,7 +227,8 @@ def main():
     wake_label = lambda cap: f", wake steps <= {cap:g}" if cap > 0 else ", geometric wake"
     normal_label = lambda cap: f", outward steps <= {cap:g}" if cap > 0 else ""
     sponge_label = lambda frac, sig: f", sponge outer {frac:g} D, sigma {sig:g}" if frac > 0 else ""
-    own = f"{far_field}{wake_label(wake_cap)}{normal_label(normal_cap)}{sponge_label(sponge_fraction, sponge_strength)}"
+    own = (f"{far_field}{wake_label(wake_cap)}{normal_label(normal_cap)}{sponge_label(sponge_fraction, sponge_strength)}"
+           + (f", {linear_solver} solves" if linear_solver != "auto" else ""))
     ax[0].plot(x, [r["qbar_flutter"] for r in kept], "o-", label=f"{own}: near-wall mesh kept (j-lines added)")
     ax[1].plot(x, [r["sigma1_at_qbar_0.5"] for r in kept], "o-", label=f"{own}: near-wall mesh kept")
     same = [r for r in rows if r["kind"] == "same nj"]
