@@ -236,6 +236,21 @@ void writeLocus(const std::string& out_dir, const LinearFlutterResult& r, const 
   io::writeSvgPlot(out_dir + "/root_locus.svg", panels);
 }
 
+// The lowest and highest wind-off frequency (flow units) over the root locus: the structural
+// frequencies ∝ 1/sqrt(Qbar) at a fixed Mach number, so the ends of the locus bound them.
+std::pair<double, double> windOffFrequencyRange(const StructuralFamily& family, const std::vector<double>& qbar) {
+  double lo = INFINITY, hi = 0.0;
+  for (double q : {qbar.front(), qbar.back()}) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(family(q).A).eigenvalues();
+    for (Eigen::Index i = 0; i < ev.size(); ++i)
+      if (ev(i).imag() > 0) {
+        lo = std::min(lo, ev(i).imag());
+        hi = std::max(hi, ev(i).imag());
+      }
+  }
+  return {lo, hi};
+}
+
 // One tabulated method's root locus and flutter point in flutter.json ("classical"); with the
 // eigenvalue method's result, the difference of the flutter points.
 nlohmann::json tabulatedMethodJson(const LinearFlutterResult& rc, const LocusAxis& axis,
@@ -591,15 +606,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     // The branches start at the wind-off frequencies, highest at the first point (omega c/a_inf ∝
     // 1/sqrt(Qbar) for the section) and lowest at the last: refused before any work if the table does not
     // reach them.
-    double w_lo = INFINITY, w_hi = 0.0;
-    for (double q : {qbar.front(), qbar.back()}) {
-      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(fs.family(q).A).eigenvalues();
-      for (Eigen::Index i = 0; i < ev.size(); ++i)
-        if (ev(i).imag() > 0) {
-          w_lo = std::min(w_lo, ev(i).imag());
-          w_hi = std::max(w_hi, ev(i).imag());
-        }
-    }
+    const auto [w_lo, w_hi] = windOffFrequencyRange(fs.family, qbar);
     if (w_hi > table.omega.back() || w_lo < table.omega.front())
       throw std::invalid_argument(fmt::format(
           "{}: flutter.gaf_tables: the table covers k {:.5g} to {:.5g} (omega {:.5g} to {:.5g} c/a_inf at M {}), the "
@@ -1006,11 +1013,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   // The classical methods on the linear frequency-domain GAFs tabulated from the same model.
   if (c.flag("flutter.classical")) {
     const auto t_classical = Clock::now();
-    double w_max = 0.0;
-    for (double q : {qbar.front(), qbar.back()}) {
-      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(family(q).A).eigenvalues();
-      for (Eigen::Index i = 0; i < ev.size(); ++i) w_max = std::max(w_max, ev(i).imag());
-    }
+    const double w_max = windOffFrequencyRange(family, qbar).second;
     const auto points = static_cast<std::size_t>(c.integer("flutter.gaf_points"));
     std::vector<double> omega;
     for (std::size_t k = 0; k < points; ++k)

@@ -632,8 +632,7 @@ void Case::set(const std::string& key, Value v) {
   }
 }
 
-std::string Case::resolvePath(const std::string& key) const {
-  const std::string& value = text(key);
+std::string Case::resolvePathValue(const std::string& key, const std::string& value) const {
   if (value.empty()) return value;
   const std::filesystem::path p(value);
   // A path typed on the command line means what the shell around it means: the working directory.
@@ -641,16 +640,15 @@ std::string Case::resolvePath(const std::string& key) const {
   return (std::filesystem::path(base_dir_) / p).lexically_normal().string();
 }
 
+std::string Case::resolvePath(const std::string& key) const { return resolvePathValue(key, text(key)); }
+
 std::vector<std::string> Case::resolvePathList(const std::string& key) const {
   std::vector<std::string> out;
   std::stringstream list(text(key));
   for (std::string item; std::getline(list, item, ',');) {
     const auto first = item.find_first_not_of(" \t");
     if (first == std::string::npos) continue;
-    item = item.substr(first, item.find_last_not_of(" \t") - first + 1);
-    const std::filesystem::path p(item);
-    const bool as_is = p.is_absolute() || base_dir_.empty() || values_.at(key).origin == Origin::Override;
-    out.push_back(as_is ? item : (std::filesystem::path(base_dir_) / p).lexically_normal().string());
+    out.push_back(resolvePathValue(key, item.substr(first, item.find_last_not_of(" \t") - first + 1)));
   }
   return out;
 }

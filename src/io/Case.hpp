@@ -216,6 +216,8 @@ private:
   const Schema* schema_;
   std::string source_;
   std::string base_dir_;
+  // `value` (one path of `key`) resolved as resolvePath describes.
+  std::string resolvePathValue(const std::string& key, const std::string& value) const;
   std::map<std::string, Entry> values_;
 };
 
