@@ -251,15 +251,17 @@ private:
   std::unique_ptr<WoodburySolver> woodbury_;
 };
 
-namespace {
-
 // The block ILU of the iterative solves, for either block size and storage precision.
-struct ComplexIlu {
+struct detail::ComplexIlu {
   virtual ~ComplexIlu() = default;
   virtual void factorize(const std::function<Complex(std::size_t)>& entry) = 0;
   virtual void solve(const Complex* r, Complex* z) const = 0;
   virtual std::size_t blockNonzeros() const = 0;
 };
+
+namespace {
+
+using detail::ComplexIlu;
 
 template <int B, class Storage> struct ComplexIluOf final : ComplexIlu {
   time::BlockIlu<B, Complex, Storage> ilu;
@@ -302,11 +304,13 @@ public:
         v += lambda + (o.preconditioner_shift.empty() ? 0.0 : o.preconditioner_shift[o.cell_order[i / o.block]]);
       return v;
     };
-    ilu_ = makeIlu(o.block, o.single_precision_preconditioner, P, o.cells, o.fill_level);
+    ilu_ = s.takeIlu();
     ilu_->factorize(entry);
     s.lu_nonzeros_ = static_cast<long>(ilu_->blockNonzeros()) * o.block * o.block;
     ++s.factorizations_;
   }
+
+  ~IterativeSolver() override { s_.returnIlu(std::move(ilu_)); }
 
   void solve(Complex* X, std::size_t cols, const Complex* guess = nullptr) const override {
     const int n = static_cast<int>(cols);
@@ -453,6 +457,25 @@ private:
   Complex lambda_;
   std::unique_ptr<ComplexIlu> ilu_;
 };
+
+std::unique_ptr<detail::ComplexIlu> LinearizedAeroelasticSystem::takeIlu() const {
+  {
+    const std::lock_guard<std::mutex> lock(ilu_pool_mutex_);
+    if (!ilu_pool_.empty()) {
+      auto ilu = std::move(ilu_pool_.back());
+      ilu_pool_.pop_back();
+      return ilu;
+    }
+  }
+  const auto& o = shifted_;
+  return makeIlu(o.block, o.single_precision_preconditioner, ilu_pattern_, o.cells, o.fill_level);
+}
+
+void LinearizedAeroelasticSystem::returnIlu(std::unique_ptr<detail::ComplexIlu> ilu) const {
+  if (!ilu) return;
+  const std::lock_guard<std::mutex> lock(ilu_pool_mutex_);
+  ilu_pool_.push_back(std::move(ilu));
+}
 
 std::unique_ptr<LinearizedAeroelasticSystem::ShiftedSolver> LinearizedAeroelasticSystem::shiftedSolver(
     Complex lambda) const {

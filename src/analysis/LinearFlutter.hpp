@@ -31,11 +31,16 @@
 #include <complex>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace aeromol::analysis {
+
+namespace detail {
+struct ComplexIlu;  // the block ILU of the iterative shifted solves (LinearFlutter.cpp)
+}
 
 using Complex = std::complex<double>;
 
@@ -188,6 +193,13 @@ private:
   // preconditioner_values, in those.
   time::CsrPattern ilu_pattern_;
   std::vector<std::int64_t> ilu_source_;
+  // ILU objects of finished solves, kept for the next ones: the symbolic ILU(k) and the factors'
+  // storage are the same at every shift, only the values change (one object per concurrent solve;
+  // building them anew cost 16 % of the 2-D root locus, mostly the allocation's page faults).
+  std::unique_ptr<detail::ComplexIlu> takeIlu() const;
+  void returnIlu(std::unique_ptr<detail::ComplexIlu> ilu) const;
+  mutable std::mutex ilu_pool_mutex_;
+  mutable std::vector<std::unique_ptr<detail::ComplexIlu>> ilu_pool_;
   mutable std::atomic<long> factorizations_{0}, lu_nonzeros_{0};
   mutable std::atomic<long> krylov_solves_{0}, krylov_iterations_{0};
   mutable std::atomic<long long> worst_residual_bits_{0};  // the worst residual's double bits (>= 0)
