@@ -129,7 +129,7 @@ def main():
 
     # The coarse mesh at every test condition and, where run, the paper's 193x33x41 mesh.
     series = [(boundary(opts.get("--boundary", os.path.join(ref, "coarse_boundary"))), "97x17x21", "o-", "C0"),
-              (boundary(opts.get("--paper", os.path.join(ref, "paper_mesh"))), "193x33x41 (paper's mesh)", "D", "C3")]
+              (boundary(opts.get("--paper", os.path.join(ref, "paper_mesh"))), "193x33x41 (paper's mesh)", "D-", "C3")]
     if series[0][0]:
         print(f"{'mesh':>10} {'M':>6} {'V* lin':>8} {'V* exp':>8} {'w_f/w_a lin':>12} {'w_f/w_a exp':>12} {'Q/Q_exp':>8}")
         for pts, label, _, _ in series:
@@ -145,6 +145,9 @@ def main():
                 if pts:
                     ax[0].plot([p[0] for p in pts], [p[1] for p in pts], mk, color=c, label=f"aeromol, linearized, {label}")
                     ax[1].plot([p[0] for p in pts], [p[2] for p in pts], mk, color=c, label=f"aeromol, linearized, {label}")
+            # The paper's M 0.9 point: flutter at 0.92 Q_exp, i.e. V* = 0.3700 sqrt(0.92) (V* ~ sqrt(Q)).
+            ax[0].plot([0.901], [V_EXP * Q_PAPER ** 0.5], "v", color="C2", ms=8,
+                       label=f"the paper (CFL3D STM, 193x33x41): {Q_PAPER} Q_exp")
             ax[0].set_ylabel("flutter speed index V*")
             ax[1].set_ylabel("omega_f / omega_alpha")
             for a in ax:
