@@ -30,6 +30,10 @@ namespace aeromol::analysis {
 
 namespace {
 
+// Largest relative residual of the reduced model along the GAF table's frequencies before the
+// table is reported as not trustworthy away from the root locus (the moments model: <= 2e-7).
+constexpr double kGafTableResidualLimit = 1e-3;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -830,6 +834,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     }
   });
   const double locus_seconds = since(t_locus);
+  linear.releasePreconditioners();  // the locus' ILUs (GBs on the wing) are not needed after it
   const bool greedy_rounds = r.reduced && (lo.basis == LinearFlutterOptions::Basis::greedy ||
                                            std::isfinite(lo.moments_residual_tolerance));
   if (greedy_rounds && !r.greedy_converged && !r.stopped && r.failure.empty())
@@ -1027,6 +1032,32 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     std::vector<LinearFlutterResult> classical;
     nlohmann::json jc{{"gaf_table", {{"points", points}, {"omega_max_flow_units", omega.back()},
                                       {"k_max", omega.back() / (2.0 * mach)}, {"source", r.reduced ? "reduced model" : "full model"}}}};
+    if (r.reduced) {
+      // The reduced model is exact only where its basis was built (the greedy basis: along the
+      // root-locus eigenvectors alone), so its relative residual in the full flow system for every
+      // unit modal direction, at 16 of the table's non-zero frequencies, says how far the table
+      // holds. On 41x13 the moments model reaches 2e-7 there, the greedy one 5e-2 to 2: its table
+      // was 15-30 % of max|Gamma| off the moments model's (docs/linear-flutter.md).
+      const auto m2 = static_cast<Eigen::Index>(2 * linear.modeCount());
+      const Eigen::MatrixXcd directions = Eigen::MatrixXcd::Identity(m2, m2);
+      const std::size_t samples = std::min<std::size_t>(16, points - 1);
+      std::vector<double> w_s, res_s;
+      for (std::size_t i = 1; i <= samples; ++i) {
+        const double w = omega[i * (points - 1) / samples];
+        w_s.push_back(w);
+        res_s.push_back(r.reduced->residuals(Complex(0.0, w), directions).maxCoeff());
+      }
+      const auto worst = static_cast<std::size_t>(std::max_element(res_s.begin(), res_s.end()) - res_s.begin());
+      jc["gaf_table"]["model_residual"] = {{"omega_flow_units", w_s}, {"max_over_directions", res_s},
+                                           {"max", res_s[worst]}};
+      if (res_s[worst] > kGafTableResidualLimit)
+        fmt::print(stderr, "{}: M {}: warning: gaf_table.csv comes from the reduced model ({} basis), whose relative "
+                   "residual in the full flow system reaches {:.1e} at omega {:.4g} (flow units): the table, and "
+                   "p-k and g on it, hold only near the root-locus eigenvalues (flutter.reduced_basis = "
+                   "\"moments\" with flutter.linear_solver = \"direct\" tabulates the whole axis)\n",
+                   c.source(), mach, lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy" : "moments",
+                   res_s[worst], w_s[worst]);
+    }
     for (const TabulatedMethod method : {TabulatedMethod::PK, TabulatedMethod::G}) {
       TabulatedAeroTransfer tm(table, method);
       classical.push_back(linearFlutter(tm, linear.modeCount(), family, co));

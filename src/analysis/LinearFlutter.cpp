@@ -471,6 +471,11 @@ std::unique_ptr<detail::ComplexIlu> LinearizedAeroelasticSystem::takeIlu() const
   return makeIlu(o.block, o.single_precision_preconditioner, ilu_pattern_, o.cells, o.fill_level);
 }
 
+void LinearizedAeroelasticSystem::releasePreconditioners() {
+  const std::lock_guard<std::mutex> lock(ilu_pool_mutex_);
+  ilu_pool_.clear();
+}
+
 void LinearizedAeroelasticSystem::returnIlu(std::unique_ptr<detail::ComplexIlu> ilu) const {
   if (!ilu) return;
   const std::lock_guard<std::mutex> lock(ilu_pool_mutex_);
@@ -666,6 +671,18 @@ double ReducedAeroTransfer::residual(Complex lambda, const Eigen::VectorXcd& dir
   const Eigen::VectorXcd x = reducedSolution(lambda, direction);
   const Eigen::VectorXcd res = b - lambda * x + full_.multiplyFlow(x);
   return res.norm() / std::max(b.norm(), 1e-300);
+}
+
+Eigen::VectorXd ReducedAeroTransfer::residuals(Complex lambda, const Eigen::MatrixXcd& directions) const {
+  if (V_.cols() == 0) throw std::logic_error("reduced aerodynamic model without shifts");
+  const Eigen::Index r = V_.cols();
+  const Eigen::MatrixXcd B = full_.flowToStructure().cast<Complex>() * directions;
+  const Eigen::MatrixXcd X =
+      V_ * (lambda * Eigen::MatrixXcd::Identity(r, r) - Jr_).partialPivLu().solve(br_ * directions);
+  const Eigen::MatrixXcd R = B - lambda * X + full_.multiplyFlow(X);
+  Eigen::VectorXd out(directions.cols());
+  for (Eigen::Index j = 0; j < directions.cols(); ++j) out(j) = R.col(j).norm() / std::max(B.col(j).norm(), 1e-300);
+  return out;
 }
 
 Transfer ReducedAeroTransfer::evaluate(Complex lambda, bool derivative) {

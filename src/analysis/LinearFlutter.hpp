@@ -164,6 +164,8 @@ public:
   long krylovSolves() const { return krylov_solves_; }
   long krylovIterations() const { return krylov_iterations_; }
   double worstKrylovResidual() const;
+  // Frees the block ILUs kept from finished iterative solves (later solves build new ones).
+  void releasePreconditioners();
 
   // Solves (lambda I - J_ff) X = B in place (nf x cols, column-major) by the configured method.
   // `guess` (nf x cols, or null): an approximate solution the iterative method starts from (the
@@ -237,6 +239,8 @@ public:
   // |J_fs s - (lambda I - J_ff) V y| / |J_fs s|, y the reduced solution. One product with J_ff, no
   // solve: the greedy basis' error indicator.
   double residual(Complex lambda, const Eigen::VectorXcd& direction) const;
+  // The same for several directions at once (2m x d; one pass over the flow block): per column.
+  Eigen::VectorXd residuals(Complex lambda, const Eigen::MatrixXcd& directions) const;
   const std::vector<Complex>& shifts() const { return shifts_; }
   std::size_t basisSize() const { return static_cast<std::size_t>(V_.cols()); }
   long solves() const { return solves_; }  // right-hand sides solved with the full flow block
