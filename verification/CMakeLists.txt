@@ -113,6 +113,13 @@ add_test(NAME verification_linear_flutter_far_field_sponge_time_marching
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_sponge_time_marching
           --domain sponge30)
 set_tests_properties(verification_linear_flutter_far_field_sponge_time_marching PROPERTIES LABELS verification TIMEOUT 600)
+# At 200 chords with a sponge in the outer 100, where Qbar_f has settled in the far-field distance
+# (with --run: the iterative analysis, 2 min, and the 3000-step transient, 27 min on one core).
+add_test(NAME verification_linear_flutter_far_field_sponge200_time_marching
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field_time_marching.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_sponge200_time_marching
+          --domain sponge200)
+set_tests_properties(verification_linear_flutter_far_field_sponge200_time_marching PROPERTIES LABELS verification TIMEOUT 600)
 # The steady lift against the far-field distance with and without the point vortex (issue 14 item 2).
 add_test(NAME verification_point_vortex_lift
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/point_vortex_lift.py
@@ -129,6 +136,11 @@ add_test(NAME verification_linear_flutter_boundary_0012
 add_test(NAME verification_linear_flutter_mesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh)
+# The same nested family on the 200-chord domain with the sponge (reference
+# linear_flutter/reference/mesh_convergence_D200.*; about 10 min on one core).
+add_test(NAME verification_linear_flutter_mesh_200
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh_200 --domain200)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Verification: the linear flutter analysis against time marching on a large domain (issue 15 item 6).
 
-usage: far_field_time_marching.py AEROMOL_BIN SOURCE_DIR OUT_DIR [--run] [--domain plain100|capped30|sponge30]
+usage: far_field_time_marching.py AEROMOL_BIN SOURCE_DIR OUT_DIR [--run] [--domain plain100|capped30|sponge30|sponge200]
 
 Isogai Case A on NACA 0012, M 0.8, Qbar 0.5, on one of three large domains:
 - plain100 (the default): the outer boundary at 100 chords, 159x64 (the 159x49 mesh's wall spacing
@@ -9,7 +9,11 @@ Isogai Case A on NACA 0012, M 0.8, Qbar 0.5, on one of three large domains:
 - capped30: the outer boundary at 30 chords with the outward steps capped at 1 chord
   (mesh.normal_max_spacing = 1; 159x67, far_field.py --normal-max-spacing 1). Its flow has weakly
   damped eigenvalues with large modal fractions near the structural one (docs/linear-flutter.md,
-  session 28): the linear analysis needs the moments basis' refinement there.
+  session 28): the linear analysis needs the moments basis' refinement there;
+- sponge30: capped30 with a sponge layer in its outer 15 chords;
+- sponge200: the outer boundary at 200 chords, steps capped at 1 chord, a sponge layer in the outer
+  100 chords (159x237, 37 288 cells), where the large-domain study's Qbar_f has settled to
+  0.428 +- 0.004; the linear analysis by the iterative path over Qbar 0.35-0.55.
 The linear analysis' mode-1 eigenvalue at Qbar 0.5 is compared with a monolithic fully implicit
 transient from a small start (qdot(0) = [0.02, 0.0001], dt 0.1, 300 c/a_inf, the window that
 agreed within 4e-5 at 20 chords, docs/linear-flutter.md; on capped30 a 100 c/a_inf window gives
@@ -17,8 +21,9 @@ sigma 3e-3 too high, biased by the coupled modes decaying at nearly the same fre
 identified from tau = 5 and 10 by `aeromol identify` (two modes, eq. 9).
 
 Without --run it reads the committed reference (reference/far_field_time_marching_D100.{csv,json}
-, reference/far_field_capped_time_marching_D30.{csv,json} or
-reference/far_field_sponge_time_marching_D30.{csv,json}: q1, q2 of the transient and the linear
+, reference/far_field_capped_time_marching_D30.{csv,json},
+reference/far_field_sponge_time_marching_D30.{csv,json} or
+reference/far_field_sponge_time_marching_D200.{csv,json}: q1, q2 of the transient and the linear
 analysis' values); with --run it reruns both first (plain100: about 15 min for the transient and
 8 min for the analysis on one core; capped30: 11 and 10 min) and compares those.
 Checks: sigma_1 within 2e-4 omega_alpha and omega_1 within 0.2 % of the linear value, for the fits
@@ -47,6 +52,16 @@ DOMAINS = {
                           "--set", "scheme.sponge_strength=0.5"],
                  "stem": "far_field_sponge_time_marching_D30", "label": "30 chords, outward steps <= 1, sponge 15",
                  "title": "159x67 to 30 chords, steps <= 1, sponge outer 15"},
+    # The large-domain study's 200-chord point (far_field.py --distances 200 --normal-max-spacing 1
+    # --sponge-fraction 0.5 --linear-solver iterative --qbar-range 0.35,0.55), where Qbar_f has
+    # settled to 0.428 +- 0.004 (docs/linear-flutter.md).
+    "sponge200": {"mesh": ["--set", "mesh.ni=159", "--set", "mesh.nj=237", "--set", "mesh.far_field_chords=200.0",
+                           "--set", "mesh.normal_max_spacing=1.0", "--set", "scheme.sponge_length=100.0",
+                           "--set", "scheme.sponge_strength=0.5"],
+                  "linear": ["--set", "flutter.linear_solver=iterative", "--set", "flutter.qbar_first=0.35",
+                             "--set", "flutter.qbar_last=0.55"],
+                  "stem": "far_field_sponge_time_marching_D200", "label": "200 chords, outward steps <= 1, sponge 100",
+                  "title": "159x237 to 200 chords, steps <= 1, sponge outer 100"},
 }
 
 
@@ -65,7 +80,8 @@ def rerun(exe, src, out, domain):
     case = os.path.join(src, "models", "isogai_case_a.toml")
     lin_dir, tm_dir = os.path.join(out, "linear"), os.path.join(out, "transient")
     subprocess.run([exe, "flutter", case, "-q", "--out", lin_dir, "--set", "flutter.arnoldi_check=false",
-                    "--set", "flutter.sensitivities=false", "--set", "flutter.classical=false"] + MESH, check=True)
+                    "--set", "flutter.sensitivities=false", "--set", "flutter.classical=false"] + MESH
+                   + DOMAINS[domain].get("linear", []), check=True)
     subprocess.run([exe, "run", case, "-q", "--out", tm_dir, "--set", "coupling.scheme=monolithic-implicit",
                     "--set", "aeroelastic.initial_velocity=[0.02, 0.0001]", "--set", "aeroelastic.duration=300",
                     "--set", "output.vtk=false"] + MESH, check=True)

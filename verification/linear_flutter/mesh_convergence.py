@@ -1,13 +1,19 @@
 #!/usr/bin/env python3
 """Verification: the linear flutter point on nested meshes (issue 15 item 6).
 
-usage: mesh_convergence.py AEROMOL_BIN SOURCE_DIR OUT_DIR [LEVELS]   (default 3: 321x97, 161x49, 81x25)
+usage: mesh_convergence.py AEROMOL_BIN SOURCE_DIR OUT_DIR [LEVELS] [--nj NJ] [--domain200]
+       (default 3 levels: 321x97, 161x49, 81x25)
 
 Isogai Case A on NACA 0012, M 0.8, far field at 15 chords. The finest mesh is (80 f + 1) x (24 f + 1)
 with f = 2^(LEVELS-1); the others are its coarsenings by 2, 4, ... (mesh.coarsening keeps every n-th
 grid line), so the meshes are nested as in verification/grid_convergence. Writes
 OUT_DIR/mesh_convergence.{csv,json,png}: Qbar_f, omega_f and sigma_1, omega_1 at Qbar 0.5 per mesh,
-with the observed order and a Richardson estimate from the three finest meshes."""
+with the observed order and a Richardson estimate from the three finest meshes.
+
+--domain200: the same family on the large domain where Qbar_f has settled in the far-field
+distance (far field 200 chords, outward steps <= 1 chord on the finest mesh, a sponge layer in
+the outer 100 chords; far_field.py), with the finest mesh 321 x 285 (--nj overrides it; NJ - 1 must
+be divisible by 2^(LEVELS-1)) and the iterative path over Qbar 0.35-0.6."""
 import csv, json, math, os, subprocess, sys
 
 import matplotlib
@@ -16,13 +22,25 @@ import matplotlib.pyplot as plt
 
 
 def main():
-    exe, src, out = sys.argv[1:4]
-    levels = int(sys.argv[4]) if len(sys.argv) > 4 else 3
+    domain200 = "--domain200" in sys.argv
+    nj_option = sys.argv[sys.argv.index("--nj") + 1] if "--nj" in sys.argv else None
+    args = [a for a in sys.argv[1:] if a not in ("--domain200", "--nj", nj_option)]
+    exe, src, out = args[:3]
+    levels = int(args[3]) if len(args) > 3 else 3
     os.makedirs(out, exist_ok=True)
     case = os.path.join(src, "models", "isogai_case_a.toml")
     f = 2 ** (levels - 1)
-    base = ["--set", f"mesh.ni={80 * f + 1}", "--set", f"mesh.nj={24 * f + 1}", "--set", "flutter.arnoldi_check=false",
+    nj = int(nj_option) if nj_option else (285 if domain200 and levels == 3 else 24 * f + 1)
+    if (nj - 1) % f:
+        sys.exit(f"mesh_convergence.py: --nj {nj}: NJ - 1 must be divisible by {f} for {levels} nested levels")
+    base = ["--set", f"mesh.ni={80 * f + 1}", "--set", f"mesh.nj={nj}", "--set", "flutter.arnoldi_check=false",
             "--set", "flutter.sensitivities=false", "--set", "flutter.classical=false"]
+    if domain200:
+        base += ["--set", "mesh.far_field_chords=200", "--set", "mesh.normal_max_spacing=1",
+                 "--set", "scheme.sponge_length=100", "--set", "scheme.sponge_strength=0.5",
+                 "--set", "flutter.linear_solver=iterative", "--set", "flutter.qbar_first=0.35",
+                 "--set", "flutter.qbar_last=0.6", "--set", "steady.residual_drop=8",
+                 "--set", "steady.max_iterations=2000"]
     rows = []
     for n in [2 ** k for k in range(levels - 1, -1, -1)]:  # coarsest first
         d = os.path.join(out, f"coarsening{n}")
@@ -65,7 +83,8 @@ def main():
         a.set_xlim(left=0)
         for r, x in zip(rows, h):
             a.annotate(f"{r['ni']}x{r['nj']}", (x, r["qbar_flutter"] if a is ax[0] else r["sigma1_at_qbar_0.5"]), fontsize=8)
-    fig.suptitle("Isogai Case A, NACA 0012, M 0.8, far field 15 chords: linear flutter on nested meshes")
+    fig.suptitle("Isogai Case A, NACA 0012, M 0.8, " + ("far field 200 chords (steps <= 1, sponge 100)" if domain200
+                 else "far field 15 chords") + ": linear flutter on nested meshes")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "mesh_convergence.png"), dpi=110)
 
