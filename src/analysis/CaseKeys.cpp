@@ -864,6 +864,16 @@ io::Schema buildSchema() {
           "frequency over the Qbar range (cubic Hermite interpolation between them).")
           .atLeast(4)
           .atMost(100000));
+  add(Def("flutter.gaf_table_block_shifts", kInt, I{-1},
+          "aeromol flutter: most block shifts on the imaginary axis (2m solves each, all modal directions) "
+          "added to the reduced model before the GAF table is tabulated from it, each at the table frequency "
+          "where the model's relative residual in the full flow system is largest, until it is at most 1e-3 "
+          "at 32 frequencies of the table. The greedy basis (the iterative path) holds only along the "
+          "root-locus eigenvectors, so its table is otherwise 15-30 % off (41x13); the moments basis needs "
+          "none. -1: 16 for a section, 0 for a wing (where a shift costs 8 solves of minutes each; a table "
+          "that is not covered is reported with a warning).")
+          .atLeast(-1)
+          .atMost(100));
   add(Def("flutter.sensitivity_check", kBool, true,
           "aeromol flutter: check each sensitivity by central differences of the crossing located again for "
           "the perturbed structure (on the same aerodynamic model)."));

@@ -1023,9 +1023,6 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     std::vector<double> omega;
     for (std::size_t k = 0; k < points; ++k)
       omega.push_back(1.5 * w_max * static_cast<double>(k) / static_cast<double>(points - 1));
-    AeroTransfer& source = r.reduced ? static_cast<AeroTransfer&>(*r.reduced) : linear;
-    const GafTable table = tabulateForces(source, omega);
-    writeGafTable(out_dir + "/gaf_table.csv", table, mach);
     LinearFlutterOptions co = lo;
     co.parameters.clear();
     co.eigen.max_iterations = 200;  // linear convergence: the methods' forces are not analytic in lambda
@@ -1040,24 +1037,54 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
       // was 15-30 % of max|Gamma| off the moments model's (docs/linear-flutter.md).
       const auto m2 = static_cast<Eigen::Index>(2 * linear.modeCount());
       const Eigen::MatrixXcd directions = Eigen::MatrixXcd::Identity(m2, m2);
-      const std::size_t samples = std::min<std::size_t>(16, points - 1);
+      const std::size_t samples = std::min<std::size_t>(32, points - 1);
       std::vector<double> w_s, res_s;
-      for (std::size_t i = 1; i <= samples; ++i) {
-        const double w = omega[i * (points - 1) / samples];
-        w_s.push_back(w);
-        res_s.push_back(r.reduced->residuals(Complex(0.0, w), directions).maxCoeff());
+      std::size_t worst = 0;
+      auto sample = [&] {
+        w_s.clear();
+        res_s.clear();
+        for (std::size_t i = 1; i <= samples; ++i) {
+          const double w = omega[i * (points - 1) / samples];
+          w_s.push_back(w);
+          res_s.push_back(r.reduced->residuals(Complex(0.0, w), directions).maxCoeff());
+        }
+        worst = static_cast<std::size_t>(std::max_element(res_s.begin(), res_s.end()) - res_s.begin());
+      };
+      sample();
+      // Cover the table's axis: a block shift (every modal direction, Gamma exact there) where the
+      // model is worst, until it holds at every sample.
+      const long key_shifts = c.integer("flutter.gaf_table_block_shifts");
+      const long max_shifts = key_shifts >= 0 ? key_shifts : (Dim == 2 ? 16 : 0);
+      long added = 0;
+      const auto t_refine = Clock::now();
+      while (added < max_shifts && res_s[worst] > kGafTableResidualLimit && !(control.stop && control.stop->load())) {
+        try {
+          r.reduced->addShifts({Complex(0.0, w_s[worst])}, 1);
+        } catch (const std::runtime_error& e) {  // the table is then reported as not covered, below
+          fmt::print(stderr, "{}: M {}: warning: gaf table: block shift at omega {:.4g}: {}\n", c.source(), mach,
+                     w_s[worst], e.what());
+          break;
+        }
+        ++added;
+        sample();
+        if (verbose)
+          fmt::print("  gaf table: block shift {} at omega {:.4f} (flow units); the model's residual is now {:.1e} "
+                     "at most\n", added, r.reduced->shifts().back().imag(), res_s[worst]);
       }
-      const auto worst = static_cast<std::size_t>(std::max_element(res_s.begin(), res_s.end()) - res_s.begin());
       jc["gaf_table"]["model_residual"] = {{"omega_flow_units", w_s}, {"max_over_directions", res_s},
-                                           {"max", res_s[worst]}};
+                                           {"max", res_s[worst]}, {"block_shifts_added", added},
+                                           {"block_shift_seconds", since(t_refine)}};
       if (res_s[worst] > kGafTableResidualLimit)
         fmt::print(stderr, "{}: M {}: warning: gaf_table.csv comes from the reduced model ({} basis), whose relative "
                    "residual in the full flow system reaches {:.1e} at omega {:.4g} (flow units): the table, and "
-                   "p-k and g on it, hold only near the root-locus eigenvalues (flutter.reduced_basis = "
-                   "\"moments\" with flutter.linear_solver = \"direct\" tabulates the whole axis)\n",
+                   "p-k and g on it, hold only near the root-locus eigenvalues (more flutter.gaf_table_block_shifts, "
+                   "or flutter.reduced_basis = \"moments\" with flutter.linear_solver = \"direct\", cover the axis)\n",
                    c.source(), mach, lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy" : "moments",
                    res_s[worst], w_s[worst]);
     }
+    AeroTransfer& source = r.reduced ? static_cast<AeroTransfer&>(*r.reduced) : linear;
+    const GafTable table = tabulateForces(source, omega);
+    writeGafTable(out_dir + "/gaf_table.csv", table, mach);
     for (const TabulatedMethod method : {TabulatedMethod::PK, TabulatedMethod::G}) {
       TabulatedAeroTransfer tm(table, method);
       classical.push_back(linearFlutter(tm, linear.modeCount(), family, co));

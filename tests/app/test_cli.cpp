@@ -945,22 +945,37 @@ BOOST_AUTO_TEST_CASE(flutter_command_writes_the_documented_outputs) {
     for (const char* m : {"p-k", "g"})
       BOOST_TEST(std::abs(j["classical"][m]["difference_from_eigenvalues"]["qbar"].get<double>()) < 1e-4, m);
   }
-  // The moments model holds along the whole table (measured 2.3e-7 at most), so no warning.
+  // The moments model holds along the whole table (measured 2.3e-7 at most at 16 samples), so no warning.
   BOOST_TEST(j["classical"]["gaf_table"]["model_residual"]["max"].get<double>() < 1e-5);
-  BOOST_TEST(j["classical"]["gaf_table"]["model_residual"]["omega_flow_units"].size() == 16u);
+  BOOST_TEST(j["classical"]["gaf_table"]["model_residual"]["omega_flow_units"].size() == 32u);
   BOOST_TEST(r.err.find("gaf_table.csv comes from the reduced model") == std::string::npos, r.err);
-  // The greedy basis is exact only along the root-locus eigenvectors: its table is flagged
-  // (41x13: residual 0.23 at most, against the moments model's 2.3e-7).
+  // The greedy basis is exact only along the root-locus eigenvectors: without block shifts its
+  // table is flagged (41x13: residual 0.23 at most, against the moments model's 2.3e-7); with the
+  // section's default block shifts it is covered and p-k and g give the eigenvalues' point.
   {
     std::vector<std::string> greedy = small;
     greedy.push_back("flutter.linear_solver=iterative");
     greedy.push_back("flutter.arnoldi_check=false");
     greedy.push_back("flutter.sensitivities=false");
+    std::vector<std::string> uncovered = greedy;
+    uncovered.push_back("flutter.gaf_table_block_shifts=0");
+    const fs::path uout = dir.path / "greedy_uncovered";
+    const Result u = run(dir, withSets({"flutter", isogai, "-q", "--out", uout.string()}, uncovered));
+    BOOST_TEST_REQUIRE(u.code == 0, u.err);
+    BOOST_TEST(readJson(uout / "flutter.json")["classical"]["gaf_table"]["model_residual"]["max"].get<double>() > 1e-3);
+    BOOST_TEST(u.err.find("gaf_table.csv comes from the reduced model (greedy basis)") != std::string::npos, u.err);
     const fs::path gout = dir.path / "greedy";
     const Result g = run(dir, withSets({"flutter", isogai, "-q", "--out", gout.string()}, greedy));
     BOOST_TEST_REQUIRE(g.code == 0, g.err);
-    BOOST_TEST(readJson(gout / "flutter.json")["classical"]["gaf_table"]["model_residual"]["max"].get<double>() > 1e-3);
-    BOOST_TEST(g.err.find("gaf_table.csv comes from the reduced model (greedy basis)") != std::string::npos, g.err);
+    const auto jg = readJson(gout / "flutter.json");
+    BOOST_TEST(jg["classical"]["gaf_table"]["model_residual"]["max"].get<double>() <= 1e-3);
+    BOOST_TEST(jg["classical"]["gaf_table"]["model_residual"]["block_shifts_added"].get<long>() > 0);
+    BOOST_TEST(g.err.find("gaf_table.csv comes from the reduced model") == std::string::npos, g.err);
+    if (jg["qbar_flutter"].is_number())
+      for (const char* m : {"p-k", "g"}) {
+        BOOST_TEST_REQUIRE(jg["classical"][m]["difference_from_eigenvalues"].is_object(), m);
+        BOOST_TEST(std::abs(jg["classical"][m]["difference_from_eigenvalues"]["qbar"].get<double>()) < 1e-4, m);
+      }
   }
   BOOST_TEST(fs::exists(out / "gaf_table.csv"));
   BOOST_TEST(fs::exists(out / "vg.csv"));
