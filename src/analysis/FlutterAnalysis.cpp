@@ -1032,7 +1032,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     if (r.reduced) {
       // The reduced model is exact only where its basis was built (the greedy basis: along the
       // root-locus eigenvectors alone), so its relative residual in the full flow system for every
-      // unit modal direction, at 16 of the table's non-zero frequencies, says how far the table
+      // unit modal direction, at 32 of the table's non-zero frequencies, says how far the table
       // holds. On 41x13 the moments model reaches 2e-7 there, the greedy one 5e-2 to 2: its table
       // was 15-30 % of max|Gamma| off the moments model's (docs/linear-flutter.md).
       const auto m2 = static_cast<Eigen::Index>(2 * linear.modeCount());
