@@ -760,6 +760,13 @@ io::Schema buildSchema() {
           "rounds stop there and flutter.json says not converged).")
           .atLeast(1)
           .atMost(100000));
+  add(Def("flutter.greedy_stall_enrichments", kInt, I{6},
+          "aeromol flutter, greedy basis and the moments model's refinement: a branch whose last this many "
+          "enrichments all left its largest full-system residual above half the residual before them is not "
+          "enriched again (flutter.json: statistics.greedy.stalled, and a warning naming the mode): its solves "
+          "stopped improving the model there. 0: never.")
+          .atLeast(0)
+          .atMost(1000));
   add(Def("flutter.checkpoint_interval", kReal, 600.0,
           "aeromol flutter, greedy basis: seconds of wall time between writes of DIR/flutter_checkpoint.bin (the "
           "steady state, the basis and its progress; also written when the analysis ends, a stop or a failure "

@@ -50,6 +50,7 @@ const ContinuationRule& flutterContinuation() {
       [](const std::string& key) {
         for (const char* k : {"analysis.threads", "aeroelastic.duration", "aeroelastic.checkpoint_every",
                               "aeroelastic.fit_start", "aeroelastic.identify_modes", "flutter.greedy_max_solves",
+                              "flutter.greedy_stall_enrichments",
                               "flutter.checkpoint_interval", "flutter.sensitivities", "flutter.sensitivity_check",
                               "flutter.arnoldi_check", "flutter.eigenvalue_checks", "flutter.classical",
                               "flutter.gaf_reduced_frequencies",
@@ -57,7 +58,7 @@ const ContinuationRule& flutterContinuation() {
           if (key == k) return true;
         return key.rfind("output.", 0) == 0 || key.rfind("steady.", 0) == 0 || key.rfind("time.", 0) == 0;
       },
-      "only analysis.threads, flutter.greedy_max_solves, checkpoint_interval, sensitivities, sensitivity_check, "
+      "only analysis.threads, flutter.greedy_max_solves, greedy_stall_enrichments, checkpoint_interval, sensitivities, sensitivity_check, "
       "arnoldi_check, eigenvalue_checks, classical, the gaf_ keys, the transient-only aeroelastic keys and the [output], [steady] "
       "and [time] keys may change"};
   return rule;
@@ -92,6 +93,14 @@ void writeFlutterCheckpoint(const std::string& path, const io::Case& c, const me
     residual.push_back(g.worst_residual);
     change.push_back(g.worst_change);
   }
+  std::vector<std::int64_t> counts;
+  std::vector<double> enrichment_residuals;
+  for (const auto& b : p.enrichment_residuals) {
+    counts.push_back(static_cast<std::int64_t>(b.size()));
+    enrichment_residuals.insert(enrichment_residuals.end(), b.begin(), b.end());
+  }
+  w.integers("enrichment_counts", counts);
+  w.reals("enrichment_residuals", enrichment_residuals);
   w.integers("round_basis", basis);
   w.reals("round_worst_residual", residual);
   w.reals("round_worst_change", change);
@@ -119,6 +128,22 @@ std::shared_ptr<GreedyResume> readGreedyResume(const io::CheckpointReader& r, st
   const auto change = r.reals("round_worst_change", basis.size());
   for (std::size_t k = 0; k < basis.size(); ++k)
     g->progress.rounds.push_back({static_cast<std::size_t>(basis[k]), residual[k], change[k]});
+  // The stall guard's history (absent from checkpoints written before it: it starts afresh then).
+  if (r.has("enrichment_counts")) {
+    const auto counts = r.integers("enrichment_counts", modes);
+    std::size_t total = 0;
+    for (const auto n : counts) {
+      if (n < 0) throw std::runtime_error(r.path() + ": checkpoint enrichment counts are corrupt (negative)");
+      total += static_cast<std::size_t>(n);
+    }
+    const auto all = r.reals("enrichment_residuals", total);
+    std::size_t at = 0;
+    for (const auto n : counts) {
+      g->progress.enrichment_residuals.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(at),
+                                                    all.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(n)));
+      at += static_cast<std::size_t>(n);
+    }
+  }
   return g;
 }
 
@@ -178,6 +203,13 @@ nlohmann::json roundsJson(const std::vector<GreedyRound>& rounds) {
     a.push_back({{"basis", g.basis},
                  {"worst_residual", finiteOrNull(g.worst_residual)},
                  {"worst_change", finiteOrNull(g.worst_change)}});
+  return a;
+}
+
+nlohmann::json stallsJson(const std::vector<GreedyStall>& stalls) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& st : stalls)
+    a.push_back({{"mode", st.branch + 1}, {"qbar", finiteOrNull(st.qbar)}, {"residuals", st.residuals}});
   return a;
 }
 
@@ -801,6 +833,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_tolerance = c.real("flutter.greedy_tolerance");
   lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
+  lo.greedy_stall_enrichments = static_cast<int>(c.integer("flutter.greedy_stall_enrichments"));
   lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
   if (lo.moments_residual_tolerance < 0) lo.moments_residual_tolerance = INFINITY;
   lo.parameters = fs.parameters;
@@ -843,6 +876,13 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                c.source(), mach,
                lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
                lo.greedy_max_solves);
+  for (const auto& st : r.greedy_stalls)
+    fmt::print(stderr, "{}: M {}: warning: the {} stalls on mode {} (last enriched at Qbar {:.4g}): {} enrichments "
+                       "did not halve its largest residual {:.1e}; its root locus there may not be the full "
+                       "system's (check with flutter.eigenvalue_checks or flutter.linear_solver = direct)\n",
+               c.source(), mach,
+               lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
+               st.branch + 1, st.qbar, st.residuals.size() - 1, st.residuals.front());
   // flutter.eigenvalue_checks: is each branch's eigenvalue one of the full coupled Jacobian's? The
   // Schur-complement eigenvalues of a reduced model are only as good as its basis, and a branch
   // continued in Qbar can step onto another eigenvalue where fluid eigenvalues lie close to it
@@ -943,6 +983,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy) {
     s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
                                  {"converged", r.greedy_converged},
+                                 {"stall_enrichments", lo.greedy_stall_enrichments},
+                                 {"stalled", stallsJson(r.greedy_stalls)},
                                  {"rounds", roundsJson(r.greedy_rounds)},
                                  {"resumed_rounds", r.resumed_rounds},
                                  {"resumed_solves", r.resumed_solves},
@@ -954,6 +996,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                                              {"tolerance", lo.greedy_tolerance},
                                              {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
                                              {"converged", r.greedy_converged},
+                                             {"stall_enrichments", lo.greedy_stall_enrichments},
+                                             {"stalled", stallsJson(r.greedy_stalls)},
                                              {"rounds", roundsJson(r.greedy_rounds)}};
   }
   if (linear.iterative())

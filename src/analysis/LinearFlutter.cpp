@@ -987,6 +987,13 @@ std::vector<Complex> windOff(const Eigen::MatrixXd& A) {
 
 }  // namespace
 
+std::vector<double> greedyStallWindow(const std::vector<double>& residuals, int k) {
+  if (k <= 0 || residuals.size() <= static_cast<std::size_t>(k)) return {};
+  const auto first = residuals.end() - k - 1;
+  if (*std::min_element(first + 1, residuals.end()) < 0.5 * *first) return {};
+  return {first, residuals.end()};
+}
+
 namespace {
 
 // The iterative solves so far, for progress lines (empty for direct solves).
@@ -1180,9 +1187,24 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
   std::vector<bool> done(m, false);
   std::vector<double>& gain = state.gain;
   std::vector<double>& last_change = state.last_change;
+  if (state.enrichment_residuals.size() != m) state.enrichment_residuals.assign(m, {});
+  std::vector<double> last_qbar(m, NAN);  // each branch's point in the last round that enriched it
+  std::vector<bool> stalled(m, false);
   r.greedy_converged = false;
   while (true) {
     checkStop();
+    for (std::size_t b = 0; b < m; ++b) {
+      if (stalled[b]) continue;
+      const auto window = greedyStallWindow(state.enrichment_residuals[b], o.greedy_stall_enrichments);
+      if (window.empty()) continue;
+      stalled[b] = true;
+      r.greedy_stalls.push_back({b, last_qbar[b], window});
+      if (progress)
+        progress(fmt::format("{}: mode {} stalls: its last {} enrichments left its largest residual at {:.1e} to "
+                             "{:.1e}, above half the {:.1e} before them; it is not enriched again",
+                             name, b + 1, window.size() - 1, *std::min_element(window.begin() + 1, window.end()),
+                             *std::max_element(window.begin() + 1, window.end()), window.front()));
+    }
     std::vector<std::vector<RootLocusPoint>> branches;
     try {
       followBranches(model, family, o, start, start_vectors, m, branches, {});
@@ -1208,6 +1230,10 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     std::vector<Candidate> candidates, seconds;
     for (std::size_t b = 0; b < m; ++b) {
       const auto& br = branches[b];
+      if (stalled[b]) {
+        done[b] = true;
+        continue;
+      }
       // Residuals of the points within the damping-ratio limit only (-1: not a target).
       std::vector<double> res(br.size(), -1.0);
       std::vector<char> target(br.size());
@@ -1241,7 +1267,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
     }
     if (candidates.empty()) {
-      r.greedy_converged = true;
+      r.greedy_converged = r.greedy_stalls.empty();
       break;
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -1272,6 +1298,15 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       gain[c.branch] = NAN;
     }
     enrich(t);
+    // The stall guard's history: each enriched branch's largest residual this round.
+    std::vector<double> round_residual(m, -1.0);
+    for (const auto& c : candidates)
+      if (c.residual > round_residual[c.branch]) {
+        round_residual[c.branch] = c.residual;
+        last_qbar[c.branch] = branches[c.branch][c.point].qbar;
+      }
+    for (std::size_t b = 0; b < m; ++b)
+      if (round_residual[b] >= 0.0) state.enrichment_residuals[b].push_back(round_residual[b]);
     GreedyRound gr;
     gr.basis = rom.basisSize();
     std::string line;

@@ -372,6 +372,18 @@ struct GreedyProgress {
   bool started = false;  // the wind-off tangents are in the basis
   std::vector<double> gain, last_change;
   std::vector<GreedyRound> rounds;
+  // Per branch, its largest full-system residual at each round that enriched it (the stall guard:
+  // LinearFlutterOptions::greedy_stall_enrichments). Empty lists for a basis resumed from a
+  // checkpoint that predates them: the guard then starts with the resumed run.
+  std::vector<std::vector<double>> enrichment_residuals;
+};
+
+// A branch the greedy rounds gave up on: its last `residuals` (one per enrichment) never fell
+// below half the residual before them (LinearFlutterOptions::greedy_stall_enrichments).
+struct GreedyStall {
+  std::size_t branch = 0;
+  double qbar = 0.0;  // its worst point in the last round that enriched it
+  std::vector<double> residuals;
 };
 struct GreedyResume {
   Eigen::MatrixXcd basis;  // nf x r, orthonormal
@@ -379,6 +391,11 @@ struct GreedyResume {
   long solves = 0;
   GreedyProgress progress;
 };
+
+// The stall guard (LinearFlutterOptions::greedy_stall_enrichments = k): with the residuals
+// r_1..r_n of one branch's enrichments, the branch stalls when none of the last k fell below
+// r_(n-k) / 2. Returns r_(n-k)..r_n then, else nothing (also for k <= 0 or n <= k).
+std::vector<double> greedyStallWindow(const std::vector<double>& residuals, int k);
 
 struct LinearFlutterOptions {
   std::vector<double> qbar;  // root-locus points, ascending
@@ -411,6 +428,13 @@ struct LinearFlutterOptions {
   // damped structural branch that has merged with the fluid's own modes has no single eigenvalue
   // to converge to (at M 0.678 on the wing such points took 90 of 120 solves). >= 1: every point.
   double greedy_damping_ratio_limit = 0.2;
+  // The stall guard: a branch whose last this many enrichments all left its largest full-system
+  // residual above half the residual before them is not enriched again (GreedyStall; 0: never).
+  // On a converging basis the residual halves within two or three enrichments even where the
+  // eigenvalue change does not decrease steadily (the paper wing at M 0.678: at most three); a
+  // stalled one stays flat while each solve costs more (the resolved 100-chord section: 3e-3 for
+  // ten rounds, GMRES from 250 to 680 iterations, docs/linear-flutter.md).
+  int greedy_stall_enrichments = 6;
   // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
   // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
   // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after
@@ -452,6 +476,7 @@ struct LinearFlutterResult {
   std::size_t resumed_rounds = 0;  // of greedy_rounds, done by the run resumed from (options.greedy_resume)
   long resumed_solves = 0;         // of reduced_solves, done by that run
   bool greedy_converged = false;
+  std::vector<GreedyStall> greedy_stalls;  // the branches the stall guard stopped enriching
   long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
   bool stopped = false;  // by stop_requested

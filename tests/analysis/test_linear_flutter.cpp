@@ -336,6 +336,69 @@ BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
   BOOST_TEST(floored.crossings.size() == full.crossings.size());
 }
 
+// The stall guard's rule on measured residual histories (per branch, one per enrichment): the
+// paper wing's mode 2 at M 0.678 converged although its eigenvalue change did not fall steadily
+// (docs/linear-flutter.md): no prefix of it stalls; the resolved 100-chord section's mode 1 sat
+// at 3e-3 for ten enrichments (session 28): it stalls once six of them fail to halve it.
+BOOST_AUTO_TEST_CASE(the_stall_guard_stops_a_flat_residual_history_only) {
+  const std::vector<double> wing_mode2{3.2e-4, 2.6e-4, 6.4e-5, 9.7e-5, 5.9e-5, 4.4e-5, 1.1e-5, 9.2e-6, 6.0e-6,
+                                       3.0e-6, 2.1e-6, 1.1e-6, 3.3e-7, 1.1e-5, 1.6e-7, 8.3e-8, 1.3e-7, 5.5e-9};
+  for (std::size_t n = 0; n <= wing_mode2.size(); ++n)
+    BOOST_TEST(analysis::greedyStallWindow({wing_mode2.begin(), wing_mode2.begin() + n}, 6).empty(), "prefix " << n);
+  const std::vector<double> section_mode1{5.3e-3, 9.3e-3, 1.1e-3, 2.8e-4, 1.2e-4, 7.5e-5, 1.3e-5, 6.7e-6,
+                                          3.3e-3, 2.9e-3, 3.0e-3, 3.1e-3, 3.1e-3, 3.0e-3};
+  std::size_t first = 0;
+  for (std::size_t n = 0; n <= section_mode1.size() && !first; ++n)
+    if (!analysis::greedyStallWindow({section_mode1.begin(), section_mode1.begin() + n}, 6).empty()) first = n;
+  // At its 13th enrichment: the six after 1.3e-5 never fell below 6.5e-6.
+  BOOST_TEST(first == 13u);
+  const auto w = analysis::greedyStallWindow({section_mode1.begin(), section_mode1.begin() + 13}, 6);
+  BOOST_TEST_REQUIRE(w.size() == 7u);
+  BOOST_TEST(w.front() == 1.3e-5);
+  BOOST_TEST(w.back() == 3.1e-3);
+  // One halving in the window is progress; k = 0 switches the guard off; fewer than k + 1 values
+  // cannot stall.
+  BOOST_TEST(analysis::greedyStallWindow({1.0, 0.9, 0.9, 0.9, 0.9, 0.9, 0.49}, 6).empty());
+  BOOST_TEST(analysis::greedyStallWindow({1.0, 0.9, 0.9, 0.9, 0.9, 0.9, 0.5}, 6).size() == 7u);
+  BOOST_TEST(analysis::greedyStallWindow({1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0}, 0).empty());
+  BOOST_TEST(analysis::greedyStallWindow({1.0, 1.0, 1.0, 1.0, 1.0, 1.0}, 6).empty());
+}
+
+// A tolerance below what the solves can deliver: the residual floors, the guard stops each
+// branch's enrichment long before the solve limit, and the run says so (not converged, the
+// stalled branches named) with the root locus of the converged model still reported.
+BOOST_AUTO_TEST_CASE(greedy_basis_on_an_unreachable_tolerance_stalls_before_the_solve_limit) {
+  CoarseLocus cl;
+  analysis::LinearFlutterOptions o = cl.options();
+  o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  o.greedy_damping_ratio_limit = 1.0;
+  const auto normal = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(normal.failure.empty(), normal.failure);
+  BOOST_TEST(normal.greedy_converged);
+  BOOST_TEST(normal.greedy_stalls.empty());
+  o.greedy_tolerance = 1e-15;
+  o.greedy_max_solves = 400;
+  const auto tight = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(tight.failure.empty(), tight.failure);
+  BOOST_TEST(!tight.greedy_converged);
+  BOOST_TEST_MESSAGE("tolerance 1e-15: " << tight.reduced_solves << " solves (normal " << normal.reduced_solves
+                                         << "), " << tight.greedy_stalls.size() << " stalled branches");
+  BOOST_TEST(!tight.greedy_stalls.empty());
+  BOOST_TEST(tight.reduced_solves < o.greedy_max_solves);
+  for (const auto& st : tight.greedy_stalls) {
+    BOOST_TEST(st.branch < normal.branches.size());
+    BOOST_TEST(st.residuals.size() == 7u);
+    BOOST_TEST(*std::min_element(st.residuals.begin() + 1, st.residuals.end()) >= 0.5 * st.residuals.front());
+  }
+  // The model it stopped on is as good as the converged one (both within 1e-4 of the full model's).
+  BOOST_TEST_REQUIRE(tight.branches.size() == normal.branches.size());
+  for (std::size_t b = 0; b < normal.branches.size(); ++b)
+    for (std::size_t k = 0; k < normal.branches[b].size(); ++k) {
+      const auto &n = normal.branches[b][k], &t = tight.branches[b][k];
+      BOOST_TEST(std::abs(Complex(n.sigma - t.sigma, n.omega - t.omega)) < 2e-4);
+    }
+}
+
 // The moments basis' refinement (LinearFlutterOptions::moments_residual_tolerance): covering
 // shifts far too sparse for this case leave the reduced model's root locus away from the full
 // model's; refined by shifts at the points of large model residual, every branch point within
