@@ -760,11 +760,13 @@ io::Schema buildSchema() {
           "rounds stop there and flutter.json says not converged).")
           .atLeast(1)
           .atMost(100000));
-  add(Def("flutter.greedy_stall_enrichments", kInt, I{6},
+  add(Def("flutter.greedy_stall_enrichments", kInt, I{20},
           "aeromol flutter, greedy basis and the moments model's refinement: a branch whose last this many "
-          "enrichments all left its largest full-system residual above half the residual before them is not "
-          "enriched again (flutter.json: statistics.greedy.stalled, and a warning naming the mode): its solves "
-          "stopped improving the model there. 0: never.")
+          "enrichments all left its largest full-system residual above half the residual before them ends the "
+          "analysis (exit 2, naming the mode and Qbar; flutter.json: failure, statistics.greedy.stalled, the "
+          "locus so far): its solves stopped improving the model, whose root locus there is then not the full "
+          "system's. Measured: a converging basis held a residual plateau for up to 16 enrichments "
+          "(docs/linear-flutter.md). 0: never (a run so stopped can be continued with --restart and 0).")
           .atLeast(0)
           .atMost(1000));
   add(Def("flutter.checkpoint_interval", kReal, 600.0,

@@ -876,13 +876,6 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                c.source(), mach,
                lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
                lo.greedy_max_solves);
-  for (const auto& st : r.greedy_stalls)
-    fmt::print(stderr, "{}: M {}: warning: the {} stalls on mode {} (last enriched at Qbar {:.4g}): {} enrichments "
-                       "did not halve its largest residual {:.1e}; its root locus there may not be the full "
-                       "system's (check with flutter.eigenvalue_checks or flutter.linear_solver = direct)\n",
-               c.source(), mach,
-               lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
-               st.branch + 1, st.qbar, st.residuals.size() - 1, st.residuals.front());
   // flutter.eigenvalue_checks: is each branch's eigenvalue one of the full coupled Jacobian's? The
   // Schur-complement eigenvalues of a reduced model are only as good as its basis, and a branch
   // continued in Qbar can step onto another eigenvalue where fluid eigenvalues lie close to it

@@ -1126,6 +1126,28 @@ std::vector<std::pair<Complex, Eigen::VectorXcd>> windOffPairs(const Eigen::Matr
 // at this ratio instead).
 constexpr double kGreedyDampingRatio = 0.3;
 
+// The stall guard: a branch whose enrichments stopped reducing its residual (greedyStallWindow)
+// ends the analysis. Its root locus there is not the full system's; merely no longer enriching it
+// is worse: Isogai at 300 chords over Qbar 0.1-1.0 (guard at 6 enrichments) then converged the
+// model on a weakly damped fluid eigenvalue instead of mode 1 and showed no onset where the full
+// system has one at Qbar 0.43, a silent wrong answer. The checkpoint is written before, so the
+// run can be continued with the guard off.
+void stallGuard(const GreedyProgress& state, const LinearFlutterOptions& o, const char* name,
+                const std::vector<double>& last_qbar, LinearFlutterResult& r) {
+  for (std::size_t b = 0; b < state.enrichment_residuals.size(); ++b) {
+    const auto w = greedyStallWindow(state.enrichment_residuals[b], o.greedy_stall_enrichments);
+    if (w.empty()) continue;
+    r.greedy_stalls.push_back({b, last_qbar[b], w});
+    throw std::runtime_error(fmt::format(
+        "linear flutter: the {} stalls on mode {} (last enriched at Qbar {:.4g}): {} enrichments left its largest "
+        "residual at {:.1e} to {:.1e}, above half the {:.1e} before them, so its root locus is not the full "
+        "system's; narrow flutter.qbar_first/last around the crossing, use flutter.linear_solver = direct, or "
+        "continue with --restart and flutter.greedy_stall_enrichments = 0",
+        name, b + 1, last_qbar[b], w.size() - 1, *std::min_element(w.begin() + 1, w.end()),
+        *std::max_element(w.begin() + 1, w.end()), w.front()));
+  }
+}
+
 // How the greedy rounds enrich the model at a point: the tangent (one solve along the point's
 // eigenvector: the greedy basis), or a shift there (one LU, every direction and its first moment:
 // the moments basis' refinement, where the LU is the cost and the solves are nearly free).
@@ -1189,22 +1211,10 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
   std::vector<double>& last_change = state.last_change;
   if (state.enrichment_residuals.size() != m) state.enrichment_residuals.assign(m, {});
   std::vector<double> last_qbar(m, NAN);  // each branch's point in the last round that enriched it
-  std::vector<bool> stalled(m, false);
   r.greedy_converged = false;
   while (true) {
     checkStop();
-    for (std::size_t b = 0; b < m; ++b) {
-      if (stalled[b]) continue;
-      const auto window = greedyStallWindow(state.enrichment_residuals[b], o.greedy_stall_enrichments);
-      if (window.empty()) continue;
-      stalled[b] = true;
-      r.greedy_stalls.push_back({b, last_qbar[b], window});
-      if (progress)
-        progress(fmt::format("{}: mode {} stalls: its last {} enrichments left its largest residual at {:.1e} to "
-                             "{:.1e}, above half the {:.1e} before them; it is not enriched again",
-                             name, b + 1, window.size() - 1, *std::min_element(window.begin() + 1, window.end()),
-                             *std::max_element(window.begin() + 1, window.end()), window.front()));
-    }
+    stallGuard(state, o, name, last_qbar, r);
     std::vector<std::vector<RootLocusPoint>> branches;
     try {
       followBranches(model, family, o, start, start_vectors, m, branches, {});
@@ -1230,10 +1240,6 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     std::vector<Candidate> candidates, seconds;
     for (std::size_t b = 0; b < m; ++b) {
       const auto& br = branches[b];
-      if (stalled[b]) {
-        done[b] = true;
-        continue;
-      }
       // Residuals of the points within the damping-ratio limit only (-1: not a target).
       std::vector<double> res(br.size(), -1.0);
       std::vector<char> target(br.size());
@@ -1267,7 +1273,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
     }
     if (candidates.empty()) {
-      r.greedy_converged = r.greedy_stalls.empty();
+      r.greedy_converged = true;
       break;
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -1328,6 +1334,9 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     if (progress)
       progress(fmt::format("{}: basis {}:{}{}", name, rom.basisSize(), line, krylovNote(system)));
     checkpoint();
+    r.branches = std::move(branches);  // the locus as the model stood, should the guard end it here
+    stallGuard(state, o, name, last_qbar, r);
+    r.branches.clear();
   }
 }
 

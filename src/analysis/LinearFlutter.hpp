@@ -378,7 +378,7 @@ struct GreedyProgress {
   std::vector<std::vector<double>> enrichment_residuals;
 };
 
-// A branch the greedy rounds gave up on: its last `residuals` (one per enrichment) never fell
+// The branch the greedy rounds stalled on: its last `residuals` (one per enrichment) never fell
 // below half the residual before them (LinearFlutterOptions::greedy_stall_enrichments).
 struct GreedyStall {
   std::size_t branch = 0;
@@ -429,12 +429,12 @@ struct LinearFlutterOptions {
   // to converge to (at M 0.678 on the wing such points took 90 of 120 solves). >= 1: every point.
   double greedy_damping_ratio_limit = 0.2;
   // The stall guard: a branch whose last this many enrichments all left its largest full-system
-  // residual above half the residual before them is not enriched again (GreedyStall; 0: never).
-  // On a converging basis the residual halves within two or three enrichments even where the
-  // eigenvalue change does not decrease steadily (the paper wing at M 0.678: at most three); a
-  // stalled one stays flat while each solve costs more (the resolved 100-chord section: 3e-3 for
-  // ten rounds, GMRES from 250 to 680 iterations, docs/linear-flutter.md).
-  int greedy_stall_enrichments = 6;
+  // residual above half the residual before them ends the analysis as a failure (GreedyStall, the
+  // locus as the model stood kept; 0: never). A converging basis can sit on a plateau first:
+  // Isogai at 200 chords over Qbar 0.1-1.0 held mode 1 near 1e-2 for 16 enrichments and then
+  // converged to the right crossing; at 400 chords it stayed there for 30 (run stopped after
+  // 1152 s). 20 lets the first through and stops the second at its 23rd (docs/linear-flutter.md).
+  int greedy_stall_enrichments = 20;
   // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
   // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
   // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after
@@ -476,7 +476,7 @@ struct LinearFlutterResult {
   std::size_t resumed_rounds = 0;  // of greedy_rounds, done by the run resumed from (options.greedy_resume)
   long resumed_solves = 0;         // of reduced_solves, done by that run
   bool greedy_converged = false;
-  std::vector<GreedyStall> greedy_stalls;  // the branches the stall guard stopped enriching
+  std::vector<GreedyStall> greedy_stalls;  // the branch the stall guard ended the analysis on
   long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
   bool stopped = false;  // by stop_requested

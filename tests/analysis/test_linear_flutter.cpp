@@ -336,26 +336,35 @@ BOOST_AUTO_TEST_CASE(greedy_basis_follows_the_full_root_locus) {
   BOOST_TEST(floored.crossings.size() == full.crossings.size());
 }
 
-// The stall guard's rule on measured residual histories (per branch, one per enrichment): the
-// paper wing's mode 2 at M 0.678 converged although its eigenvalue change did not fall steadily
-// (docs/linear-flutter.md): no prefix of it stalls; the resolved 100-chord section's mode 1 sat
-// at 3e-3 for ten enrichments (session 28): it stalls once six of them fail to halve it.
+// The stall guard's rule on measured residual histories (per branch, one per enrichment; the
+// greedy logs of docs/linear-flutter.md): the paper wing's mode 2 at M 0.678 converged although
+// its eigenvalue change did not fall steadily; Isogai's mode 1 at 200 chords (Qbar 0.1-1.0) held a
+// plateau near 1e-2 for 16 enrichments and then converged to the right crossing; at 400 chords it
+// never left it (stopped after 30). With the default 20 the first two never stall and the third
+// does at its 23rd enrichment; 16 would have stopped the 200-chord run.
 BOOST_AUTO_TEST_CASE(the_stall_guard_stops_a_flat_residual_history_only) {
   const std::vector<double> wing_mode2{3.2e-4, 2.6e-4, 6.4e-5, 9.7e-5, 5.9e-5, 4.4e-5, 1.1e-5, 9.2e-6, 6.0e-6,
                                        3.0e-6, 2.1e-6, 1.1e-6, 3.3e-7, 1.1e-5, 1.6e-7, 8.3e-8, 1.3e-7, 5.5e-9};
-  for (std::size_t n = 0; n <= wing_mode2.size(); ++n)
-    BOOST_TEST(analysis::greedyStallWindow({wing_mode2.begin(), wing_mode2.begin() + n}, 6).empty(), "prefix " << n);
-  const std::vector<double> section_mode1{5.3e-3, 9.3e-3, 1.1e-3, 2.8e-4, 1.2e-4, 7.5e-5, 1.3e-5, 6.7e-6,
-                                          3.3e-3, 2.9e-3, 3.0e-3, 3.1e-3, 3.1e-3, 3.0e-3};
-  std::size_t first = 0;
-  for (std::size_t n = 0; n <= section_mode1.size() && !first; ++n)
-    if (!analysis::greedyStallWindow({section_mode1.begin(), section_mode1.begin() + n}, 6).empty()) first = n;
-  // At its 13th enrichment: the six after 1.3e-5 never fell below 6.5e-6.
-  BOOST_TEST(first == 13u);
-  const auto w = analysis::greedyStallWindow({section_mode1.begin(), section_mode1.begin() + 13}, 6);
-  BOOST_TEST_REQUIRE(w.size() == 7u);
-  BOOST_TEST(w.front() == 1.3e-5);
-  BOOST_TEST(w.back() == 3.1e-3);
+  const std::vector<double> d200{0.062,  0.014,  0.0086, 0.0087, 0.0089, 0.009,   0.0092,  0.0097,
+                                  0.01,   0.011,  0.014,  0.016,  0.017,  0.0095,  0.011,   0.017,
+                                  0.015,  0.0081, 0.001,  2.4e-4, 2.0e-4, 8.5e-5,  9.2e-5,  3.8e-5,
+                                  3.5e-5, 2.9e-5, 1.3e-5, 5.5e-6, 1e-5,   7.1e-6,  1.8e-6};
+  const std::vector<double> d400{0.041,  0.017,  0.01,  0.0077, 0.0083, 0.0083, 0.0083, 0.0085, 0.0082, 0.0085,
+                                  0.0084, 0.01,   0.011, 0.011,  0.011,  0.017,  0.02,   0.035,  0.044,  0.044,
+                                  0.0087, 0.0068, 0.007, 0.006,  0.0062, 0.0062, 0.0048, 0.0069, 0.0031, 0.0058};
+  auto firstStall = [](const std::vector<double>& h, int k) {
+    for (std::size_t n = 0; n <= h.size(); ++n)
+      if (!analysis::greedyStallWindow({h.begin(), h.begin() + n}, k).empty()) return n;
+    return std::size_t{0};
+  };
+  BOOST_TEST(firstStall(wing_mode2, 20) == 0u);
+  BOOST_TEST(firstStall(d200, 20) == 0u);
+  BOOST_TEST(firstStall(d200, 16) == 18u);
+  BOOST_TEST(firstStall(d400, 20) == 23u);
+  const auto w = analysis::greedyStallWindow({d400.begin(), d400.begin() + 23}, 20);
+  BOOST_TEST_REQUIRE(w.size() == 21u);
+  BOOST_TEST(w.front() == 0.01);
+  BOOST_TEST(w.back() == 0.007);
   // One halving in the window is progress; k = 0 switches the guard off; fewer than k + 1 values
   // cannot stall.
   BOOST_TEST(analysis::greedyStallWindow({1.0, 0.9, 0.9, 0.9, 0.9, 0.9, 0.49}, 6).empty());
@@ -364,10 +373,10 @@ BOOST_AUTO_TEST_CASE(the_stall_guard_stops_a_flat_residual_history_only) {
   BOOST_TEST(analysis::greedyStallWindow({1.0, 1.0, 1.0, 1.0, 1.0, 1.0}, 6).empty());
 }
 
-// A tolerance below what the solves can deliver: the residual floors, the guard stops each
-// branch's enrichment long before the solve limit, and the run says so (not converged, the
-// stalled branches named) with the root locus of the converged model still reported.
-BOOST_AUTO_TEST_CASE(greedy_basis_on_an_unreachable_tolerance_stalls_before_the_solve_limit) {
+// A tolerance below what the solves can deliver: the residual floors, and the guard ends the
+// analysis long before the solve limit as a failure naming the mode, with the root locus as the
+// model stood (here a converged one: it equals the normal run's).
+BOOST_AUTO_TEST_CASE(greedy_basis_on_an_unreachable_tolerance_fails_on_its_stall_before_the_solve_limit) {
   CoarseLocus cl;
   analysis::LinearFlutterOptions o = cl.options();
   o.basis = analysis::LinearFlutterOptions::Basis::greedy;
@@ -379,15 +388,16 @@ BOOST_AUTO_TEST_CASE(greedy_basis_on_an_unreachable_tolerance_stalls_before_the_
   o.greedy_tolerance = 1e-15;
   o.greedy_max_solves = 400;
   const auto tight = analysis::linearFlutter(*cl.lin, cl.family, o);
-  BOOST_TEST_REQUIRE(tight.failure.empty(), tight.failure);
   BOOST_TEST(!tight.greedy_converged);
   BOOST_TEST_MESSAGE("tolerance 1e-15: " << tight.reduced_solves << " solves (normal " << normal.reduced_solves
-                                         << "), " << tight.greedy_stalls.size() << " stalled branches");
-  BOOST_TEST(!tight.greedy_stalls.empty());
+                                         << "): " << tight.failure);
+  BOOST_TEST(tight.failure.find("stalls on mode") != std::string::npos, tight.failure);
+  BOOST_TEST(tight.crossings.empty());
+  BOOST_TEST_REQUIRE(tight.greedy_stalls.size() == 1u);
   BOOST_TEST(tight.reduced_solves < o.greedy_max_solves);
   for (const auto& st : tight.greedy_stalls) {
     BOOST_TEST(st.branch < normal.branches.size());
-    BOOST_TEST(st.residuals.size() == 7u);
+    BOOST_TEST(st.residuals.size() == static_cast<std::size_t>(o.greedy_stall_enrichments) + 1);
     BOOST_TEST(*std::min_element(st.residuals.begin() + 1, st.residuals.end()) >= 0.5 * st.residuals.front());
   }
   // The model it stopped on is as good as the converged one (both within 1e-4 of the full model's).

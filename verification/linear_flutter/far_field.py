@@ -5,7 +5,7 @@ usage: far_field.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ] [--distances 15,20,30
                     [--far-field free-stream|point-vortex] [--compare OTHER_far_field.csv]
                     [--wake-max-spacing H] [--normal-max-spacing H]
                     [--sponge-fraction F [--sponge-strength S]] [--linear-solver iterative]
-                    [--qbar-range FIRST,LAST]
+                    [--qbar-range FIRST,LAST] [--wall-spacing H0]
 
 Isogai Case A on NACA 0012, M 0.8, `aeromol flutter` with the outer boundary at each distance D
 (chords). The near-wall mesh is kept: the wall spacing and the geometric growth ratio of the
@@ -33,6 +33,8 @@ reach the characteristic far field, which reflects both partly.
 `--linear-solver iterative` solves the shifted systems by GMRES with the greedy reduced basis
 (flutter.linear_solver), the wing's path: 6-10 times faster on these meshes, the same flutter point
 (at 100 chords with the sponge: 0.4561824 against 0.4561824 with the direct path's moments model).
+`--wall-spacing H0` sets the first cell's height at the wall (mesh.wall_spacing, default 0.004
+chords); the growth ratio of the NI x NJ mesh at 15 chords with the default spacing is kept.
 `--qbar-range FIRST,LAST` limits the root locus (flutter.qbar_first/last) to the flutter point's
 neighbourhood; Qbar 0.5 must be inside it. On the 300- and 400-chord meshes the greedy basis over
 the whole default range 0.1-1.0 did not converge at its ends in 37-49 solves (one GMRES solve
@@ -139,7 +141,7 @@ def option(name, default):
 def main():
     values = {option(o, None) for o in ("--distances", "--far-field", "--compare", "--wake-max-spacing",
                                         "--normal-max-spacing", "--sponge-fraction", "--sponge-strength",
-                                        "--linear-solver", "--qbar-range")}
+                                        "--linear-solver", "--qbar-range", "--wall-spacing")}
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     distances = [float(x) for x in option("--distances", "15,20,30,50,100").split(",")]
     far_field = option("--far-field", "free-stream")
@@ -154,8 +156,8 @@ def main():
     ni, nj = (int(args[3]), int(args[4])) if len(args) > 4 else (81, 25)
     os.makedirs(out, exist_ok=True)
     case = os.path.join(src, "models", "isogai_case_a.toml")
-    spacing = 0.004  # mesh.wall_spacing's default
-    ratio = growth_ratio(spacing, nj - 1, 15.0)
+    ratio = growth_ratio(0.004, nj - 1, 15.0)  # of NI x NJ with mesh.wall_spacing's default
+    spacing = float(option("--wall-spacing", "0.004"))
     airfoil_points = 2 * int(0.35 * ni) + 1  # mesh.airfoil_points' default for NI
     common = ["--set", "flutter.arnoldi_check=false", "--set", "flutter.sensitivities=false",
               "--set", "flutter.classical=false", "--set", "steady.residual_drop=8",
@@ -180,12 +182,15 @@ def main():
                + (f"_normal{normal_cap:g}" if normal_cap > 0 else "")
                + (f"_sponge{sponge_fraction:g}x{sponge_strength:g}" if sponge_fraction > 0 else "")
                + (f"_{linear_solver}" if linear_solver != "auto" else "")
-               + (f"_q{qbar_range.replace(',', '-')}" if qbar_range else ""))
+               + (f"_q{qbar_range.replace(',', '-')}" if qbar_range else "")
+               + (f"_wall{spacing:g}" if spacing != 0.004 else ""))
         normal = ["--set", f"mesh.normal_max_spacing={normal_cap!r}"] if normal_cap > 0 else []
         sponge_length = sponge_fraction * d
         if sponge_fraction > 0:
             normal += ["--set", f"scheme.sponge_length={sponge_length!r}", "--set", f"scheme.sponge_strength={sponge_strength!r}"]
         wake = ["--set", f"mesh.airfoil_points={airfoil_points}", "--set", f"mesh.wake_max_spacing={wake_cap!r}"]
+        if spacing != 0.004:
+            normal += ["--set", f"mesh.wall_spacing={spacing!r}"]
         s = flutter(exe, case, os.path.join(out, tag),
                     common + ["--set", f"mesh.ni={ni_d}", "--set", f"mesh.nj={nj_d}",
                               "--set", f"mesh.far_field_chords={d!r}"] + (wake if wake_cap > 0 else []) + normal)
@@ -197,7 +202,8 @@ def main():
                      "qbar_flutter": s["qbar_flutter"], "omega_flutter_over_omega_alpha": s["omega_flutter_over_omega_alpha"],
                      "sigma1_at_qbar_0.5": s1, "omega1_at_qbar_0.5": w1, "wall_seconds": s["wall_seconds"]})
         r = rows[-1]
-        print(f"{kind:20s} D {d:5g} ni {ni_d:3d} nj {nj_d:3d}: Qbar_f {r['qbar_flutter']:.5f} w_f/w_a {r['omega_flutter_over_omega_alpha']:.5f}"
+        num = lambda v: "none" if v is None else f"{v:.5f}"  # no onset in the root locus' range
+        print(f"{kind:20s} D {d:5g} ni {ni_d:3d} nj {nj_d:3d}: Qbar_f {num(r['qbar_flutter'])} w_f/w_a {num(r['omega_flutter_over_omega_alpha'])}"
               f" | Qbar 0.5: sigma1/w_a {s1:+.5f} w1/w_a {w1:.5f} ({r['wall_seconds']:.0f} s)", flush=True)
     kept = [r for r in rows if r["kind"] == "kept near-wall mesh"]
     summary = {"mesh": [ni, nj], "far_field": far_field, "growth_ratio": ratio, "wake_max_spacing": wake_cap,
