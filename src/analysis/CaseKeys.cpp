@@ -247,6 +247,13 @@ io::Schema buildSchema() {
           "vorticity stays resolved out to the outflow (0: a plain geometric series to the far field, "
           "whose last steps are several chords). Needs mesh.ni large enough; the error says how large.")
           .atLeast(0));
+  add(Def("mesh.wake_cut_spacing", kReal, 0.0,
+          "Height of the first cells across the wake cut of the generated C-mesh (and of the C-H mesh's "
+          "sections), in chords: the cross-stream resolution of the shed vortex sheet, reached over the "
+          "first 4 wake nodes behind the trailing edge (0: mesh.wall_spacing, one height along the whole "
+          "cut). For studies that separate the wake's first cells from the wall's.")
+          .atLeast(0)
+          .below(0.1));
   add(Def("mesh.normal_max_spacing", kReal, 0.0,
           "Largest step along the outward lines of the generated C-mesh (and of the C-H mesh's sections), in chords: the nodes grow "
           "geometrically from mesh.wall_spacing up to this (by arc length along each line) and then stay "

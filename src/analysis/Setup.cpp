@@ -89,6 +89,7 @@ mesh::CMeshSpec sectionSpecFromCase(const io::Case& c) {
   spec.smoothing_iterations = static_cast<int>(c.integer("mesh.smoothing_iterations"));
   spec.wake_max_spacing = c.real("mesh.wake_max_spacing");
   spec.normal_max_spacing = c.real("mesh.normal_max_spacing");
+  spec.wake_cut_spacing = c.real("mesh.wake_cut_spacing");
   return spec;
 }
 

@@ -111,17 +111,27 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     normal[i] = {nx / l, ny / l, 0.0};
   }
 
+  // First cell height of outward line i: the wall's on the airfoil (and at the trailing edge), the
+  // wake cut's behind it, reached geometrically over the first kWakeSpacingBlend wake nodes.
+  auto firstSpacing = [&](int i) {
+    const int n = i < ite ? ite - i : (i > ni - 1 - ite ? i - (ni - 1 - ite) : 0);
+    if (!(spec.wake_cut_spacing > 0.0) || n == 0) return spec.wall_spacing;
+    const double f = std::min(1.0, double(n) / kWakeSpacingBlend);
+    return spec.wall_spacing * std::pow(spec.wake_cut_spacing / spec.wall_spacing, f);
+  };
+  const double smallest_first = spec.wake_cut_spacing > 0.0 ? std::min(spec.wall_spacing, spec.wake_cut_spacing)
+                                                            : spec.wall_spacing;
   // Normalized geometric distribution from the wall spacing: sets the smoothing weights.
   std::vector<double> s(nj, 0.0);
   const double normal_cap = spec.normal_max_spacing;
   if (normal_cap > 0.0) {
     // The longest outward line runs from the leading edge to the far field, about R + 1 chords.
-    const int needed = cappedStepsNeeded(spec.wall_spacing, R + 1.0, normal_cap) + 1;
-    if (normal_cap < spec.wall_spacing || nj < needed)
+    const int needed = cappedStepsNeeded(smallest_first, R + 1.0, normal_cap) + 1;
+    if (normal_cap < std::max(spec.wall_spacing, spec.wake_cut_spacing) || nj < needed)
       throw std::runtime_error(fmt::format(
           "mesh.normal_max_spacing = {}: {} outward intervals from the wall spacing {} cannot reach the far "
           "field at {} chords with steps of at most that; need mesh.normal_max_spacing >= {} and mesh.nj >= {}",
-          normal_cap, nj - 1, spec.wall_spacing, R, spec.wall_spacing, needed));
+          normal_cap, nj - 1, smallest_first, R, std::max(spec.wall_spacing, spec.wake_cut_spacing), needed));
     const std::vector<double> x = cappedGeometricDistribution(spec.wall_spacing, nj - 1, R, normal_cap);
     for (int j = 1; j < nj; ++j) s[j] = x[j] / R;
   } else {
@@ -159,7 +169,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
         arc_u[q] = arc_u[q - 1] + std::hypot(x[0] - prev[0], x[1] - prev[1]);
         prev = x;
       }
-      const std::vector<double> d = cappedGeometricDistribution(spec.wall_spacing, nj - 1, arc_u[kSamples], normal_cap);
+      const std::vector<double> d = cappedGeometricDistribution(firstSpacing(i), nj - 1, arc_u[kSamples], normal_cap);
       int q = 0;
       for (int j = 1; j < nj; ++j) {
         while (q < kSamples - 1 && arc_u[q + 1] < d[j]) ++q;
@@ -168,7 +178,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
       }
       u_line[nj - 1] = 1.0;
     } else {
-      const double first = spec.wall_spacing / (0.25 * L);
+      const double first = firstSpacing(i) / (0.25 * L);
       const double r = geometricRatio(first, nj - 1, 1.0);
       double h = first, acc = 0.0;
       for (int j = 1; j < nj; ++j) {

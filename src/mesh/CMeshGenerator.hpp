@@ -24,7 +24,13 @@ struct CMeshSpec {
   // Largest step along the outward (j) lines, chords (0: plain geometric to the far field). With a
   // cap the nodes are placed by arc length along each line, geometric from the wall spacing.
   double normal_max_spacing = 0.0;
+  // First cell height across the wake cut, chords (0: wall_spacing). Reached geometrically over
+  // the first kWakeSpacingBlend wake nodes behind the trailing edge, whose own line keeps
+  // wall_spacing. It sets the cross-stream resolution of the shed vortex sheet separately from
+  // the wall's (docs/linear-flutter.md: the flutter point depends on the first cells' height).
+  double wake_cut_spacing = 0.0;
 };
+constexpr int kWakeSpacingBlend = 4;
 
 StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);
 

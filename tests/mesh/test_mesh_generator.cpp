@@ -405,6 +405,49 @@ BOOST_AUTO_TEST_CASE(capped_outward_steps_reach_the_far_field_at_the_cap) {
   BOOST_TEST(msg.find("mesh.nj >= ") != std::string::npos);
 }
 
+// mesh.wake_cut_spacing: the first cells across the wake cut get their own height (reached over
+// kWakeSpacingBlend wake nodes), the airfoil's keep the wall spacing: within 1 % on the algebraic
+// grid (measured 0.5 %: the Hermite line's first step follows its parameter's speed); once smoothed (which moves every first cell, by 24 % on this mesh without the key),
+// within 10 % of the unmodified mesh's times the requested ratio (measured 5 % in the wake, 7 % at
+// the trailing edge). 0 leaves the mesh exactly as without the key; the mesh stays
+// mirror-symmetric and valid.
+BOOST_AUTO_TEST_CASE(the_wake_cut_gets_its_own_first_cell_height) {
+  CMeshSpec spec;
+  spec.ni = 81;
+  spec.nj = 33;
+  spec.airfoil_points = 57;
+  auto first = [](const StructuredBlock& b, int i) {
+    return std::hypot(b.at(i, 1)[0] - b.at(i, 0)[0], b.at(i, 1)[1] - b.at(i, 0)[1]);
+  };
+  const int te = trailingEdgeIndex(spec);
+  for (int smoothing : {0, 300}) {
+    spec.smoothing_iterations = smoothing;
+    spec.wake_cut_spacing = 0.0;
+    const auto plain = generateCMesh(airfoil("naca0012"), spec);
+    spec.wake_cut_spacing = 0.001;
+    const auto b = generateCMesh(airfoil("naca0012"), spec);
+    const double tol = smoothing == 0 ? 0.01 : 0.1, ratio = spec.wake_cut_spacing / spec.wall_spacing;
+    BOOST_TEST_CONTEXT("smoothing " << smoothing) {
+      for (int i = 0; i + kWakeSpacingBlend <= te; ++i)
+        for (int k : {i, spec.ni - 1 - i})
+          BOOST_TEST(std::fabs(first(b, k) / (ratio * first(plain, k)) - 1.0) <= tol, "wake node " << k);
+      for (int i = te; i <= spec.ni - 1 - te; ++i)
+        BOOST_TEST(std::fabs(first(b, i) / first(plain, i) - 1.0) <= tol, "airfoil node " << i);
+      double err = 0.0;
+      for (int j = 0; j < b.nj(); ++j)
+        for (int i = 0; i < b.ni(); ++i)
+          err = std::max({err, std::fabs(b.at(i, j)[0] - b.at(b.ni() - 1 - i, j)[0]),
+                          std::fabs(b.at(i, j)[1] + b.at(b.ni() - 1 - i, j)[1])});
+      BOOST_TEST(err <= 1e-12);
+      // (The algebraic grid of this mesh is folded near the trailing edge with or without the key.)
+      if (smoothing > 0) BOOST_CHECK_NO_THROW(requirePositiveVolumes(computeMetrics(b), "wake cut spacing"));
+    }
+  }
+  spec.wake_cut_spacing = 0.0;
+  BOOST_TEST((generateCMesh(airfoil("naca0012"), spec).nodes() == generateCMesh(airfoil("naca0012"), CMeshSpec{
+      81, 33, 57, spec.far_field, spec.wall_spacing, spec.smoothing_iterations}).nodes()));
+}
+
 BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
   CMeshSpec spec;
   spec.ni = 147;
