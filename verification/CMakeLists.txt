@@ -141,13 +141,19 @@ add_test(NAME verification_linear_flutter_mesh
 add_test(NAME verification_linear_flutter_mesh_200
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/mesh_convergence.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_mesh_200 --domain200)
+# One mesh direction refined at a time on the 200-chord domain (chordwise points, normal
+# distribution, outward step cap), each against the base 159x237 (issue 15 item 6).
+add_test(NAME verification_linear_flutter_separated_200
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/separated_refinement.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_separated_200)
+set_tests_properties(verification_linear_flutter_separated_200 PROPERTIES LABELS verification TIMEOUT 14400)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
 set_tests_properties(verification_linear_flutter_far_field verification_linear_flutter_far_field_point_vortex
   verification_linear_flutter_far_field_wake
   verification_linear_flutter_boundary verification_linear_flutter_boundary_0012
-  verification_linear_flutter_mesh verification_gaf_linear
+  verification_linear_flutter_mesh verification_linear_flutter_mesh_200 verification_gaf_linear
   PROPERTIES LABELS verification TIMEOUT 7200)
 
 # The AGARD 445.6 wing (issue 14): the C-H mesh against the planform and the FE points (Figs. 8, 12).
