@@ -251,7 +251,14 @@ io::Schema buildSchema() {
           "Height of the first cells across the wake cut of the generated C-mesh (and of the C-H mesh's "
           "sections), in chords: the cross-stream resolution of the shed vortex sheet, reached over the "
           "first 4 wake nodes behind the trailing edge (0: mesh.wall_spacing, one height along the whole "
-          "cut). For studies that separate the wake's first cells from the wall's.")
+          "cut; from mesh.trailing_edge_spacing if that is set). For studies that separate the wake's first cells from the wall's.")
+          .atLeast(0)
+          .below(0.1));
+  add(Def("mesh.trailing_edge_spacing", kReal, 0.0,
+          "Height of the first cell at the trailing edge of the generated C-mesh (and of the C-H mesh's "
+          "sections), in chords, reached geometrically from mesh.wall_spacing over the last 0.1 chord of both "
+          "surfaces; the wake cut's blend then starts from it (0: mesh.wall_spacing). For studies that "
+          "separate the trailing edge's first cells from the rest of the wall's.")
           .atLeast(0)
           .below(0.1));
   add(Def("mesh.normal_max_spacing", kReal, 0.0,

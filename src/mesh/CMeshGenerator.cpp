@@ -111,27 +111,31 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     normal[i] = {nx / l, ny / l, 0.0};
   }
 
-  // First cell height of outward line i: the wall's on the airfoil (and at the trailing edge), the
-  // wake cut's behind it, reached geometrically over the first kWakeSpacingBlend wake nodes.
+  // First cell height of outward line i: the wall's on the airfoil, the trailing edge's within
+  // kTrailingEdgeRegion chords of it (geometric in x, to the wall's), the wake cut's behind it
+  // (reached geometrically from the trailing edge's over the first kWakeSpacingBlend wake nodes).
+  const double te_h = spec.trailing_edge_spacing > 0.0 ? spec.trailing_edge_spacing : spec.wall_spacing;
+  const double wake_h = spec.wake_cut_spacing > 0.0 ? spec.wake_cut_spacing : spec.wall_spacing;
   auto firstSpacing = [&](int i) {
     const int n = i < ite ? ite - i : (i > ni - 1 - ite ? i - (ni - 1 - ite) : 0);
-    if (!(spec.wake_cut_spacing > 0.0) || n == 0) return spec.wall_spacing;
-    const double f = std::min(1.0, double(n) / kWakeSpacingBlend);
-    return spec.wall_spacing * std::pow(spec.wake_cut_spacing / spec.wall_spacing, f);
+    if (n > 0) return te_h * std::pow(wake_h / te_h, std::min(1.0, double(n) / kWakeSpacingBlend));
+    const double d = 1.0 - b.at(i, 0)[0];  // chordwise distance from the trailing edge
+    if (!(spec.trailing_edge_spacing > 0.0) || d >= kTrailingEdgeRegion) return spec.wall_spacing;
+    return te_h * std::pow(spec.wall_spacing / te_h, d / kTrailingEdgeRegion);
   };
-  const double smallest_first = spec.wake_cut_spacing > 0.0 ? std::min(spec.wall_spacing, spec.wake_cut_spacing)
-                                                            : spec.wall_spacing;
+  const double smallest_first = std::min({spec.wall_spacing, te_h, wake_h});
+  const double largest_first = std::max({spec.wall_spacing, te_h, wake_h});
   // Normalized geometric distribution from the wall spacing: sets the smoothing weights.
   std::vector<double> s(nj, 0.0);
   const double normal_cap = spec.normal_max_spacing;
   if (normal_cap > 0.0) {
     // The longest outward line runs from the leading edge to the far field, about R + 1 chords.
     const int needed = cappedStepsNeeded(smallest_first, R + 1.0, normal_cap) + 1;
-    if (normal_cap < std::max(spec.wall_spacing, spec.wake_cut_spacing) || nj < needed)
+    if (normal_cap < largest_first || nj < needed)
       throw std::runtime_error(fmt::format(
           "mesh.normal_max_spacing = {}: {} outward intervals from the wall spacing {} cannot reach the far "
           "field at {} chords with steps of at most that; need mesh.normal_max_spacing >= {} and mesh.nj >= {}",
-          normal_cap, nj - 1, smallest_first, R, std::max(spec.wall_spacing, spec.wake_cut_spacing), needed));
+          normal_cap, nj - 1, smallest_first, R, largest_first, needed));
     const std::vector<double> x = cappedGeometricDistribution(spec.wall_spacing, nj - 1, R, normal_cap);
     for (int j = 1; j < nj; ++j) s[j] = x[j] / R;
   } else {

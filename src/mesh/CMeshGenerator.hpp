@@ -29,8 +29,13 @@ struct CMeshSpec {
   // wall_spacing. It sets the cross-stream resolution of the shed vortex sheet separately from
   // the wall's (docs/linear-flutter.md: the flutter point depends on the first cells' height).
   double wake_cut_spacing = 0.0;
+  // First cell height at the trailing edge, chords (0: wall_spacing), reached geometrically in x
+  // from wall_spacing over the last kTrailingEdgeRegion chords of both surfaces (and the start of
+  // the wake's blend): the trailing edge's cells separately from the rest of the wall's.
+  double trailing_edge_spacing = 0.0;
 };
 constexpr int kWakeSpacingBlend = 4;
+constexpr double kTrailingEdgeRegion = 0.1;
 
 StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);
 

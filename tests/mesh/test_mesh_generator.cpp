@@ -405,6 +405,20 @@ BOOST_AUTO_TEST_CASE(capped_outward_steps_reach_the_far_field_at_the_cap) {
   BOOST_TEST(msg.find("mesh.nj >= ") != std::string::npos);
 }
 
+namespace {
+// The 81x33 mesh (57 airfoil points) of the first-cell tests, and a line's first cell height.
+CMeshSpec smallSpec() {
+  CMeshSpec spec;
+  spec.ni = 81;
+  spec.nj = 33;
+  spec.airfoil_points = 57;
+  return spec;
+}
+double first(const StructuredBlock& b, int i) {
+  return std::hypot(b.at(i, 1)[0] - b.at(i, 0)[0], b.at(i, 1)[1] - b.at(i, 0)[1]);
+}
+}  // namespace
+
 // mesh.wake_cut_spacing: the first cells across the wake cut get their own height (reached over
 // kWakeSpacingBlend wake nodes), the airfoil's keep the wall spacing: within 1 % on the algebraic
 // grid (measured 0.5 %: the Hermite line's first step follows its parameter's speed); once smoothed (which moves every first cell, by 24 % on this mesh without the key),
@@ -412,13 +426,7 @@ BOOST_AUTO_TEST_CASE(capped_outward_steps_reach_the_far_field_at_the_cap) {
 // the trailing edge). 0 leaves the mesh exactly as without the key; the mesh stays
 // mirror-symmetric and valid.
 BOOST_AUTO_TEST_CASE(the_wake_cut_gets_its_own_first_cell_height) {
-  CMeshSpec spec;
-  spec.ni = 81;
-  spec.nj = 33;
-  spec.airfoil_points = 57;
-  auto first = [](const StructuredBlock& b, int i) {
-    return std::hypot(b.at(i, 1)[0] - b.at(i, 0)[0], b.at(i, 1)[1] - b.at(i, 0)[1]);
-  };
+  CMeshSpec spec = smallSpec();
   const int te = trailingEdgeIndex(spec);
   for (int smoothing : {0, 300}) {
     spec.smoothing_iterations = smoothing;
@@ -446,6 +454,33 @@ BOOST_AUTO_TEST_CASE(the_wake_cut_gets_its_own_first_cell_height) {
   spec.wake_cut_spacing = 0.0;
   BOOST_TEST((generateCMesh(airfoil("naca0012"), spec).nodes() == generateCMesh(airfoil("naca0012"), CMeshSpec{
       81, 33, 57, spec.far_field, spec.wall_spacing, spec.smoothing_iterations}).nodes()));
+}
+
+// mesh.trailing_edge_spacing: the trailing edge's first cell gets its own height, blended in x to
+// the wall spacing over the last kTrailingEdgeRegion chords of both surfaces (and from it the
+// wake's blend back to the wall spacing); the rest of the airfoil is unchanged (algebraic grid,
+// within 1 %: the Hermite line's first step follows its parameter's speed).
+BOOST_AUTO_TEST_CASE(the_trailing_edge_gets_its_own_first_cell_height) {
+  CMeshSpec spec = smallSpec();
+  spec.smoothing_iterations = 0;
+  const auto plain = generateCMesh(airfoil("naca0012"), spec);
+  spec.trailing_edge_spacing = 0.001;
+  const auto b = generateCMesh(airfoil("naca0012"), spec);
+  const int te = trailingEdgeIndex(spec);
+  int inside = 0;
+  for (int k : {te, spec.ni - 1 - te}) BOOST_TEST(std::fabs(first(b, k) / (0.25 * first(plain, k)) - 1.0) <= 0.01);
+  for (int i = te + 1; i < spec.ni - 1 - te; ++i) {
+    const double d = 1.0 - b.at(i, 0)[0], r = first(b, i) / first(plain, i);
+    if (d >= kTrailingEdgeRegion) {
+      BOOST_TEST(std::fabs(r - 1.0) <= 1e-12, "node " << i << " at x " << b.at(i, 0)[0]);
+    } else {
+      ++inside;
+      BOOST_TEST((r > 0.25 * 0.99 && r < 1.0), "node " << i << " at x " << b.at(i, 0)[0] << ": ratio " << r);
+    }
+  }
+  BOOST_TEST(inside >= 4);
+  for (int i = 0; i + kWakeSpacingBlend <= te; ++i)  // the wake's blend ends at the wall spacing
+    BOOST_TEST(std::fabs(first(b, i) / first(plain, i) - 1.0) <= 0.01, "wake node " << i);
 }
 
 BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
