@@ -261,6 +261,13 @@ io::Schema buildSchema() {
           "separate the trailing edge's first cells from the rest of the wall's.")
           .atLeast(0)
           .below(0.1));
+  add(Def("mesh.leading_edge_spacing", kReal, 0.0,
+          "Height of the first cell at the leading edge of the generated C-mesh (and of the C-H mesh's "
+          "sections), in chords, reached geometrically from mesh.wall_spacing over the first 0.1 chord of "
+          "both surfaces (0: mesh.wall_spacing). For studies that separate the leading edge's first cells "
+          "from the rest of the wall's.")
+          .atLeast(0)
+          .below(0.1));
   add(Def("mesh.normal_max_spacing", kReal, 0.0,
           "Largest step along the outward lines of the generated C-mesh (and of the C-H mesh's sections), in chords: the nodes grow "
           "geometrically from mesh.wall_spacing up to this (by arc length along each line) and then stay "

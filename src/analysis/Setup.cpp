@@ -91,6 +91,7 @@ mesh::CMeshSpec sectionSpecFromCase(const io::Case& c) {
   spec.normal_max_spacing = c.real("mesh.normal_max_spacing");
   spec.wake_cut_spacing = c.real("mesh.wake_cut_spacing");
   spec.trailing_edge_spacing = c.real("mesh.trailing_edge_spacing");
+  spec.leading_edge_spacing = c.real("mesh.leading_edge_spacing");
   return spec;
 }
 

@@ -111,20 +111,24 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     normal[i] = {nx / l, ny / l, 0.0};
   }
 
-  // First cell height of outward line i: the wall's on the airfoil, the trailing edge's within
-  // kTrailingEdgeRegion chords of it (geometric in x, to the wall's), the wake cut's behind it
+  // First cell height of outward line i: the wall's on the airfoil, the trailing (leading) edge's
+  // within kEdgeRegion chords of it (geometric in x, to the wall's), the wake cut's behind it
   // (reached geometrically from the trailing edge's over the first kWakeSpacingBlend wake nodes).
   const double te_h = spec.trailing_edge_spacing > 0.0 ? spec.trailing_edge_spacing : spec.wall_spacing;
   const double wake_h = spec.wake_cut_spacing > 0.0 ? spec.wake_cut_spacing : spec.wall_spacing;
+  const double le_h = spec.leading_edge_spacing > 0.0 ? spec.leading_edge_spacing : spec.wall_spacing;
   auto firstSpacing = [&](int i) {
     const int n = i < ite ? ite - i : (i > ni - 1 - ite ? i - (ni - 1 - ite) : 0);
     if (n > 0) return te_h * std::pow(wake_h / te_h, std::min(1.0, double(n) / kWakeSpacingBlend));
-    const double d = 1.0 - b.at(i, 0)[0];  // chordwise distance from the trailing edge
-    if (!(spec.trailing_edge_spacing > 0.0) || d >= kTrailingEdgeRegion) return spec.wall_spacing;
-    return te_h * std::pow(spec.wall_spacing / te_h, d / kTrailingEdgeRegion);
+    const double x = b.at(i, 0)[0];  // chordwise position on the airfoil
+    if (spec.trailing_edge_spacing > 0.0 && 1.0 - x < kEdgeRegion)
+      return te_h * std::pow(spec.wall_spacing / te_h, (1.0 - x) / kEdgeRegion);
+    if (spec.leading_edge_spacing > 0.0 && x < kEdgeRegion)
+      return le_h * std::pow(spec.wall_spacing / le_h, x / kEdgeRegion);
+    return spec.wall_spacing;
   };
-  const double smallest_first = std::min({spec.wall_spacing, te_h, wake_h});
-  const double largest_first = std::max({spec.wall_spacing, te_h, wake_h});
+  const double smallest_first = std::min({spec.wall_spacing, te_h, wake_h, le_h});
+  const double largest_first = std::max({spec.wall_spacing, te_h, wake_h, le_h});
   // Normalized geometric distribution from the wall spacing: sets the smoothing weights.
   std::vector<double> s(nj, 0.0);
   const double normal_cap = spec.normal_max_spacing;

@@ -30,12 +30,14 @@ struct CMeshSpec {
   // the wall's (docs/linear-flutter.md: the flutter point depends on the first cells' height).
   double wake_cut_spacing = 0.0;
   // First cell height at the trailing edge, chords (0: wall_spacing), reached geometrically in x
-  // from wall_spacing over the last kTrailingEdgeRegion chords of both surfaces (and the start of
-  // the wake's blend): the trailing edge's cells separately from the rest of the wall's.
+  // from wall_spacing over the last kEdgeRegion chords of both surfaces (and the start of the
+  // wake's blend): the trailing edge's cells separately from the rest of the wall's.
   double trailing_edge_spacing = 0.0;
+  // The same at the leading edge, over the first kEdgeRegion chords of both surfaces.
+  double leading_edge_spacing = 0.0;
 };
 constexpr int kWakeSpacingBlend = 4;
-constexpr double kTrailingEdgeRegion = 0.1;
+constexpr double kEdgeRegion = 0.1;
 
 StructuredBlock generateCMesh(const Airfoil& airfoil, const CMeshSpec& spec);
 

@@ -456,32 +456,42 @@ BOOST_AUTO_TEST_CASE(the_wake_cut_gets_its_own_first_cell_height) {
       81, 33, 57, spec.far_field, spec.wall_spacing, spec.smoothing_iterations}).nodes()));
 }
 
-// mesh.trailing_edge_spacing: the trailing edge's first cell gets its own height, blended in x to
-// the wall spacing over the last kTrailingEdgeRegion chords of both surfaces (and from it the
-// wake's blend back to the wall spacing); the rest of the airfoil is unchanged (algebraic grid,
-// within 1 %: the Hermite line's first step follows its parameter's speed).
-BOOST_AUTO_TEST_CASE(the_trailing_edge_gets_its_own_first_cell_height) {
+namespace {
+// mesh.trailing_edge_spacing / mesh.leading_edge_spacing at 0.001 (a quarter of the wall spacing)
+// on the algebraic grid: the edge's first cell is a quarter of the unmodified mesh's (within 1 %:
+// the Hermite line's first step follows its parameter's speed), the nodes within kEdgeRegion
+// chords of it lie between, every other line is unchanged, and the trailing edge's wake blend
+// ends at the wall spacing.
+void checkEdgeSpacing(bool trailing) {
   CMeshSpec spec = smallSpec();
   spec.smoothing_iterations = 0;
   const auto plain = generateCMesh(airfoil("naca0012"), spec);
-  spec.trailing_edge_spacing = 0.001;
+  (trailing ? spec.trailing_edge_spacing : spec.leading_edge_spacing) = 0.001;
   const auto b = generateCMesh(airfoil("naca0012"), spec);
-  const int te = trailingEdgeIndex(spec);
+  const int te = trailingEdgeIndex(spec), le = (spec.ni - 1) / 2;
+  const std::vector<int> edge = trailing ? std::vector<int>{te, spec.ni - 1 - te} : std::vector<int>{le};
+  for (int k : edge) BOOST_TEST(std::fabs(first(b, k) / (0.25 * first(plain, k)) - 1.0) <= 0.01);
   int inside = 0;
-  for (int k : {te, spec.ni - 1 - te}) BOOST_TEST(std::fabs(first(b, k) / (0.25 * first(plain, k)) - 1.0) <= 0.01);
-  for (int i = te + 1; i < spec.ni - 1 - te; ++i) {
-    const double d = 1.0 - b.at(i, 0)[0], r = first(b, i) / first(plain, i);
-    if (d >= kTrailingEdgeRegion) {
-      BOOST_TEST(std::fabs(r - 1.0) <= 1e-12, "node " << i << " at x " << b.at(i, 0)[0]);
+  for (int i = 0; i < spec.ni; ++i) {
+    if (std::find(edge.begin(), edge.end(), i) != edge.end()) continue;
+    const double x = b.at(i, 0)[0], r = first(b, i) / first(plain, i);
+    const bool on_airfoil = i > te && i < spec.ni - 1 - te;
+    if (!on_airfoil) {
+      if (!trailing || std::min(i, spec.ni - 1 - i) + kWakeSpacingBlend <= te)
+        BOOST_TEST(std::fabs(r - 1.0) <= 0.01, "wake node " << i);
+    } else if ((trailing ? 1.0 - x : x) >= kEdgeRegion) {
+      BOOST_TEST(std::fabs(r - 1.0) <= 1e-12, "node " << i << " at x " << x);
     } else {
       ++inside;
-      BOOST_TEST((r > 0.25 * 0.99 && r < 1.0), "node " << i << " at x " << b.at(i, 0)[0] << ": ratio " << r);
+      BOOST_TEST((r > 0.25 * 0.99 && r < 1.0), "node " << i << " at x " << x << ": ratio " << r);
     }
   }
   BOOST_TEST(inside >= 4);
-  for (int i = 0; i + kWakeSpacingBlend <= te; ++i)  // the wake's blend ends at the wall spacing
-    BOOST_TEST(std::fabs(first(b, i) / first(plain, i) - 1.0) <= 0.01, "wake node " << i);
 }
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_trailing_edge_gets_its_own_first_cell_height) { checkEdgeSpacing(true); }
+BOOST_AUTO_TEST_CASE(the_leading_edge_gets_its_own_first_cell_height) { checkEdgeSpacing(false); }
 
 BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
   CMeshSpec spec;
