@@ -1212,9 +1212,9 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
   if (state.enrichment_residuals.size() != m) state.enrichment_residuals.assign(m, {});
   std::vector<double> last_qbar(m, NAN);  // each branch's point in the last round that enriched it
   r.greedy_converged = false;
+  stallGuard(state, o, name, last_qbar, r);  // a resumed history may already stall
   while (true) {
     checkStop();
-    stallGuard(state, o, name, last_qbar, r);
     std::vector<std::vector<RootLocusPoint>> branches;
     try {
       followBranches(model, family, o, start, start_vectors, m, branches, {});

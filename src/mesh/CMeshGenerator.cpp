@@ -137,7 +137,7 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     const int needed = cappedStepsNeeded(smallest_first, R + 1.0, normal_cap) + 1;
     if (normal_cap < largest_first || nj < needed)
       throw std::runtime_error(fmt::format(
-          "mesh.normal_max_spacing = {}: {} outward intervals from the wall spacing {} cannot reach the far "
+          "mesh.normal_max_spacing = {}: {} outward intervals from a first cell of {} cannot reach the far "
           "field at {} chords with steps of at most that; need mesh.normal_max_spacing >= {} and mesh.nj >= {}",
           normal_cap, nj - 1, smallest_first, R, largest_first, needed));
     const std::vector<double> x = cappedGeometricDistribution(spec.wall_spacing, nj - 1, R, normal_cap);
