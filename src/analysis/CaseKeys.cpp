@@ -404,6 +404,14 @@ io::Schema buildSchema() {
           "included). It reduces the dependence of the lift on the far-field distance "
           "(docs/verification.md, \"Point-vortex far field\").")
           .oneOf(flow::farFieldStateNames().names()));
+  add(Def("scheme.wall_condition", kText, std::string("mirror"),
+          "Ghost state of the slip wall. mirror: the donor cell's state with its relative normal "
+          "velocity reflected (zero normal pressure gradient at the wall, an O(h) pressure error "
+          "where the wall is curved). curvature-corrected: the ghost pressure follows the normal-"
+          "momentum balance dp/dn = rho V_t^2 kappa of the wall's curvature, with the donor's "
+          "entropy and total enthalpy (Dadone & Grossman 1994); it reduces the spurious entropy of "
+          "the leading edge (docs/linear-flutter.md, \"Leading-edge resolution\").")
+          .oneOf(flow::wallConditionNames().names()));
   add(Def("scheme.sponge_length", kReal, 0.0,
           "Thickness of the absorbing (sponge) layer in front of the far field, in chords (root chords "
           "for a wing), measured along the grid lines from the far-field faces; 0: no layer. In the "

@@ -216,6 +216,7 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
   s.reconstruction.limiter = flow::limiterNames().parse(c.text("scheme.limiter"), "scheme.limiter");
   s.entropy_fix = c.real("scheme.entropy_fix");
   s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
+  s.wall = flow::wallConditionNames().parse(c.text("scheme.wall_condition"), "scheme.wall_condition");
   s.far_field = flow::farFieldStateNames().parse(c.text("scheme.far_field"), "scheme.far_field");
   s.sponge.length = c.real("scheme.sponge_length");
   s.sponge.strength = c.real("scheme.sponge_strength");

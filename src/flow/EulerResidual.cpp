@@ -85,6 +85,48 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
       }
     });
   }
+  // Wall ghosts' tangential neighbours (the curvature-corrected condition's stencil).
+  {
+    std::array<std::vector<char>, 3> is_wall;
+    for (int d = 0; d < Dim; ++d) is_wall[d].assign(metrics.face_area[d].size(), 0);
+    for (const WallFace& w : wall_faces_) is_wall[w.dir][w.face] = 1;
+    for (Ghost& g : ghosts_) {
+      if (g.kind != BoundaryKind::Wall) continue;
+      const auto fd = metrics.faceDims(g.dir);
+      std::array<int, 3> fi{static_cast<int>(g.face % fd[0]), static_cast<int>((g.face / fd[0]) % fd[1]),
+                            static_cast<int>(g.face / (static_cast<std::size_t>(fd[0]) * fd[1]))};
+      int slot = 0;
+      for (int e = 0; e < Dim; ++e) {
+        if (e == g.dir) continue;
+        auto neighbour = [&](int offset) {
+          std::array<int, 3> n = fi;
+          n[e] += offset;
+          if (n[e] < 0 || n[e] >= fd[e]) return g.face;
+          const std::size_t f = metrics.face(g.dir, n[0], n[1], n[2]);
+          // A collapsed face (a wing tip's degenerate layer) has no normal to difference.
+          const mesh::Vec3& S = metrics.face_area[g.dir][f];
+          const mesh::Vec3& S0 = metrics.face_area[g.dir][g.face];
+          const double a = S[0] * S[0] + S[1] * S[1] + S[2] * S[2], a0 = S0[0] * S0[0] + S0[1] * S0[1] + S0[2] * S0[2];
+          return is_wall[g.dir][f] && a > 1e-16 * a0 ? f : g.face;
+        };
+        const std::size_t lo = neighbour(-1), hi = neighbour(+1);
+        if (lo == hi) continue;  // the wall is one face wide in this direction
+        g.tangent_lo[slot] = lo;
+        g.tangent_hi[slot] = hi;
+        ++slot;
+      }
+      g.tangents = slot;
+      const mesh::Vec3& S = metrics.face_area[g.dir][g.face];
+      const mesh::Vec3& xc = metrics.cell_center[g.donor];
+      const mesh::Vec3& xf = metrics.face_center[g.dir][g.face];
+      double area = 0.0, along = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        area += S[d] * S[d];
+        along += (xc[d] - xf[d]) * S[d];
+      }
+      g.depth = -g.outward * along / std::sqrt(area);
+    }
+  }
   // Every boundary face must have been given a condition.
   for (int d = 0; d < Dim; ++d)
     for (int side = 0; side < 2; ++side)
@@ -185,6 +227,92 @@ template <int Dim> void EulerResidual<Dim>::buildSponge(const mesh::BlockMetrics
 
 template <int Dim>
 template <class T>
+void EulerResidual<Dim>::curvatureCorrectGhost(const mesh::BlockMetrics& geom, const Ghost& g, const double* n,
+                                               const T* Wd, const T& un, const T& urel, T* Wg) const {
+  using std::pow;
+  const double gamma = free_stream_.gamma;
+  // Unit normal of a wall face of this ghost's side, pointing out of the domain (into the body).
+  auto unit = [&](std::size_t f, double* out) {
+    const mesh::Vec3& S = geom.face_area[g.dir][f];
+    double a = 0.0;
+    for (int d = 0; d < Dim; ++d) a += S[d] * S[d];
+    a = std::sqrt(a);
+    for (int d = 0; d < Dim; ++d) out[d] = g.outward * S[d] / a;
+  };
+  T vt[Dim];
+  T vt2 = T(0.0);
+  for (int d = 0; d < Dim; ++d) {
+    vt[d] = Wd[1 + d] - un * n[d];
+    vt2 += vt[d] * vt[d];
+  }
+  // Derivative of the normal along V_t from the neighbouring faces: V_t = sum_s a_s e_s over the
+  // tangential centre differences e_s (least squares in 3-D), then D_{V_t} n = sum_s a_s dn_s.
+  double e[2][Dim], dn[2][Dim];
+  for (int s = 0; s < g.tangents; ++s) {
+    double nl[Dim], nh[Dim];
+    unit(g.tangent_lo[s], nl);
+    unit(g.tangent_hi[s], nh);
+    const mesh::Vec3& cl = geom.face_center[g.dir][g.tangent_lo[s]];
+    const mesh::Vec3& ch = geom.face_center[g.dir][g.tangent_hi[s]];
+    for (int d = 0; d < Dim; ++d) {
+      e[s][d] = ch[d] - cl[d];
+      dn[s][d] = nh[d] - nl[d];
+    }
+  }
+  T coef[2] = {T(0.0), T(0.0)};
+  if (g.tangents == 1) {
+    double ee = 0.0;
+    T ve = T(0.0);
+    for (int d = 0; d < Dim; ++d) {
+      ee += e[0][d] * e[0][d];
+      ve += vt[d] * e[0][d];
+    }
+    coef[0] = ve / ee;
+  } else {
+    double m00 = 0.0, m01 = 0.0, m11 = 0.0;
+    T b0 = T(0.0), b1 = T(0.0);
+    for (int d = 0; d < Dim; ++d) {
+      m00 += e[0][d] * e[0][d];
+      m01 += e[0][d] * e[1][d];
+      m11 += e[1][d] * e[1][d];
+      b0 += vt[d] * e[0][d];
+      b1 += vt[d] * e[1][d];
+    }
+    const double det = m00 * m11 - m01 * m01;
+    coef[0] = (m11 * b0 - m01 * b1) / det;
+    coef[1] = (m00 * b1 - m01 * b0) / det;
+  }
+  // n points into the body, so -D_{V_t} n . V_t is V_t^2 kappa (kappa > 0 on a convex wall), and
+  // the normal-momentum balance gives dp/dn_fluid = rho V_t^2 kappa.
+  T dpdn = T(0.0);
+  for (int d = 0; d < Dim; ++d) {
+    T dnd = T(0.0);
+    for (int s = 0; s < g.tangents; ++s) dnd += coef[s] * dn[s][d];
+    dpdn -= Wd[0] * dnd * vt[d];
+  }
+  // The ghost's pressure ratio, kept above kMinRatio: a transient that reaches it is far outside
+  // the correction's (small-cell) range, and the floor only keeps the ghost state physical.
+  constexpr double kMinRatio = 0.25;
+  T ratio = 1.0 - 2.0 * g.depth * dpdn / Wd[Dim + 1];
+  if (re(ratio) < kMinRatio) ratio = T(kMinRatio);
+  const T pg = Wd[Dim + 1] * ratio;
+  const T rhog = Wd[0] * pow(ratio, 1.0 / gamma);  // the donor's entropy
+  // The donor's total enthalpy: the tangential speed takes up the change in enthalpy
+  // gamma/(gamma-1) p/rho; the relative normal velocity stays mirrored.
+  const T ung = un - 2.0 * urel;
+  T vd2 = T(0.0);
+  for (int d = 0; d < Dim; ++d) vd2 += Wd[1 + d] * Wd[1 + d];
+  const T target = vd2 + 2.0 * gamma / (gamma - 1.0) * (Wd[Dim + 1] / Wd[0] - pg / rhog);
+  T scale = T(1.0);
+  const T scale2 = (target - ung * ung) / vt2;
+  if (re(vt2) > 1e-24 && re(scale2) > 0.0) scale = csqrt(scale2);
+  Wg[0] = rhog;
+  for (int d = 0; d < Dim; ++d) Wg[1 + d] = ung * n[d] + scale * vt[d];
+  Wg[Dim + 1] = pg;
+}
+
+template <int Dim>
+template <class T>
 void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool far_field, const T& circulation) const {
   const double gamma = free_stream_.gamma;
   const auto winf = free_stream_.template primitive<Dim>();
@@ -217,6 +345,8 @@ void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool f
       Wg[0] = Wd[0];
       for (int d = 0; d < Dim; ++d) Wg[1 + d] = Wd[1 + d] - 2.0 * urel * n[d];
       Wg[Dim + 1] = Wd[Dim + 1];
+      if (g.kind == BoundaryKind::Wall && scheme_.wall == WallCondition::CurvatureCorrected && g.tangents > 0)
+        curvatureCorrectGhost(geom, g, n, Wd, un, urel, Wg);
       continue;
     }
     // Characteristic far field: Riemann invariants along the outward normal, relative to the grid,

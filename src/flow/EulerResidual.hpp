@@ -48,8 +48,25 @@ struct SpongeLayer {
   bool enabled() const { return length > 0.0 && strength > 0.0; }
 };
 
+// Ghost state of a slip wall. `Mirror` reflects the donor's relative normal velocity and copies its
+// pressure and density: the wall pressure is then extrapolated with zero normal gradient, an O(h)
+// error of size rho V^2 kappa h/2 that is largest where the wall's curvature kappa is (the leading
+// edge: 0.13 rho V^2 at a first cell of 0.004 chord on the NACA 0012's radius 0.0158). It also makes
+// the stagnation region produce entropy that does not vanish as the first cells shrink at a fixed
+// cell shape (docs/linear-flutter.md, "Leading-edge resolution"). `CurvatureCorrected` is the
+// curvature-corrected symmetry technique of Dadone & Grossman (AIAA J. 32(2), 1994): the ghost's
+// pressure follows the wall's normal-momentum balance dp/dn = rho V_t . (grad_t n) V_t, and its
+// density and tangential speed keep the donor's entropy and total enthalpy.
+enum class WallCondition { Mirror, CurvatureCorrected };
+inline const NameTable<WallCondition>& wallConditionNames() {
+  static const NameTable<WallCondition> t{{WallCondition::Mirror, "mirror"},
+                                         {WallCondition::CurvatureCorrected, "curvature-corrected"}};
+  return t;
+}
+
 struct SpatialScheme {
   FluxScheme flux = FluxScheme::VanLeer;
+  WallCondition wall = WallCondition::Mirror;
   Reconstruction reconstruction;
   double entropy_fix = 0.05;
   FarFieldState far_field = FarFieldState::FreeStream;
@@ -126,6 +143,15 @@ private:
     int dir = 0;
     std::size_t face = 0;  // boundary face between the ghost layers and the interior
     double outward = 1.0;  // +1 if the face area vector points out of the domain
+    // Wall ghosts: the neighbouring wall faces along each tangential index direction (the face
+    // itself where the wall ends), from which the curvature-corrected condition takes the wall's
+    // shape operator; `tangents` is how many directions have a neighbour at all.
+    std::array<std::size_t, 2> tangent_lo{0, 0}, tangent_hi{0, 0};
+    int tangents = 0;
+    // Distance of the donor's centre from the wall face on the mesh as built: the ghost's centre is
+    // as deep inside the wall. Taken as built (cells next to the wall move with it), so the ghost
+    // depends only on its donor and on the wall's own nodes, and the Jacobian's pattern holds.
+    double depth = 0.0;
   };
 
   std::size_t padded(int i, int j, int k) const {
@@ -134,6 +160,11 @@ private:
   }
   // Fills the ghosts of either the far-field faces or all the others (which read only interior cells).
   template <class T> void fillGhosts(const mesh::BlockMetrics& geom, T* W, bool far_field, const T& circulation) const;
+  // Wall ghost `Wg` (already mirrored from the donor `Wd`, un = donor normal velocity along the
+  // out-of-domain normal n, urel relative to the wall) corrected for the wall's curvature.
+  template <class T>
+  void curvatureCorrectGhost(const mesh::BlockMetrics& geom, const Ghost& g, const double* n, const T* Wd, const T& un,
+                             const T& urel, T* Wg) const;
   // Primitive variables of every cell and ghost, in the workspace's padded layout. `with_far_field`
   // false leaves the far-field ghosts unset (the wall fluxes do not read them).
   template <class T>

@@ -279,3 +279,10 @@ BOOST_AUTO_TEST_CASE(assembled_wing_jacobian_against_differences) {
   const auto c = coarseWing();
   analysis::withDiscretization(c, [&](const auto& disc) { return checkWingJacobian(c, disc); });
 }
+
+BOOST_AUTO_TEST_CASE(assembled_wing_jacobian_with_the_curvature_corrected_wall) {
+  // The corrected wall ghosts difference the normals of neighbouring wall faces in both surface
+  // directions (chordwise and spanwise) and skip the tip's collapsed faces.
+  const auto c = coarseWing({"scheme.wall_condition=curvature-corrected"});
+  analysis::withDiscretization(c, [&](const auto& disc) { return checkWingJacobian(c, disc); });
+}

@@ -229,6 +229,21 @@ BOOST_FIXTURE_TEST_CASE(assembled_jacobian_with_point_vortex_far_field, CoarseCa
   BOOST_TEST(without > 1e3 * with);  // measured: 1.0e-4 against 1.4e-9
 }
 
+BOOST_FIXTURE_TEST_CASE(assembled_jacobian_with_curvature_corrected_wall, CoarseCase) {
+  // The corrected wall ghost reads its donor and the wall's own faces (the modal columns) and the
+  // donor's depth as built: every block still matches differences of the whole right-hand side.
+  flow::SpatialScheme scheme, first;
+  scheme.wall = flow::WallCondition::CurvatureCorrected;
+  first.reconstruction.order = 1;
+  flow::EulerResidual<2> r2(geom, layout, fs, scheme), r1(geom, layout, fs, first);
+  const auto start = analysis::solveSteady<2>(r2, r1, geom, r2.freeStreamState(), analysis::SteadyOptions{});
+  BOOST_REQUIRE(start.converged);
+  auto march = analysis::makeSectionScheme<2>(r2, r1, block, layout, start.state,
+                                              options(coupling::CouplingSchemeKind::MonolithicImplicit));
+  for (int n = 0; n < 3; ++n) march->step();
+  checkAssembledJacobian(*coupling::monolithicSystemOf(*march), march->state(), "curvature-corrected wall");
+}
+
 BOOST_FIXTURE_TEST_CASE(assembled_jacobian_3d_extruded, CoarseCase) {
   // The same check in 3-D: the coarse C-mesh extruded to four k-planes with symmetry planes at both
   // ends, whose free nodes move the mirror ghosts' normals. Two made-up modes (plunge, and pitch

@@ -86,17 +86,21 @@ struct Config {
   Limiter limiter;
   const char* name;
   double sponge_length = 0.0;  // chords; the small mesh's far field is 15 chords away
+  flow::WallCondition wall = flow::WallCondition::Mirror;
 };
 
 const Config kConfigs[] = {{FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2 van-albada"},
                            {FluxScheme::VanLeer, 1, Limiter::VanAlbada, "van-leer order 1"},
                            {FluxScheme::Roe, 2, Limiter::VanAlbada, "roe order 2 van-albada"},
-                           {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, 8-chord sponge layer", 8.0}};
+                           {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, 8-chord sponge layer", 8.0},
+                           {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, curvature-corrected wall",
+                            0.0, flow::WallCondition::CurvatureCorrected}};
 
 flow::SpatialScheme schemeOf(const Config& cfg) {
   flow::SpatialScheme s = scheme(cfg.flux, cfg.order, cfg.limiter);
   s.sponge.length = cfg.sponge_length;
   s.sponge.strength = 2.0;  // large, so that the term is well above the finite differences' error
+  s.wall = cfg.wall;
   return s;
 }
 

@@ -406,9 +406,13 @@ BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
   const auto U2 = smoothState(geom2, fs);
   const auto U3 = extrudedState(geom2, U2, geom3, 0.0);
   const double scale = fluxScale(geom2, U2, 2);
-  for (const Config& c : allConfigs()) {
-    flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, scheme(c.flux, c.order, c.limiter));
-    flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, scheme(c.flux, c.order, c.limiter));
+  for (const Config& c : allConfigs())
+    for (flow::WallCondition wall : {flow::WallCondition::Mirror, flow::WallCondition::CurvatureCorrected}) {
+    // The corrected wall's spanwise neighbours have the same normal: the 2-D curvature remains.
+    auto sch = scheme(c.flux, c.order, c.limiter);
+    sch.wall = wall;
+    flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, sch);
+    flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, sch);
     std::vector<double> R2(r2.size()), R3(r3.size());
     r2.evaluate(geom2, U2.data(), R2.data());
     r3.evaluate(geom3, U3.data(), R3.data());
@@ -422,12 +426,82 @@ BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
                           std::fabs(b[4] - 0.5 * a[3])});
           wmom = std::max(wmom, std::fabs(b[3]));
         }
-    BOOST_TEST_CONTEXT(describe(c)) {
+    BOOST_TEST_CONTEXT(describe(c) << " wall " << flow::wallConditionNames().name(wall)) {
       BOOST_TEST(maxAbs(R2) > 1e-3 * scale);
       BOOST_TEST(err <= 1e-12 * scale);
       BOOST_TEST(wmom <= 1e-12 * scale);
     }
   }
+}
+
+// --------------------------------------------------------------------------------------------
+// (d2) a curved slip wall: the compressible free vortex about a circular cylinder
+
+namespace {
+
+// Sector of the annulus 1 <= r <= 1.25, 60 <= theta <= 120 degrees; i runs clockwise so that the
+// block is right-handed with the wall (r = 1) at j = 0.
+mesh::StructuredBlock arcMesh(int nci, int ncj) {
+  mesh::StructuredBlock b(nci + 1, ncj + 1);
+  for (int j = 0; j <= ncj; ++j)
+    for (int i = 0; i <= nci; ++i) {
+      const double theta = (120.0 - 60.0 * i / nci) * M_PI / 180.0, r = 1.0 + 0.25 * j / ncj;
+      b.at(i, j) = {r * std::cos(theta), r * std::sin(theta), 0.0};
+    }
+  return b;
+}
+
+flow::BoundaryLayout arcLayout(int nci, int ncj) {
+  flow::BoundaryLayout L;
+  L.segments.push_back({1, 0, {0, 0, 0}, {nci, 1, 1}, BoundaryKind::Wall});
+  L.segments.push_back({1, 1, {0, 0, 0}, {nci, 1, 1}, BoundaryKind::FarField});
+  L.segments.push_back({0, 0, {0, 0, 0}, {1, ncj, 1}, BoundaryKind::FarField});
+  L.segments.push_back({0, 1, {0, 0, 0}, {1, ncj, 1}, BoundaryKind::FarField});
+  return L;
+}
+
+// Largest truncation error |R| / V of the momentum equations over the wall row's cells that are
+// at least three cells from the sector's ends (their stencils see only the wall and exact data),
+// for the isentropic free vortex u_theta = 0.4 / r (a_0 = 1: a^2 = 1 - 0.2 u^2, M 0.41 at the
+// wall), an exact steady solution whose pressure rises away from the wall as dp/dr = rho u^2 / r.
+double vortexWallTruncation(int nci, int ncj, flow::WallCondition wall) {
+  const auto block = arcMesh(nci, ncj);
+  const auto geom = mesh::computeMetrics(block);
+  auto sch = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+  sch.wall = wall;
+  flow::EulerResidual<2> res(geom, arcLayout(nci, ncj), freeStream(0.4, 0.0), sch);
+  const auto U = stateFrom<2>(geom, [](std::size_t, const mesh::Vec3& x) {
+    const double r = std::hypot(x[0], x[1]), u = 0.4 / r;
+    const double a2 = 1.0 - 0.2 * u * u, rho = std::pow(a2, 2.5);
+    return std::array<double, 4>{rho, -u * x[1] / r, u * x[0] / r, rho * a2 / kGamma};
+  });
+  std::vector<double> R(res.size());
+  res.evaluate(geom, U.data(), R.data());
+  double err = 0.0;
+  for (int i = 3; i < nci - 3; ++i) {
+    const std::size_t c = geom.cell(i, 0);
+    err = std::max(err, std::hypot(R[c * 4 + 1], R[c * 4 + 2]) / geom.volume[c]);
+  }
+  return err;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(curvature_corrected_wall_converges_where_the_mirror_wall_does_not) {
+  // The mirror ghost has the donor's pressure, so the wall pressure is off by rho u^2 h / 2 and the
+  // wall row's momentum truncation error (that over the cell height h) stays O(1) as the mesh is
+  // refined. The curvature-corrected ghost carries dp/dn: its error is O(h^2) at the wall, O(h) in
+  // the truncation.
+  const double m1 = vortexWallTruncation(32, 8, flow::WallCondition::Mirror);
+  const double m2 = vortexWallTruncation(64, 16, flow::WallCondition::Mirror);
+  const double m3 = vortexWallTruncation(128, 32, flow::WallCondition::Mirror);
+  const double c1 = vortexWallTruncation(32, 8, flow::WallCondition::CurvatureCorrected);
+  const double c2 = vortexWallTruncation(64, 16, flow::WallCondition::CurvatureCorrected);
+  const double c3 = vortexWallTruncation(128, 32, flow::WallCondition::CurvatureCorrected);
+  BOOST_TEST_MESSAGE("mirror " << m1 << " " << m2 << " " << m3 << "; corrected " << c1 << " " << c2 << " " << c3);
+  BOOST_TEST(m2 / m3 < 1.3);  // no convergence
+  BOOST_TEST(c2 / c3 > 1.6);  // at least first order
+  BOOST_TEST(c3 < 0.25 * m3);
 }
 
 // --------------------------------------------------------------------------------------------
