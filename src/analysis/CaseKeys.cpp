@@ -798,6 +798,14 @@ io::Schema buildSchema() {
           "(docs/linear-flutter.md). 0: never (a run so stopped can be continued with --restart and 0).")
           .atLeast(0)
           .atMost(1000));
+  add(Def("flutter.start_steps", kInt, I{4},
+          "aeromol flutter: the first root-locus point is reached from the wind-off modes by switching the "
+          "aerodynamic coupling on in this many steps (halved where Newton fails), so that each branch is the "
+          "eigenvalue continuous from its structural mode. 0: Newton from the wind-off eigenvalue at once, which "
+          "on a resolved outer field can land on a weakly damped fluid eigenvalue next to the mode "
+          "(docs/linear-flutter.md, \"Starting the root locus\").")
+          .atLeast(0)
+          .atMost(1000));
   add(Def("flutter.checkpoint_interval", kReal, 600.0,
           "aeromol flutter, greedy basis: seconds of wall time between writes of DIR/flutter_checkpoint.bin (the "
           "steady state, the basis and its progress; also written when the analysis ends, a stop or a failure "

@@ -834,6 +834,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_max_solves = static_cast<int>(c.integer("flutter.greedy_max_solves"));
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
   lo.greedy_stall_enrichments = static_cast<int>(c.integer("flutter.greedy_stall_enrichments"));
+  lo.start_steps = static_cast<int>(c.integer("flutter.start_steps"));
   lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
   if (lo.moments_residual_tolerance < 0) lo.moments_residual_tolerance = INFINITY;
   lo.parameters = fs.parameters;

@@ -1025,6 +1025,7 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   constexpr int kMaxHalvings = 6;
   branches.assign(m, {});
   std::vector<std::vector<RootLocusPoint>> track(m);  // every point reached, intermediate ones included
+  std::vector<Complex> first_guesses;  // the first point's, from the coupling homotopy (empty: wind-off)
   // All branches at qbar from their tracks' history; throws without changing anything if one fails.
   // With `separated`, also if a branch moved by more than half its distance to the nearest other
   // branch at the point it came from: a step that long may have jumped onto another branch's curve
@@ -1038,7 +1039,7 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
       // Guess: the previous points' normalized eigenvalue, extrapolated linearly in Qbar.
       Complex guess;
       if (br.empty())
-        guess = start[b];
+        guess = first_guesses.empty() ? start[b] : first_guesses[b];
       else if (br.size() == 1)
         guess = Complex(br.back().sigma, br.back().omega) * s.omega_alpha_flow;
       else {
@@ -1072,10 +1073,61 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
       }
     for (std::size_t b = 0; b < m; ++b) track[b].push_back(next[b]);
   };
+  // The first point's guesses: the branches followed in the coupling strength eps at the first
+  // Qbar, from the wind-off eigenvalues (eps 0, exact) to eps 1, extrapolated linearly in eps.
+  // A step is halved (up to kMaxHalvings times) where Newton fails or a branch moves more than half
+  // its distance to the nearest other branch.
+  auto couplingHomotopy = [&](double qbar) {
+    const StructuralRows full = family(qbar);
+    std::vector<std::vector<Complex>> path(m);
+    for (std::size_t b = 0; b < m; ++b) path[b].push_back(start[b]);
+    std::vector<double> at{0.0};
+    double step = 1.0 / o.start_steps;
+    for (int halvings = 0; at.back() < 1.0;) {
+      const double eps = std::min(1.0, at.back() + step);
+      StructuralRows s = full;
+      s.L *= eps;
+      std::vector<Complex> next(m);
+      bool ok = true;
+      for (std::size_t b = 0; b < m && ok; ++b) {
+        const auto& h = path[b];
+        const Complex guess =
+            h.size() < 2 ? h.back() : h.back() + (h.back() - h[h.size() - 2]) * (eps - at.back()) / (at.back() - at[at.size() - 2]);
+        const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
+        if (!e.converged) {
+          ok = false;
+          break;
+        }
+        next[b] = e.lambda;
+        double gap = std::numeric_limits<double>::infinity();
+        for (std::size_t c = 0; c < m; ++c)
+          if (c != b) gap = std::min(gap, std::abs(path[b].back() - path[c].back()));
+        if (std::abs(next[b] - path[b].back()) > 0.5 * gap) ok = false;
+      }
+      if (!ok) {
+        if (halvings == kMaxHalvings)
+          throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: the branches could not be followed from "
+                                               "the wind-off modes to the full aerodynamic coupling (stuck at {:.4g} "
+                                               "of it with its step halved {} times; flutter.start_steps)",
+                                               qbar, at.back(), kMaxHalvings),
+                                   path[0].back(), start_vectors[0]);
+        ++halvings;
+        step /= 2;
+        continue;
+      }
+      for (std::size_t b = 0; b < m; ++b) path[b].push_back(next[b]);
+      at.push_back(eps);
+    }
+    std::vector<Complex> guesses(m);
+    for (std::size_t b = 0; b < m; ++b) guesses[b] = path[b].back();
+    return guesses;
+  };
   for (std::size_t k = 0; k < o.qbar.size(); ++k) {
     const double target = o.qbar[k];
     if (k == 0) {
+      if (o.start_steps > 0) first_guesses = couplingHomotopy(target);
       stepTo(target, false);
+      first_guesses.clear();
     } else {
       double reached = o.qbar[k - 1], step = target - reached;
       for (int halvings = 0; reached != target;) {

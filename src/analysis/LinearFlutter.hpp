@@ -435,6 +435,13 @@ struct LinearFlutterOptions {
   // converged to the right crossing; at 400 chords it stayed there for 30 (run stopped after
   // 1152 s). 20 lets the first through and stops the second at its 23rd (docs/linear-flutter.md).
   int greedy_stall_enrichments = 20;
+  // The first root-locus point is reached from the wind-off eigenvalues by switching the
+  // aerodynamic coupling on in this many steps (the load rows L scaled by 1/n, 2/n, ..., 1, each
+  // step halved where Newton fails or a branch jumps), so that each branch is the eigenvalue
+  // continuous from its structural mode. 0: Newton from the wind-off eigenvalue at once, which on
+  // a resolved outer field can converge to a weakly damped fluid eigenvalue next to the mode
+  // (Isogai at 200 and 300 chords with outward steps of 0.5 chord; docs/linear-flutter.md).
+  int start_steps = 4;
   // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
   // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
   // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after

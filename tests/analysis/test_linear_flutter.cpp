@@ -805,3 +805,78 @@ BOOST_AUTO_TEST_CASE(branches_are_followed_through_a_close_pass) {
     }
   }
 }
+
+namespace {
+
+// The synthetic system with one weakly damped oscillatory fluid mode (sigma_f +- i omega_f, a
+// resolved outer field's acoustic mode) coupled to the modes with strength `c`.
+struct SyntheticWithFluidMode : testing::Synthetic {
+  SyntheticWithFluidMode(double sigma_f, double omega_f, double c) {
+    const int n = nf + 2;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n), Js = Eigen::MatrixXd::Zero(n, 2 * m), G = Eigen::MatrixXd::Zero(m, n);
+    J.topLeftCorner(nf, nf) = Jff;
+    J(nf, nf) = J(nf + 1, nf + 1) = sigma_f;
+    J(nf, nf + 1) = omega_f;
+    J(nf + 1, nf) = -omega_f;
+    Js.topRows(nf) = Jfs;
+    G.leftCols(nf) = Gf;
+    for (int j = 0; j < 2 * m; ++j) Js(nf, j) = c * (j % 2 == 0 ? 1.0 : 0.5);
+    for (int i = 0; i < m; ++i) G(i, nf) = c * (i == 0 ? 1.0 : 0.3);
+    Jff = J;
+    Jfs = Js;
+    Gf = G;
+    nf = n;
+  }
+  // Mode b's eigenvalue at qbar followed densely from the wind-off one as the coupling rows L are
+  // scaled from 0 to 1 (nearest eigenvalue of the whole matrix at each of `steps` steps).
+  Complex followed(double qbar, int b, int steps = 4000) const {
+    const auto r = rows(qbar);
+    Eigen::EigenSolver<Eigen::MatrixXd> es0(r.A);
+    std::vector<Complex> w;
+    for (Eigen::Index i = 0; i < es0.eigenvalues().size(); ++i)
+      if (es0.eigenvalues()(i).imag() > 0) w.push_back(es0.eigenvalues()(i));
+    std::sort(w.begin(), w.end(), [](Complex a, Complex c) { return a.imag() < c.imag(); });
+    Complex z = w[static_cast<std::size_t>(b)];
+    for (int k = 1; k <= steps; ++k) {
+      const double eps = double(k) / steps;
+      Eigen::MatrixXd J(nf + 2 * m, nf + 2 * m);
+      J << Jff, Jfs, eps * r.L * Gf, r.A + eps * r.L * Gs;
+      z = nearestDense(J, z);
+    }
+    return z;
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_first_point_is_the_eigenvalue_continuous_from_the_wind_off_mode) {
+  // A weakly damped fluid mode (sigma -0.02, omega 1.8) beside mode 1 (omega 1.77 at Qbar 0.1).
+  // Reference: mode 1 followed densely (4000 steps of the whole matrix's eigenvalues) while the
+  // coupling is switched on. Measured with the exact Gamma: Newton from the wind-off eigenvalue
+  // lands on the fluid mode's eigenvalue at coupling 0.6 and 1.0 (sigma -0.26 and -0.43 against
+  // the mode's +0.22 and +0.38); the coupling homotopy of 4 steps lands on the mode's. At weak
+  // coupling (0.1) both are the same eigenvalue.
+  for (double c : {0.1, 0.6, 1.0}) {
+    const SyntheticWithFluidMode s(-0.02, 1.8, c);
+    auto lin = s.linearized(0.1);
+    analysis::LinearFlutterOptions o;
+    o.qbar = {0.1, 0.15};
+    o.reduced_model = false;
+    Complex got[2];
+    for (int n : {0, 4}) {
+      o.start_steps = n;
+      const auto r = analysis::linearFlutter(*lin, [&](double q) { return s.rows(q); }, o);
+      BOOST_TEST_REQUIRE(!r.branches[0].empty());
+      got[n / 4] = r.branches[0][0].lambda;
+    }
+    const Complex ref = s.followed(0.1, 0);
+    BOOST_TEST_CONTEXT("coupling " << c << ": wind-off Newton " << got[0] << ", homotopy " << got[1] << ", followed "
+                                   << ref) {
+      BOOST_TEST(std::abs(got[1] - ref) < 1e-8);
+      if (c < 0.5)
+        BOOST_TEST(std::abs(got[0] - ref) < 1e-8);
+      else
+        BOOST_TEST(std::abs(got[0] - ref) > 0.1);  // the defect the homotopy removes
+    }
+  }
+}
