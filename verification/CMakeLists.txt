@@ -147,6 +147,12 @@ add_test(NAME verification_linear_flutter_separated_200
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/separated_refinement.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_separated_200)
 set_tests_properties(verification_linear_flutter_separated_200 PROPERTIES LABELS verification TIMEOUT 14400)
+# The leading edge's first cells (0.004 ... 0.0005 over its first 0.1 chord) on 159 and 321 points,
+# mirror against curvature-corrected wall, 200 chords (issue 15 item 6; about 100 min, one member at a time).
+add_test(NAME verification_linear_flutter_leading_edge
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/leading_edge.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_leading_edge)
+set_tests_properties(verification_linear_flutter_leading_edge PROPERTIES LABELS verification TIMEOUT 14400)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)
