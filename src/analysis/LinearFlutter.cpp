@@ -1018,6 +1018,15 @@ struct BranchNotConverged : std::runtime_error {
 // the other's basin: the step to that point is then halved, up to kMaxHalvings times, through
 // intermediate points that serve only as the guesses' history (and lengthened again after each
 // intermediate point reached).
+// Whether branch b's step from `from` to `to` is longer than half its distance to the nearest
+// other branch at `from`: such a step may have jumped onto another branch's curve.
+bool jumped(const std::vector<Complex>& from, const std::vector<Complex>& to, std::size_t b) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < from.size(); ++c)
+    if (c != b) gap = std::min(gap, std::abs(from[b] - from[c]));
+  return std::abs(to[b] - from[b]) > 0.5 * gap;
+}
+
 void followBranches(AeroTransfer& model, const StructuralFamily& family, const LinearFlutterOptions& o,
                     const std::vector<Complex>& start, const std::vector<Eigen::VectorXcd>& start_vectors,
                     std::size_t m, std::vector<std::vector<RootLocusPoint>>& branches,
@@ -1064,13 +1073,15 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
                                                "eigenvalue (also with the step to it halved {} times: refine the "
                                                "Qbar points)", qbar, c + 1, b + 1, kMaxHalvings),
                                    next[b].lambda, next[b].right);
-    if (separated && !track[0].empty())
+    if (separated && !track[0].empty()) {
+      std::vector<Complex> from(m), to(m);
       for (std::size_t b = 0; b < m; ++b) {
-        double gap = std::numeric_limits<double>::infinity();
-        for (std::size_t c = 0; c < m; ++c)
-          if (c != b) gap = std::min(gap, std::abs(track[b].back().lambda - track[c].back().lambda));
-        if (std::abs(next[b].lambda - track[b].back().lambda) > 0.5 * gap) throw StepTooLong{};
+        from[b] = track[b].back().lambda;
+        to[b] = next[b].lambda;
       }
+      for (std::size_t b = 0; b < m; ++b)
+        if (jumped(from, to, b)) throw StepTooLong{};
+    }
     for (std::size_t b = 0; b < m; ++b) track[b].push_back(next[b]);
   };
   // The first point's guesses: the branches followed in the coupling strength eps at the first
@@ -1079,48 +1090,38 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   // its distance to the nearest other branch.
   auto couplingHomotopy = [&](double qbar) {
     const StructuralRows full = family(qbar);
-    std::vector<std::vector<Complex>> path(m);
-    for (std::size_t b = 0; b < m; ++b) path[b].push_back(start[b]);
-    std::vector<double> at{0.0};
-    double step = 1.0 / o.start_steps;
-    for (int halvings = 0; at.back() < 1.0;) {
-      const double eps = std::min(1.0, at.back() + step);
+    std::vector<Complex> last(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(m)), previous;
+    double at = 0.0, at_previous = 0.0, step = 1.0 / o.start_steps;
+    for (int halvings = 0; at < 1.0;) {
+      const double eps = std::min(1.0, at + step);
       StructuralRows s = full;
       s.L *= eps;
       std::vector<Complex> next(m);
       bool ok = true;
       for (std::size_t b = 0; b < m && ok; ++b) {
-        const auto& h = path[b];
         const Complex guess =
-            h.size() < 2 ? h.back() : h.back() + (h.back() - h[h.size() - 2]) * (eps - at.back()) / (at.back() - at[at.size() - 2]);
+            previous.empty() ? last[b] : last[b] + (last[b] - previous[b]) * (eps - at) / (at - at_previous);
         const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
-        if (!e.converged) {
-          ok = false;
-          break;
-        }
         next[b] = e.lambda;
-        double gap = std::numeric_limits<double>::infinity();
-        for (std::size_t c = 0; c < m; ++c)
-          if (c != b) gap = std::min(gap, std::abs(path[b].back() - path[c].back()));
-        if (std::abs(next[b] - path[b].back()) > 0.5 * gap) ok = false;
+        ok = e.converged && !jumped(last, next, b);
       }
       if (!ok) {
         if (halvings == kMaxHalvings)
           throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: the branches could not be followed from "
                                                "the wind-off modes to the full aerodynamic coupling (stuck at {:.4g} "
                                                "of it with its step halved {} times; flutter.start_steps)",
-                                               qbar, at.back(), kMaxHalvings),
-                                   path[0].back(), start_vectors[0]);
+                                               qbar, at, kMaxHalvings),
+                                   last[0], start_vectors[0]);
         ++halvings;
         step /= 2;
         continue;
       }
-      for (std::size_t b = 0; b < m; ++b) path[b].push_back(next[b]);
-      at.push_back(eps);
+      previous = last;
+      last = next;
+      at_previous = at;
+      at = eps;
     }
-    std::vector<Complex> guesses(m);
-    for (std::size_t b = 0; b < m; ++b) guesses[b] = path[b].back();
-    return guesses;
+    return last;
   };
   for (std::size_t k = 0; k < o.qbar.size(); ++k) {
     const double target = o.qbar[k];

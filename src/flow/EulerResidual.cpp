@@ -93,8 +93,7 @@ EulerResidual<Dim>::EulerResidual(const mesh::BlockMetrics& metrics, BoundaryLay
     for (Ghost& g : ghosts_) {
       if (g.kind != BoundaryKind::Wall) continue;
       const auto fd = metrics.faceDims(g.dir);
-      std::array<int, 3> fi{static_cast<int>(g.face % fd[0]), static_cast<int>((g.face / fd[0]) % fd[1]),
-                            static_cast<int>(g.face / (static_cast<std::size_t>(fd[0]) * fd[1]))};
+      const std::array<int, 3> fi = metrics.faceIjk(g.dir, g.face);
       int slot = 0;
       for (int e = 0; e < Dim; ++e) {
         if (e == g.dir) continue;
@@ -640,14 +639,7 @@ std::vector<double> EulerResidual<Dim>::boundaryFluxSum(const mesh::BlockMetrics
   for (const Ghost& g : ghosts_) {
     if (g.kind == BoundaryKind::CMeshCut) continue;
     // One face per ghost column: take layer 1 only (the ghost adjacent to the face).
-    const auto fd = geom.faceDims(g.dir);
-    std::array<int, 3> fi{0, 0, 0};
-    std::size_t f = g.face;
-    fi[0] = static_cast<int>(f % fd[0]);
-    f /= fd[0];
-    fi[1] = static_cast<int>(f % fd[1]);
-    fi[2] = static_cast<int>(f / fd[1]);
-    std::array<int, 3> left = fi;
+    std::array<int, 3> left = geom.faceIjk(g.dir, g.face);
     left[g.dir] -= 1;
     const std::size_t pl = padded(left[0], left[1], left[2]);
     const std::size_t layer1 = g.outward < 0 ? pl : pl + stride_[g.dir];

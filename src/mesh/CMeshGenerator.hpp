@@ -26,8 +26,9 @@ struct CMeshSpec {
   double normal_max_spacing = 0.0;
   // First cell height across the wake cut, chords (0: wall_spacing). Reached geometrically over
   // the first kWakeSpacingBlend wake nodes behind the trailing edge, from the trailing edge's own
-  // first cell (trailing_edge_spacing, else wall_spacing). It sets the cross-stream resolution of the shed vortex sheet separately from
-  // the wall's (docs/linear-flutter.md: the flutter point depends on the first cells' height).
+  // first cell (trailing_edge_spacing, else wall_spacing). It sets the cross-stream resolution of
+  // the shed vortex sheet separately from the wall's (docs/linear-flutter.md: the flutter point
+  // depends on the first cells' height).
   double wake_cut_spacing = 0.0;
   // First cell height at the trailing edge, chords (0: wall_spacing), reached geometrically in x
   // from wall_spacing over the last kEdgeRegion chords of both surfaces (and the start of the

@@ -53,6 +53,12 @@ public:
     n[d] += 1;
     return n;
   }
+  // (i, j, k) of face f normal to direction d: the inverse of face().
+  std::array<int, 3> faceIjk(int d, std::size_t f) const {
+    const auto n = faceDims(d);
+    return {static_cast<int>(f % n[0]), static_cast<int>((f / n[0]) % n[1]),
+            static_cast<int>(f / (static_cast<std::size_t>(n[0]) * n[1]))};
+  }
   std::size_t face(int d, int i, int j, int k = 0) const {
     const auto n = faceDims(d);
     return static_cast<std::size_t>(i) +

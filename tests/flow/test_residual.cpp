@@ -408,30 +408,30 @@ BOOST_AUTO_TEST_CASE(extruded_3d_residual_matches_2d) {
   const double scale = fluxScale(geom2, U2, 2);
   for (const Config& c : allConfigs())
     for (flow::WallCondition wall : {flow::WallCondition::Mirror, flow::WallCondition::CurvatureCorrected}) {
-    // The corrected wall's spanwise neighbours have the same normal: the 2-D curvature remains.
-    auto sch = scheme(c.flux, c.order, c.limiter);
-    sch.wall = wall;
-    flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, sch);
-    flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, sch);
-    std::vector<double> R2(r2.size()), R3(r3.size());
-    r2.evaluate(geom2, U2.data(), R2.data());
-    r3.evaluate(geom3, U3.data(), R3.data());
-    double err = 0.0, wmom = 0.0;
-    for (int k = 0; k < geom3.cells[2]; ++k)
-      for (int j = 0; j < geom3.cells[1]; ++j)
-        for (int i = 0; i < geom3.cells[0]; ++i) {
-          const double* a = &R2[geom2.cell(i, j) * 4];
-          const double* b = &R3[geom3.cell(i, j, k) * 5];
-          err = std::max({err, std::fabs(b[0] - 0.5 * a[0]), std::fabs(b[1] - 0.5 * a[1]), std::fabs(b[2] - 0.5 * a[2]),
-                          std::fabs(b[4] - 0.5 * a[3])});
-          wmom = std::max(wmom, std::fabs(b[3]));
-        }
-    BOOST_TEST_CONTEXT(describe(c) << " wall " << flow::wallConditionNames().name(wall)) {
-      BOOST_TEST(maxAbs(R2) > 1e-3 * scale);
-      BOOST_TEST(err <= 1e-12 * scale);
-      BOOST_TEST(wmom <= 1e-12 * scale);
+      // The corrected wall's spanwise neighbours have the same normal: the 2-D curvature remains.
+      auto sch = scheme(c.flux, c.order, c.limiter);
+      sch.wall = wall;
+      flow::EulerResidual<2> r2(geom2, flow::detectCMesh(block2, "2-D"), fs, sch);
+      flow::EulerResidual<3> r3(geom3, flow::detectCMesh(block3, "3-D"), fs, sch);
+      std::vector<double> R2(r2.size()), R3(r3.size());
+      r2.evaluate(geom2, U2.data(), R2.data());
+      r3.evaluate(geom3, U3.data(), R3.data());
+      double err = 0.0, wmom = 0.0;
+      for (int k = 0; k < geom3.cells[2]; ++k)
+        for (int j = 0; j < geom3.cells[1]; ++j)
+          for (int i = 0; i < geom3.cells[0]; ++i) {
+            const double* a = &R2[geom2.cell(i, j) * 4];
+            const double* b = &R3[geom3.cell(i, j, k) * 5];
+            err = std::max({err, std::fabs(b[0] - 0.5 * a[0]), std::fabs(b[1] - 0.5 * a[1]), std::fabs(b[2] - 0.5 * a[2]),
+                            std::fabs(b[4] - 0.5 * a[3])});
+            wmom = std::max(wmom, std::fabs(b[3]));
+          }
+      BOOST_TEST_CONTEXT(describe(c) << " wall " << flow::wallConditionNames().name(wall)) {
+        BOOST_TEST(maxAbs(R2) > 1e-3 * scale);
+        BOOST_TEST(err <= 1e-12 * scale);
+        BOOST_TEST(wmom <= 1e-12 * scale);
+      }
     }
-  }
 }
 
 // --------------------------------------------------------------------------------------------
