@@ -268,6 +268,20 @@ io::Schema buildSchema() {
           "from the rest of the wall's.")
           .atLeast(0)
           .below(0.1));
+  add(Def("mesh.leading_edge_surface_step", kReal, 0.0,
+          "Arc length of the first surface interval at the leading edge of the generated C-mesh (and of the "
+          "C-H mesh's sections), in chords. With this or mesh.trailing_edge_surface_step set, each surface's "
+          "mesh.airfoil_points are placed by arc length with a two-sided tanh stretching between the two "
+          "steps (an unset one keeps the default distribution's step there); 0 and 0: the default, cosine "
+          "in x (about 0.0048 at the leading edge and 0.0064 at the trailing edge with 111 points on the "
+          "NACA 0012). For chordwise studies that refine an edge without changing the point count.")
+          .atLeast(0)
+          .below(0.1));
+  add(Def("mesh.trailing_edge_surface_step", kReal, 0.0,
+          "The same at the trailing edge: arc length of the last surface interval, in chords (0: the "
+          "default distribution's; see mesh.leading_edge_surface_step).")
+          .atLeast(0)
+          .below(0.1));
   add(Def("mesh.normal_max_spacing", kReal, 0.0,
           "Largest step along the outward lines of the generated C-mesh (and of the C-H mesh's sections), in chords: the nodes grow "
           "geometrically from mesh.wall_spacing up to this (by arc length along each line) and then stay "

@@ -92,6 +92,8 @@ mesh::CMeshSpec sectionSpecFromCase(const io::Case& c) {
   spec.wake_cut_spacing = c.real("mesh.wake_cut_spacing");
   spec.trailing_edge_spacing = c.real("mesh.trailing_edge_spacing");
   spec.leading_edge_spacing = c.real("mesh.leading_edge_spacing");
+  spec.leading_edge_surface_step = c.real("mesh.leading_edge_surface_step");
+  spec.trailing_edge_surface_step = c.real("mesh.trailing_edge_surface_step");
   return spec;
 }
 

@@ -12,6 +12,43 @@
 
 namespace aeromol::mesh {
 
+namespace {
+
+// The x of n + 1 points along one surface from the leading edge (x 0) to the trailing edge (x 1),
+// equally spaced in Vinokur's two-sided stretching of its arc length between the steps h_le and
+// h_te (where 0: the default distribution's, whose points next to the edges are at x_le, x_te).
+std::vector<double> arcLengthSurface(const Airfoil& af, bool upper, int n, double h_le, double h_te, double x_le,
+                                     double x_te) {
+  // The arc length tabulated in theta, x = (1 - cos theta) / 2, which resolves the nose.
+  constexpr int kSamples = 20000;
+  std::vector<double> xs(kSamples + 1), arc(kSamples + 1, 0.0);
+  auto y = [&](double x) { return upper ? af.upper(x) : af.lower(x); };
+  for (int q = 0; q <= kSamples; ++q) {
+    xs[q] = 0.5 * (1.0 - std::cos(M_PI * q / kSamples));
+    if (q > 0) arc[q] = arc[q - 1] + std::hypot(xs[q] - xs[q - 1], y(xs[q]) - y(xs[q - 1]));
+  }
+  const double S = arc[kSamples];
+  // Piecewise linear between the samples, both ways.
+  auto arcAt = [&](double x) {
+    const auto q = std::min<std::ptrdiff_t>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin(), kSamples) - 1;
+    return arc[q] + (x - xs[q]) / (xs[q + 1] - xs[q]) * (arc[q + 1] - arc[q]);
+  };
+  const std::vector<double> s =
+      twoSidedDistribution(h_le > 0.0 ? h_le : arcAt(x_le), h_te > 0.0 ? h_te : S - arcAt(x_te), n, S);
+  std::vector<double> x(s.size());
+  int q = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    while (q < kSamples - 1 && arc[q + 1] < s[k]) ++q;
+    const double f = std::clamp((s[k] - arc[q]) / (arc[q + 1] - arc[q]), 0.0, 1.0);
+    x[k] = xs[q] + f * (xs[q + 1] - xs[q]);
+  }
+  x.front() = 0.0;
+  x.back() = 1.0;
+  return x;
+}
+
+}  // namespace
+
 StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
   const int ni = spec.ni, nj = spec.nj, naf = spec.airfoil_points;
   if (ni % 2 == 0 || naf % 2 == 0 || naf >= ni || naf < 11 || nj < 3)
@@ -35,6 +72,17 @@ StructuredBlock generateCMesh(const Airfoil& af, const CMeshSpec& spec) {
     b.at(ni - 1 - ite - m, 0) = {x, af.upper(x), 0.0};
   }
   b.at(imid, 0) = {0.0, af.lower(0.0), 0.0};
+  if (spec.leading_edge_surface_step > 0.0 || spec.trailing_edge_surface_step > 0.0)
+    for (const bool upper : {false, true}) {
+      auto node = [&](int m) -> Vec3& { return upper ? b.at(ni - 1 - ite - m, 0) : b.at(ite + m, 0); };
+      const auto x = arcLengthSurface(af, upper, nhalf, spec.leading_edge_surface_step, spec.trailing_edge_surface_step,
+                                      node(nhalf - 1)[0], node(1)[0]);
+      // x runs from the leading edge (m = nhalf) to the trailing edge (m = 0).
+      for (int m = 0; m < nhalf; ++m) {
+        const double xm = x[static_cast<std::size_t>(nhalf - m)];
+        node(m) = {xm, upper ? af.upper(xm) : af.lower(xm), 0.0};
+      }
+    }
   const double te_step = 1.0 - b.at(ite + 1, 0)[0];
   if (ite > 0 && spec.wake_max_spacing > 0.0) {
     const double cap = spec.wake_max_spacing;

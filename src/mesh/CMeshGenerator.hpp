@@ -36,6 +36,13 @@ struct CMeshSpec {
   double trailing_edge_spacing = 0.0;
   // The same at the leading edge, over the first kEdgeRegion chords of both surfaces.
   double leading_edge_spacing = 0.0;
+  // Surface steps (arc length, chords) of the first interval at the leading and at the trailing
+  // edge. With either set (> 0), each surface's points are placed by arc length with Vinokur's
+  // two-sided tanh stretching between these steps; an unset one takes the step the default
+  // distribution has there for this airfoil_points. Both 0: the default, cosine in x blended with
+  // a half-cosine. It sets the chordwise resolution at the edges independently of the count.
+  double leading_edge_surface_step = 0.0;
+  double trailing_edge_surface_step = 0.0;
 };
 constexpr int kWakeSpacingBlend = 4;
 constexpr double kEdgeRegion = 0.1;

@@ -522,3 +522,48 @@ BOOST_AUTO_TEST_CASE(a_capped_wake_keeps_its_step_to_the_outflow) {
   BOOST_TEST(msg.find("mesh.wake_max_spacing = 0.5") != std::string::npos);
   BOOST_TEST(msg.find("mesh.ni >= 119") != std::string::npos);
 }
+
+namespace {
+double surfaceStep(const StructuredBlock& b, int i, int k) {
+  return std::hypot(b.at(i, 0)[0] - b.at(k, 0)[0], b.at(i, 0)[1] - b.at(k, 0)[1]);
+}
+}  // namespace
+
+// mesh.leading_edge_surface_step / trailing_edge_surface_step: the first surface interval at the
+// edge is the requested arc length on both surfaces, the other edge keeps the default
+// distribution's step when unset, the points stay ordered from edge to edge, and the smoothed mesh
+// has positive cells; on the cambered NACA 2412 too (each surface by its own arc length).
+BOOST_AUTO_TEST_CASE(the_surface_steps_at_the_edges_are_set_by_arc_length) {
+  for (const char* name : {"naca0012", "naca2412"}) {
+    CMeshSpec spec;  // 159 x 49, 111 airfoil points
+    const auto plain = generateCMesh(airfoil(name), spec);
+    const int te = trailingEdgeIndex(spec), le = (spec.ni - 1) / 2;
+    for (const auto& [h_le, h_te] : {std::pair{0.001, 0.0}, std::pair{0.0, 0.002}, std::pair{0.0015, 0.003}}) {
+      spec.leading_edge_surface_step = h_le;
+      spec.trailing_edge_surface_step = h_te;
+      const auto b = generateCMesh(airfoil(name), spec);
+      BOOST_TEST_CONTEXT(name << ", steps " << h_le << " / " << h_te) {
+        // The step is the arc length; the straight distance is shorter by about h^2 / (24 r^2) at
+        // the nose radius r (0.0158 chord): 1.4e-4 relative at 0.001 (measured).
+        for (int side : {-1, 1}) {
+          if (h_le > 0)
+            BOOST_TEST(std::fabs(surfaceStep(b, le, le + side) / h_le - 1.0) < 5e-4, "leading edge, side " << side);
+          else  // the default's point itself
+            BOOST_TEST(std::fabs(b.at(le + side, 0)[0] - plain.at(le + side, 0)[0]) < 1e-9 * plain.at(le + side, 0)[0]);
+          const int t = side < 0 ? te : spec.ni - 1 - te;
+          if (h_te > 0)
+            BOOST_TEST(std::fabs(surfaceStep(b, t, t - side) / h_te - 1.0) < 1e-5, "trailing edge, side " << side);
+          else
+            BOOST_TEST(std::fabs(b.at(t - side, 0)[0] - plain.at(t - side, 0)[0]) < 1e-9);
+        }
+        for (int i = te; i < le; ++i) BOOST_TEST(b.at(i, 0)[0] > b.at(i + 1, 0)[0], "lower node " << i);
+        for (int i = le; i < spec.ni - 1 - te; ++i) BOOST_TEST(b.at(i, 0)[0] < b.at(i + 1, 0)[0], "upper node " << i);
+        for (int i = te; i <= spec.ni - 1 - te; ++i) {
+          const double x = b.at(i, 0)[0];
+          BOOST_TEST(std::fabs(b.at(i, 0)[1] - (i <= le ? airfoil(name).lower(x) : airfoil(name).upper(x))) < 1e-14);
+        }
+        BOOST_CHECK_NO_THROW(requirePositiveVolumes(computeMetrics(b), "surface steps"));
+      }
+    }
+  }
+}
