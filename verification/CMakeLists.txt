@@ -153,6 +153,10 @@ add_test(NAME verification_linear_flutter_leading_edge
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/leading_edge.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_leading_edge)
 set_tests_properties(verification_linear_flutter_leading_edge PROPERTIES LABELS verification TIMEOUT 14400)
+add_test(NAME verification_linear_flutter_surface_points
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/surface_points.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_surface_points)
+set_tests_properties(verification_linear_flutter_surface_points PROPERTIES LABELS verification TIMEOUT 14400)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)

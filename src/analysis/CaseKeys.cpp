@@ -820,6 +820,14 @@ io::Schema buildSchema() {
           "(docs/linear-flutter.md, \"Starting the root locus\").")
           .atLeast(0)
           .atMost(1000));
+  add(Def("flutter.start_check", kBool, false,
+          "aeromol flutter, greedy basis: once the basis has converged, find the first Qbar point again on the "
+          "full system (the same homotopy, full solves) and, where a branch differs from the model's by more "
+          "than flutter.greedy_tolerance, enrich the model there and start the branch from the full system's "
+          "eigenvalue (flutter.json: start_check). Next to a weakly damped fluid mode the model can converge on "
+          "the other eigenvalue. Measured on a 200-chord section mesh: it corrects the first point, but the "
+          "next Qbar step fell back onto the other eigenvalue, and the run took 2.8 times as long "
+          "(docs/linear-flutter.md, \"Starting the root locus\"). Off: a diagnostic, not a cure yet."));
   add(Def("flutter.checkpoint_interval", kReal, 600.0,
           "aeromol flutter, greedy basis: seconds of wall time between writes of DIR/flutter_checkpoint.bin (the "
           "steady state, the basis and its progress; also written when the analysis ends, a stop or a failure "

@@ -835,6 +835,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
   lo.greedy_stall_enrichments = static_cast<int>(c.integer("flutter.greedy_stall_enrichments"));
   lo.start_steps = static_cast<int>(c.integer("flutter.start_steps"));
+  lo.check_start = c.flag("flutter.start_check");
   lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
   if (lo.moments_residual_tolerance < 0) lo.moments_residual_tolerance = INFINITY;
   lo.parameters = fs.parameters;
@@ -933,7 +934,33 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
     }
     modes.push_back(jm);
   }
+  // The coupling homotopy's path to each mode's first point (flutter.start_steps): how the
+  // structural branch was told from a fluid mode near it.
+  for (std::size_t b = 0; b < r.start_path.size() && b < modes.size(); ++b) {
+    nlohmann::json jp{{"coupling", nlohmann::json::array()},
+                      {"sigma_over_omega_alpha", nlohmann::json::array()},
+                      {"omega_over_omega_alpha", nlohmann::json::array()},
+                      {"model_residual", nlohmann::json::array()}};
+    for (const auto& p : r.start_path[b]) {
+      jp["coupling"].push_back(p.coupling);
+      jp["sigma_over_omega_alpha"].push_back(p.sigma);
+      jp["omega_over_omega_alpha"].push_back(p.omega);
+      jp["model_residual"].push_back(finiteOrNull(p.model_residual));
+    }
+    modes[b]["start_path"] = jp;
+  }
   s["modes"] = modes;
+  if (!r.start_check_full.empty()) {
+    // LinearFlutterOptions::check_start: the first point on the full system against the model's.
+    const double w = family(qbar.front()).omega_alpha_flow;
+    nlohmann::json jc{{"corrected", r.start_corrected}, {"modes", nlohmann::json::array()}};
+    for (std::size_t b = 0; b < r.start_check_full.size(); ++b)
+      jc["modes"].push_back({{"full_sigma_over_omega_alpha", r.start_check_full[b].real() / w},
+                             {"full_omega_over_omega_alpha", r.start_check_full[b].imag() / w},
+                             {"model_sigma_over_omega_alpha", r.start_check_model[b].real() / w},
+                             {"model_omega_over_omega_alpha", r.start_check_model[b].imag() / w}});
+    s["start_check"] = jc;
+  }
   s["crossings"] = nlohmann::json::array();
   for (const auto& x : r.crossings) s["crossings"].push_back(crossingJson(x, axis));
   if (r.flutter) {

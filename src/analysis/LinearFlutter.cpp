@@ -1027,12 +1027,17 @@ bool jumped(const std::vector<Complex>& from, const std::vector<Complex>& to, st
   return std::abs(to[b] - from[b]) > 0.5 * gap;
 }
 
+// With `start_path`, also each branch's points on the coupling homotopy to the first Qbar (below
+// full coupling; RootLocusPoint::coupling).
 void followBranches(AeroTransfer& model, const StructuralFamily& family, const LinearFlutterOptions& o,
                     const std::vector<Complex>& start, const std::vector<Eigen::VectorXcd>& start_vectors,
                     std::size_t m, std::vector<std::vector<RootLocusPoint>>& branches,
-                    const std::function<void(const std::string&)>& progress) {
+                    const std::function<void(const std::string&)>& progress,
+                    std::vector<std::vector<RootLocusPoint>>* start_path = nullptr,
+                    const std::vector<Complex>& first_point = {}) {
   constexpr int kMaxHalvings = 6;
   branches.assign(m, {});
+  if (start_path) start_path->assign(m, {});
   std::vector<std::vector<RootLocusPoint>> track(m);  // every point reached, intermediate ones included
   std::vector<Complex> first_guesses;  // the first point's, from the coupling homotopy (empty: wind-off)
   // All branches at qbar from their tracks' history; throws without changing anything if one fails.
@@ -1087,37 +1092,52 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   // The first point's guesses: the branches followed in the coupling strength eps at the first
   // Qbar, from the wind-off eigenvalues (eps 0, exact) to eps 1, extrapolated linearly in eps.
   // A step is halved (up to kMaxHalvings times) where Newton fails or a branch moves more than half
-  // its distance to the nearest other branch.
+  // its distance to the nearest other branch. (A tangent predictor with a bound on the corrector's
+  // move was tried: next to a fluid mode 0.03 omega_alpha away the path bends within 1/256 of the
+  // coupling, and it failed where these steps land on the densely followed eigenvalue.)
   auto couplingHomotopy = [&](double qbar) {
     const StructuralRows full = family(qbar);
     std::vector<Complex> last(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(m)), previous;
+    std::vector<Eigen::VectorXcd> last_vectors(start_vectors.begin(),
+                                               start_vectors.begin() + static_cast<std::ptrdiff_t>(m));
     double at = 0.0, at_previous = 0.0, step = 1.0 / o.start_steps;
     for (int halvings = 0; at < 1.0;) {
       const double eps = std::min(1.0, at + step);
       StructuralRows s = full;
       s.L *= eps;
       std::vector<Complex> next(m);
-      bool ok = true;
-      for (std::size_t b = 0; b < m && ok; ++b) {
+      std::vector<Eigen::VectorXcd> next_vectors(m);
+      std::vector<RootLocusPoint> points;
+      std::size_t failed = m;
+      for (std::size_t b = 0; b < m && failed == m; ++b) {
         const Complex guess =
             previous.empty() ? last[b] : last[b] + (last[b] - previous[b]) * (eps - at) / (at - at_previous);
         const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
         next[b] = e.lambda;
-        ok = e.converged && !jumped(last, next, b);
+        next_vectors[b] = e.right;
+        if (!e.converged || jumped(last, next, b)) {
+          failed = b;
+        } else if (start_path && eps < 1.0) {
+          points.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
+          points.back().coupling = eps;
+        }
       }
-      if (!ok) {
+      if (failed < m) {
+        // (The greedy basis enriches the model at the failed branch's last point and tries again.)
         if (halvings == kMaxHalvings)
-          throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: the branches could not be followed from "
-                                               "the wind-off modes to the full aerodynamic coupling (stuck at {:.4g} "
-                                               "of it with its step halved {} times; flutter.start_steps)",
-                                               qbar, at, kMaxHalvings),
-                                   last[0], start_vectors[0]);
+          throw BranchNotConverged(fmt::format("linear flutter: Qbar {}: branch {} could not be followed from its "
+                                               "wind-off mode to the full aerodynamic coupling (stuck at {:.4g} of "
+                                               "it with its step halved {} times; flutter.start_steps)",
+                                               qbar, failed + 1, at, kMaxHalvings),
+                                   last[failed], last_vectors[failed]);
         ++halvings;
         step /= 2;
         continue;
       }
+      for (std::size_t b = 0; b < points.size(); ++b) (*start_path)[b].push_back(std::move(points[b]));
       previous = last;
       last = next;
+      last_vectors = next_vectors;
       at_previous = at;
       at = eps;
     }
@@ -1126,7 +1146,11 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   for (std::size_t k = 0; k < o.qbar.size(); ++k) {
     const double target = o.qbar[k];
     if (k == 0) {
-      if (o.start_steps > 0) first_guesses = couplingHomotopy(target);
+      // (first_point: the full system's eigenvalues there, from the greedy basis' start check.)
+      if (!first_point.empty())
+        first_guesses = first_point;
+      else if (o.start_steps > 0)
+        first_guesses = couplingHomotopy(target);
       stepTo(target, false);
       first_guesses.clear();
     } else {
@@ -1209,12 +1233,12 @@ enum class Enrichment { tangents, shifts };
 // The greedy basis (LinearFlutterOptions::Basis::greedy), or the moments basis' refinement
 // (LinearFlutterOptions::moments_residual_tolerance; the model then holds the covering shifts and
 // `state` is started): see there.
-void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model, const StructuralFamily& family,
-                      const LinearFlutterOptions& o, const std::vector<Complex>& start,
+void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSystem& system, AeroTransfer& model,
+                      const StructuralFamily& family, const LinearFlutterOptions& o, const std::vector<Complex>& start,
                       const std::vector<Eigen::VectorXcd>& start_vectors, std::size_t m, LinearFlutterResult& r,
                       GreedyProgress& state, const std::function<void()>& checkStop,
-                      const std::function<void(const std::string&)>& progress,
-                      Enrichment how = Enrichment::tangents, double residual_floor = 0.0) {
+                      const std::function<void(const std::string&)>& progress, Enrichment how = Enrichment::tangents,
+                      double residual_floor = 0.0, const std::vector<Complex>& first_point = {}) {
   const char* name = how == Enrichment::tangents ? "greedy reduced model" : "reduced model refined";
   auto checkpoint = [&] {
     state.rounds = r.greedy_rounds;
@@ -1235,7 +1259,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     rom.addShifts(at, 2);
   };
   if (state.started) {
-    if (progress && how == Enrichment::tangents)
+    if (progress && how == Enrichment::tangents && first_point.empty())
       progress(fmt::format("greedy reduced model: resumed with basis {} after {} rounds and {} solves", rom.basisSize(),
                            state.rounds.size(), rom.solves()));
   } else {
@@ -1268,9 +1292,9 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
   stallGuard(state, o, name, last_qbar, r);  // a resumed history may already stall
   while (true) {
     checkStop();
-    std::vector<std::vector<RootLocusPoint>> branches;
+    std::vector<std::vector<RootLocusPoint>> branches, start_path;
     try {
-      followBranches(model, family, o, start, start_vectors, m, branches, {});
+      followBranches(model, family, o, start, start_vectors, m, branches, {}, &start_path, first_point);
     } catch (const BranchNotConverged& f) {
       // The model is too poor there to follow the branch (or two branches fell onto one eigenvalue
       // of it): enrich it there, unless that adds nothing new.
@@ -1326,7 +1350,42 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
     }
     if (candidates.empty()) {
-      r.greedy_converged = true;
+      // Every branch is done. The coupling homotopy's path to the first Qbar is held to the same
+      // tolerance (its points enriched where the residual times the branch's gain, 1 if unknown,
+      // exceeds it): a model poor there can carry the first point onto another eigenvalue, which
+      // enriching the root locus alone would then make exact.
+      std::vector<ReducedAeroTransfer::Tangent> path_targets;
+      std::string line;
+      for (std::size_t b = 0; b < m && path_targets.size() < group; ++b) {
+        const auto& path = start_path[b];
+        double worst = -1.0;
+        std::size_t at = path.size();
+        for (std::size_t k = 0; k < path.size(); ++k) {
+          if (-path[k].lambda.real() > o.greedy_damping_ratio_limit * std::abs(path[k].lambda)) continue;
+          const double res = rom.residual(path[k].lambda, path[k].right);
+          if (res > worst) {
+            worst = res;
+            at = k;
+          }
+        }
+        if (at == path.size() || (std::isfinite(gain[b]) ? gain[b] : 1.0) * worst <= o.greedy_tolerance) continue;
+        path_targets.push_back({path[at].lambda, path[at].right, true});
+        line += fmt::format(" mode {} at coupling {:.3g} of Qbar {:.5g} (residual {:.1e});", b + 1, path[at].coupling,
+                            path[at].qbar, worst);
+      }
+      const std::size_t before = rom.basisSize();
+      if (!path_targets.empty() && used() + static_cast<long>(path_targets.size()) <= o.greedy_max_solves) {
+        enrich(path_targets);
+        if (rom.basisSize() > before) {
+          r.greedy_rounds.push_back({rom.basisSize(), NAN, NAN});
+          if (progress)
+            progress(
+                fmt::format("{}: basis {}: the start's path:{}{}", name, rom.basisSize(), line, krylovNote(system)));
+          checkpoint();
+          continue;
+        }
+      }
+      r.greedy_converged = path_targets.empty();
       break;
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -1430,9 +1489,51 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
   r.branches.assign(m, {});
   std::vector<Eigen::VectorXcd> start_vectors;
   for (const auto& w : windOffPairs(family(o.qbar.front()).A)) start_vectors.push_back(w.second);
+  std::vector<Complex> first_point;  // the full system's first point, where the start check corrected the model
   try {
     if (greedy) {
       buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, greedy_state, checkStop, progress);
+      if (o.check_start) {
+        // The first point on the full system (LinearFlutterOptions::check_start).
+        LinearFlutterOptions first = o;
+        first.qbar = {o.qbar.front()};
+        std::vector<std::vector<RootLocusPoint>> full_first, model_first;
+        StoppableTransfer exact_model(exact, o.stop_requested);
+        try {
+          followBranches(exact_model, family, first, start, start_vectors, m, full_first, {});
+        } catch (const BranchNotConverged& f) {
+          full_first.clear();  // the model's start stands; said below
+          if (progress)
+            progress(fmt::format("start check on the full system failed ({}); the model's start is kept", f.what()));
+        }
+        if (!full_first.empty()) followBranches(model, family, first, start, start_vectors, m, model_first, {});
+        const double w = family(o.qbar.front()).omega_alpha_flow;
+        std::vector<ReducedAeroTransfer::Tangent> at;
+        std::string line;
+        for (std::size_t b = 0; b < m && !full_first.empty(); ++b) {
+          const auto &f = full_first[b].front(), &g = model_first[b].front();
+          r.start_check_full.push_back(f.lambda);
+          r.start_check_model.push_back(g.lambda);
+          line += fmt::format(" mode {} {:+.5f}{:+.5f}i (model {:+.5f}{:+.5f}i);", b + 1, f.sigma, f.omega, g.sigma,
+                              g.omega);
+          if (std::abs(f.lambda - g.lambda) > o.greedy_tolerance * w) at.push_back({f.lambda, f.right, true});
+        }
+        if (progress && !full_first.empty())
+          progress(fmt::format("start check on the full system at Qbar {:.5g}:{}", o.qbar.front(), line));
+        if (!at.empty()) {
+          r.start_corrected = true;
+          first_point.clear();
+          for (const auto& br : full_first) first_point.push_back(br.front().lambda);
+          rom->addTangents(at);
+          if (progress)
+            progress(
+                fmt::format("greedy reduced model: enriched at the full system's first point (basis {}); the "
+                            "branches start there",
+                            rom->basisSize()));
+          buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, greedy_state, checkStop,
+                           progress, Enrichment::tangents, 0.0, first_point);
+        }
+      }
     } else if (o.reduced_model) {
       const auto shifts = coveringShifts(start, windOff(family(o.qbar.back()).A), o.shift_ratio);
       // In groups of the thread count, so that a stop request is seen between groups.
@@ -1455,17 +1556,20 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
                          Enrichment::shifts, o.moments_residual_tolerance);
       }
     }
-    followBranches(model, family, o, start, start_vectors, m, r.branches, progress);
+    followBranches(model, family, o, start, start_vectors, m, r.branches, progress, &r.start_path, first_point);
     // Each point's model residual: how far the reduced flow response is from the full system's.
-    if (o.reduced_model)
-      for (auto& br : r.branches) {
-        const int n = static_cast<int>(br.size());
+    auto modelResiduals = [&](std::vector<RootLocusPoint>& br) {
+      const int n = static_cast<int>(br.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(n, time::threadCount())))
-        for (int k = 0; k < n; ++k) {
-          auto& p = br[static_cast<std::size_t>(k)];
-          p.model_residual = rom->residual(p.lambda, p.right);
-        }
+      for (int k = 0; k < n; ++k) {
+        auto& p = br[static_cast<std::size_t>(k)];
+        p.model_residual = rom->residual(p.lambda, p.right);
       }
+    };
+    if (o.reduced_model) {
+      for (auto& br : r.branches) modelResiduals(br);
+      for (auto& br : r.start_path) modelResiduals(br);
+    }
     // Crossings: located on the model; with the reduced model, refined by adding the crossing's own
     // frequency as a shift (Gamma and Gamma' then exact there) until it no longer moves.
     for (std::size_t b = 0; b < m; ++b) {

@@ -316,6 +316,9 @@ struct RootLocusPoint {
   // Reduced model: the full flow system's relative residual of its flow response at this
   // eigenpair (ReducedAeroTransfer::residual); NaN with the exact Gamma.
   double model_residual = NAN;
+  // The scale of the aerodynamic load rows L: 1 on the root locus, below 1 on the coupling
+  // homotopy's path to its first point (flutter.start_steps).
+  double coupling = 1.0;
 };
 
 struct FlutterCrossing {
@@ -442,6 +445,15 @@ struct LinearFlutterOptions {
   // a resolved outer field can converge to a weakly damped fluid eigenvalue next to the mode
   // (Isogai at 200 and 300 chords with outward steps of 0.5 chord; docs/linear-flutter.md).
   int start_steps = 4;
+  // Greedy basis: once it has converged, the first Qbar point is found again on the full system
+  // (the same homotopy, full solves); where a branch's eigenvalue there differs from the model's by
+  // more than greedy_tolerance, the model is enriched at the full system's eigenpair, the branch
+  // starts from it, and the rounds continue. Near a weakly damped fluid mode the model's Newton can
+  // converge to the other eigenvalue and the rounds then make the model exact there (Isogai at
+  // 200 chords with outward steps of 0.5 chord: mode 1 at Qbar 0.1 at sigma -0.041 and no onset,
+  // against -0.0127 on the full system). Costs the homotopy's Newton iterations in full solves;
+  // there it corrected the first point, and the next Qbar step fell back onto the other eigenvalue.
+  bool check_start = false;
   // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
   // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
   // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after
@@ -469,6 +481,9 @@ struct LinearFlutterOptions {
 
 struct LinearFlutterResult {
   std::vector<std::vector<RootLocusPoint>> branches;  // per structural branch, along opts.qbar
+  // Per branch, its points on the coupling homotopy to the first Qbar (flutter.start_steps), at
+  // RootLocusPoint::coupling below 1; empty without the homotopy.
+  std::vector<std::vector<RootLocusPoint>> start_path;
   std::vector<FlutterCrossing> crossings;             // every sign change of sigma, by Qbar
   std::optional<FlutterCrossing> flutter;             // the first onset
   long factorizations = 0;
@@ -483,6 +498,10 @@ struct LinearFlutterResult {
   std::size_t resumed_rounds = 0;  // of greedy_rounds, done by the run resumed from (options.greedy_resume)
   long resumed_solves = 0;         // of reduced_solves, done by that run
   bool greedy_converged = false;
+  // check_start: per branch, the full system's eigenvalue at the first Qbar and the model's before
+  // the check (flow units; empty without the check), and whether the model was corrected there.
+  std::vector<Complex> start_check_full, start_check_model;
+  bool start_corrected = false;
   std::vector<GreedyStall> greedy_stalls;  // the branch the stall guard ended the analysis on
   long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)

@@ -880,3 +880,104 @@ BOOST_AUTO_TEST_CASE(the_first_point_is_the_eigenvalue_continuous_from_the_wind_
     }
   }
 }
+
+BOOST_AUTO_TEST_CASE(the_greedy_model_starts_on_the_eigenvalue_continuous_from_the_wind_off_mode) {
+  // The same system through the greedy reduced model: its first point is the mode's eigenvalue
+  // followed densely. Measured: with flutter.start_steps = 0 the greedy model, too, lands on the
+  // fluid mode's (sigma -0.26 and -0.43, 7 solves).
+  for (double c : {0.6, 1.0}) {
+    const SyntheticWithFluidMode s(-0.02, 1.8, c);
+    auto lin = s.linearized(0.1);
+    analysis::LinearFlutterOptions o;
+    o.qbar = {0.1, 0.15};
+    o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+    o.greedy_damping_ratio_limit = 1.0;
+    const auto r = analysis::linearFlutter(
+        *lin, [&](double q) { return s.rows(q); }, o);
+    BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
+    BOOST_TEST_REQUIRE(!r.branches[0].empty());
+    const Complex got = r.branches[0][0].lambda, ref = s.followed(0.1, 0);
+    BOOST_TEST(
+        std::abs(got - ref) < 1e-4 * s.rows(0.1).omega_alpha_flow,
+        "coupling " << c << ": greedy " << got << ", followed " << ref << " (" << r.reduced_solves << " solves)");
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_greedy_model_holds_the_coupling_homotopy_to_its_tolerance) {
+  // The coarse flow case from Qbar 1 (strong coupling at the first point). The homotopy's points
+  // are greedy targets like the root locus': at each, Newton on the full model from the greedy
+  // model's eigenvalue (the load rows scaled by the point's coupling) moves it by less than
+  // flutter.greedy_tolerance.
+  CoarseLocus cl;
+  analysis::LinearFlutterOptions o = cl.options();
+  o.qbar.erase(o.qbar.begin(), o.qbar.begin() + 3);  // 1.0 ... 3.0
+  o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  o.greedy_damping_ratio_limit = 1.0;
+  // Tighter than the default 1e-4, which this case meets without the path's points as targets
+  // (the homotopy's eigenvalues then off by up to 1.9e-5; at 1e-6 by up to 3.5e-6: measured).
+  o.greedy_tolerance = 1e-6;
+  const auto r = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(r.failure.empty(), r.failure);
+  BOOST_TEST(r.greedy_converged);
+  BOOST_TEST_REQUIRE(r.start_path.size() == 2u);
+  for (std::size_t b = 0; b < 2; ++b) {
+    BOOST_TEST_REQUIRE(r.start_path[b].size() == std::size_t(o.start_steps - 1));
+    for (const auto& p : r.start_path[b]) {
+      BOOST_TEST(p.coupling > 0.0);
+      BOOST_TEST(p.coupling < 1.0);
+      BOOST_TEST(p.model_residual >= 0.0);
+      auto rows = cl.family(p.qbar);
+      rows.L *= p.coupling;
+      const auto e = analysis::solveAeroelasticEigenvalue(*cl.lin, rows, p.lambda);
+      BOOST_TEST_REQUIRE(e.converged);
+      const double moved = std::abs(e.lambda - p.lambda) / rows.omega_alpha_flow;
+      BOOST_TEST_MESSAGE("branch " << b + 1 << " coupling " << p.coupling << ": moved " << moved << ", residual "
+                                   << p.model_residual);
+      BOOST_TEST(moved < o.greedy_tolerance, "branch " << b + 1 << " coupling " << p.coupling << ": moved " << moved);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_start_check_puts_a_poor_model_on_the_full_systems_first_point) {
+  // The coarse flow case from Qbar 1 with the greedy basis held to its wind-off tangents
+  // (greedy_max_solves 4): the model's first point is then off the full system's. With the start
+  // check it is found again on the full system, the model is enriched there and the branches start
+  // from it: the first point is the full system's within the tolerance. Without the check (and on
+  // a converged basis) it is not corrected.
+  CoarseLocus cl;
+  analysis::LinearFlutterOptions o = cl.options();
+  o.qbar.erase(o.qbar.begin(), o.qbar.begin() + 3);  // 1.0 ... 3.0
+  o.reduced_model = false;
+  const auto full = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(full.failure.empty(), full.failure);
+  o.reduced_model = true;
+  o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+  o.greedy_damping_ratio_limit = 1.0;
+  o.greedy_max_solves = 4;
+  const double w = cl.family(o.qbar.front()).omega_alpha_flow;
+  auto firstError = [&](const analysis::LinearFlutterResult& r) {
+    double e = 0.0;
+    for (std::size_t b = 0; b < 2; ++b)
+      e = std::max(e, std::abs(r.branches[b][0].lambda - full.branches[b][0].lambda) / w);
+    return e;
+  };
+  o.check_start = false;
+  const auto unchecked = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(unchecked.failure.empty(), unchecked.failure);
+  BOOST_TEST(unchecked.start_check_full.empty());
+  BOOST_TEST(firstError(unchecked) > 10 * o.greedy_tolerance, "unchecked: " << firstError(unchecked));
+  o.check_start = true;
+  const auto checked = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(checked.failure.empty(), checked.failure);
+  BOOST_TEST(checked.start_corrected);
+  BOOST_TEST_REQUIRE(checked.start_check_full.size() == 2u);
+  for (std::size_t b = 0; b < 2; ++b)
+    BOOST_TEST(std::abs(checked.start_check_full[b] - full.branches[b][0].lambda) / w < 1e-10);
+  BOOST_TEST(firstError(checked) < o.greedy_tolerance, "checked: " << firstError(checked));
+  BOOST_TEST_MESSAGE("first point off by " << firstError(unchecked) << " unchecked, " << firstError(checked)
+                                           << " checked");
+  o.greedy_max_solves = 120;
+  const auto converged = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST(!converged.start_corrected);
+  BOOST_TEST(firstError(converged) < o.greedy_tolerance);
+}
