@@ -1368,7 +1368,10 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
             at = k;
           }
         }
-        if (at == path.size() || (std::isfinite(gain[b]) ? gain[b] : 1.0) * worst <= o.greedy_tolerance) continue;
+        // (Below the moments refinement's residual floor a path point needs nothing, as a locus point.)
+        if (at == path.size() || (residual_floor > 0.0 && worst <= residual_floor) ||
+            (std::isfinite(gain[b]) ? gain[b] : 1.0) * worst <= o.greedy_tolerance)
+          continue;
         path_targets.push_back({path[at].lambda, path[at].right, true});
         line += fmt::format(" mode {} at coupling {:.3g} of Qbar {:.5g} (residual {:.1e});", b + 1, path[at].coupling,
                             path[at].qbar, worst);
