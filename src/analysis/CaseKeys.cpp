@@ -828,6 +828,14 @@ io::Schema buildSchema() {
           "the other eigenvalue. Measured on a 200-chord section mesh: it corrects the first point, but the "
           "next Qbar step fell back onto the other eigenvalue, and the run took 2.8 times as long "
           "(docs/linear-flutter.md, \"Starting the root locus\"). Off: a diagnostic, not a cure yet."));
+  add(Def("flutter.spectrum_watch", kBool, true,
+          "aeromol flutter, reduced model: at every root-locus point, look at the model's whole coupled spectrum "
+          "for an unstable eigenvalue other than the followed branches, between half the lowest branch's frequency "
+          "and twice the highest. The lowest point with one: that eigenvalue is followed back in Qbar to where it "
+          "is stable, and its crossing located and refined like a branch's (flutter.json: crossings[].followed "
+          "false; spectrum_watch). Where a branch passes a weakly damped fluid eigenvalue closely the two exchange "
+          "character, and the one that goes unstable may be the one no branch follows (docs/linear-flutter.md, "
+          "\"The spectrum watch\"). Its failure is reported and does not end the analysis."));
   add(Def("flutter.checkpoint_interval", kReal, 600.0,
           "aeromol flutter, greedy basis: seconds of wall time between writes of DIR/flutter_checkpoint.bin (the "
           "steady state, the basis and its progress; also written when the analysis ends, a stop or a failure "

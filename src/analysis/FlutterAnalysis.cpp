@@ -84,7 +84,9 @@ void writeFlutterCheckpoint(const std::string& path, const io::Case& c, const me
   }
   w.reals("shifts", shifts);
   w.integer("solves", rom.solves());
-  w.reals("gain", p.gain);
+  // (Per residual times load scale, LinearFlutter.cpp's loadScale; checkpoints before it wrote
+  // "gain", per plain residual, which a resumed run does not take: it measures the gain again.)
+  w.reals("load_scaled_gain", p.gain);
   w.reals("last_change", p.last_change);
   std::vector<std::int64_t> basis;
   std::vector<double> residual, change;
@@ -121,7 +123,7 @@ std::shared_ptr<GreedyResume> readGreedyResume(const io::CheckpointReader& r, st
   for (std::size_t k = 0; k < shifts.size(); k += 2) g->shifts.emplace_back(shifts[k], shifts[k + 1]);
   g->solves = r.integer("solves");
   g->progress.started = true;
-  g->progress.gain = r.reals("gain", modes);
+  g->progress.gain = r.has("load_scaled_gain") ? r.reals("load_scaled_gain", modes) : std::vector<double>(modes, NAN);
   g->progress.last_change = r.reals("last_change", modes);
   const auto basis = r.integers("round_basis");
   const auto residual = r.reals("round_worst_residual", basis.size());
@@ -219,8 +221,10 @@ nlohmann::json crossingJson(const FlutterCrossing& x, const LocusAxis& axis) {
           {"speed_index", finiteOrNull(axis.speed_index(x.qbar))},
           {"omega_over_omega_alpha", x.omega},
           {"onset", x.onset},
+          {"followed", x.followed},
           {"newton_iterations", x.iterations},
-          {"last_refinement_change", {{axis.parameter, x.refinement_qbar_change}, {"omega_over_omega_alpha", x.refinement_omega_change}}},
+          {"last_refinement_change",
+           {{axis.parameter, x.refinement_qbar_change}, {"omega_over_omega_alpha", x.refinement_omega_change}}},
           {"modal_content", x.modal_content}};
 }
 
@@ -836,6 +840,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_stall_enrichments = static_cast<int>(c.integer("flutter.greedy_stall_enrichments"));
   lo.start_steps = static_cast<int>(c.integer("flutter.start_steps"));
   lo.check_start = c.flag("flutter.start_check");
+  lo.watch_spectrum = c.flag("flutter.spectrum_watch");
   lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
   if (lo.moments_residual_tolerance < 0) lo.moments_residual_tolerance = INFINITY;
   lo.parameters = fs.parameters;
@@ -963,6 +968,17 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   }
   s["crossings"] = nlohmann::json::array();
   for (const auto& x : r.crossings) s["crossings"].push_back(crossingJson(x, axis));
+  // LinearFlutterOptions::watch_spectrum (null where the model has no spectrum or the watch is off).
+  if (!r.spectrum_watch.empty()) {
+    s["spectrum_watch"] = {
+        {"note", r.spectrum_watch},
+        {"unstable_at_first_point", std::isfinite(r.unstable_at_start.real())
+                                        ? nlohmann::json{{"sigma_over_omega_alpha", r.unstable_at_start.real()},
+                                                         {"omega_over_omega_alpha", r.unstable_at_start.imag()}}
+                                        : nlohmann::json(nullptr)}};
+  } else {
+    s["spectrum_watch"] = nullptr;
+  }
   if (r.flutter) {
     s[P + "_flutter"] = r.flutter->qbar;
     s["speed_index_flutter"] = finiteOrNull(axis.speed_index(r.flutter->qbar));
@@ -1183,8 +1199,8 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   if (r.flutter)
     line += fmt::format("flutter at {} = {:.5f} (speed index {:.5f}), omega/omega_alpha = {:.5f}, mode {}", L,
                         r.flutter->qbar, axis.speed_index(r.flutter->qbar), r.flutter->omega, r.flutter->branch + 1);
-  else
-    line += fmt::format("no flutter onset for {} {:.6g} to {:.6g}", L, qbar.front(), qbar.back());
+  if (r.flutter && !r.flutter->followed) line += " (an eigenvalue no branch follows: spectrum watch)";
+  if (!r.flutter) line += fmt::format("no flutter onset for {} {:.6g} to {:.6g}", L, qbar.front(), qbar.back());
   line += fmt::format(" ({:.1f} s, {} factorizations); results in {}", since(t_start), r.factorizations, out_dir);
   return finish(0, line);
 }

@@ -696,6 +696,15 @@ Transfer ReducedAeroTransfer::evaluate(Complex lambda, bool derivative) {
   return t;
 }
 
+Eigen::VectorXcd ReducedAeroTransfer::coupledEigenvalues(const StructuralRows& rows) {
+  if (V_.cols() == 0) return {};
+  const Eigen::Index n = rows.A.rows(), r = V_.cols();
+  const Eigen::MatrixXcd L = rows.L.cast<Complex>();
+  Eigen::MatrixXcd M(n + r, n + r);
+  M << rows.A.cast<Complex>() + L * full_.forceOfStructure().cast<Complex>(), L * cr_, br_, Jr_;
+  return Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(M, false).eigenvalues();
+}
+
 std::vector<LinearizedAeroelasticSystem::RitzValue> LinearizedAeroelasticSystem::nearestEigenvalues(
     const StructuralRows& rows, Complex shift, int count, int krylov) {
   const std::size_t n = nf_ + 2 * modes_;
@@ -855,6 +864,7 @@ public:
     if (stop_ && stop_()) throw Stopped{};
     return inner_.evaluate(lambda, derivative);
   }
+  Eigen::VectorXcd coupledEigenvalues(const StructuralRows& rows) override { return inner_.coupledEigenvalues(rows); }
 
 private:
   AeroTransfer& inner_;
@@ -1018,13 +1028,33 @@ struct BranchNotConverged : std::runtime_error {
 // the other's basin: the step to that point is then halved, up to kMaxHalvings times, through
 // intermediate points that serve only as the guesses' history (and lengthened again after each
 // intermediate point reached).
-// Whether branch b's step from `from` to `to` is longer than half its distance to the nearest
-// other branch at `from`: such a step may have jumped onto another branch's curve.
-bool jumped(const std::vector<Complex>& from, const std::vector<Complex>& to, std::size_t b) {
-  double gap = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < from.size(); ++c)
-    if (c != b) gap = std::min(gap, std::abs(from[b] - from[c]));
-  return std::abs(to[b] - from[b]) > 0.5 * gap;
+// Each branch's distance at `at` to the nearest other branch, and to the nearest eigenvalue of the
+// coupled system's `spectrum` there other than its own (the one nearest it; infinite without a
+// spectrum, AeroTransfer::coupledEigenvalues).
+struct Gaps {
+  std::vector<double> branch, spectrum;
+};
+Gaps gapsAt(const std::vector<Complex>& at, const Eigen::VectorXcd& spectrum) {
+  const std::size_t m = at.size();
+  Gaps g{std::vector<double>(m, std::numeric_limits<double>::infinity()),
+         std::vector<double>(m, std::numeric_limits<double>::infinity())};
+  for (std::size_t b = 0; b < m; ++b) {
+    for (std::size_t c = 0; c < m; ++c)
+      if (c != b) g.branch[b] = std::min(g.branch[b], std::abs(at[b] - at[c]));
+    Eigen::Index own = -1;
+    for (Eigen::Index i = 0; i < spectrum.size(); ++i)
+      if (own < 0 || std::abs(spectrum(i) - at[b]) < std::abs(spectrum(own) - at[b])) own = i;
+    for (Eigen::Index i = 0; i < spectrum.size(); ++i)
+      if (i != own) g.spectrum[b] = std::min(g.spectrum[b], std::abs(spectrum(i) - at[b]));
+  }
+  return g;
+}
+
+// Whether branch b's step from `from` to `to` is longer than half its gap at `from`: such a step may
+// have jumped onto another eigenvalue's curve.
+bool jumped(const std::vector<Complex>& from, const std::vector<Complex>& to, std::size_t b,
+            const std::vector<double>& gap) {
+  return std::abs(to[b] - from[b]) > 0.5 * gap[b];
 }
 
 // With `start_path`, also each branch's points on the coupling homotopy to the first Qbar (below
@@ -1045,6 +1075,8 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   // branch at the point it came from: a step that long may have jumped onto another branch's curve
   // (where two curves veer apart, extrapolation can carry both across the gap, and they swap).
   struct StepTooLong {};
+  Gaps gaps;  // at the track's last point, Qbar gaps_qbar
+  double gaps_qbar = NAN;
   auto stepTo = [&](double qbar, bool separated) {
     const StructuralRows s = family(qbar);
     std::vector<RootLocusPoint> next;
@@ -1084,15 +1116,22 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
         from[b] = track[b].back().lambda;
         to[b] = next[b].lambda;
       }
+      const double at = track[0].back().qbar;
+      if (gaps_qbar != at) {
+        gaps = gapsAt(from, model.coupledEigenvalues(family(at)));
+        gaps_qbar = at;
+      }
       for (std::size_t b = 0; b < m; ++b)
-        if (jumped(from, to, b)) throw StepTooLong{};
+        if (jumped(from, to, b, gaps.branch) || jumped(from, to, b, gaps.spectrum)) throw StepTooLong{};
     }
     for (std::size_t b = 0; b < m; ++b) track[b].push_back(next[b]);
   };
   // The first point's guesses: the branches followed in the coupling strength eps at the first
   // Qbar, from the wind-off eigenvalues (eps 0, exact) to eps 1, extrapolated linearly in eps.
   // A step is halved (up to kMaxHalvings times) where Newton fails or a branch moves more than half
-  // its distance to the nearest other branch. (A tangent predictor with a bound on the corrector's
+  // its distance to the nearest other branch; also, except at the shortest step, more than half its
+  // distance to the nearest other eigenvalue of the coupled system where the model gives them all.
+  // (A tangent predictor with a bound on the corrector's
   // move was tried: next to a fluid mode 0.03 omega_alpha away the path bends within 1/256 of the
   // coupling, and it failed where these steps land on the densely followed eigenvalue.)
   auto couplingHomotopy = [&](double qbar) {
@@ -1101,7 +1140,15 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
     std::vector<Eigen::VectorXcd> last_vectors(start_vectors.begin(),
                                                start_vectors.begin() + static_cast<std::ptrdiff_t>(m));
     double at = 0.0, at_previous = 0.0, step = 1.0 / o.start_steps;
+    Gaps from_gaps;
+    double gaps_at = NAN;
     for (int halvings = 0; at < 1.0;) {
+      if (gaps_at != at) {
+        StructuralRows here = full;
+        here.L *= at;
+        from_gaps = gapsAt(last, model.coupledEigenvalues(here));
+        gaps_at = at;
+      }
       const double eps = std::min(1.0, at + step);
       StructuralRows s = full;
       s.L *= eps;
@@ -1115,7 +1162,8 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
         const auto e = solveAeroelasticEigenvalue(model, s, guess, o.eigen);
         next[b] = e.lambda;
         next_vectors[b] = e.right;
-        if (!e.converged || jumped(last, next, b)) {
+        if (!e.converged || jumped(last, next, b, from_gaps.branch) ||
+            (halvings < kMaxHalvings && jumped(last, next, b, from_gaps.spectrum))) {
           failed = b;
         } else if (start_path && eps < 1.0) {
           points.push_back(locusPoint(qbar, e, s.omega_alpha_flow, m));
@@ -1189,6 +1237,75 @@ void followBranches(AeroTransfer& model, const StructuralFamily& family, const L
   }
 }
 
+// One eigenvalue of `model` continued in Qbar from (q0, lambda0) to q1 (either direction): steps
+// halved where Newton fails or a step moves it more than half its distance to the model's nearest
+// other eigenvalue (accepted at the shortest step), the guesses extrapolated linearly. Every point
+// reached, from q0's on.
+struct TrackPoint {
+  double qbar;
+  AeroelasticEigenvalue e;
+};
+std::vector<TrackPoint> followOne(AeroTransfer& model, const StructuralFamily& family, const LinearFlutterOptions& o,
+                                  double q0, Complex lambda0, double q1) {
+  constexpr int kMaxHalvings = 8;
+  double q = q0, q_previous = NAN, step = 0.5 * (q1 - q0);
+  std::vector<TrackPoint> track{{q0, solveAeroelasticEigenvalue(model, family(q0), lambda0, o.eigen)}};
+  if (!track[0].e.converged)
+    throw std::runtime_error(fmt::format("linear flutter: an eigenvalue at Qbar {} did not converge", q0));
+  Complex z = track[0].e.lambda / family(q0).omega_alpha_flow, z_previous;
+  for (int halvings = 0; q != q1;) {
+    const double next = std::abs(q1 - q) <= std::abs(step) * (1.0 + 1e-12) ? q1 : q + step;
+    const StructuralRows s = family(next), here = family(q);
+    const Complex guess = std::isfinite(q_previous) ? z + (z - z_previous) * (next - q) / (q - q_previous) : z;
+    const auto e = solveAeroelasticEigenvalue(model, s, guess * s.omega_alpha_flow, o.eigen);
+    bool accept = e.converged;
+    if (accept && halvings < kMaxHalvings) {
+      const Gaps g = gapsAt({z * here.omega_alpha_flow}, model.coupledEigenvalues(here));
+      accept = std::abs(e.lambda - z * here.omega_alpha_flow) <= 0.5 * g.spectrum[0];
+    }
+    if (!accept) {
+      if (halvings == kMaxHalvings)
+        throw std::runtime_error(
+            fmt::format("linear flutter: an eigenvalue could not be followed from Qbar {} to {} "
+                        "(stuck at {})",
+                        q0, q1, q));
+      ++halvings;
+      step /= 2;
+      continue;
+    }
+    q_previous = q;
+    z_previous = z;
+    q = next;
+    z = e.lambda / s.omega_alpha_flow;
+    track.push_back({q, e});
+  }
+  return track;
+}
+
+// The model's unstable eigenvalues at `rows` other than the followed branches' (`followed`), with
+// frequencies between half the lowest branch's and twice the highest's (empty: no spectrum).
+std::vector<Complex> otherUnstable(AeroTransfer& model, const StructuralRows& rows,
+                                   const std::vector<Complex>& followed, const LinearFlutterOptions& o) {
+  std::vector<Complex> out;
+  const Eigen::VectorXcd spectrum = model.coupledEigenvalues(rows);
+  if (spectrum.size() == 0 || followed.empty()) return out;
+  double lowest = INFINITY, highest = 0.0;
+  for (const Complex& l : followed) {
+    lowest = std::min(lowest, l.imag());
+    highest = std::max(highest, l.imag());
+  }
+  const double w = rows.omega_alpha_flow;
+  for (Eigen::Index i = 0; i < spectrum.size(); ++i) {
+    const Complex mu = spectrum(i);
+    if (!(mu.real() > o.crossing_tolerance * w) || mu.imag() < 0.5 * lowest || mu.imag() > 2.0 * highest) continue;
+    const bool own =
+        std::any_of(followed.begin(), followed.end(), [&](const Complex& l) { return std::abs(mu - l) <= 1e-6 * w; });
+    if (!own) out.push_back(mu);
+  }
+  std::sort(out.begin(), out.end(), [](const Complex& a, const Complex& b) { return a.real() < b.real(); });
+  return out;
+}
+
 // The oscillatory eigenpairs of A (Im lambda > 0), by frequency.
 std::vector<std::pair<Complex, Eigen::VectorXcd>> windOffPairs(const Eigen::MatrixXd& A) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(A);
@@ -1223,6 +1340,18 @@ void stallGuard(const GreedyProgress& state, const LinearFlutterOptions& o, cons
         name, b + 1, last_qbar[b], w.size() - 1, *std::min_element(w.begin() + 1, w.end()),
         *std::max_element(w.begin() + 1, w.end()), w.front()));
   }
+}
+
+// The scale that turns a point's flow residual into its eigenvalue error per omega_alpha, up to a
+// factor the greedy rounds measure per branch (the gain): the error in lambda is the load rows'
+// first-order effect of the flow response's error, so it grows with |L| (the coupling's scale on
+// the homotopy's path) and is measured per omega_alpha. At fixed Mach number the section's L is
+// the same at every Qbar in flow units and omega_alpha ~ 1/sqrt(Qbar); the wing's L grows with Q/Q_ref
+// at a fixed omega_alpha. A gain per plain residual, measured at one Qbar, was 3.5x too small
+// for another 12x larger on the coarse flow case (measured 3.2 at Qbar 0.25, 9-11 at 3).
+double loadScale(const StructuralFamily& family, const RootLocusPoint& p) {
+  const StructuralRows s = family(p.qbar);
+  return p.coupling * s.L.norm() / s.omega_alpha_flow;
 }
 
 // How the greedy rounds enrich the model at a point: the tangent (one solve along the point's
@@ -1307,18 +1436,19 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       checkpoint();
       continue;
     }
-    // Each branch's worst point by the full-system residual of the reduced solution, and its
-    // predicted eigenvalue error: the residual times the branch's gain (the eigenvalue change per
-    // unit residual its last enrichment showed; unknown before its first one).
+    // Each branch's worst point by its predicted eigenvalue error: the full-system residual of the
+    // reduced solution, times the point's load scale, times the branch's gain (what its last
+    // enrichment showed; unknown before its first one: see loadScale).
     struct Candidate {
       double residual, predicted;
       std::size_t branch, point;
+      double weighted;  // residual times load scale
     };
     std::vector<Candidate> candidates, seconds;
     for (std::size_t b = 0; b < m; ++b) {
       const auto& br = branches[b];
       // Residuals of the points within the damping-ratio limit only (-1: not a target).
-      std::vector<double> res(br.size(), -1.0);
+      std::vector<double> res(br.size(), -1.0), weighted(br.size(), -1.0);
       std::vector<char> target(br.size());
       for (std::size_t k = 0; k < br.size(); ++k)
         target[k] = -br[k].lambda.real() <= o.greedy_damping_ratio_limit * std::abs(br[k].lambda);
@@ -1328,26 +1458,30 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         const auto& p = br[static_cast<std::size_t>(k)];
         if (target[static_cast<std::size_t>(k)]) res[static_cast<std::size_t>(k)] = rom.residual(p.lambda, p.right);
       }
-      const auto worst = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
-      if (br.empty() || res[worst] < 0.0) {  // the whole branch is damped beyond the limit
+      for (std::size_t k = 0; k < br.size(); ++k)
+        if (res[k] >= 0.0) weighted[k] = res[k] * loadScale(family, br[k]);
+      const auto worst =
+          static_cast<std::size_t>(std::max_element(weighted.begin(), weighted.end()) - weighted.begin());
+      if (br.empty() || weighted[worst] < 0.0) {  // the whole branch is damped beyond the limit
         done[b] = true;
         continue;
       }
-      const double predicted = std::isfinite(gain[b]) ? gain[b] * res[worst] : INFINITY;
+      const double predicted = std::isfinite(gain[b]) ? gain[b] * weighted[worst] : INFINITY;
       // Below the residual floor (the moments basis' refinement) a branch needs no refinement,
       // unless one already showed it gains more than the tolerance from a residual that small.
-      const bool below_floor =
-          residual_floor > 0.0 && res[worst] <= residual_floor && !(predicted > o.greedy_tolerance && std::isfinite(predicted));
+      const bool below_floor = residual_floor > 0.0 && *std::max_element(res.begin(), res.end()) <= residual_floor &&
+                               !(predicted > o.greedy_tolerance && std::isfinite(predicted));
       done[b] = below_floor || (last_change[b] <= o.greedy_tolerance && predicted <= o.greedy_tolerance);
       if (done[b]) continue;
-      candidates.push_back({res[worst], predicted, b, worst});
+      candidates.push_back({res[worst], predicted, b, worst, weighted[worst]});
       // Its worst point at least two points away from the first: to keep every thread busy when
       // fewer branches than threads are left.
       std::size_t second = br.size();
       for (std::size_t k = 0; k < br.size(); ++k)
-        if ((k + 2 <= worst || k >= worst + 2) && (second == br.size() || res[k] > res[second])) second = k;
-      if (second < br.size() && res[second] >= 0.0)
-        seconds.push_back({res[second], std::isfinite(gain[b]) ? gain[b] * res[second] : INFINITY, b, second});
+        if ((k + 2 <= worst || k >= worst + 2) && (second == br.size() || weighted[k] > weighted[second])) second = k;
+      if (second < br.size() && weighted[second] >= 0.0)
+        seconds.push_back(
+            {res[second], std::isfinite(gain[b]) ? gain[b] * weighted[second] : INFINITY, b, second, weighted[second]});
     }
     if (candidates.empty()) {
       // Every branch is done. The coupling homotopy's path to the first Qbar is held to the same
@@ -1362,19 +1496,20 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
         std::size_t at = path.size();
         for (std::size_t k = 0; k < path.size(); ++k) {
           if (-path[k].lambda.real() > o.greedy_damping_ratio_limit * std::abs(path[k].lambda)) continue;
-          const double res = rom.residual(path[k].lambda, path[k].right);
+          const double res = rom.residual(path[k].lambda, path[k].right) * loadScale(family, path[k]);
           if (res > worst) {
             worst = res;
             at = k;
           }
         }
         // (Below the moments refinement's residual floor a path point needs nothing, as a locus point.)
-        if (at == path.size() || (residual_floor > 0.0 && worst <= residual_floor) ||
-            (std::isfinite(gain[b]) ? gain[b] : 1.0) * worst <= o.greedy_tolerance)
+        const double residual = at == path.size() ? 0.0 : worst / loadScale(family, path[at]);
+        if (at == path.size() || (residual_floor > 0.0 && residual <= residual_floor) ||
+            (std::isfinite(gain[b]) ? gain[b] : 1.0 / loadScale(family, path[at])) * worst <= o.greedy_tolerance)
           continue;
         path_targets.push_back({path[at].lambda, path[at].right, true});
         line += fmt::format(" mode {} at coupling {:.3g} of Qbar {:.5g} (residual {:.1e});", b + 1, path[at].coupling,
-                            path[at].qbar, worst);
+                            path[at].qbar, residual);
       }
       const std::size_t before = rom.basisSize();
       if (!path_targets.empty() && used() + static_cast<long>(path_targets.size()) <= o.greedy_max_solves) {
@@ -1412,12 +1547,12 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
                            p.lambda.imag()),
                    p.right, true});
     }
-    // A branch picked twice in a round keeps the larger change and gain. Reset before the solves:
-    // a run stopped after them and resumed does not take the old change for the new basis'.
-    for (const auto& c : candidates) {
-      last_change[c.branch] = 0.0;
-      gain[c.branch] = NAN;
-    }
+    // A branch picked twice in a round keeps the larger change. Reset before the solves: a run
+    // stopped after them and resumed does not take the old change for the new basis'. The gain is
+    // the largest any enrichment of the branch showed: it varies along the branch (on the coarse
+    // flow case mode 2's, per load-scaled residual, 4x between Qbar 1.75 and 3), and the last
+    // one's alone let a point end 1.04x the tolerance off.
+    for (const auto& c : candidates) last_change[c.branch] = 0.0;
     enrich(t);
     // The stall guard's history: each enriched branch's largest residual this round.
     std::vector<double> round_residual(m, -1.0);
@@ -1437,9 +1572,9 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
       const auto e = solveAeroelasticEigenvalue(model, s, p.lambda, o.eigen);
       const double change = e.converged ? std::abs(e.lambda - p.lambda) / s.omega_alpha_flow : INFINITY;
       last_change[c.branch] = std::max(last_change[c.branch], change);
-      if (c.residual > 0 && std::isfinite(change))
-        gain[c.branch] = std::isfinite(gain[c.branch]) ? std::max(gain[c.branch], change / c.residual)
-                                                       : change / c.residual;
+      if (c.weighted > 0 && std::isfinite(change))
+        gain[c.branch] =
+            std::isfinite(gain[c.branch]) ? std::max(gain[c.branch], change / c.weighted) : change / c.weighted;
       gr.worst_residual = std::max(gr.worst_residual, c.residual);
       gr.worst_change = std::max(gr.worst_change, change);
       line += fmt::format(" mode {} at Qbar {:.5g} (residual {:.1e}) moved {:.1e};", c.branch + 1, p.qbar, c.residual,
@@ -1453,6 +1588,115 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     stallGuard(state, o, name, last_qbar, r);
     r.branches.clear();
   }
+}
+
+// The spectrum watch (LinearFlutterOptions::watch_spectrum) over the root locus r.branches: the lowest
+// point with an unstable eigenvalue other than the branches'; that eigenvalue followed back in Qbar
+// point by point to where it is stable, and its crossing located there and refined (`refine`).
+// With a reduced model (`rom`), a candidate counts only if the full system confirms it: its model
+// residual at most kWatchResidual, and Newton on `exact` from it converging to an unstable
+// eigenvalue. The model is then enriched there (a tangent), so that it has the full system's
+// eigenvalue before it is followed. A reduced model's spectrum has spurious eigenvalues, unstable
+// ones too: the 81x25 moments model has 2-3 at every point from Qbar 0.1 (+0.066+0.905i there),
+// with residuals 8e-3 to 0.4 against 1e-13 at the branches; confirming all 55 of them took 202
+// more LUs (187 s against 24 s). So an eigenvalue the model represents worse than kWatchResidual
+// is not seen.
+constexpr double kWatchResidual = 1e-3;
+template <class Refine>
+void watchSpectrum(AeroTransfer& model, AeroTransfer& exact, ReducedAeroTransfer* rom, const StructuralFamily& family,
+                   const LinearFlutterOptions& o, std::size_t m, LinearFlutterResult& r, const Refine& refine,
+                   const std::function<void(const std::string&)>& progress) {
+  if (m == 0 || r.branches[0].empty()) return;
+  auto say = [&](const std::string& line) {
+    r.spectrum_watch = line;
+    if (progress) progress("spectrum watch: " + line);
+  };
+  if (model.coupledEigenvalues(family(r.branches[0][0].qbar)).size() == 0) return;  // no spectrum to watch
+  const std::size_t n = r.branches[0].size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double q = r.branches[0][k].qbar;
+    std::vector<Complex> followed;
+    for (const auto& br : r.branches) followed.push_back(br[k].lambda);
+    auto other = otherUnstable(model, family(q), followed, o);
+    const StructuralRows rows = family(q);
+    const double w = rows.omega_alpha_flow;
+    int spurious = 0;
+    if (rom) {
+      std::vector<Complex> confirmed;
+      for (const Complex& mu : other) {
+        const auto e = solveAeroelasticEigenvalue(model, rows, mu, o.eigen);
+        if (!e.converged || !(rom->residual(e.lambda, e.right) <= kWatchResidual)) {
+          ++spurious;
+          continue;
+        }
+        const auto f = solveAeroelasticEigenvalue(exact, rows, e.lambda, o.eigen);
+        if (!f.converged || !(f.lambda.real() > o.crossing_tolerance * w) ||
+            std::any_of(followed.begin(), followed.end(),
+                        [&](const Complex& l) { return std::abs(f.lambda - l) <= 1e-6 * w; })) {
+          ++spurious;
+          continue;
+        }
+        rom->addTangents({{f.lambda, f.right}});
+        const auto g = solveAeroelasticEigenvalue(model, rows, f.lambda, o.eigen);
+        if (g.converged) confirmed.push_back(g.lambda);
+      }
+      r.watch_spurious += spurious;
+      other = confirmed;
+    }
+    if (other.empty()) continue;
+    const std::string found = fmt::format(
+        "at Qbar {:.5g}, {} unstable eigenvalue(s) of the model besides the "
+        "branches' (least unstable {:+.5f}{:+.5f}i per omega_alpha)",
+        q, other.size(), other[0].real() / w, other[0].imag() / w);
+    if (k == 0) {
+      r.unstable_at_start = other[0] / w;
+      say(found + ": unstable from the first point on, no crossing in range");
+      return;
+    }
+    try {
+      // Back in Qbar, point by point, to where it is stable: the crossing lies in the last step of
+      // that track (short where another eigenvalue is near).
+      std::vector<TrackPoint> back;
+      for (std::size_t j = k; j > 0 && (back.empty() || back.back().e.lambda.real() >= 0.0); --j) {
+        auto part = followOne(model, family, o, r.branches[0][j].qbar, back.empty() ? other[0] : back.back().e.lambda,
+                              r.branches[0][j - 1].qbar);
+        back.insert(back.end(), part.begin() + (back.empty() ? 0 : 1), part.end());
+      }
+      std::size_t i = 1;
+      while (i < back.size() && back[i].e.lambda.real() >= 0.0) ++i;
+      if (i == back.size()) {
+        r.unstable_at_start = back.back().e.lambda / family(back.back().qbar).omega_alpha_flow;
+        say(found + "; followed back, it is unstable at the first point too: no crossing in range");
+        return;
+      }
+      const TrackPoint &stable = back[i], &unstable = back[i - 1];
+      const double lo = stable.qbar, hi = unstable.qbar;
+      const double w_lo = family(lo).omega_alpha_flow, w_hi = family(hi).omega_alpha_flow;
+      const double s_lo = stable.e.lambda.real() / w_lo, s_hi = unstable.e.lambda.real() / w_hi;
+      const double f_lo = stable.e.lambda.imag() / w_lo, f_hi = unstable.e.lambda.imag() / w_hi;
+      const double q0 = lo - s_lo * (hi - lo) / (s_hi - s_lo);
+      const Complex z0(0.0, f_lo + (f_hi - f_lo) * (q0 - lo) / (hi - lo));
+      // Labelled by its mode of largest modal content.
+      const auto content = modalContent(stable.e.right, m);
+      const auto b = static_cast<std::size_t>(std::max_element(content.begin(), content.end()) - content.begin());
+      FlutterCrossing c = locateCrossing(model, family, b, lo, hi, true, q0, z0, o, m);
+      c.followed = false;
+      c = refine(c, lo, hi, true);
+      r.crossings.push_back(c);
+      say(found +
+          fmt::format("; it crosses at Qbar {:.6f}, w/w_a {:.5f} (mode {} content largest)", c.qbar, c.omega, b + 1));
+    } catch (const std::runtime_error& e) {
+      // The branches' result stands; the watch's failure is said, not fatal (a stop is a stop).
+      if (o.stop_requested && o.stop_requested()) throw;
+      say(found + "; following or locating it failed: " + e.what());
+    }
+    return;
+  }
+  say(r.watch_spurious > 0
+          ? fmt::format("no unstable eigenvalue besides the branches' at the root-locus points ({} of the model's "
+                        "set aside: model residual above {:g}, or not confirmed by the full system)",
+                        r.watch_spurious, kWatchResidual)
+          : std::string("no unstable eigenvalue of the model besides the branches' at the root-locus points"));
 }
 
 // The root locus on `exact` (system: the linearized system it is, for the reduced model and the
@@ -1575,6 +1819,29 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
     }
     // Crossings: located on the model; with the reduced model, refined by adding the crossing's own
     // frequency as a shift (Gamma and Gamma' then exact there) until it no longer moves.
+    auto refine = [&](FlutterCrossing c, double lo, double hi, bool onset) {
+      if (!o.reduced_model) return c;
+      const std::size_t b = c.branch;
+      for (int pass = 0; pass < 6; ++pass) {
+        checkStop();
+        if (greedy)
+          rom->addTangents({{c.lambda, c.right}});
+        else
+          rom->addShift(Complex(0.0, c.lambda.imag()));
+        FlutterCrossing next = locateCrossing(model, family, b, lo, hi, onset, c.qbar, Complex(0.0, c.omega), o, m);
+        const std::pair<double, double> change{std::abs(next.qbar - c.qbar), std::abs(next.omega - c.omega)};
+        next.followed = c.followed;
+        c = next;
+        c.refinement_qbar_change = change.first;
+        c.refinement_omega_change = change.second;
+        if (progress)
+          progress(fmt::format("{} {} crossing with shift {:.6f}i: Qbar {:.7f}, w/w_a {:.7f} (moved {:.1e}, {:.1e})",
+                               c.followed ? "mode" : "other eigenvalue, mode", b + 1, rom->shifts().back().imag(),
+                               c.qbar, c.omega, change.first, change.second));
+        if (change.first <= 1e-7 * c.qbar && change.second <= 1e-7) break;
+      }
+      return c;
+    };
     for (std::size_t b = 0; b < m; ++b) {
       const auto& br = r.branches[b];
       for (std::size_t k = 1; k < br.size(); ++k) {
@@ -1583,29 +1850,12 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
         const bool onset = br[k].sigma > 0;
         const double q0 = lo - br[k - 1].sigma * (hi - lo) / (br[k].sigma - br[k - 1].sigma);
         const Complex z0(0.0, br[k - 1].omega + (br[k].omega - br[k - 1].omega) * (q0 - lo) / (hi - lo));
-        FlutterCrossing c = locateCrossing(model, family, b, lo, hi, onset, q0, z0, o, m);
-        if (o.reduced_model) {
-          for (int pass = 0; pass < 6; ++pass) {
-            checkStop();
-            if (greedy)
-              rom->addTangents({{c.lambda, c.right}});
-            else
-              rom->addShift(Complex(0.0, c.lambda.imag()));
-            const FlutterCrossing next =
-                locateCrossing(model, family, b, lo, hi, onset, c.qbar, Complex(0.0, c.omega), o, m);
-            const std::pair<double, double> change{std::abs(next.qbar - c.qbar), std::abs(next.omega - c.omega)};
-            c = next;
-            c.refinement_qbar_change = change.first;
-            c.refinement_omega_change = change.second;
-            if (progress)
-              progress(fmt::format("mode {} crossing with shift {:.6f}i: Qbar {:.7f}, w/w_a {:.7f} (moved {:.1e}, "
-                                   "{:.1e})", b + 1, rom->shifts().back().imag(), c.qbar, c.omega, change.first,
-                                   change.second));
-            if (change.first <= 1e-7 * c.qbar && change.second <= 1e-7) break;
-          }
-        }
-        r.crossings.push_back(c);
+        r.crossings.push_back(refine(locateCrossing(model, family, b, lo, hi, onset, q0, z0, o, m), lo, hi, onset));
       }
+    }
+    if (o.watch_spectrum) {
+      StoppableTransfer exact_model(exact, o.stop_requested);
+      watchSpectrum(model, exact_model, o.reduced_model ? rom.get() : nullptr, family, o, m, r, refine, progress);
     }
   } catch (const std::runtime_error& e) {
     // A solve interrupted by a stop request ends as the stop it is, not as a failure.

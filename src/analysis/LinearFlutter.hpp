@@ -62,6 +62,12 @@ class AeroTransfer {
 public:
   virtual ~AeroTransfer() = default;
   virtual Transfer evaluate(Complex lambda, bool derivative) = 0;
+  // Every eigenvalue of the coupled system with these structural rows, where the forces have a
+  // small state-space form Gamma(lambda) = G_s + C (lambda I - J_r)^-1 B (a reduced model): those of
+  // [[A + L G_s, L C], [B, J_r]]. Empty where there is none (the full flow block is too large for a
+  // dense eigensolver). The root locus' step test uses them: a weakly damped fluid eigenvalue beside
+  // a branch is another curve a step can jump onto.
+  virtual Eigen::VectorXcd coupledEigenvalues(const StructuralRows&) { return {}; }
 };
 
 // A low-rank part of the flow block outside its sparse pattern, J_ff = J_sparse + P Q^T (nf x r
@@ -251,6 +257,7 @@ public:
   // exactly the Galerkin projection of this run's Jacobian onto that subspace.
   void restore(Eigen::MatrixXcd basis, std::vector<Complex> shifts, long solves);
   Transfer evaluate(Complex lambda, bool derivative) override;
+  Eigen::VectorXcd coupledEigenvalues(const StructuralRows& rows) override;
 
 private:
   void extend(const std::vector<std::vector<Eigen::MatrixXcd>>& responses);
@@ -332,6 +339,9 @@ struct FlutterCrossing {
   // Reduced model: how far the last enrichment moved the crossing (Qbar; omega per omega_alpha).
   double refinement_qbar_change = 0.0, refinement_omega_change = 0.0;
   Eigen::VectorXcd right;  // the eigenvector (q, q')
+  // False: the crossing of an eigenvalue other than the followed branches, found by the spectrum
+  // watch (LinearFlutterOptions::watch_spectrum); `branch` is then its mode of largest content.
+  bool followed = true;
 };
 
 // A structural parameter p whose effect on the flutter point is wanted: the structural rows at
@@ -454,6 +464,14 @@ struct LinearFlutterOptions {
   // against -0.0127 on the full system). Costs the homotopy's Newton iterations in full solves;
   // there it corrected the first point, and the next Qbar step fell back onto the other eigenvalue.
   bool check_start = false;
+  // Where the model gives its whole coupled spectrum (the reduced model), look at every root-locus
+  // point for an unstable eigenvalue other than the followed branches, near their frequencies
+  // (between half the lowest and twice the highest). The lowest Qbar point with one is followed
+  // back in Qbar to where it is stable, and its crossing located and refined like a branch's
+  // (FlutterCrossing::followed false). A branch follows the eigenvalue continuous in Qbar; where
+  // it passes a weakly damped fluid eigenvalue closely, the two exchange character, and the one
+  // that then goes unstable may be the other (docs/linear-flutter.md, "The spectrum watch").
+  bool watch_spectrum = true;
   // Moments basis: after the covering shifts, every root-locus point's model residual is checked;
   // where a branch has points within greedy_damping_ratio_limit above this, the model is refined
   // there by a shift at the point itself (Gamma and Gamma' exact there, one LU each), round after
@@ -506,6 +524,12 @@ struct LinearFlutterResult {
   long reduced_solves = 0;  // right-hand sides solved with the full flow block for the reduced model
   std::string failure;  // non-empty: why the locus stopped (a point or crossing that did not converge)
   bool stopped = false;  // by stop_requested
+  // The spectrum watch (LinearFlutterOptions::watch_spectrum): an eigenvalue other than the
+  // branches', per omega_alpha, unstable already at the first Qbar point (NaN: none).
+  Complex unstable_at_start{NAN, NAN};
+  // What the watch found, in one line (empty: it did not run, the model having no spectrum).
+  std::string spectrum_watch;
+  int watch_spurious = 0;  // unstable eigenvalues of the reduced model the full system did not confirm
 };
 
 // Root locus of every structural branch (started from the wind-off eigenvalues of A at the first

@@ -981,3 +981,122 @@ BOOST_AUTO_TEST_CASE(the_start_check_puts_a_poor_model_on_the_full_systems_first
   BOOST_TEST(!converged.start_corrected);
   BOOST_TEST(firstError(converged) < o.greedy_tolerance);
 }
+
+namespace {
+
+// The synthetic system's forces in their state-space form, exact (the whole flow block is the
+// model's state), with or without its coupled spectrum (AeroTransfer::coupledEigenvalues).
+struct StateSpaceForces final : analysis::AeroTransfer {
+  const Synthetic& s;
+  bool spectrum;
+  StateSpaceForces(const Synthetic& sys, bool with_spectrum) : s(sys), spectrum(with_spectrum) {}
+  analysis::Transfer evaluate(Complex lambda, bool derivative) override {
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(lambda * Eigen::MatrixXcd::Identity(s.nf, s.nf) -
+                                                   s.Jff.cast<Complex>());
+    const Eigen::MatrixXcd X = lu.solve(s.Jfs.cast<Complex>());
+    analysis::Transfer t;
+    t.gamma = s.Gs.cast<Complex>() + s.Gf.cast<Complex>() * X;
+    if (derivative) t.dgamma = -s.Gf.cast<Complex>() * lu.solve(X);
+    return t;
+  }
+  Eigen::VectorXcd coupledEigenvalues(const analysis::StructuralRows& rows) override {
+    if (!spectrum) return {};
+    Eigen::MatrixXd J(s.nf + 2 * s.m, s.nf + 2 * s.m);
+    J << s.Jff, s.Jfs, rows.L * s.Gf, rows.A + rows.L * s.Gs;
+    return Eigen::EigenSolver<Eigen::MatrixXd>(J).eigenvalues();
+  }
+};
+
+bool hasUnstableEigenvalue(const Eigen::MatrixXd& J) {
+  const Eigen::VectorXcd l = Eigen::EigenSolver<Eigen::MatrixXd>(J).eigenvalues();
+  for (Eigen::Index i = 0; i < l.size(); ++i)
+    if (l(i).real() > 0.0) return true;
+  return false;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_qbar_step_is_halved_where_another_eigenvalue_of_the_model_is_near) {
+  // Mode 1's frequency (flow units) falls from 1.75 to 1.0 over Qbar 0.1-0.3 and passes a weakly
+  // damped fluid mode (sigma -0.02). Reference: mode 1 followed densely in Qbar (4000 steps of the
+  // whole matrix's eigenvalues) from the first point. Measured without the model's spectrum (the
+  // step test sees the other branch only): the full steps land on the other eigenvalue's curve,
+  // 0.25-0.62 away at Qbar 0.3, and at coupling 0.3 on a curve whose sign change then fails to
+  // converge as a crossing. With it, every point is the followed eigenvalue.
+  for (const auto& [omega_f, c] : {std::pair{1.3, 0.3}, std::pair{1.5, 0.3}, std::pair{1.6, 0.1}}) {
+    const SyntheticWithFluidMode s(-0.02, omega_f, c);
+    analysis::LinearFlutterOptions o;
+    o.qbar = {0.1, 0.2, 0.3};
+    std::vector<Complex> dense{s.followed(0.1, 0)};
+    Complex z = dense.front();
+    for (int k = 1; k <= 4000; ++k) {
+      z = nearestDense(s.full(0.1 + 0.2 * k / 4000.0), z);
+      if (k % 2000 == 0) dense.push_back(z);
+    }
+    for (bool spectrum : {false, true}) {
+      StateSpaceForces f(s, spectrum);
+      const auto r = analysis::linearFlutter(
+          f, 2, [&](double q) { return s.rows(q); }, o);
+      BOOST_TEST_CONTEXT("omega_f " << omega_f << ", coupling " << c << (spectrum ? ", with" : ", without")
+                                    << " the spectrum (" << r.failure << ")") {
+        BOOST_TEST_REQUIRE(r.branches[0].size() == 3u);
+        const double off = std::abs(r.branches[0][2].lambda - dense[2]);
+        if (!spectrum) {
+          BOOST_TEST(off > 0.1);  // the defect the test removes
+          continue;
+        }
+        BOOST_TEST(r.failure.empty());
+        for (std::size_t k = 0; k < 3; ++k) BOOST_TEST(std::abs(r.branches[0][k].lambda - dense[k]) < 1e-8);
+        // With coupling 0.3 the fluid mode's eigenvalue is unstable from Qbar 0.1 on (sigma +0.004
+        // and +0.037 in flow units): the spectrum watch says so; at 0.1 nothing is unstable.
+        BOOST_TEST(std::isfinite(r.unstable_at_start.real()) == (c > 0.2));
+        BOOST_TEST(hasUnstableEigenvalue(s.full(0.1)) == (c > 0.2));
+        BOOST_TEST(r.crossings.empty());
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_spectrum_watch_finds_the_onset_of_an_eigenvalue_no_branch_follows) {
+  // Mode 1 passes the weakly damped fluid mode closely between Qbar 0.1 and 0.2: the two exchange
+  // character, and the eigenvalue that goes unstable there is not the one continuous from mode 1
+  // (the branch), which stays stable. Reference: the lowest Qbar on a grid of 10^-4 at which the
+  // whole matrix has an eigenvalue with sigma > 0. Without the watch the root locus shows no onset
+  // (measured); with it the crossing of that eigenvalue is reported, at the reference's Qbar, and
+  // the whole matrix has the crossing's eigenvalue on the imaginary axis there.
+  for (const auto& [omega_f, c] : {std::pair{1.2, 0.1}, std::pair{1.3, 0.15}, std::pair{1.1, 0.2}}) {
+    const SyntheticWithFluidMode s(-0.02, omega_f, c);
+    double onset = NAN;
+    for (int k = 0; k <= 1000 && !std::isfinite(onset); ++k)
+      if (hasUnstableEigenvalue(s.full(0.1 + 1e-4 * k))) onset = 0.1 + 1e-4 * k;
+    BOOST_TEST_REQUIRE(std::isfinite(onset));
+    analysis::LinearFlutterOptions o;
+    o.qbar = {0.1, 0.2, 0.3, 0.4};
+    StateSpaceForces f(s, true);
+    for (bool watch : {false, true}) {
+      o.watch_spectrum = watch;
+      const auto r = analysis::linearFlutter(
+          f, 2, [&](double q) { return s.rows(q); }, o);
+      BOOST_TEST_CONTEXT("omega_f " << omega_f << ", coupling " << c << (watch ? ", with" : ", without")
+                                    << " the watch (" << r.failure << "); onset at " << onset) {
+        BOOST_TEST_REQUIRE(r.failure.empty());
+        if (!watch) {
+          BOOST_TEST(r.crossings.empty());  // the defect the watch removes
+          continue;
+        }
+        BOOST_TEST_REQUIRE(r.crossings.size() == 1u);
+        const auto& x = r.crossings[0];
+        BOOST_TEST(!x.followed);
+        BOOST_TEST(x.onset);
+        BOOST_TEST_REQUIRE(r.flutter.has_value());
+        BOOST_TEST(r.flutter->qbar == x.qbar);
+        BOOST_TEST(x.qbar > onset - 1e-4);
+        BOOST_TEST(x.qbar <= onset);
+        const Complex d = nearestDense(s.full(x.qbar), x.lambda);
+        BOOST_TEST(std::abs(d - x.lambda) < 1e-8 * s.rows(x.qbar).omega_alpha_flow);
+        BOOST_TEST(std::abs(d.real()) < 1e-8 * s.rows(x.qbar).omega_alpha_flow);
+        BOOST_TEST(!std::isfinite(r.unstable_at_start.real()));
+      }
+    }
+  }
+}
