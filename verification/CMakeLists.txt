@@ -157,6 +157,10 @@ add_test(NAME verification_linear_flutter_surface_points
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/surface_points.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_surface_points)
 set_tests_properties(verification_linear_flutter_surface_points PROPERTIES LABELS verification TIMEOUT 14400)
+add_test(NAME verification_linear_flutter_limiter_epsilon
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/limiter_epsilon.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_limiter_epsilon)
+set_tests_properties(verification_linear_flutter_limiter_epsilon PROPERTIES LABELS verification TIMEOUT 14400)
 add_test(NAME verification_gaf_linear
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gaf/compare_linear.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/gaf_linear)

@@ -400,7 +400,10 @@ io::Schema buildSchema() {
           .oneOf(flow::limiterNames().names()));
   add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
           "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
-          "the limiter smoother (better Newton convergence) and less active.")
+          "the limiter smoother (better Newton convergence) and less active. It acts on differences of the "
+          "primitive variables, so it is not mesh-consistent: at 1e-6 it clips the smooth leading-edge region of "
+          "finely resolved meshes, which scatters the linear flutter point there by 0.01-0.02 in Qbar; from 1e-4 "
+          "on it does not (docs/linear-flutter.md, \"The limiter's constant scatters the resolved meshes\").")
           .above(0)
           .below(1));
   add(Def("scheme.order", kInt, I{2},

@@ -44,21 +44,27 @@ MEMBERS = {
 }
 
 
+def run_flutter(exe, src, folder, keys, script):
+    """OUT/flutter.json of `aeromol flutter` on Isogai Case A with `keys`, run unless it exists (exit on failure)."""
+    path = os.path.join(folder, "flutter.json")
+    if not os.path.exists(path):
+        cmd = [exe, "flutter", os.path.join(src, "models", "isogai_case_a.toml"), "--out", folder, "-q"]
+        for k in keys:
+            cmd += ["--set", k]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0 or not os.path.exists(path):
+            sys.exit(f"{script}: {folder}: aeromol flutter failed (exit {r.returncode}): "
+                     + (r.stdout + r.stderr).strip().splitlines()[-1])
+    with open(path) as f:
+        return json.load(f)
+
+
 def member(exe, src, folder, ni, naf, le, te):
     path = os.path.join(folder, "flutter.json")
     keys = COMMON + [f"mesh.ni={ni}", f"mesh.airfoil_points={naf}", f"mesh.leading_edge_surface_step={le:g}",
                      f"mesh.trailing_edge_surface_step={te:g}"]
     for first in ("0.35", "0.2"):
-        if not os.path.exists(path):
-            cmd = [exe, "flutter", os.path.join(src, "models", "isogai_case_a.toml"), "--out", folder, "-q"]
-            for k in keys + [f"flutter.qbar_first={first}"]:
-                cmd += ["--set", k]
-            r = subprocess.run(cmd, capture_output=True, text=True)
-            if r.returncode != 0 or not os.path.exists(path):
-                sys.exit(f"surface_points.py: {folder}: aeromol flutter failed (exit {r.returncode}): "
-                         + (r.stdout + r.stderr).strip().splitlines()[-1])
-        with open(path) as f:
-            j = json.load(f)
+        j = run_flutter(exe, src, folder, keys + [f"flutter.qbar_first={first}"], "surface_points.py")
         if j.get("qbar_flutter") is not None:
             return j
         os.replace(path, path + f".no_onset_from_{first}")
