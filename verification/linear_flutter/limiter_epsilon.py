@@ -16,6 +16,7 @@ import csv, os, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import matplotlib.ticker
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from surface_points import run_flutter  # noqa: E402
@@ -77,6 +78,7 @@ def main():
     ax.set_xscale("log")
     ax.set_xticks([111, 225, 449])
     ax.set_xticklabels(["111", "225", "449"])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("surface points")
     ax.set_ylabel("linear flutter Qbar_f")
     ax.grid(alpha=0.3)
