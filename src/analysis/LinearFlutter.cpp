@@ -1253,15 +1253,20 @@ std::vector<TrackPoint> followOne(AeroTransfer& model, const StructuralFamily& f
   if (!track[0].e.converged)
     throw std::runtime_error(fmt::format("linear flutter: an eigenvalue at Qbar {} did not converge", q0));
   Complex z = track[0].e.lambda / family(q0).omega_alpha_flow, z_previous;
+  double gap = NAN, gap_at = NAN;  // the gap at q, computed once per point reached
   for (int halvings = 0; q != q1;) {
     const double next = std::abs(q1 - q) <= std::abs(step) * (1.0 + 1e-12) ? q1 : q + step;
-    const StructuralRows s = family(next), here = family(q);
+    const StructuralRows s = family(next);
     const Complex guess = std::isfinite(q_previous) ? z + (z - z_previous) * (next - q) / (q - q_previous) : z;
     const auto e = solveAeroelasticEigenvalue(model, s, guess * s.omega_alpha_flow, o.eigen);
     bool accept = e.converged;
     if (accept && halvings < kMaxHalvings) {
-      const Gaps g = gapsAt({z * here.omega_alpha_flow}, model.coupledEigenvalues(here));
-      accept = std::abs(e.lambda - z * here.omega_alpha_flow) <= 0.5 * g.spectrum[0];
+      const StructuralRows here = family(q);
+      if (gap_at != q) {
+        gap = gapsAt({z * here.omega_alpha_flow}, model.coupledEigenvalues(here)).spectrum[0];
+        gap_at = q;
+      }
+      accept = std::abs(e.lambda - z * here.omega_alpha_flow) <= 0.5 * gap;
     }
     if (!accept) {
       if (halvings == kMaxHalvings)
@@ -1282,12 +1287,11 @@ std::vector<TrackPoint> followOne(AeroTransfer& model, const StructuralFamily& f
   return track;
 }
 
-// The model's unstable eigenvalues at `rows` other than the followed branches' (`followed`), with
-// frequencies between half the lowest branch's and twice the highest's (empty: no spectrum).
-std::vector<Complex> otherUnstable(AeroTransfer& model, const StructuralRows& rows,
+// The unstable eigenvalues in the model's `spectrum` at `rows` other than the followed branches'
+// (`followed`), with frequencies between half the lowest branch's and twice the highest's.
+std::vector<Complex> otherUnstable(const Eigen::VectorXcd& spectrum, const StructuralRows& rows,
                                    const std::vector<Complex>& followed, const LinearFlutterOptions& o) {
   std::vector<Complex> out;
-  const Eigen::VectorXcd spectrum = model.coupledEigenvalues(rows);
   if (spectrum.size() == 0 || followed.empty()) return out;
   double lowest = INFINITY, highest = 0.0;
   for (const Complex& l : followed) {
@@ -1611,14 +1615,15 @@ void watchSpectrum(AeroTransfer& model, AeroTransfer& exact, ReducedAeroTransfer
     r.spectrum_watch = line;
     if (progress) progress("spectrum watch: " + line);
   };
-  if (model.coupledEigenvalues(family(r.branches[0][0].qbar)).size() == 0) return;  // no spectrum to watch
   const std::size_t n = r.branches[0].size();
   for (std::size_t k = 0; k < n; ++k) {
     const double q = r.branches[0][k].qbar;
+    const StructuralRows rows = family(q);
+    const Eigen::VectorXcd spectrum = model.coupledEigenvalues(rows);
+    if (spectrum.size() == 0) return;  // no spectrum to watch
     std::vector<Complex> followed;
     for (const auto& br : r.branches) followed.push_back(br[k].lambda);
-    auto other = otherUnstable(model, family(q), followed, o);
-    const StructuralRows rows = family(q);
+    auto other = otherUnstable(spectrum, rows, followed, o);
     const double w = rows.omega_alpha_flow;
     int spurious = 0;
     if (rom) {
