@@ -228,3 +228,40 @@ BOOST_AUTO_TEST_CASE(van_albada_complex_step_matches_finite_differences) {
     }
   }
 }
+
+BOOST_AUTO_TEST_CASE(van_albadas_constant_decides_where_a_smooth_peak_is_resolved) {
+  // Why scheme.limiter_epsilon moves the flutter point of resolved meshes (docs/linear-flutter.md,
+  // "Why the constant matters"). A peak shaped like the stagnation pressure of NACA 0012 at M 0.8
+  // (p/(rho a^2): height 0.37, width 0.0144 chord, so p'' = -3570 at the peak, as measured on a
+  // 639-point surface), sampled as cell averages at the leading-edge surface steps of the 111-,
+  // 225- and 449-point meshes and beyond. The limiter's change of the face values,
+  // max |limited - unlimited|, is the same for both constants on the coarse steps, where the slope
+  // products exceed both; where h |p'| < sqrt(epsilon) the limiter switches off, so a larger
+  // constant reaches the unlimited third-order scheme at a coarser step.
+  const double height = 0.37, width = 0.0144;
+  auto average = [&](double a, double b) {
+    return -height * width * std::sqrt(std::acos(-1.0)) / 2.0 * (std::erf(b / width) - std::erf(a / width)) / (b - a);
+  };
+  auto change = [&](double eps, double h) {
+    const auto limited = make(2, 1.0 / 3.0, Limiter::VanAlbada, eps), plain = make(2, 1.0 / 3.0, Limiter::None);
+    std::vector<double> q;
+    for (double x = -0.1 + 0.3 * h; x < 0.1; x += h) q.push_back(average(x, x + h));
+    double worst = 0.0;
+    for (std::size_t i = 1; i + 1 < q.size(); ++i)
+      worst = std::max(worst, std::fabs(limited.face(q[i - 1], q[i], q[i + 1]) - plain.face(q[i - 1], q[i], q[i + 1])));
+    return worst;
+  };
+  for (double h = 0.0048; h > 0.0002; h *= 0.5)
+    BOOST_TEST_MESSAGE("h " << h << ": limiter change, epsilon 1e-6: " << change(1e-6, h)
+                            << ", 1e-4: " << change(1e-4, h));
+  // 111 points (step 0.0048): the limiter acts fully with either constant.
+  BOOST_TEST(std::fabs(change(1e-4, 0.0048) / change(1e-6, 0.0048) - 1.0) < 0.05);
+  // 449 points (0.0012): 1e-4 changes the faces at least 3 times less than 1e-6.
+  BOOST_TEST(change(1e-4, 0.0012) < change(1e-6, 0.0012) / 3.0);
+  // From the 225-point step on, 1e-4's change falls at least as fast as third order (8 per
+  // halving); 1e-6's is still pre-asymptotic between the 225- and the 449-point step.
+  for (double h = 0.0024; h > 0.0005; h *= 0.5) BOOST_TEST_CONTEXT("h " << h) {
+      BOOST_TEST(change(1e-4, h) / change(1e-4, 0.5 * h) > 7.5);
+    }
+  BOOST_TEST(change(1e-6, 0.0024) / change(1e-6, 0.0012) < 4.0);
+}
