@@ -401,9 +401,12 @@ io::Schema buildSchema() {
   add(Def("scheme.limiter_epsilon", kReal, 1.0e-6,
           "Constant of the smooth van Albada limiter, added to the slope products: larger values make "
           "the limiter smoother (better Newton convergence) and less active. It acts on differences of the "
-          "primitive variables, so it is not mesh-consistent: at 1e-6 it clips the smooth leading-edge region of "
-          "finely resolved meshes, which scatters the linear flutter point there by 0.01-0.02 in Qbar; from 1e-4 "
-          "on it does not (docs/linear-flutter.md, \"The limiter's constant scatters the resolved meshes\").")
+          "primitive variables (free-stream units) and is off where they are well below its square root. At 1e-6 "
+          "it clips the smooth leading-edge peak of meshes with 225 and more surface points, which scatters their "
+          "linear flutter point by 0.01-0.02 in Qbar; with 1e-4 they agree within 0.004 (models/"
+          "isogai_case_a_resolved.toml uses it). But 1e-4 stalls Newton at the weak shock of the 81 x 25 mesh at M "
+          "0.8, "
+          "alpha 1.25, so the default stays 1e-6 (docs/linear-flutter.md, \"Why the limiter's constant matters\").")
           .above(0)
           .below(1));
   add(Def("scheme.order", kInt, I{2},
@@ -815,6 +818,15 @@ io::Schema buildSchema() {
           "(docs/linear-flutter.md). 0: never (a run so stopped can be continued with --restart and 0).")
           .atLeast(0)
           .atMost(1000));
+  add(Def("flutter.greedy_window", kInt, I{0},
+          "aeromol flutter, greedy basis: > 0 builds the basis on a growing window of the root locus: the "
+          "first this many Qbar points until the rounds converge there, then twice as many, up to all of them. "
+          "Where a wider window stalls or reaches flutter.greedy_max_solves after a narrower one has shown an "
+          "onset, the root locus ends at the narrower one (flutter.json: window_truncated; exit 0). A model "
+          "built over a wide range at once can carry the first point onto another eigenvalue on a large, "
+          "resolved domain (docs/linear-flutter.md, \"The growing window\"). 0: all points at once.")
+          .atLeast(0)
+          .atMost(100000));
   add(Def("flutter.start_steps", kInt, I{4},
           "aeromol flutter: the first root-locus point is reached from the wind-off modes by switching the "
           "aerodynamic coupling on in this many steps (halved where Newton fails), so that each branch is the "

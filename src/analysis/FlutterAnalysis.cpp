@@ -839,6 +839,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
   lo.greedy_damping_ratio_limit = c.real("flutter.greedy_damping_ratio_limit");
   lo.greedy_stall_enrichments = static_cast<int>(c.integer("flutter.greedy_stall_enrichments"));
   lo.start_steps = static_cast<int>(c.integer("flutter.start_steps"));
+  lo.greedy_window = static_cast<int>(c.integer("flutter.greedy_window"));
   lo.check_start = c.flag("flutter.start_check");
   lo.watch_spectrum = c.flag("flutter.spectrum_watch");
   lo.moments_residual_tolerance = c.real("flutter.moments_residual_tolerance");
@@ -883,6 +884,7 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                c.source(), mach,
                lo.basis == LinearFlutterOptions::Basis::greedy ? "greedy reduced model" : "moments model's refinement",
                lo.greedy_max_solves);
+  if (!r.window_truncated.empty()) fmt::print(stderr, "{}: M {}: warning: {}\n", c.source(), mach, r.window_truncated);
   // flutter.eigenvalue_checks: is each branch's eigenvalue one of the full coupled Jacobian's? The
   // Schur-complement eigenvalues of a reduced model are only as good as its basis, and a branch
   // continued in Qbar can step onto another eigenvalue where fluid eigenvalues lie close to it
@@ -1018,16 +1020,21 @@ FlutterOutcome runFlutterAnalysis(const io::Case& c, const FlowDiscretization<Di
                      {"lu_nonzeros", linear.luNonzeros()},
                      {"linear_solver", linear.iterative() ? "iterative" : "direct"}};
   if (r.reduced && lo.basis == LinearFlutterOptions::Basis::greedy) {
-    s["statistics"]["greedy"] = {{"tolerance", lo.greedy_tolerance}, {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
-                                 {"converged", r.greedy_converged},
-                                 {"stall_enrichments", lo.greedy_stall_enrichments},
-                                 {"stalled", stallsJson(r.greedy_stalls)},
-                                 {"rounds", roundsJson(r.greedy_rounds)},
-                                 {"resumed_rounds", r.resumed_rounds},
-                                 {"resumed_solves", r.resumed_solves},
-                                 {"checkpoint", checkpoints ? nlohmann::json(checkpoint_path) : nlohmann::json()},
-                                 {"checkpoints_written", checkpoints},
-                                 {"checkpoint_seconds", checkpoint_seconds}};
+    s["statistics"]["greedy"] = {
+        {"tolerance", lo.greedy_tolerance},
+        {"damping_ratio_limit", lo.greedy_damping_ratio_limit},
+        {"converged", r.greedy_converged},
+        {"stall_enrichments", lo.greedy_stall_enrichments},
+        {"stalled", stallsJson(r.greedy_stalls)},
+        {"window", lo.greedy_window},
+        {"windows_converged", r.windows},
+        {"window_truncated", r.window_truncated.empty() ? nlohmann::json() : nlohmann::json(r.window_truncated)},
+        {"rounds", roundsJson(r.greedy_rounds)},
+        {"resumed_rounds", r.resumed_rounds},
+        {"resumed_solves", r.resumed_solves},
+        {"checkpoint", checkpoints ? nlohmann::json(checkpoint_path) : nlohmann::json()},
+        {"checkpoints_written", checkpoints},
+        {"checkpoint_seconds", checkpoint_seconds}};
   } else if (greedy_rounds) {
     s["statistics"]["moments_refinement"] = {{"residual_tolerance", lo.moments_residual_tolerance},
                                              {"tolerance", lo.greedy_tolerance},

@@ -1371,7 +1371,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
                       const std::vector<Eigen::VectorXcd>& start_vectors, std::size_t m, LinearFlutterResult& r,
                       GreedyProgress& state, const std::function<void()>& checkStop,
                       const std::function<void(const std::string&)>& progress, Enrichment how = Enrichment::tangents,
-                      double residual_floor = 0.0, const std::vector<Complex>& first_point = {}) {
+                      double residual_floor = 0.0, const std::vector<Complex>& first_point = {}, bool widened = false) {
   const char* name = how == Enrichment::tangents ? "greedy reduced model" : "reduced model refined";
   auto checkpoint = [&] {
     state.rounds = r.greedy_rounds;
@@ -1392,7 +1392,7 @@ void buildGreedyBasis(ReducedAeroTransfer& rom, const LinearizedAeroelasticSyste
     rom.addShifts(at, 2);
   };
   if (state.started) {
-    if (progress && how == Enrichment::tangents && first_point.empty())
+    if (progress && how == Enrichment::tangents && first_point.empty() && !widened)
       progress(fmt::format("greedy reduced model: resumed with basis {} after {} rounds and {} solves", rom.basisSize(),
                            state.rounds.size(), rom.solves()));
   } else {
@@ -1743,8 +1743,63 @@ LinearFlutterResult rootLocus(AeroTransfer& exact, LinearizedAeroelasticSystem* 
   for (const auto& w : windOffPairs(family(o.qbar.front()).A)) start_vectors.push_back(w.second);
   std::vector<Complex> first_point;  // the full system's first point, where the start check corrected the model
   try {
-    if (greedy) {
+    if (greedy && o.greedy_window > 0 && o.qbar.size() > static_cast<std::size_t>(o.greedy_window)) {
+      // The growing window (LinearFlutterOptions::greedy_window).
+      auto onsetIn = [&](const LinearFlutterOptions& w) {
+        std::vector<std::vector<RootLocusPoint>> br;
+        followBranches(model, family, w, start, start_vectors, m, br, {});
+        for (const auto& b : br)
+          for (std::size_t k = 1; k < b.size(); ++k)
+            if (b[k - 1].sigma < 0 && b[k].sigma > 0) return true;
+        return false;
+      };
+      bool widened = false;  // a window after the first (or a resumed basis) continues the same basis
+      auto build = [&](const LinearFlutterOptions& w) {
+        greedy_state.enrichment_residuals.assign(m, {});
+        buildGreedyBasis(*rom, *system, model, family, w, start, start_vectors, m, r, greedy_state, checkStop, progress,
+                         Enrichment::tangents, 0.0, {}, widened);
+        widened = true;
+      };
+      std::size_t n = static_cast<std::size_t>(o.greedy_window), good = 0;
+      bool onset = false;
+      while (true) {
+        LinearFlutterOptions w = o;
+        w.qbar.assign(o.qbar.begin(), o.qbar.begin() + static_cast<std::ptrdiff_t>(n));
+        std::string why;
+        try {
+          build(w);
+          if (!r.greedy_converged) why = fmt::format("reached flutter.greedy_max_solves = {}", o.greedy_max_solves);
+        } catch (const std::runtime_error& e) {
+          if (!onset) throw;
+          why = e.what();
+        }
+        if (!why.empty()) {
+          if (!onset) break;  // not converged without an onset: reported as the plain rounds are
+          r.window_truncated = fmt::format(
+              "the greedy rounds over Qbar {:.5g}-{:.5g} did not converge ({}); the "
+              "root locus ends at Qbar {:.5g}, the end of the last window over which they converged and "
+              "showed an onset",
+              w.qbar.front(), w.qbar.back(), why, o.qbar[good - 1]);
+          if (progress) progress(r.window_truncated);
+          r.greedy_stalls.clear();
+          o.qbar.resize(good);
+          build(o);  // the narrower window again, with the basis the wider one left
+          break;
+        }
+        good = n;
+        r.windows.push_back(n);
+        r.window_solves.push_back(rom->solves());
+        if (progress)
+          progress(fmt::format("greedy reduced model: converged over Qbar {:.5g}-{:.5g} ({} points), basis {}",
+                               w.qbar.front(), w.qbar.back(), n, rom->basisSize()));
+        if (n == o.qbar.size()) break;
+        onset = onset || onsetIn(w);
+        n = std::min(o.qbar.size(), 2 * n);
+      }
+    } else if (greedy) {
       buildGreedyBasis(*rom, *system, model, family, o, start, start_vectors, m, r, greedy_state, checkStop, progress);
+    }
+    if (greedy) {
       if (o.check_start) {
         // The first point on the full system (LinearFlutterOptions::check_start).
         LinearFlutterOptions first = o;

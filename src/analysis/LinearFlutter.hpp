@@ -455,6 +455,15 @@ struct LinearFlutterOptions {
   // a resolved outer field can converge to a weakly damped fluid eigenvalue next to the mode
   // (Isogai at 200 and 300 chords with outward steps of 0.5 chord; docs/linear-flutter.md).
   int start_steps = 4;
+  // Greedy basis: > 0 builds it on a growing window of the root locus: the first greedy_window Qbar
+  // points until the rounds converge there, then twice as many, and so on up to all points, each
+  // wider window starting from the narrower one's basis (the stall guard's history restarts with
+  // each window). Over the whole range at once, a model whose basis comes from far-off points can
+  // carry the first point onto another eigenvalue (Isogai at 200 chords over Qbar 0.1-1.0), where
+  // the basis of a narrow range gives the full system's. Where a wider window stalls or exhausts
+  // greedy_max_solves after a narrower one has shown an onset, the locus ends at the narrower one
+  // (LinearFlutterResult::window_truncated). 0: all points at once.
+  int greedy_window = 0;
   // Greedy basis: once it has converged, the first Qbar point is found again on the full system
   // (the same homotopy, full solves); where a branch's eigenvalue there differs from the model's by
   // more than greedy_tolerance, the model is enriched at the full system's eigenpair, the branch
@@ -516,6 +525,11 @@ struct LinearFlutterResult {
   std::size_t resumed_rounds = 0;  // of greedy_rounds, done by the run resumed from (options.greedy_resume)
   long resumed_solves = 0;         // of reduced_solves, done by that run
   bool greedy_converged = false;
+  // LinearFlutterOptions::greedy_window: why the root locus ends before the last Qbar (empty: it
+  // does not), the window sizes the rounds converged on and the solves spent by then.
+  std::string window_truncated;
+  std::vector<std::size_t> windows;
+  std::vector<long> window_solves;
   // check_start: per branch, the full system's eigenvalue at the first Qbar and the model's before
   // the check (flow units; empty without the check), and whether the model was corrected there.
   std::vector<Complex> start_check_full, start_check_model;

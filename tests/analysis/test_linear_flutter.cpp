@@ -278,6 +278,13 @@ struct CoarseLocus {
     for (int k = 1; k <= 12; ++k) o.qbar.push_back(0.25 * k);
     return o;
   }
+  // The greedy basis with every point a target.
+  analysis::LinearFlutterOptions greedyOptions() const {
+    auto o = options();
+    o.basis = analysis::LinearFlutterOptions::Basis::greedy;
+    o.greedy_damping_ratio_limit = 1.0;
+    return o;
+  }
 };
 
 }  // namespace
@@ -1099,4 +1106,64 @@ BOOST_AUTO_TEST_CASE(the_spectrum_watch_finds_the_onset_of_an_eigenvalue_no_bran
       }
     }
   }
+}
+
+// The growing window (LinearFlutterOptions::greedy_window) on the coarse flow case: the same root
+// locus as all points at once, within the greedy tolerance of the full model's. With negative
+// structural damping in mode 1 (the same aerodynamics), the branch goes unstable near Qbar 3;
+// where the widest window then runs out of solves, the locus ends at the narrower window that
+// converged and showed the onset, with the same crossing.
+BOOST_AUTO_TEST_CASE(the_growing_window_converges_to_the_same_locus_and_keeps_a_converged_onset) {
+  CoarseLocus cl;
+  analysis::LinearFlutterOptions o = cl.greedyOptions();
+  o.reduced_model = false;
+  const auto full = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(full.failure.empty(), full.failure);
+  o.reduced_model = true;
+  o.greedy_window = 2;
+  const auto windowed = analysis::linearFlutter(*cl.lin, cl.family, o);
+  BOOST_TEST_REQUIRE(windowed.failure.empty(), windowed.failure);
+  BOOST_TEST(windowed.greedy_converged);
+  BOOST_TEST(windowed.window_truncated.empty());
+  BOOST_TEST(windowed.windows == (std::vector<std::size_t>{2, 4, 8, 12}), "windows");
+  BOOST_TEST_MESSAGE("window 2: " << windowed.reduced_solves << " solves");
+  for (std::size_t b = 0; b < full.branches.size(); ++b) {
+    BOOST_TEST_REQUIRE(windowed.branches[b].size() == full.branches[b].size());
+    for (std::size_t k = 0; k < full.branches[b].size(); ++k) {
+      const auto &f = full.branches[b][k], &g = windowed.branches[b][k];
+      BOOST_TEST(std::abs(Complex(f.sigma - g.sigma, f.omega - g.omega)) < o.greedy_tolerance,
+                 "branch " << b + 1 << " Qbar " << f.qbar << ": full " << f.sigma << " " << f.omega << ", window "
+                           << g.sigma << " " << g.omega);
+    }
+  }
+
+  // Mode 1 with a damping ratio of -0.12 over Qbar 1.5 ... 4.5.
+  analysis::StructuralFamily unstable = [&cl](double q) {
+    return analysis::structuralRows(analysis::sectionStructure(cl.so.section, {-0.12, 0.0}, q, cl.cc.fs.mach));
+  };
+  o.qbar.clear();
+  for (int k = 0; k <= 12; ++k) o.qbar.push_back(1.5 + 0.25 * k);
+  const auto plenty = analysis::linearFlutter(*cl.lin, unstable, o);
+  BOOST_TEST_REQUIRE(plenty.failure.empty(), plenty.failure);
+  BOOST_TEST_REQUIRE(plenty.flutter.has_value());
+  BOOST_TEST_MESSAGE("onset at Qbar " << plenty.flutter->qbar << "; windows " << plenty.windows.size() << ", solves "
+                                      << plenty.reduced_solves);
+  BOOST_TEST_REQUIRE(plenty.windows.size() == 4u);                           // 2, 4, 8, 13 points
+  BOOST_TEST_REQUIRE(plenty.flutter->qbar < o.qbar[plenty.windows[2] - 1]);  // inside the 8-point window
+  // Just enough solves for the 8-point window: the 13-point one cannot converge.
+  BOOST_TEST_REQUIRE(plenty.window_solves[3] > plenty.window_solves[2] + 1);
+  o.greedy_max_solves = static_cast<int>(plenty.window_solves[2] + 1);
+  const auto cut = analysis::linearFlutter(*cl.lin, unstable, o);
+  BOOST_TEST_REQUIRE(cut.failure.empty(), cut.failure);
+  BOOST_TEST(!cut.window_truncated.empty());
+  BOOST_TEST_MESSAGE(cut.window_truncated);
+  BOOST_TEST(cut.branches[0].size() == plenty.windows[2]);
+  BOOST_TEST(cut.branches[0].back().qbar == o.qbar[plenty.windows[2] - 1]);
+  BOOST_TEST_REQUIRE(cut.flutter.has_value());
+  BOOST_TEST(std::abs(cut.flutter->qbar - plenty.flutter->qbar) < 1e-6);
+  // Without an onset in a converged window the plain outcome stands: not converged, not truncated.
+  o.greedy_max_solves = static_cast<int>(plenty.window_solves[0] + 1);
+  const auto early = analysis::linearFlutter(*cl.lin, unstable, o);
+  BOOST_TEST(early.window_truncated.empty());
+  BOOST_TEST(!early.greedy_converged);
 }
