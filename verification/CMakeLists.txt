@@ -216,3 +216,9 @@ add_test(NAME verification_robustness_transients
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/transients.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/robustness_transients)
 set_tests_properties(verification_robustness_transients PROPERTIES LABELS verification TIMEOUT 7200)
+
+# Paper Table 1 on the resolved case (issue 15 item 6, session 36): about 1.5 h on two cores.
+add_test(NAME verification_aeroelastic_resolved_case
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/aeroelastic/resolved_case.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/aeroelastic_resolved_case)
+set_tests_properties(verification_aeroelastic_resolved_case PROPERTIES LABELS verification TIMEOUT 14400)
