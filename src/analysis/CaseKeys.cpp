@@ -404,9 +404,9 @@ io::Schema buildSchema() {
           "primitive variables (free-stream units) and is off where they are well below its square root. At 1e-6 "
           "it clips the smooth leading-edge peak of meshes with 225 and more surface points, which scatters their "
           "linear flutter point by 0.01-0.02 in Qbar; with 1e-4 they agree within 0.004 (models/"
-          "isogai_case_a_resolved.toml uses it). But 1e-4 stalls Newton at the weak shock of the 81 x 25 mesh at M "
-          "0.8, "
-          "alpha 1.25, so the default stays 1e-6 (docs/linear-flutter.md, \"Why the limiter's constant matters\").")
+          "isogai_case_a_resolved.toml uses it). But 1e-4 stalls Newton at the weak shock of the 81 x 25 mesh "
+          "at M 0.8, alpha 1.25, so the default stays 1e-6 (docs/linear-flutter.md, \"Why the limiter's "
+          "constant matters\").")
           .above(0)
           .below(1));
   add(Def("scheme.order", kInt, I{2},
