@@ -624,6 +624,16 @@ io::Schema buildSchema() {
           "reported in summary.json (statistics.halved_steps) and the final message.")
           .atLeast(0)
           .atMost(6));
+  add(Def("time.stage_extrapolation", kInt, I{2},
+          "ARKODE transients: the first Newton iterate of every implicit stage. 0: the state at the step's "
+          "start (ARKODE's trivial predictor; its better ones need the previous step, which the reset at "
+          "each step boundary discards). p = 1 or 2: the polynomial of degree p through the states at the "
+          "last p + 1 step boundaries, evaluated at the stage time (fewer at the start). 2 took 35 % fewer "
+          "GMRES iterations than 0 on the 159x49 Isogai transient; the answer moves within the stage "
+          "tolerance, and the uniform-flow (GCL) invariant holds to that tolerance instead of round-off "
+          "(docs/unsteady.md). Kept in checkpoints, so restarts stay bitwise.")
+          .atLeast(0)
+          .atMost(2));
   add(Def("time.linear_tolerance_factor", kReal, 0.0,
           "GMRES tolerance of each Newton iteration as a fraction of the Newton tolerance (SUNDIALS' "
           "eplifac). 0 chooses per integrator: 0.5 for ARKODE (30 % less wall time than SUNDIALS' 0.05 "

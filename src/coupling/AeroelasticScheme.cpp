@@ -76,6 +76,8 @@ template <int Dim> void AeroelasticScheme<Dim>::makeIntegrator(time::OdeSystem& 
     io.jacobian_eval_frequency = march_.jacobian_refresh_steps;
   if (integrator_) stats_before_ += integrator_->statistics();
   integrator_ = time::makeIntegrator(system, time(), y_.data(), io);
+  if (!restored_extrapolation_.times.empty()) integrator_->setExtrapolationHistory(std::move(restored_extrapolation_));
+  restored_extrapolation_ = {};
 }
 
 template <int Dim> time::IntegratorStatistics AeroelasticScheme<Dim>::statistics() const {
@@ -132,6 +134,14 @@ template <int Dim> void AeroelasticScheme<Dim>::writeState(io::CheckpointWriter&
   w.reals("history_q", q);
   w.reals("history_qdot", qdot);
   w.reals("history_load", load);
+  // Only with time.stage_extrapolation: the step-boundary states its first Newton iterates use.
+  const auto eh = integrator_->extrapolationHistory();
+  if (!eh.times.empty()) {
+    std::vector<double> states;
+    for (const auto& v : eh.states) states.insert(states.end(), v.begin(), v.end());
+    w.reals("extrapolation_times", eh.times);
+    w.reals("extrapolation_states", states);
+  }
 }
 
 template <int Dim> void AeroelasticScheme<Dim>::readState(const io::CheckpointReader& r) {
@@ -180,6 +190,19 @@ template <int Dim> void AeroelasticScheme<Dim>::readState(const io::CheckpointRe
   u_n_ = Eigen::Map<const Eigen::VectorXd>(un.data(), static_cast<Eigen::Index>(un.size()));
   u_nm1_ = Eigen::Map<const Eigen::VectorXd>(unm1.data(), static_cast<Eigen::Index>(unm1.size()));
   history_ = std::move(hist);
+  // A checkpoint without them (written without the extrapolation, or before it existed) starts
+  // the extrapolation afresh: the first steps then take the trivial predictor.
+  restored_extrapolation_ = {};
+  if (r.has("extrapolation_times")) {
+    auto times = r.reals("extrapolation_times");
+    if (times.size() > 3)
+      throw std::runtime_error(
+          fmt::format("{}: checkpoint has {} extrapolation states (at most 3)", r.path(), times.size()));
+    const auto flat = r.reals("extrapolation_states", times.size() * y_.size());
+    for (std::size_t k = 0; k < times.size(); ++k)
+      restored_extrapolation_.states.emplace_back(flat.begin() + k * y_.size(), flat.begin() + (k + 1) * y_.size());
+    restored_extrapolation_.times = std::move(times);
+  }
 }
 
 template <int Dim>

@@ -168,6 +168,8 @@ protected:
   std::vector<double> y_;
   Eigen::VectorXd x_n_, u_n_, u_nm1_;
   std::vector<AeroelasticSample> history_;
+  // A checkpoint's stage-extrapolation states, handed to the next integrator makeIntegrator builds.
+  time::ExtrapolationHistory restored_extrapolation_;
 };
 
 // The scheme of `kind` (subiteration options are read by the subiterated scheme, partitioned

@@ -15,8 +15,67 @@
 namespace aeromol::time {
 namespace {
 
+// The implicit stages' first Newton iterate by polynomial extrapolation of the states at the
+// last step boundaries (IntegratorOptions::stage_extrapolation_order). ARKODE's own predictors
+// need the previous step's interpolant, which the reset at every step boundary discards.
+class StageExtrapolation {
+public:
+  explicit StageExtrapolation(int order) : order_(order) {}
+  bool enabled() const { return order_ > 0; }
+  // A step starts at (t, y): boundaries at or after t are a discarded past (a step redone from
+  // its start, as the subiterated scheme does) and are replaced.
+  void stepStart(double t, const double* y, std::size_t n) {
+    while (!history_.times.empty() && history_.times.back() >= t) {
+      history_.times.pop_back();
+      history_.states.pop_back();
+    }
+    history_.times.push_back(t);
+    history_.states.emplace_back(y, y + n);
+    if (history_.times.size() > static_cast<std::size_t>(order_ + 1)) {
+      history_.times.erase(history_.times.begin());
+      history_.states.erase(history_.states.begin());
+    }
+  }
+  // Writes the polynomial's value at t into z; false (z untouched) with fewer than two boundaries
+  // or while suspended.
+  bool predict(double t, double* z, std::size_t n) const {
+    const std::size_t p = history_.times.size();
+    if (suspended_ || p < 2) return false;
+    const auto& ts = history_.times;
+    double w[3];
+    for (std::size_t k = 0; k < p; ++k) {
+      w[k] = 1.0;
+      for (std::size_t j = 0; j < p; ++j)
+        if (j != k) w[k] *= (t - ts[j]) / (ts[k] - ts[j]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = 0.0;
+      for (std::size_t k = 0; k < p; ++k) v += w[k] * history_.states[k][i];
+      z[i] = v;
+    }
+    return true;
+  }
+  // While a failed step is redone as substeps, the trivial predictor (the extrapolation may be
+  // what failed, e.g. after an impulsive change).
+  void suspend(bool s) { suspended_ = s; }
+  const ExtrapolationHistory& history() const { return history_; }
+  void setHistory(ExtrapolationHistory h) {
+    history_ = std::move(h);
+    while (history_.times.size() > static_cast<std::size_t>(order_ + 1)) {
+      history_.times.erase(history_.times.begin());
+      history_.states.erase(history_.states.begin());
+    }
+  }
+
+private:
+  int order_;
+  bool suspended_ = false;
+  ExtrapolationHistory history_;
+};
+
 struct Bridge {
   OdeSystem* system = nullptr;
+  const StageExtrapolation* extrapolation = nullptr;
   long preconditioner_solves = 0;
   // Why a callback failed (its exception's text): SUNDIALS only sees the return code, and
   // advance() appends this to its error message.
@@ -91,6 +150,12 @@ std::string erkPartner(const std::string& dirk) {
   if (dirk.rfind("ARKODE_ARK", 0) != 0 || p == std::string::npos)
     throw std::invalid_argument("IMEX needs the DIRK table of an ARK pair (ARKODE_ARK..._DIRK_...), not " + dirk);
   return dirk.substr(0, p) + "_ERK_" + dirk.substr(p + 6);
+}
+
+int stagePredictFn(double t, N_Vector z, void* data) {
+  auto* b = static_cast<Bridge*>(data);
+  if (b->extrapolation) b->extrapolation->predict(t, N_VGetArrayPointer(z), static_cast<std::size_t>(N_VGetLength(z)));
+  return 0;
 }
 
 int jtimesFn(N_Vector v, N_Vector Jv, double t, N_Vector y, N_Vector fy, void* data, N_Vector) {
@@ -403,14 +468,24 @@ public:
       setAdaptiveSteps();
     if (implicit) {
       attachLinearSolver(0.5);
-      check(ARKStepSetPredictorMethod(mem_, o.stage_predictor), "ARKStepSetPredictorMethod");
+      if (o.stage_extrapolation_order < 0 || o.stage_extrapolation_order > 2)
+        throw std::invalid_argument("stage extrapolation order must be 0, 1 or 2");
+      if (extrapolation_.enabled()) {
+        bridge_.extrapolation = &extrapolation_;
+        check(ARKStepSetStagePredictFn(mem_, stagePredictFn), "ARKStepSetStagePredictFn");
+      }
     }
   }
 
   void rightHandSideChanged(double t, const double* y) override {
+    if (extrapolation_.enabled()) extrapolation_.stepStart(t, y, static_cast<std::size_t>(y_.size()));
     std::copy(y, y + y_.size(), y_.data());
     check(ARKStepReset(mem_, t, y_.get()), "ARKStepReset");
     t_ = t;
+  }
+  ExtrapolationHistory extrapolationHistory() const override { return extrapolation_.history(); }
+  void setExtrapolationHistory(ExtrapolationHistory h) override {
+    if (extrapolation_.enabled()) extrapolation_.setHistory(std::move(h));
   }
   std::string description() const override {
     return fmt::format("ARKODE ARKStep {} ({}{}{})", table_,
@@ -426,6 +501,11 @@ private:
   // step from t0 to t_out either way (their mesh motion is a function of time).
   int retry(int flag, double t0, const double* y0, double t_out, double& tret) override {
     bridge_.track_inputs = true;
+    extrapolation_.suspend(true);
+    struct Resume {
+      StageExtrapolation& e;
+      ~Resume() { e.suspend(false); }
+    } resume{extrapolation_};
     bridge_.last_input.clear();
     bridge_.previous_input.clear();
     for (int k = 1; k <= opt_.max_step_halvings && flag == ARK_CONV_FAILURE; ++k) {
@@ -478,6 +558,7 @@ private:
                 : "";
   }
   std::string table_;
+  StageExtrapolation extrapolation_{opt_.stage_extrapolation_order};
 };
 
 class CvodeIntegrator final : public SundialsIntegrator<CvodeApi> {

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace aeromol::time {
 
@@ -42,8 +43,18 @@ struct IntegratorOptions {
   // Fixed-step ARKODE: a step whose stage Newton fails (ARK_CONV_FAILURE) is redone from its start
   // as 2^k equal substeps, k = 1 .. max_step_halvings (0: fail at once). Reported in the statistics.
   int max_step_halvings = 3;
-  int stage_predictor = 0;          // ARKODE implicit-stage initial guess (ARKStepSetPredictorMethod):
-                                    // 0 trivial (previous solution), 1 maximum-order dense-output interpolant
+  // ARKODE: the implicit stages' first Newton iterate. 0: the step's start value (ARKODE's trivial
+  // predictor, the only one it has after the reset at every step boundary). p = 1, 2: the
+  // polynomial of degree p through the states at the last p + 1 step boundaries
+  // (rightHandSideChanged), evaluated at the stage time; fewer boundaries known: a lower degree.
+  int stage_extrapolation_order = 0;
+};
+
+// The step-boundary states a stage extrapolation uses (oldest first): kept in checkpoints, so that
+// a restart takes the same first Newton iterates as the uninterrupted run.
+struct ExtrapolationHistory {
+  std::vector<double> times;
+  std::vector<std::vector<double>> states;
 };
 
 struct IntegratorStatistics {
@@ -83,6 +94,9 @@ public:
   // the old right-hand side (ESDIRK's first stage) is reused; multistep methods keep their history.
   virtual void rightHandSideChanged(double t, const double* y) = 0;
   virtual double time() const = 0;
+  // The stage extrapolation's step-boundary states (empty without it), and restoring them.
+  virtual ExtrapolationHistory extrapolationHistory() const { return {}; }
+  virtual void setExtrapolationHistory(ExtrapolationHistory /*history*/) {}
   virtual IntegratorStatistics statistics() const = 0;
   virtual std::string description() const = 0;
 };

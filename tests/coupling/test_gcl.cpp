@@ -42,8 +42,11 @@ struct Fixture {
 
 // Runs 100 steps to t = 1 (one motion period) and returns max |U - U_inf| and the largest
 // difference between integrated and geometric cell volumes (shows the mesh really deformed).
+// With reset_each_step, every step starts with rightHandSideChanged, as the coupling schemes do
+// (and the stage extrapolation needs).
 std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flow::FluxScheme flux,
-                              coupling::FlowPreconditionerOptions pk = coupling::PreconditionerKind::Klu) {
+                              coupling::FlowPreconditionerOptions pk = coupling::PreconditionerKind::Klu,
+                              bool reset_each_step = false) {
   flow::FreeStream fs;
   fs.mach = 0.8;
   fs.alpha_deg = 3.0;
@@ -59,6 +62,7 @@ std::pair<double, double> run(const Fixture& f, time::IntegratorOptions opt, flo
   double worst = 0.0, volume_change = 0.0;
   for (int n = 1; n <= 100; ++n) {
     const double t = 0.01 * n;
+    if (reset_each_step) integrator->rightHandSideChanged(0.01 * (n - 1), y.data());
     integrator->advance(t, y.data());
     const auto U = sys.conserved(y.data());
     for (std::size_t i = 0; i < U.size(); ++i) worst = std::max(worst, std::fabs(U[i] - Uinf[i]));
@@ -90,6 +94,27 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
   o.dt = 0.01;
   const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0);
   BOOST_TEST(err <= 1e-12);
+}
+
+// time.stage_extrapolation with the coupling schemes' reset at every step. The trivial predictor
+// keeps the invariant W - U_inf V to round-off: its first iterate is the last step's state, and
+// the stage solves map uniform-consistent vectors onto such vectors. The extrapolated iterate
+// combines the last boundaries with weights up to 3 in size, so their round-off differences enter
+// it amplified, and the inexact stage solves remove that part only to their tolerance: the GCL
+// then holds to the stage tolerance (measured 1.2e-8 against rtol 1e-6, bounded over 1000 steps,
+// docs/unsteady.md), not to round-off.
+BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_stage_extrapolation) {
+  for (int order = 0; order <= 2; ++order) {
+    BOOST_TEST_CONTEXT("order " << order) {
+      time::IntegratorOptions o;
+      o.kind = time::IntegratorKind::ArkodeDirk;
+      o.dt = 0.01;
+      o.stage_extrapolation_order = order;
+      const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0, true);
+      BOOST_TEST(err <= (order == 0 ? 1e-12 : 0.1 * o.rtol));
+      BOOST_TEST(dv > 1e-3);
+    }
+  }
 }
 
 // Per-unknown absolute tolerances (time.atol_scaling = per-unknown): the GCL holds the same way,

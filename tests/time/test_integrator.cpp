@@ -127,6 +127,31 @@ struct TinyOscillator final : time::OdeSystem {
   }
 };
 
+// A pendulum y1' = y2, y2' = -sin y1: nonlinear, so that the stage Newton iteration's count depends
+// on its first iterate. The preconditioner is the exact inverse of I - gamma J at its setup state.
+struct Pendulum final : time::OdeSystem {
+  double gamma = 0.0, cos_setup = 1.0;
+  std::size_t size() const override { return 2; }
+  void rhs(double, const double* y, double* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -std::sin(y[0]);
+  }
+  void jacobianTimes(double, const double* y, const double*, const double* v, double* Jv) override {
+    Jv[0] = v[1];
+    Jv[1] = -std::cos(y[0]) * v[0];
+  }
+  bool preconditionerSetup(double, const double* y, double g, bool) override {
+    gamma = g;
+    cos_setup = std::cos(y[0]);
+    return true;
+  }
+  void preconditionerSolve(const double* r, double* z) override {
+    const double det = 1.0 + gamma * gamma * cos_setup;
+    z[0] = (r[0] + gamma * r[1]) / det;
+    z[1] = (r[1] - gamma * cos_setup * r[0]) / det;
+  }
+};
+
 time::IntegratorOptions options(time::IntegratorKind kind, time::LinearSolverKind ls = time::LinearSolverKind::Gmres) {
   time::IntegratorOptions o;
   o.kind = kind;
@@ -316,6 +341,62 @@ BOOST_AUTO_TEST_CASE(preconditioner_failure_reason) {
         BOOST_TEST(contains(msg, "TOO_MUCH_WORK"), msg);
         BOOST_TEST(!contains(msg, "threw"), msg);
       }
+    }
+  }
+}
+
+// time.stage_extrapolation: the coupling schemes' protocol (a reset at every step boundary, one
+// fixed step per advance). The extrapolated first iterates need fewer Newton iterations, give the
+// same solution within the stage tolerance, and a new integrator handed the history continues
+// bit for bit as the first one does (a restart), which it does not without the history.
+BOOST_AUTO_TEST_CASE(stage_extrapolation_starts_newton_nearer_and_restarts_bitwise) {
+  const double y0[2] = {2.5, 0.0};  // a large swing: the pendulum is far from linear
+  const int steps = 40, restart_at = 20;
+  auto march = [&](time::Integrator& integ, double* y, int from, int to) {
+    for (int n = from; n < to; ++n) {
+      integ.rightHandSideChanged(n * 0.1, y);
+      integ.advance((n + 1) * 0.1, y);
+    }
+  };
+  auto optionsOf = [](int order) {
+    auto o = options(time::IntegratorKind::ArkodeDirk);
+    o.dt = 0.1;
+    o.rtol = 1e-8;
+    o.atol = 1e-10;
+    o.stage_extrapolation_order = order;
+    return o;
+  };
+  Pendulum sys;
+  double trivial[2] = {y0[0], y0[1]};
+  auto a = time::makeIntegrator(sys, 0.0, y0, optionsOf(0));
+  march(*a, trivial, 0, steps);
+  BOOST_TEST(a->extrapolationHistory().times.empty());
+  const long trivial_newton = a->statistics().nonlinear_iterations;
+  for (int order = 1; order <= 2; ++order) {
+    BOOST_TEST_CONTEXT("order " << order) {
+      double y[2] = {y0[0], y0[1]};
+      auto b = time::makeIntegrator(sys, 0.0, y0, optionsOf(order));
+      march(*b, y, 0, restart_at);
+      const auto history = b->extrapolationHistory();
+      BOOST_TEST(history.times.size() == static_cast<std::size_t>(order + 1));
+      BOOST_TEST(history.times.back() == (restart_at - 1) * 0.1);
+      const double y_restart[2] = {y[0], y[1]};
+      march(*b, y, restart_at, steps);
+      const long newton = b->statistics().nonlinear_iterations;
+      BOOST_TEST(newton < trivial_newton, newton << " Newton iterations against " << trivial_newton);
+      BOOST_TEST(std::abs(y[0] - trivial[0]) < 1e-6);
+      BOOST_TEST(std::abs(y[1] - trivial[1]) < 1e-6);
+
+      double resumed[2] = {y_restart[0], y_restart[1]};
+      auto c = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order));
+      c->setExtrapolationHistory(history);
+      march(*c, resumed, restart_at, steps);
+      BOOST_TEST(resumed[0] == y[0]);
+      BOOST_TEST(resumed[1] == y[1]);
+      double fresh[2] = {y_restart[0], y_restart[1]};
+      auto d = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order));
+      march(*d, fresh, restart_at, steps);
+      BOOST_TEST((fresh[0] != y[0] || fresh[1] != y[1]));
     }
   }
 }
