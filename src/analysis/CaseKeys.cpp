@@ -624,16 +624,25 @@ io::Schema buildSchema() {
           "reported in summary.json (statistics.halved_steps) and the final message.")
           .atLeast(0)
           .atMost(6));
-  add(Def("time.stage_extrapolation", kInt, I{2},
+  add(Def("time.stage_extrapolation", kInt, I{1},
           "ARKODE transients: the first Newton iterate of every implicit stage. 0: the state at the step's "
           "start (ARKODE's trivial predictor; its better ones need the previous step, which the reset at "
           "each step boundary discards). p = 1 or 2: the polynomial of degree p through the states at the "
-          "last p + 1 step boundaries, evaluated at the stage time (fewer at the start). 2 took 35 % fewer "
-          "GMRES iterations than 0 on the 159x49 Isogai transient; the answer moves within the stage "
-          "tolerance, and the uniform-flow (GCL) invariant holds to that tolerance instead of round-off "
-          "(docs/unsteady.md). Kept in checkpoints, so restarts stay bitwise.")
+          "last p + 1 step boundaries, evaluated at the stage time (fewer at the start), of which "
+          "time.stage_extrapolation_weight is taken. The answer moves within the stage tolerance, and the "
+          "uniform-flow (GCL) invariant holds to that tolerance instead of round-off (docs/unsteady.md). "
+          "Kept in checkpoints, so restarts stay bitwise. Measured: docs/performance.md, \"Extrapolated "
+          "stage predictor\".")
           .atLeast(0)
           .atMost(2));
+  add(Def("time.stage_extrapolation_weight", kReal, 0.7,
+          "The fraction of the extrapolated change (time.stage_extrapolation) that the first Newton "
+          "iterate takes: y_n + w (P(t) - y_n). With 1 the sub-tolerance errors the stage solves leave grow "
+          "from step to step (on the coarse wing the GMRES iterations per step tripled within 40 steps); "
+          "below 1 they stay bounded. 0.7 took 17 % fewer GMRES iterations than the trivial predictor on "
+          "the 81x25 Isogai transient and 14 % fewer on the coarse wing over 100 steps.")
+          .above(0)
+          .atMost(1));
   add(Def("time.linear_tolerance_factor", kReal, 0.0,
           "GMRES tolerance of each Newton iteration as a fraction of the Newton tolerance (SUNDIALS' "
           "eplifac). 0 chooses per integrator: 0.5 for ARKODE (30 % less wall time than SUNDIALS' 0.05 "

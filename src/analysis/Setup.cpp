@@ -267,6 +267,7 @@ time::IntegratorOptions integratorOptionsFromCase(const io::Case& c) {
   o.max_nonlinear_iterations = static_cast<int>(c.integer("time.max_newton_iterations"));
   o.max_step_halvings = static_cast<int>(c.integer("time.max_step_halvings"));
   o.stage_extrapolation_order = static_cast<int>(c.integer("time.stage_extrapolation"));
+  o.stage_extrapolation_weight = c.real("time.stage_extrapolation_weight");
   o.linear_tolerance_factor = c.real("time.linear_tolerance_factor");  // 0: per integrator (Integrator.hpp)
   o.linear_solver = time::linearSolverNames().parse(c.text("time.linear_solver"), "time.linear_solver");
   return o;

@@ -16,11 +16,18 @@ namespace aeromol::time {
 namespace {
 
 // The implicit stages' first Newton iterate by polynomial extrapolation of the states at the
-// last step boundaries (IntegratorOptions::stage_extrapolation_order). ARKODE's own predictors
-// need the previous step's interpolant, which the reset at every step boundary discards.
+// last step boundaries (IntegratorOptions::stage_extrapolation_order), of which the fraction
+// `weight` of the change from the step's start is taken. ARKODE's own predictors need the
+// previous step's interpolant, which the reset at every step boundary discards.
+//
+// Why a fraction: the inexact stage solves leave sub-tolerance error components that the next
+// first iterate carries on. The trivial predictor passes them on unchanged; the full
+// extrapolation's weights (2, -1 for degree 1 at the step's end) make their recurrence a double
+// root at 1, and on the coarse wing they grew until the GMRES iterations per step had tripled.
+// With weight theta < 1 the second root is theta and they stay bounded (docs/performance.md).
 class StageExtrapolation {
 public:
-  explicit StageExtrapolation(int order) : order_(order) {}
+  StageExtrapolation(int order, double weight) : order_(order), weight_(weight) {}
   bool enabled() const { return order_ > 0; }
   // A step starts at (t, y): boundaries at or after t are a discarded past (a step redone from
   // its start, as the subiterated scheme does) and are replaced.
@@ -48,10 +55,11 @@ public:
       for (std::size_t j = 0; j < p; ++j)
         if (j != k) w[k] *= (t - ts[j]) / (ts[k] - ts[j]);
     }
+    const auto& start = history_.states.back();
     for (std::size_t i = 0; i < n; ++i) {
       double v = 0.0;
       for (std::size_t k = 0; k < p; ++k) v += w[k] * history_.states[k][i];
-      z[i] = v;
+      z[i] = start[i] + weight_ * (v - start[i]);
     }
     return true;
   }
@@ -69,6 +77,7 @@ public:
 
 private:
   int order_;
+  double weight_;
   bool suspended_ = false;
   ExtrapolationHistory history_;
 };
@@ -470,6 +479,8 @@ public:
       attachLinearSolver(0.5);
       if (o.stage_extrapolation_order < 0 || o.stage_extrapolation_order > 2)
         throw std::invalid_argument("stage extrapolation order must be 0, 1 or 2");
+      if (!(o.stage_extrapolation_weight > 0.0 && o.stage_extrapolation_weight <= 1.0))
+        throw std::invalid_argument("stage extrapolation weight must be in (0, 1]");
       if (extrapolation_.enabled()) {
         bridge_.extrapolation = &extrapolation_;
         check(ARKStepSetStagePredictFn(mem_, stagePredictFn), "ARKStepSetStagePredictFn");
@@ -558,7 +569,7 @@ private:
                 : "";
   }
   std::string table_;
-  StageExtrapolation extrapolation_{opt_.stage_extrapolation_order};
+  StageExtrapolation extrapolation_{opt_.stage_extrapolation_order, opt_.stage_extrapolation_weight};
 };
 
 class CvodeIntegrator final : public SundialsIntegrator<CvodeApi> {

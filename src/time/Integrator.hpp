@@ -47,7 +47,9 @@ struct IntegratorOptions {
   // predictor, the only one it has after the reset at every step boundary). p = 1, 2: the
   // polynomial of degree p through the states at the last p + 1 step boundaries
   // (rightHandSideChanged), evaluated at the stage time; fewer boundaries known: a lower degree.
+  // Of its change from the step's start the fraction stage_extrapolation_weight is taken.
   int stage_extrapolation_order = 0;
+  double stage_extrapolation_weight = 1.0;
 };
 
 // The step-boundary states a stage extrapolation uses (oldest first): kept in checkpoints, so that

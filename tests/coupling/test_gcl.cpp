@@ -104,12 +104,13 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
 // then holds to the stage tolerance (measured 1.2e-8 against rtol 1e-6, bounded over 1000 steps,
 // docs/unsteady.md), not to round-off.
 BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_stage_extrapolation) {
-  for (int order = 0; order <= 2; ++order) {
-    BOOST_TEST_CONTEXT("order " << order) {
+  for (const auto& [order, weight] : std::vector<std::pair<int, double>>{{0, 1.0}, {1, 1.0}, {2, 1.0}, {1, 0.7}}) {
+    BOOST_TEST_CONTEXT("order " << order << ", weight " << weight) {
       time::IntegratorOptions o;
       o.kind = time::IntegratorKind::ArkodeDirk;
       o.dt = 0.01;
       o.stage_extrapolation_order = order;
+      o.stage_extrapolation_weight = weight;
       const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0, true);
       BOOST_TEST(err <= (order == 0 ? 1e-12 : 0.1 * o.rtol));
       BOOST_TEST(dv > 1e-3);

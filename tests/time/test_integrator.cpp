@@ -358,24 +358,25 @@ BOOST_AUTO_TEST_CASE(stage_extrapolation_starts_newton_nearer_and_restarts_bitwi
       integ.advance((n + 1) * 0.1, y);
     }
   };
-  auto optionsOf = [](int order) {
+  auto optionsOf = [](int order, double weight) {
     auto o = options(time::IntegratorKind::ArkodeDirk);
     o.dt = 0.1;
     o.rtol = 1e-8;
     o.atol = 1e-10;
     o.stage_extrapolation_order = order;
+    o.stage_extrapolation_weight = weight;
     return o;
   };
   Pendulum sys;
   double trivial[2] = {y0[0], y0[1]};
-  auto a = time::makeIntegrator(sys, 0.0, y0, optionsOf(0));
+  auto a = time::makeIntegrator(sys, 0.0, y0, optionsOf(0, 1.0));
   march(*a, trivial, 0, steps);
   BOOST_TEST(a->extrapolationHistory().times.empty());
   const long trivial_newton = a->statistics().nonlinear_iterations;
-  for (int order = 1; order <= 2; ++order) {
-    BOOST_TEST_CONTEXT("order " << order) {
+  for (const auto& [order, weight] : std::vector<std::pair<int, double>>{{1, 1.0}, {2, 1.0}, {1, 0.7}, {2, 0.7}}) {
+    BOOST_TEST_CONTEXT("order " << order << ", weight " << weight) {
       double y[2] = {y0[0], y0[1]};
-      auto b = time::makeIntegrator(sys, 0.0, y0, optionsOf(order));
+      auto b = time::makeIntegrator(sys, 0.0, y0, optionsOf(order, weight));
       march(*b, y, 0, restart_at);
       const auto history = b->extrapolationHistory();
       BOOST_TEST(history.times.size() == static_cast<std::size_t>(order + 1));
@@ -388,13 +389,13 @@ BOOST_AUTO_TEST_CASE(stage_extrapolation_starts_newton_nearer_and_restarts_bitwi
       BOOST_TEST(std::abs(y[1] - trivial[1]) < 1e-6);
 
       double resumed[2] = {y_restart[0], y_restart[1]};
-      auto c = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order));
+      auto c = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order, weight));
       c->setExtrapolationHistory(history);
       march(*c, resumed, restart_at, steps);
       BOOST_TEST(resumed[0] == y[0]);
       BOOST_TEST(resumed[1] == y[1]);
       double fresh[2] = {y_restart[0], y_restart[1]};
-      auto d = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order));
+      auto d = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order, weight));
       march(*d, fresh, restart_at, steps);
       BOOST_TEST((fresh[0] != y[0] || fresh[1] != y[1]));
     }
