@@ -218,6 +218,10 @@ add_test(NAME verification_robustness_transients
 set_tests_properties(verification_robustness_transients PROPERTIES LABELS verification TIMEOUT 7200)
 
 # Paper Table 1 on the resolved case (issue 15 item 6, session 36): about 1.5 h on two cores.
+add_test(NAME verification_linear_flutter_far_field_resolved
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/linear_flutter/far_field_resolved.py
+          $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/linear_flutter_far_field_resolved)
+set_tests_properties(verification_linear_flutter_far_field_resolved PROPERTIES LABELS verification TIMEOUT 21600)
 add_test(NAME verification_aeroelastic_resolved_case
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/aeroelastic/resolved_case.py
           $<TARGET_FILE:aeromol> ${PROJECT_SOURCE_DIR} ${VOUT}/aeroelastic_resolved_case)
