@@ -43,8 +43,8 @@ public:
       history_.states.erase(history_.states.begin());
     }
   }
-  // Writes the polynomial's value at t into z; false (z untouched) with fewer than two boundaries
-  // or while suspended.
+  // Writes y_n + weight (P(t) - y_n) into z, P the polynomial through the boundaries kept; false
+  // (z untouched: ARKODE's trivial guess stays) with fewer than two boundaries or while suspended.
   bool predict(double t, double* z, std::size_t n) const {
     const std::size_t p = history_.times.size();
     if (suspended_ || p < 2) return false;
