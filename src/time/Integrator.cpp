@@ -36,12 +36,16 @@ public:
       history_.times.pop_back();
       history_.states.pop_back();
     }
-    history_.times.push_back(t);
-    history_.states.emplace_back(y, y + n);
-    if (history_.times.size() > static_cast<std::size_t>(order_ + 1)) {
+    // Full: the oldest boundary's storage takes the new state (no allocation per step).
+    std::vector<double> slot;
+    if (history_.times.size() == static_cast<std::size_t>(order_ + 1)) {
+      slot = std::move(history_.states.front());
       history_.times.erase(history_.times.begin());
       history_.states.erase(history_.states.begin());
     }
+    slot.assign(y, y + n);
+    history_.times.push_back(t);
+    history_.states.push_back(std::move(slot));
   }
   // Writes y_n + weight (P(t) - y_n) into z, P the polynomial through the boundaries kept; false
   // (z untouched: ARKODE's trivial guess stays) with fewer than two boundaries or while suspended.
@@ -69,9 +73,11 @@ public:
   const ExtrapolationHistory& history() const { return history_; }
   void setHistory(ExtrapolationHistory h) {
     history_ = std::move(h);
-    while (history_.times.size() > static_cast<std::size_t>(order_ + 1)) {
-      history_.times.erase(history_.times.begin());
-      history_.states.erase(history_.states.begin());
+    const std::size_t keep = static_cast<std::size_t>(order_ + 1);
+    if (history_.times.size() > keep) {
+      const auto drop = static_cast<std::ptrdiff_t>(history_.times.size() - keep);
+      history_.times.erase(history_.times.begin(), history_.times.begin() + drop);
+      history_.states.erase(history_.states.begin(), history_.states.begin() + drop);
     }
   }
 
@@ -512,11 +518,11 @@ private:
   // step from t0 to t_out either way (their mesh motion is a function of time).
   int retry(int flag, double t0, const double* y0, double t_out, double& tret) override {
     bridge_.track_inputs = true;
-    extrapolation_.suspend(true);
-    struct Resume {
+    struct Suspension {  // the trivial predictor for the substeps, restored however retry ends
       StageExtrapolation& e;
-      ~Resume() { e.suspend(false); }
-    } resume{extrapolation_};
+      explicit Suspension(StageExtrapolation& x) : e(x) { e.suspend(true); }
+      ~Suspension() { e.suspend(false); }
+    } suspension{extrapolation_};
     bridge_.last_input.clear();
     bridge_.previous_input.clear();
     for (int k = 1; k <= opt_.max_step_halvings && flag == ARK_CONV_FAILURE; ++k) {
