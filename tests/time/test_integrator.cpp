@@ -385,8 +385,9 @@ BOOST_AUTO_TEST_CASE(stage_extrapolation_starts_newton_nearer_and_restarts_bitwi
       march(*b, y, restart_at, steps);
       const long newton = b->statistics().nonlinear_iterations;
       BOOST_TEST(newton < trivial_newton, newton << " Newton iterations against " << trivial_newton);
-      BOOST_TEST(std::abs(y[0] - trivial[0]) < 1e-6);
-      BOOST_TEST(std::abs(y[1] - trivial[1]) < 1e-6);
+      // Within a tenth of the stage tolerance of the trivial predictor's answer (measured: 1e-11).
+      BOOST_TEST(std::abs(y[0] - trivial[0]) < 0.1 * optionsOf(order, weight).rtol);
+      BOOST_TEST(std::abs(y[1] - trivial[1]) < 0.1 * optionsOf(order, weight).rtol);
 
       double resumed[2] = {y_restart[0], y_restart[1]};
       auto c = time::makeIntegrator(sys, restart_at * 0.1, y_restart, optionsOf(order, weight));
