@@ -7,11 +7,16 @@ usage: compare_linear.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ]   (default 159 4
 
 One `aeromol flutter` run of Isogai Case A at M 0.8 (the same flow, scheme and spring mesh as the
 forced runs) writes A_ij(k) from (i k 2M I - J_ff)^-1 at the harmonic runs' k and a dense k list.
-Check (the issue's): |A_lin - A_harmonic| <= 1 % of max_k |A_ij| for every A_ij at every harmonic
-k > 0, with the linear A22 converted from the generalized force to the moment (see T below); k = 0
-(the steady derivative against the LFD at the smallest k) is reported, not checked: the linear
-GAFs have sharp features below k = 0.05 that depend on the far field (docs/linear-flutter.md). The pulse GAFs are compared and
-reported, not checked. Writes OUT_DIR/gaf_linear.{csv,json,png}."""
+Check (the issue's, "at small amplitude"): |A_lin - A_harmonic| <= 1 % of max_k |A_ij| for every
+A_ij at every harmonic k > 0, against the small-amplitude harmonic runs (0.001 chord, 0.01 deg,
+stage tolerances rtol 1e-8, atol 1e-11: gaf_h159_small.csv), with the linear A22 converted from the
+generalized force to the moment (see T below). k -> 0: the LFD at k = 1e-5 against the steady
+derivatives, which this script computes (two steady solutions on the statically displaced meshes,
+0.001 chord and 0.01 deg), checked to the same bound. The shipped harmonic runs (0.01 chord, 0.1
+deg, default tolerances: gaf_h159.csv) and the pulse GAFs are compared and reported, not checked:
+at their amplitude the plunge at k = 1 is an effective incidence of 1.15 deg, and the 0.1 deg
+steady derivative is 4 % below the small-amplitude one (docs/verification.md).
+Writes OUT_DIR/gaf_linear.{csv,json,png}."""
 import csv, json, os, subprocess, sys
 
 import matplotlib
@@ -53,7 +58,7 @@ def main():
     exe, src, out = sys.argv[1:4]
     ni, nj = (int(sys.argv[4]), int(sys.argv[5])) if len(sys.argv) > 5 else (159, 49)
     os.makedirs(out, exist_ok=True)
-    ks = sorted(set([0.002, 0.01, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0]))
+    ks = sorted(set([1e-5, 0.002, 0.01, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0]))
     d = os.path.join(out, "flutter")
     if not os.path.exists(os.path.join(d, "gaf_plunge_pitch.csv")):
         subprocess.run([exe, "flutter", os.path.join(src, "models", "isogai_case_a.toml"), "-q", "--out", d,
@@ -76,7 +81,21 @@ def main():
     print(f"T = -∮ Cp0 n0.(x0 - x_c/4) ds = {T:.5f} (subtracted from the linear A22)")
     lin = {key: (a1, a2 - T if key[0] == 2 else a2) for key, (a1, a2) in lin.items()}
     ref = os.path.join(HERE, "reference")
-    harmonic = read_gaf(os.path.join(ref, "gaf_h159.csv"))
+    harmonic = read_gaf(os.path.join(ref, "gaf_h159_small.csv"))
+    # k -> 0: the steady derivatives at small amplitude, from the forced analysis' k = 0 (two steady
+    # solutions on the statically displaced deforming mesh, central difference).
+    for mode, keyset in ((1, ["motion.mode=plunge", "motion.plunge_amplitude=0.001"]),
+                         (2, ["motion.mode=pitch", "motion.pitch_amplitude_deg=0.01"])):
+        sd = os.path.join(out, f"steady_derivative_{mode}")
+        if not os.path.exists(os.path.join(sd, "gaf.csv")):
+            cmd = [exe, "run", os.path.join(src, "models", "naca0012_harmonic.toml"), "-q", "--out", sd,
+                   "--set", f"mesh.ni={ni}", "--set", f"mesh.nj={nj}", "--set", "motion.reduced_frequencies=0",
+                   "--set", "output.vtk=false"]
+            for kv in keyset:
+                cmd += ["--set", kv]
+            subprocess.run(cmd, check=True)
+        harmonic.update({key: v for key, v in read_gaf(os.path.join(sd, "gaf.csv")).items() if key[1] == 0})
+    shipped = read_gaf(os.path.join(ref, "gaf_h159.csv"))
     pulses = {"pulse, deforming": {**read_gaf(os.path.join(ref, "gaf_pl159d.csv")), **read_gaf(os.path.join(ref, "gaf_p159d.csv"))},
               "pulse, rigid": {**read_gaf(os.path.join(ref, "gaf_pl159r.csv")), **read_gaf(os.path.join(ref, "gaf_p159r.csv"))}}
     kmin = min(k for (_, k) in lin)
@@ -88,7 +107,7 @@ def main():
             name = f"A{i}{mode}"
             scale = max(abs(v[i - 1]) for (m, kk), v in harmonic.items() if m == mode)
             rel = abs(al - ah) / scale
-            passed = rel <= BOUND or k == 0
+            passed = rel <= BOUND
             ok &= passed
             worst[name] = max(worst.get(name, 0.0), rel)
             rows.append({"A": name, "k_harmonic": k, "k_linear": kl, "linear_re": al.real, "linear_im": al.imag,
@@ -96,7 +115,7 @@ def main():
             print(f"{name} k {k:5.3f}: linear {al.real:+8.4f}{al.imag:+8.4f}i  harmonic {ah.real:+8.4f}{ah.imag:+8.4f}i"
                   f"  |diff| {100 * rel:5.2f} % of max|A|{'' if passed else '  OUTSIDE'}")
     pulse_diff = {}
-    for label, p in pulses.items():
+    for label, p in [("harmonic, shipped amplitudes", shipped)] + list(pulses.items()):
         for (mode, k), (b1, b2) in p.items():
             if (mode, k) not in lin:
                 continue
@@ -106,14 +125,14 @@ def main():
                 key = f"{label} A{i}{mode}"
                 pulse_diff[key] = max(pulse_diff.get(key, 0.0), abs(al - ap) / scale)
     for key, v in sorted(pulse_diff.items()):
-        print(f"linear vs {key}: largest difference {100 * v:.2f} % of max|A| over k = 0.125 ... 1")
+        print(f"linear vs {key}: largest difference {100 * v:.2f} % of max|A| (not checked)")
     with open(os.path.join(out, "gaf_linear.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     with open(os.path.join(out, "gaf_linear.json"), "w") as f:
-        json.dump({"mesh": [ni, nj], "bound_of_max": BOUND, "pressure_virial_T": T, "largest_difference_of_max": worst,
-                   "pulse_largest_difference_of_max": pulse_diff, "pass": ok, "rows": rows}, f, indent=1)
+        json.dump({"mesh": [ni, nj], "bound_of_max": BOUND, "pressure_virial_T": T, "linear_k_for_k0": kmin,
+                   "largest_difference_of_max": worst, "reported_largest_difference_of_max": pulse_diff, "pass": ok, "rows": rows}, f, indent=1)
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     for mode in (1, 2):
         for i in (1, 2):
@@ -122,15 +141,18 @@ def main():
             for part, style in ((lambda z: z.real, "-"), (lambda z: z.imag, "--")):
                 ax.plot(kk, [part(lin[(mode, k)][i - 1]) for k in kk], "k" + style, label="linear (LFD)")
                 hk = sorted(k for (m, k) in harmonic if m == mode)
-                ax.plot(hk, [part(harmonic[(mode, k)][i - 1]) for k in hk], "o", mfc="none", color="C0",
-                        label="harmonic")
+                ax.plot(hk, [part(harmonic[(mode, k)][i - 1]) for k in hk], "o", color="C0",
+                        label="harmonic, small amplitude (k = 0: steady)")
+                sk = sorted(k for (m, k) in shipped if m == mode)
+                ax.plot(sk, [part(shipped[(mode, k)][i - 1]) for k in sk], "s", mfc="none", color="C3",
+                        label="harmonic, shipped amplitude")
                 for c, (label, p) in zip(("C1", "C2"), pulses.items()):
                     pk = sorted(k for (m, k) in p if m == mode)
                     ax.plot(pk, [part(p[(mode, k)][i - 1]) for k in pk], "x", color=c, label=label)
             ax.set_title(f"A{i}{mode} (solid: real, dashed: imaginary)")
             ax.set_xlabel("k")
             handles, labels = ax.get_legend_handles_labels()
-            ax.legend(handles[:4], labels[:4], fontsize=7)
+            ax.legend(handles[:5], labels[:5], fontsize=7)
     fig.suptitle(f"NACA 0012 M 0.8 {ni}x{nj}: linear frequency-domain GAFs vs harmonic and pulse runs (Fig. 4)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "gaf_linear.png"), dpi=100)
