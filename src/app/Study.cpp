@@ -1,5 +1,6 @@
 #include "app/Study.hpp"
 
+#include "analysis/CaseKeys.hpp"
 #include "analysis/ModalIdentification.hpp"
 #include "analysis/StudyNumerics.hpp"
 #include "app/ChildRuns.hpp"
@@ -140,6 +141,19 @@ nlohmann::json nums(const std::vector<double>& v) {
   return a;
 }
 
+// The first case key (section.name) whose value in a finished run's summary differs from what the
+// run would be given now, or "" if none does. A run kept by --reuse must be the run the study asks
+// for: the reference's directory has no step in its name, and a case file may have been edited.
+std::string firstDifferingKey(const nlohmann::json& wanted, const nlohmann::json& had) {
+  if (!had.is_object()) return "case";
+  for (const auto& [section, keys] : wanted.items())
+    for (const auto& [name, value] : keys.items()) {
+      const auto s = had.find(section);
+      if (s == had.end() || !s->is_object() || !s->contains(name) || (*s)[name] != value) return section + "." + name;
+    }
+  return "";
+}
+
 }  // namespace
 
 int runStudy(const StudyRequest& req) {
@@ -184,6 +198,14 @@ int runStudy(const StudyRequest& req) {
       if (f) {
         const auto j = nlohmann::json::parse(f, nullptr, false);
         done = j.is_object() && !j.contains("failure") && !j.contains("stopped");
+        if (done) {
+          const std::string key = firstDifferingKey(analysis::readCase(req.case_path, children[k].overrides).toJson(),
+                                                    j.value("case", nlohmann::json()));
+          if (!key.empty()) {
+            done = false;
+            fmt::print("{}: {}: run again: its {} differs from this study's\n", req.kind, runs[k].dir, key);
+          }
+        }
       }
       if (done) runs[k].exit_code = 0;
     }

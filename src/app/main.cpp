@@ -171,7 +171,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--out", out_dir, std::string("Output directory (default results/<case name>_") + name + ")");
     cmd->add_option("--set", overrides, "Override a case key for every run (repeatable)")->type_name("KEY=VALUE");
     cmd->add_option("--jobs", study.jobs, "Parallel runs (default: the number of cores)");
-    cmd->add_flag("--reuse", study.reuse, "Keep runs in the output directory that finished without failure");
+    cmd->add_flag(
+        "--reuse", study.reuse,
+        "Keep runs in the output directory that finished without failure and with the case keys this study gives them");
     cmd->add_option("--signal", study.signal, "Generalized displacement whose fit gives sigma and omega (q1, q2, ...)")
         ->check(kModalSignal);
     study.methods.clear();

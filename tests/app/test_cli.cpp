@@ -481,6 +481,24 @@ BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
              s["schemes"]["staggered"]["error_vs_reference"]["q"].get<double>());
   BOOST_TEST(fs::exists(fs::path(out) / "coupling.csv"));
   BOOST_TEST(fs::exists(fs::path(out) / "coupling.svg"));
+
+  // --reuse keeps the finished runs only if they are the runs asked for: the same study keeps all
+  // three; another reference step reruns the reference alone (its directory has no step in its name).
+  const std::vector<std::string> small = {"mesh.ni=41", "mesh.nj=13", "mesh.airfoil_points=25",
+                                          "aeroelastic.duration=4", "aeroelastic.fit_start=0"};
+  const auto same = run(dir, withSets({"coupling", isogai, "--dt", "0.2", "--reference-dt", "0.05", "--methods",
+                                       "staggered,monolithic-imex", "--out", out, "--reuse"},
+                                      small));
+  BOOST_REQUIRE(same.code == 0);
+  BOOST_TEST(same.out.find("3 runs (0 to do)") != std::string::npos);
+  const auto other = run(dir, withSets({"coupling", isogai, "--dt", "0.2", "--reference-dt", "0.1", "--methods",
+                                        "staggered,monolithic-imex", "--out", out, "--reuse"},
+                                       small));
+  BOOST_TEST_MESSAGE(other.out);
+  BOOST_REQUIRE(other.code == 0);
+  BOOST_TEST(other.out.find("3 runs (1 to do)") != std::string::npos);
+  BOOST_TEST(other.out.find("reference: run again: its aeroelastic.dt differs") != std::string::npos);
+  BOOST_TEST(readJson(fs::path(out) / "reference" / "summary.json")["case"]["aeroelastic"]["dt"].get<double>() == 0.1);
 }
 
 // A checkpoint is bound to its case: a restart with any key that the continuation depends on
