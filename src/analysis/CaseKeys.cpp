@@ -424,6 +424,15 @@ io::Schema buildSchema() {
           "included). It reduces the dependence of the lift on the far-field distance "
           "(docs/verification.md, \"Point-vortex far field\").")
           .oneOf(flow::farFieldStateNames().names()));
+  add(Def("scheme.far_field_blend", kReal, 0.0,
+          "Width of the band of normal velocity, as a fraction of the boundary's sound speed, over which the "
+          "characteristic far field takes its entropy and tangential velocity smoothly (C1) from the exterior "
+          "(inflow) to the interior (outflow). 0: the sharp switch at zero normal velocity. The switch is not "
+          "differentiable where the flow runs along the boundary, and it stalls the steady Newton iteration "
+          "once shocks carry entropy there (159 x 49 at 15 chords: M 0.9 and 0.95, alpha 0); a band makes "
+          "them converge (docs/performance.md, \"The far field's inflow-outflow switch\").")
+          .atLeast(0)
+          .below(1));
   add(Def("scheme.wall_condition", kText, std::string("mirror"),
           "Ghost state of the slip wall. mirror: the donor cell's state with its relative normal "
           "velocity reflected (zero normal pressure gradient at the wall, an O(h) pressure error "

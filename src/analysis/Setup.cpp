@@ -220,6 +220,7 @@ flow::SpatialScheme schemeFromCase(const io::Case& c) {
   s.reconstruction.epsilon = c.real("scheme.limiter_epsilon");
   s.wall = flow::wallConditionNames().parse(c.text("scheme.wall_condition"), "scheme.wall_condition");
   s.far_field = flow::farFieldStateNames().parse(c.text("scheme.far_field"), "scheme.far_field");
+  s.far_field_blend = c.real("scheme.far_field_blend");
   s.sponge.length = c.real("scheme.sponge_length");
   s.sponge.strength = c.real("scheme.sponge_strength");
   s.sponge.exponent = c.real("scheme.sponge_exponent");

@@ -213,9 +213,15 @@ SteadyResult solveSteadyOnce(const flow::EulerResidual<Dim>& residual, const flo
           worst = c;
         }
       }
+      // The sharp inflow-outflow switch of the far field stalls Newton once shocks carry entropy to
+      // where the flow runs along the boundary (docs/performance.md): say so while it is in use.
+      const bool sharp_far_field = residual.scheme().far_field_blend == 0.0;
       out.failure = fmt::format(
-          "not converged: residual dropped {:.2f} of {:.1f} orders in {} iterations (largest residual in {})",
-          rec.drop_orders, opt.residual_drop, it, cellName(geom, worst));
+          "not converged: residual dropped {:.2f} of {:.1f} orders in {} iterations (largest residual in {}){}",
+          rec.drop_orders, opt.residual_drop, it, cellName(geom, worst),
+          sharp_far_field ? "; if shocks reach the far field, scheme.far_field_blend = 0.05 smooths its inflow-outflow "
+                            "switch"
+                          : "");
       break;
     }
     if (opt.stop && opt.stop->load() != 0) {

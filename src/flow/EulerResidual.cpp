@@ -376,14 +376,20 @@ void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool f
       const S rminus = ur_inf - 2.0 * ae / (gamma - 1.0);
       const T ub = 0.5 * (rplus + rminus);
       const T ab = 0.25 * (gamma - 1.0) * (rplus - rminus);
-      T entropy, ut[Dim];
-      if (re(ub) < 0.0) {  // inflow: entropy and tangential velocity from the exterior
-        entropy = T(entropy_inf);
-        for (int d = 0; d < Dim; ++d) ut[d] = T(we[1 + d] - un_inf * n[d]);
+      // Entropy and tangential velocity: the exterior's where the flow enters, the interior's where
+      // it leaves; within the blend band a C1 mix (weight of the interior 0 at ub = -width, 1 at +width).
+      T outflow;
+      const double width = scheme_.far_field_blend;
+      if (width > 0.0) {
+        const T t = 0.5 * (1.0 + ub / (width * ab));
+        outflow = re(t) <= 0.0 ? T(0.0) : re(t) >= 1.0 ? T(1.0) : t * t * (3.0 - 2.0 * t);
       } else {
-        entropy = p / pow(rho, gamma);
-        for (int d = 0; d < Dim; ++d) ut[d] = Wd[1 + d] - un * n[d];
+        outflow = re(ub) < 0.0 ? T(0.0) : T(1.0);
       }
+      const T entropy = (1.0 - outflow) * entropy_inf + outflow * (p / pow(rho, gamma));
+      T ut[Dim];
+      for (int d = 0; d < Dim; ++d)
+        ut[d] = (1.0 - outflow) * (we[1 + d] - un_inf * n[d]) + outflow * (Wd[1 + d] - un * n[d]);
       using std::pow;
       const T rhob = pow(ab * ab / (gamma * entropy), 1.0 / (gamma - 1.0));
       Wg[0] = rhob;

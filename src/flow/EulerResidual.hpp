@@ -70,6 +70,12 @@ struct SpatialScheme {
   Reconstruction reconstruction;
   double entropy_fix = 0.05;
   FarFieldState far_field = FarFieldState::FreeStream;
+  // Width of the band of the far field's normal velocity, as a fraction of the boundary's sound
+  // speed, over which its entropy and tangential velocity pass smoothly (C1) from the exterior's
+  // (inflow) to the interior's (outflow). 0: the sharp switch at zero normal velocity, which is not
+  // differentiable where the flow runs along the boundary (the C-mesh's upper and lower far field)
+  // and stalls Newton once shocks carry entropy there (M 0.9, 0.95).
+  double far_field_blend = 0.0;
   SpongeLayer sponge;
 };
 

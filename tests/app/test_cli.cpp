@@ -316,6 +316,23 @@ BOOST_AUTO_TEST_CASE(non_convergence_is_reported_and_keeps_the_state) {
   BOOST_TEST(s["iterations"].get<int>() == 2);
 }
 
+// Issue 12's row that must hold: the steady solver at M 0.95, alpha 0 on the paper's 159 x 49 mesh
+// (15 chords). With the sharp far-field switch it stalls at 5.7 orders (docs/performance.md); with the
+// blend it reaches the 10 orders in under 60 iterations (48 measured), cd 0.1114.
+BOOST_AUTO_TEST_CASE(steady_m095_converges_with_the_far_field_blend) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "m095";
+  const auto r =
+      run(tmp, {"run", caseFile(), "--out", out.string(), "-q", "--set", "flow.mach=0.95", "--set",
+                "scheme.far_field_blend=0.05", "--set", "output.vtk=false", "--set", "steady.max_iterations=60"});
+  BOOST_TEST_MESSAGE(r.out);
+  BOOST_REQUIRE(r.code == 0);
+  const auto s = readJson(out / "summary.json");
+  BOOST_TEST(s["converged"].get<bool>());
+  BOOST_TEST(s["iterations"].get<int>() <= 60);
+  BOOST_TEST(s["cd"].get<double>() == 0.1114, boost::test_tools::tolerance(0.01));
+}
+
 BOOST_AUTO_TEST_CASE(non_physical_state_names_the_cell) {
   TempDir tmp;
   const fs::path out = tmp.path / "run";

@@ -87,6 +87,7 @@ struct Config {
   const char* name;
   double sponge_length = 0.0;  // chords; the small mesh's far field is 15 chords away
   flow::WallCondition wall = flow::WallCondition::Mirror;
+  double far_field_blend = 0.0;  // 0.5: most far-field faces inside the band, its ramp exercised
 };
 
 const Config kConfigs[] = {{FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2 van-albada"},
@@ -94,13 +95,16 @@ const Config kConfigs[] = {{FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-lee
                            {FluxScheme::Roe, 2, Limiter::VanAlbada, "roe order 2 van-albada"},
                            {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, 8-chord sponge layer", 8.0},
                            {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, curvature-corrected wall",
-                            0.0, flow::WallCondition::CurvatureCorrected}};
+                            0.0, flow::WallCondition::CurvatureCorrected},
+                           {FluxScheme::VanLeer, 2, Limiter::VanAlbada, "van-leer order 2, far-field blend 0.5", 0.0,
+                            flow::WallCondition::Mirror, 0.5}};
 
 flow::SpatialScheme schemeOf(const Config& cfg) {
   flow::SpatialScheme s = scheme(cfg.flux, cfg.order, cfg.limiter);
   s.sponge.length = cfg.sponge_length;
   s.sponge.strength = 2.0;  // large, so that the term is well above the finite differences' error
   s.wall = cfg.wall;
+  s.far_field_blend = cfg.far_field_blend;
   return s;
 }
 

@@ -504,6 +504,56 @@ BOOST_AUTO_TEST_CASE(curvature_corrected_wall_converges_where_the_mirror_wall_do
   BOOST_TEST(c3 < 0.25 * m3);
 }
 
+// The far field takes entropy and tangential velocity from outside where the flow enters and from
+// inside where it leaves. A uniform interior stream with the free stream's speed, 10 % more density
+// and pressure (other entropy) and a small vertical velocity v through zero makes the upper and lower
+// far-field faces, along which the flow runs, pass from inflow to outflow (the same pressure/density
+// ratio, so the same sound speed: the switch is at zero normal velocity). With the sharp switch the
+// residual jumps there: the largest change between neighbouring angles does not shrink with their
+// spacing. With the blend (scheme.far_field_blend) it is continuous: the largest change shrinks
+// with the spacing. The blend keeps the free stream exact.
+BOOST_AUTO_TEST_CASE(far_field_blend_makes_the_residual_continuous_where_the_flow_runs_along_the_boundary) {
+  const auto block = smallMesh();
+  const auto geom = mesh::computeMetrics(block);
+  const auto layout = flow::detectCMesh(block, "small C-mesh");
+  const auto fs = freeStream(0.8, 0.0);
+  auto largestJump = [&](double blend, double dv) {
+    auto sc = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+    sc.far_field_blend = blend;
+    const flow::EulerResidual<2> res(geom, layout, fs, sc);
+    auto residualAt = [&](double v) {
+      const auto U = stateFrom<2>(geom, [&](std::size_t, const mesh::Vec3&) {
+        return std::array<double, 4>{1.1, 0.8, v, 1.1 / kGamma};
+      });
+      std::vector<double> R(res.size());
+      res.evaluate(geom, U.data(), R.data());
+      return R;
+    };
+    double jump = 0.0;
+    std::vector<double> prev = residualAt(-0.01);
+    for (int step = 1; step * dv <= 0.02 + 1e-12; ++step) {
+      std::vector<double> R = residualAt(-0.01 + step * dv);
+      for (std::size_t k = 0; k < R.size(); ++k) jump = std::max(jump, std::fabs(R[k] - prev[k]));
+      prev = std::move(R);
+    }
+    return jump;
+  };
+  const double sharp_coarse = largestJump(0.0, 1e-3), sharp_fine = largestJump(0.0, 1e-4);
+  const double blend_coarse = largestJump(0.05, 1e-3), blend_fine = largestJump(0.05, 1e-4);
+  BOOST_TEST_MESSAGE("largest residual change between v 1e-3 / 1e-4 apart: sharp "
+                     << sharp_coarse << " / " << sharp_fine << ", blend 0.05 " << blend_coarse << " / " << blend_fine);
+  BOOST_TEST(sharp_fine > 0.5 * sharp_coarse);  // a jump
+  BOOST_TEST(blend_fine < 0.2 * blend_coarse);  // continuous
+  // The free stream stays a solution with the blend.
+  auto sc = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+  sc.far_field_blend = 0.05;
+  const flow::EulerResidual<2> res(geom, withoutWall(layout), freeStream(0.8, 3.0), sc);
+  const auto U = res.freeStreamState();
+  std::vector<double> R(res.size());
+  res.evaluate(geom, U.data(), R.data());
+  BOOST_TEST(maxAbs(R) / maxFaceArea(geom) < 1e-12);
+}
+
 // --------------------------------------------------------------------------------------------
 // (e) moving mesh: uniform translation V of every node (wall included)
 
