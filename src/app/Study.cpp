@@ -143,13 +143,21 @@ nlohmann::json nums(const std::vector<double>& v) {
 
 // The first case key (section.name) whose value in a finished run's summary differs from what the
 // run would be given now, or "" if none does. A run kept by --reuse must be the run the study asks
-// for: the reference's directory has no step in its name, and a case file may have been edited.
-std::string firstDifferingKey(const nlohmann::json& wanted, const nlohmann::json& had) {
+// for: the reference's directory has no step in its name, and a case file may have been edited. A
+// key the summary lacks (one added to aeromol after that run) counts as differing only if the case
+// or the study sets it; left at its default it is what the older run did.
+std::string firstDifferingKey(const io::Case& wanted_case, const nlohmann::json& had) {
   if (!had.is_object()) return "case";
+  const nlohmann::json wanted = wanted_case.toJson();  // kept alive: items() only refers to it
   for (const auto& [section, keys] : wanted.items())
     for (const auto& [name, value] : keys.items()) {
+      const std::string key = section + "." + name;
       const auto s = had.find(section);
-      if (s == had.end() || !s->is_object() || !s->contains(name) || (*s)[name] != value) return section + "." + name;
+      if (s == had.end() || !s->is_object() || !s->contains(name)) {
+        if (wanted_case.isSet(key)) return key;
+        continue;
+      }
+      if ((*s)[name] != value) return key;
     }
   return "";
 }
@@ -199,7 +207,7 @@ int runStudy(const StudyRequest& req) {
         const auto j = nlohmann::json::parse(f, nullptr, false);
         done = j.is_object() && !j.contains("failure") && !j.contains("stopped");
         if (done) {
-          const std::string key = firstDifferingKey(analysis::readCase(req.case_path, children[k].overrides).toJson(),
+          const std::string key = firstDifferingKey(analysis::readCase(req.case_path, children[k].overrides),
                                                     j.value("case", nlohmann::json()));
           if (!key.empty()) {
             done = false;

@@ -377,10 +377,11 @@ void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool f
       const T ub = 0.5 * (rplus + rminus);
       const T ab = 0.25 * (gamma - 1.0) * (rplus - rminus);
       // Entropy and tangential velocity: the exterior's where the flow enters, the interior's where
-      // it leaves; within the blend band a C1 mix (weight of the interior 0 at ub = -width, 1 at +width).
+      // it leaves; within the blend band a C1 mix (weight of the interior 0 at ub = -width ab, 1 at
+      // ub = +width ab).
       T outflow;
       const double width = scheme_.far_field_blend;
-      if (width > 0.0) {
+      if (width > 0.0 && re(ab) > 0.0) {
         const T t = 0.5 * (1.0 + ub / (width * ab));
         outflow = re(t) <= 0.0 ? T(0.0) : re(t) >= 1.0 ? T(1.0) : t * t * (3.0 - 2.0 * t);
       } else {

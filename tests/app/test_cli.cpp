@@ -516,6 +516,26 @@ BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
   BOOST_TEST(other.out.find("3 runs (1 to do)") != std::string::npos);
   BOOST_TEST(other.out.find("reference: run again: its aeroelastic.dt differs") != std::string::npos);
   BOOST_TEST(readJson(fs::path(out) / "reference" / "summary.json")["case"]["aeroelastic"]["dt"].get<double>() == 0.1);
+  // A run from before a key existed (its summary lacks it) is kept while the study leaves the key
+  // at its default, and redone once the study sets it.
+  const fs::path older = fs::path(out) / "staggered_dt0.2" / "summary.json";
+  auto js = readJson(older);
+  js["case"]["scheme"].erase("far_field_blend");
+  std::ofstream(older) << js.dump();
+  std::vector<std::string> same_args = {"coupling",       isogai, "--dt",      "0.2",
+                                        "--reference-dt", "0.1",  "--methods", "staggered,monolithic-imex",
+                                        "--out",          out,    "--reuse"};
+  const auto kept = run(dir, withSets(same_args, small));
+  BOOST_REQUIRE(kept.code == 0);
+  BOOST_TEST(kept.out.find("3 runs (0 to do)") != std::string::npos, kept.out);
+  js["case"]["scheme"].erase("far_field_blend");
+  std::ofstream(older) << js.dump();
+  auto with_key = small;
+  with_key.push_back("scheme.far_field_blend=0");
+  const auto redone = run(dir, withSets(same_args, with_key));
+  BOOST_REQUIRE(redone.code == 0);
+  BOOST_TEST(redone.out.find("staggered_dt0.2: run again: its scheme.far_field_blend differs") != std::string::npos,
+             redone.out);
 }
 
 // A checkpoint is bound to its case: a restart with any key that the continuation depends on

@@ -544,6 +544,20 @@ BOOST_AUTO_TEST_CASE(far_field_blend_makes_the_residual_continuous_where_the_flo
                      << sharp_coarse << " / " << sharp_fine << ", blend 0.05 " << blend_coarse << " / " << blend_fine);
   BOOST_TEST(sharp_fine > 0.5 * sharp_coarse);  // a jump
   BOOST_TEST(blend_fine < 0.2 * blend_coarse);  // continuous
+  // Outside the band the blend is the sharp switch, bit for bit, on each side: with a band far
+  // narrower than any face's normal velocity, a non-uniform state gives the sharp residual exactly
+  // (a ramp running the wrong way, or a clamp to the wrong side, would not).
+  {
+    auto narrow = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
+    narrow.far_field_blend = 1e-9;
+    const flow::EulerResidual<2> blended(geom, layout, fs, narrow);
+    const flow::EulerResidual<2> sharp(geom, layout, fs, scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada));
+    const auto U = smoothState(geom, fs);
+    std::vector<double> Rb(blended.size()), Rs(sharp.size());
+    blended.evaluate(geom, U.data(), Rb.data());
+    sharp.evaluate(geom, U.data(), Rs.data());
+    BOOST_TEST(std::memcmp(Rb.data(), Rs.data(), Rb.size() * sizeof(double)) == 0);
+  }
   // The free stream stays a solution with the blend.
   auto sc = scheme(FluxScheme::VanLeer, 2, Limiter::VanAlbada);
   sc.far_field_blend = 0.05;

@@ -3,7 +3,8 @@
 time-domain harmonic and pulse GAFs of Fig. 4 (NACA 0012, M 0.8, 159x49, plunge and pitch about
 the quarter chord; reference data in verification/gaf/reference/).
 
-usage: compare_linear.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ]   (default 159 49: the references' mesh)
+usage: compare_linear.py AEROMOL_BIN SOURCE_DIR OUT_DIR [NI NJ]   (default 159 49: the references' mesh;
+on another mesh the differences are reported, not checked)
 
 One `aeromol flutter` run of Isogai Case A at M 0.8 (the same flow, scheme and spring mesh as the
 forced runs) writes A_ij(k) from (i k 2M I - J_ff)^-1 at the harmonic runs' k and a dense k list.
@@ -59,7 +60,11 @@ def main():
     ni, nj = (int(sys.argv[4]), int(sys.argv[5])) if len(sys.argv) > 5 else (159, 49)
     os.makedirs(out, exist_ok=True)
     ks = sorted(set([1e-5, 0.002, 0.01, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0]))
-    d = os.path.join(out, "flutter")
+    # The references are on 159x49: on another mesh the differences are reported, not checked. The
+    # run folders carry the mesh, so that a rerun on another mesh does not pick up these.
+    checked = (ni, nj) == (159, 49)
+    tag = f"{ni}x{nj}"
+    d = os.path.join(out, f"flutter_{tag}")
     if not os.path.exists(os.path.join(d, "gaf_plunge_pitch.csv")):
         subprocess.run([exe, "flutter", os.path.join(src, "models", "isogai_case_a.toml"), "-q", "--out", d,
                         "--set", f"mesh.ni={ni}", "--set", f"mesh.nj={nj}",
@@ -73,7 +78,7 @@ def main():
     # T = -∮ Cp0 n0 . (x0 - x_p) ds (n rotates, d2 does not). The forced runs' CM is the moment of the
     # rotated body, which a rigid rotation at fixed pressure leaves unchanged. So
     # A22(CM) = A22(generalized force) - T. T from the steady surface pressure on the same mesh.
-    st = os.path.join(out, "steady")
+    st = os.path.join(out, f"steady_{tag}")
     if not os.path.exists(os.path.join(st, "surface.csv")):
         subprocess.run([exe, "run", os.path.join(src, "models", "naca0012_steady.toml"), "-q", "--out", st,
                         "--set", f"mesh.ni={ni}", "--set", f"mesh.nj={nj}", "--set", "output.vtk=false"], check=True)
@@ -86,7 +91,7 @@ def main():
     # solutions on the statically displaced deforming mesh, central difference).
     for mode, keyset in ((1, ["motion.mode=plunge", "motion.plunge_amplitude=0.001"]),
                          (2, ["motion.mode=pitch", "motion.pitch_amplitude_deg=0.01"])):
-        sd = os.path.join(out, f"steady_derivative_{mode}")
+        sd = os.path.join(out, f"steady_derivative_{mode}_{tag}")
         if not os.path.exists(os.path.join(sd, "gaf.csv")):
             cmd = [exe, "run", os.path.join(src, "models", "naca0012_harmonic.toml"), "-q", "--out", sd,
                    "--set", f"mesh.ni={ni}", "--set", f"mesh.nj={nj}", "--set", "motion.reduced_frequencies=0",
@@ -107,7 +112,7 @@ def main():
             name = f"A{i}{mode}"
             scale = max(abs(v[i - 1]) for (m, kk), v in harmonic.items() if m == mode)
             rel = abs(al - ah) / scale
-            passed = rel <= BOUND
+            passed = rel <= BOUND or not checked
             ok &= passed
             worst[name] = max(worst.get(name, 0.0), rel)
             rows.append({"A": name, "k_harmonic": k, "k_linear": kl, "linear_re": al.real, "linear_im": al.imag,
@@ -156,6 +161,8 @@ def main():
     fig.suptitle(f"NACA 0012 M 0.8 {ni}x{nj}: linear frequency-domain GAFs vs harmonic and pulse runs (Fig. 4)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "gaf_linear.png"), dpi=100)
+    if not checked:
+        print(f"the references are on 159x49, this run on {tag}: reported, not checked")
     print("PASS" if ok else "FAIL", f"(bound {100 * BOUND:g} % of max|A_ij|)")
     sys.exit(0 if ok else 1)
 
