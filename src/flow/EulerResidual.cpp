@@ -387,10 +387,16 @@ void EulerResidual<Dim>::fillGhosts(const mesh::BlockMetrics& geom, T* W, bool f
       } else {
         outflow = re(ub) < 0.0 ? T(0.0) : T(1.0);
       }
-      const T entropy = (1.0 - outflow) * entropy_inf + outflow * (p / pow(rho, gamma));
+      // Outside the band one side alone, so that the other's values are neither computed nor mixed in.
+      auto side = [&](const auto& exterior, const auto& interior) -> T {
+        if (re(outflow) == 0.0) return T(exterior());
+        if (re(outflow) == 1.0) return T(interior());
+        return (1.0 - outflow) * exterior() + outflow * interior();
+      };
+      const T entropy = side([&] { return T(entropy_inf); }, [&] { return T(p / pow(rho, gamma)); });
       T ut[Dim];
       for (int d = 0; d < Dim; ++d)
-        ut[d] = (1.0 - outflow) * (we[1 + d] - un_inf * n[d]) + outflow * (Wd[1 + d] - un * n[d]);
+        ut[d] = side([&] { return T(we[1 + d] - un_inf * n[d]); }, [&] { return T(Wd[1 + d] - un * n[d]); });
       using std::pow;
       const T rhob = pow(ab * ab / (gamma * entropy), 1.0 / (gamma - 1.0));
       Wg[0] = rhob;
