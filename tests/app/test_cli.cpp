@@ -318,7 +318,8 @@ BOOST_AUTO_TEST_CASE(non_convergence_is_reported_and_keeps_the_state) {
 
 // Issue 12's row that must hold: the steady solver at M 0.95, alpha 0 on the paper's 159 x 49 mesh
 // (15 chords). With the sharp far-field switch it stalls at 5.7 orders (docs/performance.md); with the
-// blend it reaches the 10 orders in under 60 iterations (48 measured), cd 0.1114.
+// blend it reaches the 10 orders in under 60 iterations (48 measured), cd 0.111390 (0.111391 with a
+// band of 0.01, 0.111390 with 0.2: held to 0.1 %).
 BOOST_AUTO_TEST_CASE(steady_m095_converges_with_the_far_field_blend) {
   TempDir tmp;
   const fs::path out = tmp.path / "m095";
@@ -330,7 +331,7 @@ BOOST_AUTO_TEST_CASE(steady_m095_converges_with_the_far_field_blend) {
   const auto s = readJson(out / "summary.json");
   BOOST_TEST(s["converged"].get<bool>());
   BOOST_TEST(s["iterations"].get<int>() <= 60);
-  BOOST_TEST(s["cd"].get<double>() == 0.1114, boost::test_tools::tolerance(0.01));
+  BOOST_TEST(s["cd"].get<double>() == 0.11139, boost::test_tools::tolerance(0.001));
 }
 
 BOOST_AUTO_TEST_CASE(non_physical_state_names_the_cell) {
