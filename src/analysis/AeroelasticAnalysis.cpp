@@ -99,6 +99,8 @@ SectionAeroelasticOptions sectionOptionsFromCase(const io::Case& c) {
   o.scheme = coupling::couplingSchemeFromString(c.text("coupling.scheme"));
   o.march.dt = c.real("aeroelastic.dt");
   o.march.integrator = integratorOptionsFromCase(c);
+  if (o.march.integrator.table.empty() && o.march.integrator.kind == time::IntegratorKind::ArkodeDirk)
+    o.march.integrator.table = coupling::defaultFlowTable(o.scheme);
   o.march.jacobian_refresh_steps = static_cast<int>(c.integer("aeroelastic.jacobian_refresh_steps"));
   o.partitioned.preconditioner = preconditionerFromCase(c);
   o.partitioned.exact_jacobian_products = exactJacobianProductsFromCase(c);
@@ -319,6 +321,7 @@ RunOutcome runAeroelasticAnalysis(const io::Case& c, const FlowDiscretization<Di
   nlohmann::json s;
   s["analysis"] = "aeroelastic";
   s["coupling_scheme"] = march->name();
+  if (!o.march.integrator.table.empty()) s["flow_table"] = o.march.integrator.table;  // chosen per scheme if not given
   for (const auto& [key, value] : sm.parameters.items()) s[key] = value;
   s["dt"] = o.march.dt;
   s["steps"] = march->stepIndex();

@@ -1,5 +1,6 @@
 #include "app/Study.hpp"
 
+#include "analysis/AeroelasticAnalysis.hpp"
 #include "analysis/CaseKeys.hpp"
 #include "analysis/ModalIdentification.hpp"
 #include "analysis/StudyNumerics.hpp"
@@ -207,8 +208,12 @@ int runStudy(const StudyRequest& req) {
         const auto j = nlohmann::json::parse(f, nullptr, false);
         done = j.is_object() && !j.contains("failure") && !j.contains("stopped");
         if (done) {
-          const std::string key = firstDifferingKey(analysis::readCase(req.case_path, children[k].overrides),
-                                                    j.value("case", nlohmann::json()));
+          const io::Case wanted = analysis::readCase(req.case_path, children[k].overrides);
+          std::string key = firstDifferingKey(wanted, j.value("case", nlohmann::json()));
+          // An empty time.table resolves per scheme, and that choice has changed between versions.
+          if (key.empty() &&
+              j.value("flow_table", std::string()) != analysis::sectionOptionsFromCase(wanted).march.integrator.table)
+            key = "flow_table (the flow integrator's table)";
           if (!key.empty()) {
             done = false;
             fmt::print("{}: {}: run again: its {} differs from this study's\n", req.kind, runs[k].dir, key);

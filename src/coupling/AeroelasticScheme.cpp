@@ -40,6 +40,8 @@ bool isMonolithic(CouplingSchemeKind s) {
   return s == CouplingSchemeKind::MonolithicImex || s == CouplingSchemeKind::MonolithicImplicit;
 }
 
+const char* defaultFlowTable(CouplingSchemeKind s) { return isMonolithic(s) ? "" : "ARKODE_TRBDF2_3_3_2"; }
+
 template <int Dim>
 AeroelasticScheme<Dim>::AeroelasticScheme(AeroelasticProblem<Dim> problem, const MarchOptions& march)
     : problem_(std::move(problem)), march_(march) {

@@ -38,6 +38,11 @@ const std::vector<std::pair<CouplingSchemeKind, const char*>>& couplingSchemeNam
 const char* toString(CouplingSchemeKind s);
 CouplingSchemeKind couplingSchemeFromString(const std::string& s);  // throws std::invalid_argument
 bool isMonolithic(CouplingSchemeKind s);
+// The ARKODE table a scheme's flow integration takes when time.table is empty ("" = the
+// integrator's own default, ESDIRK3). The partitioned schemes are at most second order in Δt
+// (the STM corrector, eqs. 8a-b), so their flow needs no third-order method: TRBDF2's two
+// implicit stages replace ESDIRK3's three at an unchanged answer (docs/performance.md).
+const char* defaultFlowTable(CouplingSchemeKind s);
 
 // The coupled problem that every scheme marches.
 template <int Dim> struct AeroelasticProblem {

@@ -537,6 +537,17 @@ BOOST_AUTO_TEST_CASE(coupling_study_end_to_end) {
   BOOST_REQUIRE(redone.code == 0);
   BOOST_TEST(redone.out.find("staggered_dt0.2: run again: its scheme.far_field_blend differs") != std::string::npos,
              redone.out);
+  // An empty time.table is resolved per scheme (partitioned: TRBDF2), so the summary records the
+  // table; a partitioned run from before that (no flow_table) is redone, a monolithic one is kept.
+  auto stag = readJson(older);
+  BOOST_TEST(stag.value("flow_table", std::string()) == "ARKODE_TRBDF2_3_3_2");
+  BOOST_TEST(!readJson(fs::path(out) / "monolithic-imex_dt0.2" / "summary.json").contains("flow_table"));
+  stag.erase("flow_table");
+  std::ofstream(older) << stag.dump();
+  const auto table = run(dir, withSets(same_args, with_key));
+  BOOST_REQUIRE(table.code == 0);
+  BOOST_TEST(table.out.find("3 runs (1 to do)") != std::string::npos, table.out);
+  BOOST_TEST(table.out.find("staggered_dt0.2: run again: its flow_table") != std::string::npos, table.out);
 }
 
 // A checkpoint is bound to its case: a restart with any key that the continuation depends on

@@ -103,11 +103,15 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
 // it amplified, and the inexact stage solves remove that part only to their tolerance: the GCL
 // then holds to the stage tolerance (measured 1.2e-8 against rtol 1e-6, bounded over 1000 steps,
 // docs/unsteady.md), not to round-off.
+// The same for TRBDF2, the partitioned schemes' default flow table (coupling::defaultFlowTable):
+// an ESDIRK too (explicit first stage, stiffly accurate), unlike SDIRK2 below.
 BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_stage_extrapolation) {
+  for (const char* table : {"", "ARKODE_TRBDF2_3_3_2"})
   for (const auto& [order, weight] : std::vector<std::pair<int, double>>{{0, 1.0}, {1, 1.0}, {2, 1.0}, {1, 0.7}}) {
-    BOOST_TEST_CONTEXT("order " << order << ", weight " << weight) {
+    BOOST_TEST_CONTEXT("table '" << table << "', order " << order << ", weight " << weight) {
       time::IntegratorOptions o;
       o.kind = time::IntegratorKind::ArkodeDirk;
+      o.table = table;
       o.dt = 0.01;
       o.stage_extrapolation_order = order;
       o.stage_extrapolation_weight = weight;

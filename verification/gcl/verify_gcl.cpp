@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   runs.push_back({"ESDIRK3 fixed, ILU(0)", dirk("", rtol)});
   runs.push_back({"ESDIRK3 fixed, KLU", dirk("", rtol), coupling::PreconditionerKind::Klu});
   runs.push_back({"SDIRK2 fixed", dirk("ARKODE_SDIRK_2_1_2", rtol)});
+  runs.push_back({"TRBDF2 fixed (partitioned default)", dirk("ARKODE_TRBDF2_3_3_2", rtol)});
   {
     auto o = dirk("", rtol);
     o.fixed_step = false;
