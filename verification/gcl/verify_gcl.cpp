@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
     o.dt = 0.01;
     o.rtol = rtol;
     o.atol = 1e-3 * rtol;
+    // Tight stage solves must include the GMRES solves: with aeromol's ARKODE default (GMRES to
+    // 0.5 of the Newton tolerance) ESDIRK3 at rtol 1e-12 ends at 1.35e-12, with SUNDIALS' 0.05 at
+    // 2.5e-13 (docs/unsteady.md). The default-tolerance runs keep the default, as real runs do.
+    if (rtol < 1e-9) o.linear_tolerance_factor = 0.05;
     return o;
   };
   runs.push_back({"ESDIRK3 fixed, ILU(0)", dirk("", rtol)});
