@@ -33,6 +33,10 @@ COMMON = ["mesh.ni=81", "mesh.nj=25", "time.atol=1e-10", "time.rtol=1e-10", "tim
 SMOOTH = COMMON + ["aeroelastic.duration=8", "aeroelastic.initial_velocity=[0,0]",
                    "aeroelastic.excitation_amplitude=[0.002,0.0002]"]
 IMPULSIVE = COMMON + ["aeroelastic.duration=20"]
+# Observed orders that differ from the design order for a documented reason; these methods are
+# held to the observed order instead, so that the check still fails if they change. The paper's
+# STM with its linear mesh path within a step: about 1.5 (docs/monolithic.md, finding 3).
+KNOWN_ORDER = {"smooth": {"stm": 1.5}}
 
 
 def main():
@@ -50,6 +54,11 @@ def main():
         rc = subprocess.call(cmd)
     summary = json.load(open(os.path.join(out, "summary.json")))
     runs = summary["runs"]
+    start = mode
+    if mode == "plot":  # which start the study in OUT_DIR had: the smooth one has the force pulse
+        with open(os.path.join(out, "reference", "summary.json")) as f:
+            amplitude = json.load(f)["case"]["aeroelastic"]["excitation_amplitude"]
+        start = "smooth" if any(a != 0 for a in amplitude) else "impulsive"
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.3))
     ok = True
@@ -68,11 +77,13 @@ def main():
         ax[1].loglog(w, e, "o-", label=m, color=f"C{k}")
         orders = summary["methods"][m]["observed_order_q"]
         design = summary["methods"][m]["design_order"]
+        expected = KNOWN_ORDER.get(start, {}).get(m, design)
         last = orders[-1] if orders else None
-        good = last is not None and abs(last - design) <= 0.3
+        good = last is not None and abs(last - expected) <= 0.3
         ok = ok and good
+        note = "" if expected == design else f" (held to the documented {expected})"
         lines.append(f"| {m} | {design} | {', '.join(f'{o:.2f}' if o is not None else '-' for o in orders)} | {e[-1]:.2e} |"
-                     + ("" if good else " **outside +-0.3**"))
+                     + note + ("" if good else " **outside +-0.3**"))
     for d0, p in ((0.2, 1), (0.2, 2), (0.2, 3)):
         xs = [0.025, 0.2]
         ax[0].loglog(xs, [1e-2 * (x / d0) ** p for x in xs], ":", color="gray", lw=0.8)
@@ -91,7 +102,7 @@ def main():
     table = "\n".join(lines)
     open(os.path.join(out, "orders.md"), "w").write(table + "\n")
     print(table)
-    print("orders within +-0.3 of design:", "yes" if ok else "NO")
+    print("orders within +-0.3 of design (or of the documented order):", "yes" if ok else "NO")
     return 0 if rc == 0 and ok else 1
 
 
