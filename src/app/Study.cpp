@@ -44,6 +44,9 @@ const std::vector<StudyMethod>& studyMethods() {
       {"monolithic-sdirk2",
        {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_SDIRK_2_1_2"},
        2},
+      {"monolithic-trbdf2",
+       {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-dirk", "time.table=ARKODE_TRBDF2_3_3_2"},
+       2},
       {"monolithic-bdf", {"coupling.scheme=monolithic-implicit", "time.integrator=cvode-bdf"}, 0},
       {"monolithic-erk", {"coupling.scheme=monolithic-implicit", "time.integrator=arkode-erk", "time.table="}, 3}};
   return methods;

@@ -35,7 +35,7 @@ struct StudyRequest {
 // Known methods and the case keys that select them: staggered, stm, stm-hermite (the STM scheme
 // with the cubic Hermite mesh path, coupling.mesh_trajectory), subiterated-aitken,
 // subiterated-iqn-ils, monolithic-imex, monolithic-implicit (ESDIRK3), monolithic-sdirk2,
-// monolithic-bdf (CVODE, adaptive), monolithic-erk (explicit, small steps only).
+// monolithic-trbdf2, monolithic-bdf (CVODE, adaptive), monolithic-erk (explicit, small steps only).
 std::vector<std::string> methodOverrides(const std::string& method);
 // Order of accuracy each method is designed for (0: none, e.g. adaptive BDF).
 int designOrder(const std::string& method);

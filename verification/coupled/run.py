@@ -26,7 +26,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-METHODS = ["staggered", "stm", "stm-hermite", "monolithic-imex", "monolithic-implicit", "monolithic-sdirk2"]
+METHODS = ["staggered", "stm", "stm-hermite", "monolithic-imex", "monolithic-implicit", "monolithic-sdirk2",
+           "monolithic-trbdf2"]
 DTS = "0.2,0.1,0.05,0.025"
 COMMON = ["mesh.ni=81", "mesh.nj=25", "time.atol=1e-10", "time.rtol=1e-10", "time.max_newton_iterations=20",
           "aeroelastic.fit_start=0"]
