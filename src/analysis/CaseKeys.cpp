@@ -562,8 +562,8 @@ io::Schema buildSchema() {
           "ARKODE Butcher table name (e.g. ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_SDIRK_2_1_2, "
           "ARKODE_BOGACKI_SHAMPINE_4_2_3); empty chooses the default: for the flow of the partitioned "
           "aeroelastic schemes (coupling.scheme = staggered, stm, subiterated) ARKODE_TRBDF2_3_3_2, second order "
-          "like the coupling itself and with two implicit stages instead of three (1.7 times faster, the damping "
-          "unchanged to 2e-6 omega_alpha, docs/performance.md); otherwise ARKODE_ESDIRK324L2SA_4_2_3 (third "
+          "like the coupling itself and with two implicit stages instead of three (1.64 times faster per STM step "
+          "on 159x49, the damping unchanged to 2.2e-6 omega_alpha, docs/performance.md); otherwise ARKODE_ESDIRK324L2SA_4_2_3 (third "
           "order), ARKODE_ARK324L2SA_DIRK_4_2_3 for monolithic-imex, ARKODE_BOGACKI_SHAMPINE_4_2_3 for "
           "arkode-erk."));
   add(Def("time.adaptive", kBool, false,

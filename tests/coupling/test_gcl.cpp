@@ -106,18 +106,19 @@ BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_ilu0_preconditioner) {
 // The same for TRBDF2, the partitioned schemes' default flow table (coupling::defaultFlowTable):
 // an ESDIRK too (explicit first stage, stiffly accurate), unlike SDIRK2 below.
 BOOST_AUTO_TEST_CASE(arkode_esdirk_fixed_step_stage_extrapolation) {
-  for (const char* table : {"", "ARKODE_TRBDF2_3_3_2"})
-  for (const auto& [order, weight] : std::vector<std::pair<int, double>>{{0, 1.0}, {1, 1.0}, {2, 1.0}, {1, 0.7}}) {
-    BOOST_TEST_CONTEXT("table '" << table << "', order " << order << ", weight " << weight) {
-      time::IntegratorOptions o;
-      o.kind = time::IntegratorKind::ArkodeDirk;
-      o.table = table;
-      o.dt = 0.01;
-      o.stage_extrapolation_order = order;
-      o.stage_extrapolation_weight = weight;
-      const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0, true);
-      BOOST_TEST(err <= (order == 0 ? 1e-12 : 0.1 * o.rtol));
-      BOOST_TEST(dv > 1e-3);
+  for (const char* table : {"", "ARKODE_TRBDF2_3_3_2"}) {
+    for (const auto& [order, weight] : std::vector<std::pair<int, double>>{{0, 1.0}, {1, 1.0}, {2, 1.0}, {1, 0.7}}) {
+      BOOST_TEST_CONTEXT("table '" << table << "', order " << order << ", weight " << weight) {
+        time::IntegratorOptions o;
+        o.kind = time::IntegratorKind::ArkodeDirk;
+        o.table = table;
+        o.dt = 0.01;
+        o.stage_extrapolation_order = order;
+        o.stage_extrapolation_weight = weight;
+        const auto [err, dv] = run(*this, o, flow::FluxScheme::VanLeer, coupling::PreconditionerKind::BlockIlu0, true);
+        BOOST_TEST(err <= (order == 0 ? 1e-12 : 0.1 * o.rtol));
+        BOOST_TEST(dv > 1e-3);
+      }
     }
   }
 }
