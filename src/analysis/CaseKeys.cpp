@@ -132,6 +132,14 @@ void crossKeyRules(const io::Case& c) {
   const bool coupled = stagePreconditionerNames().parse(c.text("time.preconditioner"), "time.preconditioner") ==
                        StagePreconditioner::CoupledKlu;
   const auto integrator = time::integratorNames().parse(c.text("time.integrator"), "time.integrator");
+  if (const std::string& name = c.text("time.table"); !name.empty() && integrator != time::IntegratorKind::CvodeBdf) {
+    const bool erk = integrator == time::IntegratorKind::ArkodeErk;
+    const auto& known = erk ? time::arkodeErkTableNames() : time::arkodeDirkTableNames();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw io::CaseError(fmt::format("{}: time.table = \"{}\"{}: not an {} table of ARKODE (one of {})", src, name,
+                                      c.describeOrigin("time.table"), erk ? "explicit (ERK)" : "implicit (DIRK)",
+                                      fmt::join(known, ", ")));
+  }
   // Minmod's kinks (at every sign change and wherever |a| = b|b|) make R piecewise smooth, and at
   // the shocks and extrema some are active at the solution: the steady Newton iteration stalls at
   // 3-6 orders and every implicit step fails its first Newton iteration (docs/reliability.md).

@@ -616,4 +616,27 @@ std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const d
   return std::make_unique<ArkodeIntegrator>(system, t0, y0, options);
 }
 
+const std::vector<std::string>& arkodeDirkTableNames() {
+  static const std::vector<std::string> names{
+      "ARKODE_SDIRK_2_1_2",           "ARKODE_BILLINGTON_3_3_2",      "ARKODE_TRBDF2_3_3_2",
+      "ARKODE_KVAERNO_4_2_3",         "ARKODE_ARK324L2SA_DIRK_4_2_3", "ARKODE_CASH_5_2_4",
+      "ARKODE_CASH_5_3_4",            "ARKODE_SDIRK_5_3_4",           "ARKODE_KVAERNO_5_3_4",
+      "ARKODE_ARK436L2SA_DIRK_6_3_4", "ARKODE_KVAERNO_7_4_5",         "ARKODE_ARK548L2SA_DIRK_8_4_5",
+      "ARKODE_ARK437L2SA_DIRK_7_3_4", "ARKODE_ARK548L2SAb_DIRK_8_4_5", "ARKODE_ESDIRK324L2SA_4_2_3",
+      "ARKODE_ESDIRK325L2SA_5_2_3",   "ARKODE_ESDIRK32I5L2SA_5_2_3",  "ARKODE_ESDIRK436L2SA_6_3_4",
+      "ARKODE_ESDIRK43I6L2SA_6_3_4",  "ARKODE_QESDIRK436L2SA_6_3_4",  "ARKODE_ESDIRK437L2SA_7_3_4",
+      "ARKODE_ESDIRK547L2SA_7_4_5",   "ARKODE_ESDIRK547L2SA2_7_4_5"};
+  return names;
+}
+
+const std::vector<std::string>& arkodeErkTableNames() {
+  static const std::vector<std::string> names{
+      "ARKODE_HEUN_EULER_2_1_2",     "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+      "ARKODE_ZONNEVELD_5_3_4",      "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
+      "ARKODE_CASH_KARP_6_4_5",      "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
+      "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8",
+      "ARKODE_KNOTH_WOLKE_3_3",      "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
+  return names;
+}
+
 }  // namespace aeromol::time

@@ -108,6 +108,11 @@ std::unique_ptr<Integrator> makeIntegrator(OdeSystem& system, double t0, const d
 
 const char* toString(IntegratorKind k);
 const char* toString(LinearSolverKind k);
+// The Butcher table names ARKODE knows (SUNDIALS 6.4, arkode_butcher_dirk.h and _erk.h): the
+// case is checked against them, because ARKODE reports an unknown name only when the first
+// transient starts, and on stderr.
+const std::vector<std::string>& arkodeDirkTableNames();
+const std::vector<std::string>& arkodeErkTableNames();
 
 // The name tables (time.integrator: every kind but arkode-imex, which coupling.scheme =
 // monolithic-imex selects; time.linear_solver).

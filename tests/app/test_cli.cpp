@@ -192,6 +192,22 @@ BOOST_AUTO_TEST_CASE(bad_value_is_one_line) {
   BOOST_TEST(r.err.find("flow.mach") != std::string::npos, r.err);
 }
 
+// An unknown Butcher table is refused before the steady start (ARKODE itself would say so only when
+// the transient starts, on stderr); a table of the wrong kind too; nothing is written.
+BOOST_AUTO_TEST_CASE(unknown_butcher_table_is_refused_up_front) {
+  TempDir tmp;
+  const std::string isogai = sourceDir() + "/models/isogai_case_a.toml";
+  for (const auto& [integrator, table] : std::vector<std::pair<std::string, std::string>>{
+           {"arkode-dirk", "ARKODE_FOO"}, {"arkode-dirk", "ARKODE_HEUN_EULER_2_1_2"}, {"arkode-erk", "ARKODE_TRBDF2_3_3_2"}}) {
+    const auto out = tmp.path / ("o_" + integrator + table);
+    const auto r = run(tmp, withSets({"run", isogai, "--out", out.string()},
+                                     {"time.integrator=" + integrator, "time.table=" + table}));
+    checkOneLineError(r);
+    BOOST_TEST(r.err.find("time.table = \"" + table + "\"") != std::string::npos, r.err);
+    BOOST_TEST(!fs::exists(out));
+  }
+}
+
 BOOST_AUTO_TEST_CASE(point_vortex_far_field_needs_a_subsonic_2d_case) {
   TempDir tmp;
   const auto r = run(tmp, withSets({"run", caseFile(), "--out", (tmp.path / "o").string()},
